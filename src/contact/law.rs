@@ -1,0 +1,179 @@
+//! The contact law: a normal model plus the tangential history spring with its Coulomb cap.
+//!
+//! Formulas and their order follow LIGGGHTS 3.8 (`normal_model_hooke_stiffness.h`,
+//! `normal_model_hertz.h`, `tangential_model_history.h`, `surface_model_default.h`), so that
+//! gbpm with velocity Verlet reproduces LIGGGHTS's `fix nve/sphere` trajectories to round-off.
+
+use super::Geometry;
+use crate::{Real, Vec3};
+
+/// sqrt(5/6), the factor of LIGGGHTS's Hertz damping (Tsuji et al. form).
+const SQRT_FIVE_SIXTHS: Real = 0.912_870_929_175_276_9;
+
+/// The normal part of the law; it also fixes the tangential stiffness and damping.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum NormalModel {
+    /// LIGGGHTS `model hooke/stiffness` with `absolute_damping on`: Fn = kn dn - gn vn.
+    HookeStiffness {
+        /// Normal stiffness kn, N/m.
+        kn: Real,
+        /// Tangential stiffness kt, N/m.
+        kt: Real,
+        /// Normal damping gamma_n (absolute), N s/m.
+        gamma_n: Real,
+        /// Tangential damping gamma_t (absolute), N s/m.
+        gamma_t: Real,
+    },
+    /// LIGGGHTS `model hertz`: stiffness and damping from E, nu and restitution.
+    Hertz {
+        /// Effective Young's modulus Y* = 1 / sum((1 - nu^2) / E), Pa.
+        y_eff: Real,
+        /// Effective shear modulus G* = 1 / sum(2 (2 - nu)(1 + nu) / E), Pa.
+        g_eff: Real,
+        /// beta = ln(e) / sqrt(ln(e)^2 + pi^2), from the restitution e (negative).
+        beta: Real,
+    },
+}
+
+impl NormalModel {
+    /// Hertz from one material's Young's modulus E (Pa), Poisson ratio and restitution,
+    /// as LIGGGHTS's `fix property/global youngsModulus/poissonsRatio/coefficientRestitution`.
+    pub fn hertz(youngs_modulus: Real, poisson_ratio: Real, restitution: Real) -> Self {
+        let nu = poisson_ratio;
+        let y_eff = 1.0 / (2.0 * (1.0 - nu * nu) / youngs_modulus);
+        let g_eff = 1.0 / (2.0 * 2.0 * (2.0 - nu) * (1.0 + nu) / youngs_modulus);
+        let ln_e = restitution.ln();
+        let beta = ln_e / (ln_e * ln_e + std::f64::consts::PI * std::f64::consts::PI).sqrt();
+        NormalModel::Hertz { y_eff, g_eff, beta }
+    }
+}
+
+/// A whole contact law, the same for particle-particle and particle-wall contacts.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ContactLaw {
+    /// Normal model (and tangential stiffness/damping that go with it).
+    pub normal: NormalModel,
+    /// Coulomb friction coefficient mu.
+    pub friction: Real,
+    /// Clamp the normal force at zero (LIGGGHTS `limitForce on`): no attraction at separation.
+    pub limit_force: bool,
+    /// Apply tangential damping while sticking (LIGGGHTS `tangential_damping on`).
+    pub tangential_damping: bool,
+}
+
+/// The motion of the two bodies at the contact, as the law needs it.
+#[derive(Debug, Clone, Copy)]
+pub struct Motion {
+    /// Velocity of i minus velocity of j, m/s.
+    pub relative_velocity: Vec3,
+    /// Angular velocity of i, rad/s.
+    pub omega_i: Vec3,
+    /// Angular velocity of j (zero for a wall), rad/s.
+    pub omega_j: Vec3,
+    /// Effective mass m_i m_j / (m_i + m_j) (m_i for a wall), kg.
+    pub mass_eff: Real,
+    /// Effective radius r_i r_j / (r_i + r_j) (r_i for a wall), m.
+    pub radius_eff: Real,
+}
+
+/// What a contact does to its bodies. j receives `-force_i` and `torque_j`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ContactResponse {
+    /// Force on i, N.
+    pub force_i: Vec3,
+    /// Torque on i, N m.
+    pub torque_i: Vec3,
+    /// Torque on j, N m.
+    pub torque_j: Vec3,
+    /// Signed normal force magnitude Fn (after the clamp if any), N.
+    pub normal_force: Real,
+}
+
+impl ContactLaw {
+    /// Normal stiffness, normal damping, tangential stiffness and tangential damping at this
+    /// overlap (constants for Hooke; functions of the overlap for Hertz).
+    #[inline]
+    fn coefficients(
+        &self,
+        overlap: Real,
+        mass_eff: Real,
+        radius_eff: Real,
+    ) -> (Real, Real, Real, Real) {
+        let (kn, gn, kt, gt) = match self.normal {
+            NormalModel::HookeStiffness {
+                kn,
+                kt,
+                gamma_n,
+                gamma_t,
+            } => (kn, gamma_n, kt, gamma_t),
+            NormalModel::Hertz { y_eff, g_eff, beta } => {
+                let sqrtval = (radius_eff * overlap).sqrt();
+                let sn = 2.0 * y_eff * sqrtval;
+                let st = 8.0 * g_eff * sqrtval;
+                let kn = 4.0 / 3.0 * y_eff * sqrtval;
+                let gn = -2.0 * SQRT_FIVE_SIXTHS * beta * (sn * mass_eff).sqrt();
+                let gt = -2.0 * SQRT_FIVE_SIXTHS * beta * (st * mass_eff).sqrt();
+                (kn, gn, st, gt)
+            }
+        };
+        (kn, gn, kt, if self.tangential_damping { gt } else { 0.0 })
+    }
+
+    /// Evaluates the contact. `shear` is the contact's tangential spring (its history); it is
+    /// advanced by `dt` when `shear_update` is set (LIGGGHTS does not advance it in the set-up
+    /// force evaluation before the first step).
+    #[inline]
+    pub fn respond(
+        &self,
+        g: &Geometry,
+        m: &Motion,
+        shear: &mut Vec3,
+        dt: Real,
+        shear_update: bool,
+    ) -> ContactResponse {
+        let en = g.normal;
+        let (kn, gamma_n, kt, gamma_t) = self.coefficients(g.overlap, m.mass_eff, m.radius_eff);
+
+        let vr = m.relative_velocity;
+        let vn = vr.dot(&en);
+        let vt = vr - vn * en;
+        let wr = g.lever_i * m.omega_i + g.lever_j * m.omega_j;
+        // Relative velocity of the contact points, tangential part.
+        let vtr = vt + en.cross(&wr);
+
+        let mut fn_ = kn * g.overlap - gamma_n * vn;
+        if self.limit_force && fn_ < 0.0 {
+            fn_ = 0.0;
+        }
+
+        if shear_update {
+            *shear += vtr * dt;
+            // Keep the spring in the current tangent plane: LIGGGHTS projects it, without
+            // restoring its length.
+            let rsht = shear.dot(&en);
+            *shear -= rsht * en;
+        }
+        let mut ft = -kt * *shear;
+        let ft_shear = kt * shear.norm();
+        let ft_friction = self.friction * fn_.abs();
+        if ft_shear > ft_friction {
+            // Sliding: cap at Coulomb and truncate the spring to match.
+            if ft_shear != 0.0 {
+                ft *= ft_friction / ft_shear;
+                *shear = -ft / kt;
+            } else {
+                ft = Vec3::zeros();
+            }
+        } else {
+            ft -= gamma_t * vtr;
+        }
+
+        let tor = en.cross(&ft);
+        ContactResponse {
+            force_i: fn_ * en + ft,
+            torque_i: -g.lever_i * tor,
+            torque_j: -g.lever_j * tor,
+            normal_force: fn_,
+        }
+    }
+}

@@ -1,0 +1,15 @@
+//! Contacts between spheres and between a sphere and a wall.
+//!
+//! The law is built from parts, as LIGGGHTS does (`contact_models.h`): a normal model
+//! ([`law::NormalModel`], Hooke with absolute damping or Hertz) and the tangential history
+//! spring with its Coulomb cap; the same law serves particle-particle and particle-wall
+//! contacts, the wall being a body of infinite mass and radius. Per-contact state (the
+//! tangential spring) lives apart from the law, in [`store::ContactStore`].
+
+pub mod geometry;
+pub mod law;
+pub mod store;
+
+pub use geometry::Geometry;
+pub use law::{ContactLaw, ContactResponse, NormalModel};
+pub use store::ContactStore;

@@ -1,0 +1,110 @@
+//! Errors a user can cause: bad input, or a run that left physics behind. None of them panics.
+
+use crate::Real;
+use std::path::PathBuf;
+
+/// Everything that can go wrong in gbpm, each naming what to fix.
+#[derive(Debug, thiserror::Error)]
+pub enum Error {
+    /// A scenario field is out of its admissible range; `field` is its dotted path.
+    #[error("scenario field `{field}`: {reason}")]
+    Field {
+        /// Dotted path of the field, as written in the TOML file.
+        field: String,
+        /// Why the value is rejected, with the bound.
+        reason: String,
+    },
+    /// The scenario file could not be parsed (missing field, wrong type, unknown key).
+    #[error("scenario file {path}: {message}")]
+    ScenarioFile {
+        /// The file.
+        path: PathBuf,
+        /// The parser's message, which names the field and the line.
+        message: String,
+    },
+    /// An unknown name on the command line or in a file (integrator, search structure...).
+    #[error("unknown {kind} `{name}`; expected one of: {expected}")]
+    UnknownName {
+        /// What kind of name (e.g. "integrator").
+        kind: &'static str,
+        /// The name given.
+        name: String,
+        /// The admissible names.
+        expected: String,
+    },
+    /// Two particles of the initial state overlap.
+    #[error("initial state: particles {i} and {j} overlap by {overlap:.3e} m")]
+    InitialOverlap {
+        /// First particle id.
+        i: usize,
+        /// Second particle id.
+        j: usize,
+        /// Overlap depth, m.
+        overlap: Real,
+    },
+    /// The state became non-physical during a run; the last good state is kept.
+    #[error("step {step}: particle {particle}: {reason}")]
+    Run {
+        /// The step at which the state went bad.
+        step: u64,
+        /// The particle id.
+        particle: usize,
+        /// What went wrong.
+        reason: String,
+    },
+    /// A neighbour-search structure missed a true neighbour (its contract is broken).
+    #[error(
+        "step {step}: neighbour search `{search}` missed the pair ({i}, {j}) at distance {distance:.6e} m < search radius {radius:.6e} m"
+    )]
+    MissedNeighbour {
+        /// Step.
+        step: u64,
+        /// Structure name.
+        search: String,
+        /// First particle.
+        i: usize,
+        /// Missed neighbour.
+        j: usize,
+        /// Their distance.
+        distance: Real,
+        /// The search radius.
+        radius: Real,
+    },
+    /// Reading or writing a file failed.
+    #[error("{path}: {source}")]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// The OS error.
+        source: std::io::Error,
+    },
+    /// A malformed input file (dump, trace...) with the place and reason.
+    #[error("{path}: {reason}")]
+    Format {
+        /// The file.
+        path: PathBuf,
+        /// What is wrong and where.
+        reason: String,
+    },
+}
+
+/// gbpm's result type.
+pub type Result<T> = std::result::Result<T, Error>;
+
+impl Error {
+    /// A field error, shorthand for validation code.
+    pub fn field(field: impl Into<String>, reason: impl Into<String>) -> Self {
+        Error::Field {
+            field: field.into(),
+            reason: reason.into(),
+        }
+    }
+
+    /// An I/O error on `path`.
+    pub fn io(path: impl Into<PathBuf>, source: std::io::Error) -> Self {
+        Error::Io {
+            path: path.into(),
+            source,
+        }
+    }
+}

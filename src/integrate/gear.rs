@@ -1,0 +1,244 @@
+//! Gear predictor-corrector with 4, 5 or 6 values, chapter section 7.1.1.
+//!
+//! Each coordinate (the position, and the rotation vector phi) carries its value and its
+//! derivatives up to order q-1. The predictor is the Taylor (Pascal-triangle) extrapolation;
+//! after the one force evaluation, the prediction error of the acceleration
+//! Delta a = a_cor - a_pr (7-1) corrects the n-th derivative by c_n n!/dt^n dt^2/2 Delta a (7-2).
+
+use super::Integrator;
+use crate::particles::Particles;
+use crate::{Real, Vec3};
+
+/// Largest number of values carried.
+const MAX_VALUES: usize = 6;
+
+/// Which corrector coefficients c0 to use for 5 and 6 values (c1..c5 are shared).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum CorrectorSet {
+    /// The chapter's set, recommended for velocity-dependent forces: c0 = 19/90 (5), 3/16 (6).
+    #[default]
+    VelocityDependent,
+    /// The textbook set for forces depending on positions only: c0 = 19/120 (5), 3/20 (6).
+    PositionOnly,
+}
+
+/// The corrector coefficients c0..c_{q-1} for `values` = q in 4..=6 (SPEC section 2).
+/// The 4-value scheme has one set: c0 = 1/6 in both.
+pub fn coefficients(values: usize, set: CorrectorSet) -> Vec<Real> {
+    let velocity = set == CorrectorSet::VelocityDependent;
+    match values {
+        4 => vec![1.0 / 6.0, 5.0 / 6.0, 1.0, 1.0 / 3.0],
+        5 => vec![
+            if velocity { 19.0 / 90.0 } else { 19.0 / 120.0 },
+            3.0 / 4.0,
+            1.0,
+            1.0 / 2.0,
+            1.0 / 12.0,
+        ],
+        6 => vec![
+            if velocity { 3.0 / 16.0 } else { 3.0 / 20.0 },
+            251.0 / 360.0,
+            1.0,
+            11.0 / 18.0,
+            1.0 / 6.0,
+            1.0 / 60.0,
+        ],
+        _ => panic!("Gear is defined for 4, 5 or 6 values, not {values}"),
+    }
+}
+
+/// The derivatives of order 2..q-1 of one coordinate for all particles: `higher[k-2][i]`.
+#[derive(Debug, Clone, Default)]
+struct Derivatives {
+    higher: Vec<Vec<Vec3>>,
+}
+
+/// Gear predictor-corrector carrying `values` values per coordinate.
+#[derive(Debug, Clone)]
+pub struct Gear {
+    values: usize,
+    set: CorrectorSet,
+    coefficient: Vec<Real>,
+    translation: Derivatives,
+    rotation: Derivatives,
+    /// dt^k / k!, for the predictor.
+    taylor: [Real; MAX_VALUES],
+    /// c_k k! / dt^k dt^2 / 2, for the corrector.
+    correction: [Real; MAX_VALUES],
+}
+
+impl Gear {
+    /// A Gear scheme with `values` in 4..=6 and the given corrector set.
+    pub fn new(values: usize, set: CorrectorSet) -> Self {
+        assert!(
+            (4..=MAX_VALUES).contains(&values),
+            "Gear is defined for 4, 5 or 6 values"
+        );
+        Gear {
+            values,
+            set,
+            coefficient: coefficients(values, set),
+            translation: Derivatives::default(),
+            rotation: Derivatives::default(),
+            taylor: [0.0; MAX_VALUES],
+            correction: [0.0; MAX_VALUES],
+        }
+    }
+
+    /// Number of values carried (q).
+    pub fn values(&self) -> usize {
+        self.values
+    }
+
+    /// Sets the carried derivatives of order 2..q-1 of particle `i`'s position (for tests of
+    /// the predictor on polynomial motion).
+    pub fn set_translation_derivatives(&mut self, i: usize, derivatives: &[Vec3]) {
+        for (k, d) in derivatives.iter().enumerate() {
+            self.translation.higher[k][i] = *d;
+        }
+    }
+
+    /// Carried derivative of order `order` (>= 2) of particle `i`'s position.
+    pub fn translation_derivative(&self, order: usize, i: usize) -> Vec3 {
+        self.translation.higher[order - 2][i]
+    }
+
+    fn set_step(&mut self, dt: Real) {
+        let mut factorial = 1.0;
+        for k in 0..self.values {
+            if k > 0 {
+                factorial *= k as Real;
+            }
+            self.taylor[k] = dt.powi(k as i32) / factorial;
+            self.correction[k] =
+                self.coefficient[k] * factorial / dt.powi(k as i32) * dt * dt / 2.0;
+        }
+    }
+
+    /// Taylor-extrapolates `d[0..q]` by one step, in place (ascending order reads only
+    /// not-yet-updated higher derivatives).
+    #[inline]
+    fn predict_one(&self, d: &mut [Vec3; MAX_VALUES]) {
+        let q = self.values;
+        for k in 0..q {
+            let mut sum = d[k];
+            for m in k + 1..q {
+                sum += self.taylor[m - k] * d[m];
+            }
+            d[k] = sum;
+        }
+    }
+
+    #[inline]
+    fn correct_one(&self, d: &mut [Vec3; MAX_VALUES], acceleration: Vec3) {
+        let error = acceleration - d[2];
+        for k in 0..self.values {
+            d[k] += self.correction[k] * error;
+        }
+    }
+}
+
+/// Loads value, first derivative and the carried higher derivatives of particle `i`.
+#[inline]
+fn load(value: &Vec3, first: &Vec3, higher: &Derivatives, i: usize) -> [Vec3; MAX_VALUES] {
+    let mut d = [Vec3::zeros(); MAX_VALUES];
+    d[0] = *value;
+    d[1] = *first;
+    for (k, h) in higher.higher.iter().enumerate() {
+        d[k + 2] = h[i];
+    }
+    d
+}
+
+#[inline]
+fn store(
+    d: &[Vec3; MAX_VALUES],
+    value: &mut Vec3,
+    first: &mut Vec3,
+    higher: &mut Derivatives,
+    i: usize,
+) {
+    *value = d[0];
+    *first = d[1];
+    for (k, h) in higher.higher.iter_mut().enumerate() {
+        h[i] = d[k + 2];
+    }
+}
+
+impl Integrator for Gear {
+    fn describe(&self) -> String {
+        let set = match self.set {
+            CorrectorSet::VelocityDependent => "velocity-dependent",
+            CorrectorSet::PositionOnly => "position-only",
+        };
+        format!("gear{} ({set} corrector)", self.values)
+    }
+
+    fn start(&mut self, p: &Particles, dt: Real) {
+        self.set_step(dt);
+        let n = p.len();
+        // Start-up: the acceleration from the initial forces, higher derivatives zero.
+        for d in [&mut self.translation, &mut self.rotation] {
+            d.higher = vec![vec![Vec3::zeros(); n]; self.values - 2];
+        }
+        for i in 0..n {
+            self.translation.higher[0][i] = p.force[i] / p.mass[i];
+            self.rotation.higher[0][i] = p.torque[i] / p.inertia[i];
+        }
+    }
+
+    fn predict(&mut self, p: &mut Particles, _dt: Real) {
+        for i in 0..p.len() {
+            let mut d = load(&p.position[i], &p.velocity[i], &self.translation, i);
+            self.predict_one(&mut d);
+            store(
+                &d,
+                &mut p.position[i],
+                &mut p.velocity[i],
+                &mut self.translation,
+                i,
+            );
+            let mut d = load(&p.rotation[i], &p.omega[i], &self.rotation, i);
+            self.predict_one(&mut d);
+            store(
+                &d,
+                &mut p.rotation[i],
+                &mut p.omega[i],
+                &mut self.rotation,
+                i,
+            );
+        }
+    }
+
+    fn correct(&mut self, p: &mut Particles, _dt: Real) {
+        for i in 0..p.len() {
+            let mut d = load(&p.position[i], &p.velocity[i], &self.translation, i);
+            self.correct_one(&mut d, p.force[i] / p.mass[i]);
+            store(
+                &d,
+                &mut p.position[i],
+                &mut p.velocity[i],
+                &mut self.translation,
+                i,
+            );
+            let mut d = load(&p.rotation[i], &p.omega[i], &self.rotation, i);
+            self.correct_one(&mut d, p.torque[i] / p.inertia[i]);
+            store(
+                &d,
+                &mut p.rotation[i],
+                &mut p.omega[i],
+                &mut self.rotation,
+                i,
+            );
+        }
+    }
+
+    fn heap_bytes(&self) -> usize {
+        [&self.translation, &self.rotation]
+            .iter()
+            .flat_map(|d| d.higher.iter())
+            .map(|h| h.capacity() * std::mem::size_of::<Vec3>())
+            .sum()
+    }
+}

@@ -1,0 +1,50 @@
+//! Time integrators behind one interface, chosen at run time.
+//!
+//! A step is split around the single force evaluation: [`Integrator::predict`] moves the state
+//! to where the forces are evaluated, the force pass fills `force` and `torque`, then
+//! [`Integrator::correct`] finishes the step. Gear predictor-correctors and velocity Verlet
+//! both fit this shape with one force evaluation per step.
+
+pub mod gear;
+pub mod verlet;
+
+pub use gear::{CorrectorSet, Gear};
+pub use verlet::VelocityVerlet;
+
+use crate::particles::Particles;
+use crate::{Error, Real, Result};
+
+/// One time-stepping scheme for translation and rotation of spheres.
+pub trait Integrator: Send {
+    /// A name for reports, e.g. `gear5 (velocity-dependent corrector)`.
+    fn describe(&self) -> String;
+    /// Called once with the forces of the initial state already in `p`.
+    fn start(&mut self, p: &Particles, dt: Real);
+    /// Before the force evaluation: move positions, velocities, rotations and angular
+    /// velocities to the point where the forces of the new step are evaluated.
+    fn predict(&mut self, p: &mut Particles, dt: Real);
+    /// After the force evaluation (forces at the predicted state in `p`): finish the step.
+    fn correct(&mut self, p: &mut Particles, dt: Real);
+    /// Heap bytes of the integrator's own state (the derivatives it carries).
+    fn heap_bytes(&self) -> usize;
+}
+
+/// The integrator names accepted on the command line and in scenario files.
+pub const NAMES: [&str; 4] = ["gear4", "gear5", "gear6", "verlet"];
+
+/// Builds an integrator from its name.
+pub fn by_name(name: &str, corrector: CorrectorSet) -> Result<Box<dyn Integrator>> {
+    Ok(match name {
+        "gear4" => Box::new(Gear::new(4, corrector)),
+        "gear5" => Box::new(Gear::new(5, corrector)),
+        "gear6" => Box::new(Gear::new(6, corrector)),
+        "verlet" => Box::new(VelocityVerlet),
+        _ => {
+            return Err(Error::UnknownName {
+                kind: "integrator",
+                name: name.into(),
+                expected: NAMES.join(", "),
+            });
+        }
+    })
+}

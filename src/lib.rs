@@ -1,0 +1,29 @@
+//! gbpm: a discrete element method (DEM) core for spheres, after the thesis chapter
+//! "GBPM: integração e busca por vizinhos", with the validation harness around it.
+//!
+//! The step has one fixed order (see [`simulation`]): predict, search, narrow phase, forces,
+//! correct, check. Every stage is a concept with its own module.
+#![warn(missing_docs)]
+// Numerical kernels index several arrays by the same particle or derivative index.
+#![allow(clippy::needless_range_loop)]
+
+pub mod contact;
+pub mod error;
+pub mod forces;
+pub mod integrate;
+pub mod io;
+pub mod metrics;
+pub mod neighbour;
+pub mod particles;
+pub mod run;
+pub mod sandfill;
+pub mod scenario;
+pub mod simulation;
+pub mod walls;
+
+/// The one floating-point precision of gbpm.
+pub type Real = f64;
+/// A 3-vector of [`Real`].
+pub type Vec3 = nalgebra::Vector3<Real>;
+
+pub use error::{Error, Result};

@@ -1,0 +1,157 @@
+//! The `gbpm` command line: arguments and output only; the physics lives in the library.
+
+use clap::{Parser, Subcommand};
+use gbpm::integrate::CorrectorSet;
+use gbpm::run::{self, RunOptions};
+use gbpm::scenario::Scenario;
+use gbpm::{Error, Real};
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+#[derive(Parser)]
+#[command(
+    name = "gbpm",
+    version,
+    about = "DEM core and validation harness for granular materials"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Spheres fall from a lattice into an open box and settle (the chapter's sand fill).
+    Sandfill(SandfillArgs),
+    /// Scenario files.
+    Scenario {
+        /// Print the default scenario as TOML, every field commented with its unit.
+        #[arg(long)]
+        print_default: bool,
+    },
+}
+
+#[derive(clap::Args)]
+struct SandfillArgs {
+    /// Number of particles [default: 4060, or the config file's].
+    #[arg(long)]
+    particles: Option<usize>,
+    /// gear4 | gear5 | gear6 | verlet [default: gear5, or the config file's].
+    #[arg(long)]
+    integrator: Option<String>,
+    /// Gear corrector coefficients: velocity-dependent (chapter) or position-only.
+    #[arg(long, value_enum)]
+    corrector: Option<Corrector>,
+    /// Neighbour search structure [default: brute-force].
+    #[arg(long)]
+    search: Option<String>,
+    /// Number of steps (instead of the scenario's duration).
+    #[arg(long, conflicts_with = "time")]
+    steps: Option<u64>,
+    /// Simulated time, s [default: 0.4, the full fill].
+    #[arg(long)]
+    time: Option<Real>,
+    /// Scenario file (TOML, as printed by `gbpm scenario --print-default`).
+    #[arg(long)]
+    config: Option<PathBuf>,
+    /// Output directory [default: out/sandfill-N].
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// A trace.csv row every K steps.
+    #[arg(long)]
+    trace_every: Option<u64>,
+    /// A VTK snapshot every M steps (off by default).
+    #[arg(long)]
+    vtk_every: Option<u64>,
+    /// Check at every step, against brute force, that the search misses no neighbour.
+    #[arg(long)]
+    check_search: bool,
+}
+
+#[derive(Clone, Copy, clap::ValueEnum)]
+enum Corrector {
+    VelocityDependent,
+    PositionOnly,
+}
+
+fn sandfill(a: SandfillArgs) -> gbpm::Result<()> {
+    let mut s = match &a.config {
+        Some(path) => Scenario::from_file(path)?,
+        None => Scenario::default(),
+    };
+    if let Some(n) = a.particles {
+        s.particles.count = n;
+    }
+    if let Some(name) = a.integrator {
+        s.run.integrator = name;
+    }
+    if let Some(c) = a.corrector {
+        s.run.corrector = match c {
+            Corrector::VelocityDependent => CorrectorSet::VelocityDependent,
+            Corrector::PositionOnly => CorrectorSet::PositionOnly,
+        };
+    }
+    if let Some(name) = a.search {
+        s.run.search = name;
+    }
+    if let Some(t) = a.time {
+        s.time.duration = t;
+    }
+    if let Some(k) = a.trace_every {
+        s.output.trace_every = k;
+    }
+    if let Some(m) = a.vtk_every {
+        s.output.vtk_every = m;
+    }
+    s.validate()?;
+    let out = a.out.unwrap_or_else(|| run::default_out(s.particles.count));
+    let opts = RunOptions {
+        scenario: s,
+        steps: a.steps,
+        out: out.clone(),
+        check_search: a.check_search,
+        progress: true,
+    };
+    let summary = run::sandfill(&opts)?;
+    println!(
+        "{} particles, {} steps, {}, {}: {:.1} ns/particle-step; bed {:.4} m, packing {:.3}, coordination {:.2}; wrote {}",
+        summary.particles,
+        summary.steps,
+        summary.integrator,
+        summary.search,
+        summary.ns_per_particle_step,
+        summary.bed_height_m,
+        summary.packing_fraction,
+        summary.mean_coordination,
+        out.display()
+    );
+    Ok(())
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Sandfill(a) => sandfill(a),
+        Command::Scenario { print_default } => {
+            if print_default {
+                print!("{}", Scenario::default().to_commented_toml());
+                Ok(())
+            } else {
+                Err(Error::field(
+                    "scenario",
+                    "nothing to do: pass --print-default",
+                ))
+            }
+        }
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e}");
+            match e {
+                Error::Run { .. } | Error::MissedNeighbour { .. } => ExitCode::from(1),
+                _ => ExitCode::from(2),
+            }
+        }
+    }
+}

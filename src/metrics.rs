@@ -1,0 +1,67 @@
+//! Statistics of a granular state: the quantities compared across codes, where exact
+//! trajectories stop being meaningful (SPEC section 5).
+
+use crate::particles::Particles;
+use crate::{Real, Vec3};
+
+/// Bed height, m: twice the mean centre height. For a bed of uniform density resting on the
+/// floor this is the height of its free surface, and unlike the highest grain it does not
+/// follow one bouncing particle.
+pub fn bed_height(p: &Particles) -> Real {
+    if p.is_empty() {
+        return 0.0;
+    }
+    2.0 * p.position.iter().map(|x| x.z).sum::<Real>() / p.len() as Real
+}
+
+/// The core region of a bed in a box of width `width`: two diameters (of the largest sphere)
+/// away from the side walls, the floor and the free surface, where wall ordering does not bias
+/// the packing. `None` when the bed is too small to have one.
+pub fn core_region(p: &Particles, width: Real) -> Option<(Vec3, Vec3)> {
+    let margin = 4.0 * p.max_radius();
+    let top = bed_height(p) - margin;
+    let (lo, hi) = (
+        Vec3::new(margin, margin, margin),
+        Vec3::new(width - margin, width - margin, top),
+    );
+    (hi.x > lo.x && hi.z > lo.z).then_some((lo, hi))
+}
+
+/// Packing fraction in the core region: the volume of the spheres whose centres lie in it over
+/// its volume (centre counting, unbiased in expectation). 0 when there is no core.
+pub fn packing_fraction(p: &Particles, width: Real) -> Real {
+    let Some((lo, hi)) = core_region(p, width) else {
+        return 0.0;
+    };
+    let inside = |x: &Vec3| (0..3).all(|k| x[k] >= lo[k] && x[k] < hi[k]);
+    let solid: Real = (0..p.len())
+        .filter(|&i| inside(&p.position[i]))
+        .map(|i| 4.0 / 3.0 * std::f64::consts::PI * p.radius[i].powi(3))
+        .sum();
+    let d = hi - lo;
+    solid / (d.x * d.y * d.z)
+}
+
+/// Mean coordination number: 2 (particle-particle contacts) / N.
+pub fn mean_coordination(contacts: usize, particles: usize) -> Real {
+    if particles == 0 {
+        0.0
+    } else {
+        2.0 * contacts as Real / particles as Real
+    }
+}
+
+/// Resident set size and its peak (VmRSS, VmHWM), bytes; zeros where /proc is not available.
+pub fn rss_bytes() -> (u64, u64) {
+    let Ok(status) = std::fs::read_to_string("/proc/self/status") else {
+        return (0, 0);
+    };
+    let field = |name: &str| {
+        status
+            .lines()
+            .find_map(|l| l.strip_prefix(name))
+            .and_then(|rest| rest.split_whitespace().next()?.parse::<u64>().ok())
+            .map_or(0, |kib| kib * 1024)
+    };
+    (field("VmRSS:"), field("VmHWM:"))
+}

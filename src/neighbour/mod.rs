@@ -1,0 +1,52 @@
+//! Neighbour search: which particles may be within the search radius eps of a point, or of
+//! each other (chapter sections 7.2-7.4).
+//!
+//! Every structure answers through [`NeighbourSearch`], whose contract is the one that matters
+//! for physics: **never a miss**. A candidate outside eps (a *false neighbour*) costs time and
+//! is counted; a true neighbour left out would silently drop a contact.
+
+pub mod brute_force;
+
+pub use brute_force::BruteForce;
+
+use crate::{Error, Real, Result, Vec3};
+
+/// A spatial search structure over the particle centres.
+///
+/// Contract, for the positions given to the last [`update`](Self::update):
+/// - [`query_point`](Self::query_point)`(x)` returns every particle i with |x_i - x| < eps, each
+///   once, possibly with false neighbours (|x_i - x| >= eps), for **any** point x, inside or
+///   outside the structure's extent;
+/// - [`candidate_pairs`](Self::candidate_pairs) returns every pair (i, j), i < j, with
+///   |x_i - x_j| < eps, each pair once, possibly with false neighbours;
+/// - the order of the answers is unspecified: callers that need a canonical order sort.
+pub trait NeighbourSearch: Send {
+    /// The name used on the command line.
+    fn name(&self) -> &'static str;
+    /// The search radius eps, m.
+    fn radius(&self) -> Real;
+    /// Brings the structure up to date with the current positions; called once per step
+    /// before any query.
+    fn update(&mut self, positions: &[Vec3]);
+    /// Appends the candidates of b_eps(x) to `out`.
+    fn query_point(&self, positions: &[Vec3], x: &Vec3, out: &mut Vec<u32>);
+    /// Replaces the content of `out` with the candidate pairs.
+    fn candidate_pairs(&self, positions: &[Vec3], out: &mut Vec<(u32, u32)>);
+    /// Exact heap bytes held by the structure.
+    fn heap_bytes(&self) -> usize;
+}
+
+/// The structure names accepted by `--search`.
+pub const NAMES: [&str; 1] = ["brute-force"];
+
+/// Builds a search structure by name for search radius `radius` (m).
+pub fn by_name(name: &str, radius: Real) -> Result<Box<dyn NeighbourSearch>> {
+    match name {
+        "brute-force" => Ok(Box::new(BruteForce::new(radius))),
+        _ => Err(Error::UnknownName {
+            kind: "neighbour search",
+            name: name.into(),
+            expected: NAMES.join(", "),
+        }),
+    }
+}

@@ -1,0 +1,130 @@
+//! Spheres: constant properties and the state the force pass reads and writes.
+//!
+//! Stored as structure of arrays, indexed by particle id, so the force pass and the
+//! integrators stream through memory.
+
+use crate::{Real, Vec3};
+
+/// Moment of inertia factor of a solid sphere, I = 2/5 m r^2.
+pub const SPHERE_INERTIA_FACTOR: Real = 0.4;
+
+/// N spheres: properties, state at the point where forces are evaluated, and the forces.
+#[derive(Debug, Clone, Default)]
+pub struct Particles {
+    /// Radius, m.
+    pub radius: Vec<Real>,
+    /// Mass, kg.
+    pub mass: Vec<Real>,
+    /// Moment of inertia about the centre, kg m^2.
+    pub inertia: Vec<Real>,
+    /// Centre position, m.
+    pub position: Vec<Vec3>,
+    /// Velocity, m/s.
+    pub velocity: Vec<Vec3>,
+    /// Accumulated rotation vector phi (integral of omega), rad. Spheres' forces do not depend
+    /// on it; it is integrated so that rotation is handled like translation.
+    pub rotation: Vec<Vec3>,
+    /// Angular velocity, rad/s.
+    pub omega: Vec<Vec3>,
+    /// Total force of the last force evaluation, N.
+    pub force: Vec<Vec3>,
+    /// Total torque of the last force evaluation, N m.
+    pub torque: Vec<Vec3>,
+}
+
+impl Particles {
+    /// An empty set.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Number of particles.
+    pub fn len(&self) -> usize {
+        self.radius.len()
+    }
+
+    /// True when there are no particles.
+    pub fn is_empty(&self) -> bool {
+        self.radius.is_empty()
+    }
+
+    /// Adds a sphere of radius `radius` (m) and density `density` (kg/m^3); returns its id.
+    pub fn push(
+        &mut self,
+        radius: Real,
+        density: Real,
+        position: Vec3,
+        velocity: Vec3,
+        omega: Vec3,
+    ) -> usize {
+        let mass = 4.0 / 3.0 * std::f64::consts::PI * radius.powi(3) * density;
+        self.radius.push(radius);
+        self.mass.push(mass);
+        self.inertia
+            .push(SPHERE_INERTIA_FACTOR * mass * radius * radius);
+        self.position.push(position);
+        self.velocity.push(velocity);
+        self.rotation.push(Vec3::zeros());
+        self.omega.push(omega);
+        self.force.push(Vec3::zeros());
+        self.torque.push(Vec3::zeros());
+        self.len() - 1
+    }
+
+    /// Largest radius, m (0 when empty).
+    pub fn max_radius(&self) -> Real {
+        self.radius.iter().copied().fold(0.0, Real::max)
+    }
+
+    /// Translational kinetic energy, J.
+    pub fn kinetic_energy(&self) -> Real {
+        self.mass
+            .iter()
+            .zip(&self.velocity)
+            .map(|(m, v)| 0.5 * m * v.norm_squared())
+            .sum()
+    }
+
+    /// Rotational kinetic energy, J.
+    pub fn rotational_energy(&self) -> Real {
+        self.inertia
+            .iter()
+            .zip(&self.omega)
+            .map(|(i, w)| 0.5 * i * w.norm_squared())
+            .sum()
+    }
+
+    /// The kinematic state (positions, velocities, rotations, angular velocities) for a
+    /// snapshot that can be restored.
+    pub fn kinematics(&self) -> Kinematics {
+        Kinematics {
+            position: self.position.clone(),
+            velocity: self.velocity.clone(),
+            rotation: self.rotation.clone(),
+            omega: self.omega.clone(),
+        }
+    }
+}
+
+/// A copy of the kinematic state, kept as the last good state of a run.
+#[derive(Debug, Clone, Default)]
+pub struct Kinematics {
+    /// Positions, m.
+    pub position: Vec<Vec3>,
+    /// Velocities, m/s.
+    pub velocity: Vec<Vec3>,
+    /// Rotation vectors, rad.
+    pub rotation: Vec<Vec3>,
+    /// Angular velocities, rad/s.
+    pub omega: Vec<Vec3>,
+}
+
+impl Kinematics {
+    /// Overwrites this snapshot with the state of `p`, reusing the allocations.
+    pub fn copy_from(&mut self, p: &Particles) {
+        self.position.clone_from(&p.position);
+        self.velocity.clone_from(&p.velocity);
+        self.rotation.clone_from(&p.rotation);
+        self.omega.clone_from(&p.omega);
+    }
+}

@@ -1,0 +1,168 @@
+//! The main job, `gbpm sandfill`: build the scenario, step it, and write trace, state, summary
+//! and VTK files. A run that fails mid-way still writes its last good state and a summary
+//! saying why it stopped.
+
+use crate::forces::ForceField;
+use crate::io::summary::Summary;
+use crate::io::trace::{TraceRow, TraceWriter};
+use crate::scenario::Scenario;
+use crate::simulation::Simulation;
+use crate::{Error, Real, Result, Vec3, integrate, io, metrics, neighbour, sandfill};
+use indicatif::{ProgressBar, ProgressStyle};
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+/// How to run a sand fill.
+#[derive(Debug, Clone)]
+pub struct RunOptions {
+    /// The resolved scenario.
+    pub scenario: Scenario,
+    /// Steps to run (the scenario's duration when `None`).
+    pub steps: Option<u64>,
+    /// Output directory.
+    pub out: PathBuf,
+    /// Check every step that the search misses no neighbour.
+    pub check_search: bool,
+    /// Show a progress bar (it hides itself anyway when stderr is not a terminal).
+    pub progress: bool,
+}
+
+/// Builds the simulation of a sand-fill scenario.
+pub fn build_simulation(s: &Scenario) -> Result<(Simulation, Real)> {
+    s.validate()?;
+    let fill = sandfill::build(s);
+    let forces = ForceField {
+        law: s.contact_law(),
+        walls: fill.walls,
+        gravity: Vec3::new(0.0, 0.0, -s.time.gravity),
+    };
+    let integrator = integrate::by_name(&s.run.integrator, s.run.corrector)?;
+    let search = neighbour::by_name(&s.run.search, 2.0 * fill.particles.max_radius())?;
+    let sim = Simulation::new(
+        fill.particles,
+        forces,
+        integrator,
+        search,
+        fill.domain,
+        s.time.dt,
+    )?;
+    Ok((sim, fill.width))
+}
+
+fn trace_row(sim: &Simulation, wall_s: Real, steps_per_s: Real) -> TraceRow {
+    TraceRow {
+        step: sim.step,
+        time_s: sim.time,
+        wall_s,
+        steps_per_s,
+        kinetic_energy_j: sim.particles.kinetic_energy(),
+        rotational_energy_j: sim.particles.rotational_energy(),
+        contacts: sim.stats.contacts,
+        wall_contacts: sim.contacts.wall_contacts(),
+        candidates: sim.stats.candidates,
+        false_neighbours: sim.stats.false_neighbours,
+        search_bytes: sim.search.heap_bytes(),
+        rss_bytes: metrics::rss_bytes().0,
+    }
+}
+
+/// Runs a sand fill and writes its outputs into `opts.out`. Returns the summary; a run stopped
+/// by an error returns that error after writing the last good state.
+pub fn sandfill(opts: &RunOptions) -> Result<Summary> {
+    let s = &opts.scenario;
+    let (mut sim, width) = build_simulation(s)?;
+    sim.check_search = opts.check_search;
+    let out = &opts.out;
+    std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
+    let steps = opts.steps.unwrap_or_else(|| s.steps());
+
+    let mut trace = TraceWriter::create(&out.join("trace.csv"))?;
+    let start = Instant::now();
+    let mut peak_ke = sim.particles.kinetic_energy();
+    trace.write(&trace_row(&sim, 0.0, 0.0))?;
+    let write_vtk = |sim: &Simulation| -> Result<()> {
+        io::vtk::write(
+            &out.join(format!("state-{:08}.vtk", sim.step)),
+            &sim.particles,
+            sim.step,
+            sim.time,
+        )
+    };
+    if s.output.vtk_every > 0 {
+        write_vtk(&sim)?;
+    }
+
+    let bar = if opts.progress && steps >= 1000 {
+        ProgressBar::new(steps)
+    } else {
+        ProgressBar::hidden()
+    };
+    bar.set_style(
+        ProgressStyle::with_template(
+            "{elapsed_precise} [{bar:40}] {pos}/{len} steps ({per_sec}, eta {eta}) {msg}",
+        )
+        .expect("valid template")
+        .progress_chars("=> "),
+    );
+    let (mut last_step, mut last_wall) = (0u64, 0.0);
+    let mut outcome = Ok(());
+    for _ in 0..steps {
+        if let Err(e) = sim.step() {
+            outcome = Err(e);
+            break;
+        }
+        let k = sim.step;
+        if k % s.output.trace_every == 0 || k == steps {
+            let wall = start.elapsed().as_secs_f64();
+            let rate = (k - last_step) as Real / (wall - last_wall).max(1e-12);
+            let row = trace_row(&sim, wall, rate);
+            peak_ke = peak_ke.max(row.kinetic_energy_j);
+            trace.write(&row)?;
+            (last_step, last_wall) = (k, wall);
+            bar.set_position(k);
+            bar.set_message(format!(
+                "KE {:.3e} J, {} contacts",
+                row.kinetic_energy_j, row.contacts
+            ));
+        }
+        if s.output.vtk_every > 0 && k % s.output.vtk_every == 0 {
+            write_vtk(&sim)?;
+        }
+    }
+    bar.finish_and_clear();
+    let wall_time = start.elapsed().as_secs_f64();
+    trace.flush()?;
+
+    io::state::write(&out.join("state.csv"), &sim.particles)?;
+    let p = &sim.particles;
+    let summary = Summary {
+        gbpm_version: env!("CARGO_PKG_VERSION").into(),
+        status: match &outcome {
+            Ok(()) => "completed".into(),
+            Err(e) => format!("stopped: {e}"),
+        },
+        scenario: s.clone(),
+        integrator: sim.integrator.describe(),
+        search: sim.search.name().into(),
+        particles: p.len(),
+        steps: sim.step,
+        simulated_time_s: sim.time,
+        wall_time_s: wall_time,
+        ns_per_particle_step: wall_time * 1e9 / (p.len() as Real * sim.step.max(1) as Real),
+        bed_height_m: metrics::bed_height(p),
+        packing_fraction: metrics::packing_fraction(p, width),
+        mean_coordination: metrics::mean_coordination(sim.stats.contacts, p.len()),
+        final_kinetic_energy_j: p.kinetic_energy(),
+        peak_kinetic_energy_j: peak_ke,
+        search_bytes: sim.search.heap_bytes(),
+        state_bytes: sim.heap_bytes(),
+        peak_rss_bytes: metrics::rss_bytes().1,
+    };
+    summary.write(&out.join("summary.json"))?;
+    outcome.map(|_| summary)
+}
+
+/// Default output directory of a sand fill of `n` particles.
+pub fn default_out(n: usize) -> PathBuf {
+    Path::new("out").join(format!("sandfill-{n}"))
+}

@@ -1,0 +1,77 @@
+//! The sand fill (chapter section 7.5, SPEC section 4): spheres at rest on a jittered lattice
+//! above an open box fall under gravity and settle.
+
+use crate::particles::Particles;
+use crate::scenario::Scenario;
+use crate::simulation::Domain;
+use crate::walls::{Wall, open_box};
+use crate::{Real, Vec3};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+/// The initial state and boundaries of a sand fill.
+#[derive(Debug, Clone)]
+pub struct SandFill {
+    /// The spheres, at rest.
+    pub particles: Particles,
+    /// Floor and four side walls.
+    pub walls: Vec<Wall>,
+    /// Where particle centres must stay.
+    pub domain: Domain,
+    /// Box width W, m.
+    pub width: Real,
+}
+
+/// Builds the initial state of `s` (which must be valid).
+///
+/// Layer k of the n x n lattice has its centres at z = W/2 + S/2 + k S; the last layer is
+/// partly filled in x-fastest order. Each particle draws its three jitters (x, y, z) and then,
+/// if polydisperse, its radius, from one ChaCha8 stream seeded with `fill.seed`.
+pub fn build(s: &Scenario) -> SandFill {
+    let n = s.columns();
+    let spacing = s.fill.spacing;
+    let width = s.box_width();
+    let mut rng = ChaCha8Rng::seed_from_u64(s.fill.seed);
+    let jitter = s.fill.jitter;
+    let mut particles = Particles::new();
+    for id in 0..s.particles.count {
+        let (ix, iy, layer) = (id % n, (id / n) % n, id / (n * n));
+        let lattice = Vec3::new(
+            spacing / 2.0 + ix as Real * spacing,
+            spacing / 2.0 + iy as Real * spacing,
+            width / 2.0 + spacing / 2.0 + layer as Real * spacing,
+        );
+        let mut draw = || {
+            if jitter > 0.0 {
+                rng.gen_range(-jitter..=jitter)
+            } else {
+                0.0
+            }
+        };
+        let offset = Vec3::new(draw(), draw(), draw());
+        let radius = if s.particles.polydispersity > 0.0 {
+            s.particles.radius * (1.0 - s.particles.polydispersity * rng.gen_range(0.0..=1.0))
+        } else {
+            s.particles.radius
+        };
+        particles.push(
+            radius,
+            s.particles.density,
+            lattice + offset,
+            Vec3::zeros(),
+            Vec3::zeros(),
+        );
+    }
+    let top = s.column_top() + spacing;
+    SandFill {
+        particles,
+        walls: open_box(width),
+        // Twice the column height leaves room for any rebound (restitution < 1 cannot lift a
+        // grain above its start); beyond it a particle has been shot out by a blown-up force.
+        domain: Domain {
+            min: Vec3::zeros(),
+            max: Vec3::new(width, width, 2.0 * top),
+        },
+        width,
+    }
+}

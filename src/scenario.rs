@@ -1,0 +1,520 @@
+//! The sand-fill scenario as data: every parameter with its unit, its default (SPEC section 4)
+//! and its validation. A scenario file is TOML with exactly these fields; nothing is silently
+//! defaulted, so that a result always comes with the full set of numbers that made it.
+
+use crate::contact::{ContactLaw, NormalModel};
+use crate::integrate::CorrectorSet;
+use crate::{Error, Real, Result};
+use serde::{Deserialize, Serialize};
+use std::f64::consts::PI;
+use std::path::Path;
+
+/// Largest admissible dt as a fraction of the shortest collision time: at least this many
+/// steps resolve one contact. Stability alone would allow more (velocity Verlet is stable
+/// for omega dt < 2, i.e. dt < 0.64 t_c); 10 steps per collision is the usual DEM accuracy
+/// rule and keeps every Gear variant well inside its stability region.
+pub const MAX_DT_FRACTION_OF_COLLISION: Real = 0.1;
+
+/// The whole scenario.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scenario {
+    /// The spheres.
+    pub particles: ParticleSpec,
+    /// The initial lattice above the box.
+    pub fill: FillSpec,
+    /// The contact law (particle-particle and particle-wall).
+    pub contact: ContactSpec,
+    /// Time stepping and gravity.
+    pub time: TimeSpec,
+    /// Integrator and neighbour search.
+    pub run: RunSpec,
+    /// What is written and how often.
+    pub output: OutputSpec,
+}
+
+/// The spheres.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ParticleSpec {
+    /// Number of spheres N.
+    pub count: usize,
+    /// Largest radius, m.
+    pub radius: Real,
+    /// Radii uniform in [radius (1 - p), radius]; 0 is monodisperse.
+    pub polydispersity: Real,
+    /// Density, kg/m^3.
+    pub density: Real,
+}
+
+/// The initial lattice.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FillSpec {
+    /// Lattice spacing S, m; the box width is n S with n = round((N/2)^(1/3)).
+    pub spacing: Real,
+    /// Each coordinate jittered uniformly in [-jitter, jitter], m.
+    pub jitter: Real,
+    /// Seed of the jitter (and radius) generator, ChaCha8.
+    pub seed: u64,
+}
+
+/// Which normal model.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ModelKind {
+    /// LIGGGHTS `hooke/stiffness`, absolute damping.
+    Hooke,
+    /// LIGGGHTS `hertz`.
+    Hertz,
+}
+
+/// The contact law's constants.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ContactSpec {
+    /// `hooke` or `hertz`.
+    pub model: ModelKind,
+    /// Normal stiffness (hooke), N/m.
+    pub kn: Real,
+    /// Tangential stiffness (hooke), N/m.
+    pub kt: Real,
+    /// Normal damping, absolute (hooke), N s/m.
+    pub gamma_n: Real,
+    /// Tangential damping, absolute (hooke), N s/m.
+    pub gamma_t: Real,
+    /// Young's modulus (hertz), Pa.
+    pub youngs_modulus: Real,
+    /// Poisson ratio (hertz).
+    pub poisson_ratio: Real,
+    /// Coefficient of restitution (hertz).
+    pub restitution: Real,
+    /// Coulomb friction coefficient.
+    pub friction: Real,
+    /// Clamp the normal force at zero (LIGGGHTS `limitForce on`).
+    pub limit_force: bool,
+    /// Tangential damping while sticking (LIGGGHTS `tangential_damping on`).
+    pub tangential_damping: bool,
+}
+
+/// Time stepping.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TimeSpec {
+    /// Time step, s.
+    pub dt: Real,
+    /// Simulated time, s.
+    pub duration: Real,
+    /// Gravitational acceleration along -z, m/s^2.
+    pub gravity: Real,
+}
+
+/// Integrator and search.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RunSpec {
+    /// gear4, gear5, gear6 or verlet.
+    pub integrator: String,
+    /// Gear corrector set: velocity-dependent (chapter) or position-only (textbook).
+    pub corrector: CorrectorSet,
+    /// Neighbour-search structure.
+    pub search: String,
+}
+
+/// Output.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct OutputSpec {
+    /// A trace.csv row every this many steps.
+    pub trace_every: u64,
+    /// A VTK file every this many steps; 0 is off.
+    pub vtk_every: u64,
+}
+
+/// One documented field: (table, key, comment with unit).
+type FieldDoc = (&'static str, &'static str, &'static str);
+
+/// The comment of every field, printed by `gbpm scenario --print-default`.
+pub const FIELD_DOCS: &[FieldDoc] = &[
+    ("particles", "count", "number of spheres N"),
+    ("particles", "radius", "m, largest sphere radius"),
+    (
+        "particles",
+        "polydispersity",
+        "1, radii uniform in [radius (1 - p), radius]; 0 = monodisperse",
+    ),
+    ("particles", "density", "kg/m^3"),
+    (
+        "fill",
+        "spacing",
+        "m, lattice spacing S; box width W = n S, n = round((N/2)^(1/3)); must exceed 2 radius + 2 jitter",
+    ),
+    (
+        "fill",
+        "jitter",
+        "m, every coordinate jittered uniformly in [-jitter, jitter]",
+    ),
+    ("fill", "seed", "seed of the jitter generator (ChaCha8)"),
+    (
+        "contact",
+        "model",
+        "hooke (LIGGGHTS hooke/stiffness, absolute damping) or hertz",
+    ),
+    ("contact", "kn", "N/m, normal stiffness (hooke)"),
+    ("contact", "kt", "N/m, tangential stiffness (hooke)"),
+    (
+        "contact",
+        "gamma_n",
+        "N s/m, normal damping, absolute (hooke)",
+    ),
+    (
+        "contact",
+        "gamma_t",
+        "N s/m, tangential damping, absolute (hooke; used only if tangential_damping)",
+    ),
+    ("contact", "youngs_modulus", "Pa, Young's modulus (hertz)"),
+    (
+        "contact",
+        "poisson_ratio",
+        "1, Poisson ratio in [0, 0.5] (hertz)",
+    ),
+    (
+        "contact",
+        "restitution",
+        "1, coefficient of restitution in (0.05, 1] (hertz)",
+    ),
+    (
+        "contact",
+        "friction",
+        "1, Coulomb friction coefficient mu >= 0",
+    ),
+    (
+        "contact",
+        "limit_force",
+        "clamp the normal force at zero (LIGGGHTS limitForce on)",
+    ),
+    (
+        "contact",
+        "tangential_damping",
+        "tangential damping while sticking (LIGGGHTS tangential_damping on)",
+    ),
+    (
+        "time",
+        "dt",
+        "s, time step; at most 1/10 of the shortest collision time",
+    ),
+    ("time", "duration", "s, simulated time"),
+    (
+        "time",
+        "gravity",
+        "m/s^2, gravitational acceleration along -z",
+    ),
+    ("run", "integrator", "gear4 | gear5 | gear6 | verlet"),
+    (
+        "run",
+        "corrector",
+        "Gear corrector set: velocity-dependent (chapter: c0 = 19/90, 3/16) or position-only (19/120, 3/20)",
+    ),
+    ("run", "search", "neighbour search structure"),
+    ("output", "trace_every", "steps between two trace.csv rows"),
+    (
+        "output",
+        "vtk_every",
+        "steps between two VTK files; 0 = none",
+    ),
+];
+
+/// The comment of each table.
+const TABLE_DOCS: &[(&str, &str)] = &[
+    ("particles", "The spheres."),
+    (
+        "fill",
+        "The initial state: a jittered lattice above the open box.",
+    ),
+    (
+        "contact",
+        "The contact law, the same for particle-particle and particle-wall contacts.",
+    ),
+    ("time", "Time stepping."),
+    (
+        "run",
+        "Integrator and neighbour search (the command line overrides them).",
+    ),
+    ("output", "Output cadence."),
+];
+
+impl Default for Scenario {
+    /// SPEC section 4: the sand fill at 4060 particles, checked to run in LIGGGHTS and YADE.
+    fn default() -> Self {
+        Scenario {
+            particles: ParticleSpec {
+                count: 4060,
+                radius: 1e-3,
+                polydispersity: 0.0,
+                density: 2500.0,
+            },
+            fill: FillSpec {
+                spacing: 3e-3,
+                jitter: 0.25e-3,
+                seed: 1,
+            },
+            contact: ContactSpec {
+                model: ModelKind::Hooke,
+                kn: 2000.0,
+                kt: 500.0,
+                gamma_n: 0.044,
+                gamma_t: 0.0,
+                youngs_modulus: 5e6,
+                poisson_ratio: 0.3,
+                restitution: 0.5,
+                friction: 0.5,
+                limit_force: true,
+                tangential_damping: false,
+            },
+            time: TimeSpec {
+                dt: 1e-5,
+                duration: 0.4,
+                gravity: 9.81,
+            },
+            run: RunSpec {
+                integrator: "gear5".into(),
+                corrector: CorrectorSet::VelocityDependent,
+                search: "brute-force".into(),
+            },
+            output: OutputSpec {
+                trace_every: 100,
+                vtk_every: 0,
+            },
+        }
+    }
+}
+
+fn finite(field: &str, v: Real) -> Result<Real> {
+    if v.is_finite() {
+        Ok(v)
+    } else {
+        Err(Error::field(
+            field,
+            format!("must be a finite number, got {v}"),
+        ))
+    }
+}
+
+fn positive(field: &str, v: Real) -> Result<()> {
+    if finite(field, v)? > 0.0 {
+        Ok(())
+    } else {
+        Err(Error::field(field, format!("must be > 0, got {v}")))
+    }
+}
+
+fn non_negative(field: &str, v: Real) -> Result<()> {
+    if finite(field, v)? >= 0.0 {
+        Ok(())
+    } else {
+        Err(Error::field(field, format!("must be >= 0, got {v}")))
+    }
+}
+
+impl Scenario {
+    /// Reads and validates a scenario file.
+    pub fn from_file(path: &Path) -> Result<Self> {
+        let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+        let s: Scenario = toml::from_str(&text).map_err(|e| Error::ScenarioFile {
+            path: path.into(),
+            message: e.to_string(),
+        })?;
+        s.validate()?;
+        Ok(s)
+    }
+
+    /// The scenario as TOML, every field preceded by a comment with its unit.
+    pub fn to_commented_toml(&self) -> String {
+        let plain = toml::to_string(self).expect("a scenario always serialises");
+        let mut doc: toml_edit::DocumentMut = plain.parse().expect("toml output parses");
+        for (table, comment) in TABLE_DOCS {
+            if let Some(t) = doc.get_mut(table).and_then(|t| t.as_table_mut()) {
+                t.decor_mut().set_prefix(format!("\n# {comment}\n"));
+            }
+        }
+        for (table, key, comment) in FIELD_DOCS {
+            if let Some(mut k) = doc
+                .get_mut(table)
+                .and_then(|t| t.as_table_mut())
+                .and_then(|t| t.key_mut(key))
+            {
+                k.leaf_decor_mut().set_prefix(format!("# {comment}\n"));
+            }
+        }
+        format!(
+            "# gbpm sand-fill scenario (SPEC section 4). Units are SI.\n{}",
+            doc
+        )
+    }
+
+    /// Number of steps for the scenario's duration.
+    pub fn steps(&self) -> u64 {
+        (self.time.duration / self.time.dt).round() as u64
+    }
+
+    /// Lattice columns per side n = round((N/2)^(1/3)), at least 1.
+    pub fn columns(&self) -> usize {
+        ((self.particles.count as Real / 2.0).cbrt().round() as usize).max(1)
+    }
+
+    /// Box width W = n S, m.
+    pub fn box_width(&self) -> Real {
+        self.columns() as Real * self.fill.spacing
+    }
+
+    /// Height of the highest lattice layer's centres, m.
+    pub fn column_top(&self) -> Real {
+        let n = self.columns();
+        let layers = self.particles.count.div_ceil(n * n);
+        self.box_width() / 2.0
+            + self.fill.spacing / 2.0
+            + (layers.max(1) - 1) as Real * self.fill.spacing
+    }
+
+    /// The contact law of this scenario.
+    pub fn contact_law(&self) -> ContactLaw {
+        let c = &self.contact;
+        let normal = match c.model {
+            ModelKind::Hooke => NormalModel::HookeStiffness {
+                kn: c.kn,
+                kt: c.kt,
+                gamma_n: c.gamma_n,
+                gamma_t: c.gamma_t,
+            },
+            ModelKind::Hertz => {
+                NormalModel::hertz(c.youngs_modulus, c.poisson_ratio, c.restitution)
+            }
+        };
+        ContactLaw {
+            normal,
+            friction: c.friction,
+            limit_force: c.limit_force,
+            tangential_damping: c.tangential_damping,
+        }
+    }
+
+    /// The shortest collision time of the scenario, s, and how it was estimated.
+    ///
+    /// Hooke: the undamped half period pi sqrt(m_eff / kn) of the lightest pair
+    /// (m_eff = m_min / 2); damping lengthens the contact but does not relax the stability
+    /// limit, which is set by the spring's frequency. Hertz: the Hertz contact time
+    /// 2.87 (m_eff^2 / (R_eff Y*^2 v))^(1/5) at the free-fall speed from the top of the column,
+    /// the fastest impact of the fill.
+    pub fn collision_time(&self) -> (Real, String) {
+        let r_min = self.particles.radius * (1.0 - self.particles.polydispersity);
+        let m_min = 4.0 / 3.0 * PI * r_min.powi(3) * self.particles.density;
+        let m_eff = m_min / 2.0;
+        match self.contact.model {
+            ModelKind::Hooke => (
+                PI * (m_eff / self.contact.kn).sqrt(),
+                "pi sqrt(m_eff / kn), lightest pair".into(),
+            ),
+            ModelKind::Hertz => {
+                let NormalModel::Hertz { y_eff, .. } = self.contact_law().normal else {
+                    unreachable!()
+                };
+                let v = (2.0 * self.time.gravity.abs() * self.column_top())
+                    .sqrt()
+                    .max(1e-3);
+                let r_eff = r_min / 2.0;
+                let t = 2.87 * (m_eff * m_eff / (r_eff * y_eff * y_eff * v)).powf(0.2);
+                (
+                    t,
+                    format!("Hertz contact time at the free-fall impact speed {v:.3} m/s"),
+                )
+            }
+        }
+    }
+
+    /// Checks every field; the error names the first bad field and its bound.
+    pub fn validate(&self) -> Result<()> {
+        let p = &self.particles;
+        if p.count == 0 {
+            return Err(Error::field("particles.count", "must be >= 1, got 0"));
+        }
+        if p.count > u32::MAX as usize {
+            return Err(Error::field(
+                "particles.count",
+                format!("must be <= {}", u32::MAX),
+            ));
+        }
+        positive("particles.radius", p.radius)?;
+        positive("particles.density", p.density)?;
+        non_negative("particles.polydispersity", p.polydispersity)?;
+        if p.polydispersity >= 1.0 {
+            return Err(Error::field(
+                "particles.polydispersity",
+                format!("must be < 1, got {}", p.polydispersity),
+            ));
+        }
+        let f = &self.fill;
+        non_negative("fill.jitter", f.jitter)?;
+        positive("fill.spacing", f.spacing)?;
+        let min_spacing = 2.0 * p.radius + 2.0 * f.jitter;
+        if f.spacing <= min_spacing {
+            return Err(Error::field(
+                "fill.spacing",
+                format!(
+                    "must exceed 2 radius + 2 jitter = {min_spacing:e} m so that no two jittered spheres overlap, got {:e}",
+                    f.spacing
+                ),
+            ));
+        }
+        let c = &self.contact;
+        match c.model {
+            ModelKind::Hooke => {
+                positive("contact.kn", c.kn)?;
+                non_negative("contact.kt", c.kt)?;
+                non_negative("contact.gamma_n", c.gamma_n)?;
+                non_negative("contact.gamma_t", c.gamma_t)?;
+            }
+            ModelKind::Hertz => {
+                positive("contact.youngs_modulus", c.youngs_modulus)?;
+                let nu = finite("contact.poisson_ratio", c.poisson_ratio)?;
+                if !(0.0..=0.5).contains(&nu) {
+                    return Err(Error::field(
+                        "contact.poisson_ratio",
+                        format!("must be in [0, 0.5], got {nu}"),
+                    ));
+                }
+                let e = finite("contact.restitution", c.restitution)?;
+                if !(e > 0.05 && e <= 1.0) {
+                    return Err(Error::field(
+                        "contact.restitution",
+                        format!("must be in (0.05, 1] (as LIGGGHTS requires), got {e}"),
+                    ));
+                }
+            }
+        }
+        non_negative("contact.friction", c.friction)?;
+        let t = &self.time;
+        positive("time.dt", t.dt)?;
+        positive("time.duration", t.duration)?;
+        finite("time.gravity", t.gravity)?;
+        let (tc, how) = self.collision_time();
+        let limit = MAX_DT_FRACTION_OF_COLLISION * tc;
+        if t.dt > limit {
+            return Err(Error::field(
+                "time.dt",
+                format!(
+                    "{:e} s is above the stability limit {limit:.3e} s = 1/10 of the collision time {tc:.3e} s ({how}); \
+                     at least 10 steps must resolve a contact",
+                    t.dt
+                ),
+            ));
+        }
+        crate::integrate::by_name(&self.run.integrator, self.run.corrector)
+            .map_err(|e| Error::field("run.integrator", e.to_string()))?;
+        crate::neighbour::by_name(&self.run.search, 1.0)
+            .map_err(|e| Error::field("run.search", e.to_string()))?;
+        if self.output.trace_every == 0 {
+            return Err(Error::field("output.trace_every", "must be >= 1, got 0"));
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,317 @@
+//! The simulation and its step, in one fixed order:
+//!
+//! 1. integrator predict (Gear predictor, or Verlet's half kick and drift);
+//! 2. neighbour search: update the structure, collect candidate pairs;
+//! 3. narrow phase: keep touching pairs, sorted by (i, j) (the canonical order);
+//! 4. force pass: pair contacts, wall contacts, gravity;
+//! 5. integrator correct;
+//! 6. check the new state (finite, inside the domain); on failure restore the last good one.
+
+use crate::contact::ContactStore;
+use crate::contact::geometry::sphere_sphere;
+use crate::forces::{ForceField, Touch};
+use crate::integrate::Integrator;
+use crate::neighbour::{BruteForce, NeighbourSearch};
+use crate::particles::{Kinematics, Particles};
+use crate::{Error, Real, Result, Vec3};
+
+/// The box particle centres must stay in, m.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Domain {
+    /// Lower corner.
+    pub min: Vec3,
+    /// Upper corner.
+    pub max: Vec3,
+}
+
+impl Domain {
+    /// True when `x` lies inside (faces included).
+    pub fn contains(&self, x: &Vec3) -> bool {
+        (0..3).all(|k| x[k] >= self.min[k] && x[k] <= self.max[k])
+    }
+}
+
+/// Counts of the last step's search and narrow phase.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct StepStats {
+    /// Candidate pairs returned by the search.
+    pub candidates: usize,
+    /// Candidates farther apart than the search radius.
+    pub false_neighbours: usize,
+    /// Touching particle pairs.
+    pub contacts: usize,
+}
+
+/// A running DEM simulation.
+pub struct Simulation {
+    /// The spheres.
+    pub particles: Particles,
+    /// Law, walls, gravity.
+    pub forces: ForceField,
+    /// Contact histories.
+    pub contacts: ContactStore,
+    /// Time integrator.
+    pub integrator: Box<dyn Integrator>,
+    /// Neighbour search.
+    pub search: Box<dyn NeighbourSearch>,
+    /// Where particles must stay.
+    pub domain: Domain,
+    /// Time step, s.
+    pub dt: Real,
+    /// Steps done.
+    pub step: u64,
+    /// Simulated time, s.
+    pub time: Real,
+    /// Counts of the last step.
+    pub stats: StepStats,
+    /// Check every step that the search missed no neighbour (against brute force).
+    pub check_search: bool,
+    candidates: Vec<(u32, u32)>,
+    touches: Vec<Touch>,
+    last_good: Kinematics,
+}
+
+impl Simulation {
+    /// Sets up a simulation: checks the initial state (finite, inside the domain, no overlap
+    /// between spheres or with a wall), evaluates the initial forces without advancing the
+    /// tangential springs (as LIGGGHTS's set-up does) and starts the integrator.
+    pub fn new(
+        particles: Particles,
+        forces: ForceField,
+        integrator: Box<dyn Integrator>,
+        search: Box<dyn NeighbourSearch>,
+        domain: Domain,
+        dt: Real,
+    ) -> Result<Self> {
+        let n = particles.len();
+        let mut sim = Simulation {
+            contacts: ContactStore::new(n, forces.walls.len()),
+            particles,
+            forces,
+            integrator,
+            search,
+            domain,
+            dt,
+            step: 0,
+            time: 0.0,
+            stats: StepStats::default(),
+            check_search: false,
+            candidates: Vec::new(),
+            touches: Vec::new(),
+            last_good: Kinematics::default(),
+        };
+        sim.check_state()?;
+        sim.check_initial_overlaps()?;
+        sim.evaluate_forces(false)?;
+        sim.integrator.start(&sim.particles, dt);
+        sim.last_good.copy_from(&sim.particles);
+        Ok(sim)
+    }
+
+    fn check_initial_overlaps(&self) -> Result<()> {
+        let p = &self.particles;
+        let mut pairs = Vec::new();
+        let mut exact = BruteForce::new(2.0 * p.max_radius());
+        exact.update(&p.position);
+        exact.candidate_pairs(&p.position, &mut pairs);
+        for &(i, j) in &pairs {
+            let (i, j) = (i as usize, j as usize);
+            if let Some(g) = sphere_sphere(&p.position[i], p.radius[i], &p.position[j], p.radius[j])
+            {
+                return Err(Error::InitialOverlap {
+                    i,
+                    j,
+                    overlap: g.overlap,
+                });
+            }
+        }
+        for i in 0..p.len() {
+            for w in &self.forces.walls {
+                if let Some(g) = w.contact(&p.position[i], p.radius[i]) {
+                    return Err(Error::Run {
+                        step: 0,
+                        particle: i,
+                        reason: format!(
+                            "initial state overlaps the {} wall at {} by {:.3e} m",
+                            w.liggghts_primitive(),
+                            w.position,
+                            g.overlap
+                        ),
+                    });
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Search, narrow phase and force pass at the current state.
+    fn evaluate_forces(&mut self, shear_update: bool) -> Result<()> {
+        let p = &self.particles;
+        self.search.update(&p.position);
+        self.search
+            .candidate_pairs(&p.position, &mut self.candidates);
+        let eps = self.search.radius();
+        let mut false_neighbours = 0;
+        self.touches.clear();
+        for &(a, b) in &self.candidates {
+            let (i, j) = (a.min(b), a.max(b));
+            let (xi, xj) = (&p.position[i as usize], &p.position[j as usize]);
+            if (xi - xj).norm_squared() >= eps * eps {
+                false_neighbours += 1;
+            }
+            if let Some(geometry) =
+                sphere_sphere(xi, p.radius[i as usize], xj, p.radius[j as usize])
+            {
+                self.touches.push(Touch { i, j, geometry });
+            }
+        }
+        self.touches.sort_unstable_by_key(|t| (t.i, t.j));
+        self.stats = StepStats {
+            candidates: self.candidates.len(),
+            false_neighbours,
+            contacts: self.touches.len(),
+        };
+        if self.check_search {
+            self.verify_search()?;
+        }
+        self.forces.evaluate(
+            &mut self.particles,
+            &self.touches,
+            &mut self.contacts,
+            self.dt,
+            shear_update,
+        );
+        Ok(())
+    }
+
+    /// Compares the candidates with the exact neighbour set; a miss is an error.
+    fn verify_search(&self) -> Result<()> {
+        let p = &self.particles;
+        let eps = self.search.radius();
+        let mut found: Vec<(u32, u32)> = self
+            .candidates
+            .iter()
+            .map(|&(a, b)| (a.min(b), a.max(b)))
+            .collect();
+        found.sort_unstable();
+        let mut exact = BruteForce::new(eps);
+        exact.update(&p.position);
+        let mut truth = Vec::new();
+        exact.candidate_pairs(&p.position, &mut truth);
+        for (i, j) in truth {
+            if found.binary_search(&(i, j)).is_err() {
+                let distance = (p.position[i as usize] - p.position[j as usize]).norm();
+                return Err(Error::MissedNeighbour {
+                    step: self.step,
+                    search: self.search.name().into(),
+                    i: i as usize,
+                    j: j as usize,
+                    distance,
+                    radius: eps,
+                });
+            }
+        }
+        Ok(())
+    }
+
+    /// First particle whose state is not finite or whose centre left the domain.
+    fn check_state(&self) -> Result<()> {
+        let p = &self.particles;
+        for i in 0..p.len() {
+            let values = [
+                &p.position[i],
+                &p.velocity[i],
+                &p.omega[i],
+                &p.force[i],
+                &p.torque[i],
+            ];
+            if values.iter().any(|v| !v.iter().all(|c| c.is_finite())) {
+                return Err(Error::Run {
+                    step: self.step,
+                    particle: i,
+                    reason: format!(
+                        "non-finite state: x = {:?}, v = {:?}, omega = {:?}",
+                        p.position[i].as_slice(),
+                        p.velocity[i].as_slice(),
+                        p.omega[i].as_slice()
+                    ),
+                });
+            }
+            if !self.domain.contains(&p.position[i]) {
+                return Err(Error::Run {
+                    step: self.step,
+                    particle: i,
+                    reason: format!(
+                        "left the domain [{:?}, {:?}] m: x = {:?} m",
+                        self.domain.min.as_slice(),
+                        self.domain.max.as_slice(),
+                        p.position[i].as_slice()
+                    ),
+                });
+            }
+        }
+        Ok(())
+    }
+
+    /// Advances one step. On error, `particles` (kinematics), `step` and `time` are those of
+    /// the last good state.
+    pub fn step(&mut self) -> Result<()> {
+        self.integrator.predict(&mut self.particles, self.dt);
+        self.step += 1;
+        let outcome = self.evaluate_forces(true).and_then(|_| {
+            self.integrator.correct(&mut self.particles, self.dt);
+            self.check_state()
+        });
+        match outcome {
+            Ok(()) => {
+                self.time = self.step as Real * self.dt;
+                self.last_good.copy_from(&self.particles);
+                Ok(())
+            }
+            Err(e) => {
+                self.restore_last_good();
+                Err(e)
+            }
+        }
+    }
+
+    fn restore_last_good(&mut self) {
+        let p = &mut self.particles;
+        p.position.clone_from(&self.last_good.position);
+        p.velocity.clone_from(&self.last_good.velocity);
+        p.rotation.clone_from(&self.last_good.rotation);
+        p.omega.clone_from(&self.last_good.omega);
+        self.step -= 1;
+    }
+
+    /// Runs `steps` steps, calling `observe` after each.
+    pub fn run(&mut self, steps: u64, mut observe: impl FnMut(&Simulation)) -> Result<()> {
+        for _ in 0..steps {
+            self.step()?;
+            observe(self);
+        }
+        Ok(())
+    }
+
+    /// Heap bytes of the whole simulation state (particles, integrator, search, contacts).
+    pub fn heap_bytes(&self) -> usize {
+        let p = &self.particles;
+        let scalars = (p.radius.capacity() + p.mass.capacity() + p.inertia.capacity()) * 8;
+        let vectors = [
+            &p.position,
+            &p.velocity,
+            &p.rotation,
+            &p.omega,
+            &p.force,
+            &p.torque,
+        ]
+        .iter()
+        .map(|v| v.capacity() * std::mem::size_of::<Vec3>())
+        .sum::<usize>();
+        scalars
+            + vectors
+            + self.integrator.heap_bytes()
+            + self.search.heap_bytes()
+            + self.contacts.heap_bytes()
+    }
+}
