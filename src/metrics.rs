@@ -15,16 +15,13 @@ pub fn bed_height(p: &Particles) -> Real {
 }
 
 /// The core region of a bed in a box of width `width`: two diameters (of the largest sphere)
-/// away from the side walls, the floor and the free surface, where wall ordering does not bias
-/// the packing. `None` when the bed is too small to have one.
+/// away from the side walls and the floor, where wall ordering biases the packing, and one
+/// diameter below the free surface. `None` when the bed is too small for a core at least two
+/// diameters wide and high.
 pub fn core_region(p: &Particles, width: Real) -> Option<(Vec3, Vec3)> {
-    let margin = 4.0 * p.max_radius();
-    let top = bed_height(p) - margin;
-    let (lo, hi) = (
-        Vec3::new(margin, margin, margin),
-        Vec3::new(width - margin, width - margin, top),
-    );
-    (hi.x > lo.x && hi.z > lo.z).then_some((lo, hi))
+    let d = 2.0 * p.max_radius();
+    let (lo, hi) = (Vec3::new(2.0 * d, 2.0 * d, 2.0 * d), Vec3::new(width - 2.0 * d, width - 2.0 * d, bed_height(p) - d));
+    (hi.x - lo.x >= 2.0 * d && hi.z - lo.z >= 2.0 * d).then_some((lo, hi))
 }
 
 /// Packing fraction in the core region: the volume of the spheres whose centres lie in it over

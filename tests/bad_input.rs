@@ -1,0 +1,175 @@
+//! Everything a user can get wrong gives a clear error that names the field (or particle and
+//! step) and the bound, never a panic; a run that goes bad still writes its last good state.
+
+mod common;
+
+use common::*;
+use gbpm::particles::Particles;
+use gbpm::run::{self, RunOptions};
+use gbpm::scenario::Scenario;
+use gbpm::{Error, Vec3};
+use std::process::Command;
+
+fn gbpm() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_gbpm"))
+}
+
+/// Writes the default scenario with `edit` applied to its text and runs it for one step;
+/// returns stderr and asserts a clean failure (exit 2, no panic).
+fn run_edited(edit: impl Fn(String) -> String) -> String {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("s.toml");
+    let text = edit(Scenario::default().to_commented_toml());
+    std::fs::write(&path, text).unwrap();
+    let out = gbpm()
+        .args(["sandfill", "--steps", "1", "--particles", "20", "--config"])
+        .arg(&path)
+        .arg("--out")
+        .arg(dir.path().join("out"))
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr).to_string();
+    assert_eq!(out.status.code(), Some(2), "stderr: {stderr}");
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    stderr
+}
+
+fn replace(key: &str, value: &str) -> impl Fn(String) -> String {
+    let (key, value) = (key.to_string(), value.to_string());
+    move |text: String| {
+        let prefix = format!("{key} = ");
+        let lines: Vec<String> = text
+            .lines()
+            .map(|l| if l.starts_with(&prefix) { format!("{key} = {value}") } else { l.to_string() })
+            .collect();
+        assert!(lines.iter().any(|l| l.starts_with(&prefix)), "no key {key}");
+        lines.join("\n")
+    }
+}
+
+#[test]
+fn missing_field_is_named() {
+    let err = run_edited(|t| t.lines().filter(|l| !l.starts_with("dt = ")).collect::<Vec<_>>().join("\n"));
+    assert!(err.contains("missing field `dt`"), "{err}");
+}
+
+#[test]
+fn wrong_type_is_named() {
+    let err = run_edited(replace("dt", "\"small\""));
+    assert!(err.contains("dt") && err.contains("invalid type"), "{err}");
+}
+
+#[test]
+fn unknown_field_is_named() {
+    let err = run_edited(|t| t.replace("dt = ", "dtt = 1e-5\ndt = "));
+    assert!(err.contains("unknown field `dtt`"), "{err}");
+}
+
+#[test]
+fn non_positive_values_are_named_with_their_bound() {
+    for (key, value, field) in [
+        ("radius", "-0.001", "particles.radius"),
+        ("density", "0.0", "particles.density"),
+        ("kn", "0.0", "contact.kn"),
+        ("gamma_n", "-1.0", "contact.gamma_n"),
+        ("duration", "0.0", "time.duration"),
+    ] {
+        let err = run_edited(replace(key, value));
+        assert!(err.contains(&format!("`{field}`")) && err.contains("must be"), "{key}: {err}");
+    }
+}
+
+#[test]
+fn nan_is_rejected() {
+    let err = run_edited(replace("kt", "nan"));
+    assert!(err.contains("`contact.kt`") && err.contains("finite"), "{err}");
+}
+
+#[test]
+fn negative_friction_is_rejected() {
+    let err = run_edited(replace("friction", "-0.1"));
+    assert!(err.contains("`contact.friction`") && err.contains(">= 0"), "{err}");
+}
+
+#[test]
+fn overlapping_lattice_is_rejected() {
+    let err = run_edited(replace("spacing", "0.0021"));
+    assert!(err.contains("`fill.spacing`") && err.contains("overlap"), "{err}");
+}
+
+#[test]
+fn time_step_above_the_stability_limit_is_rejected() {
+    let err = run_edited(replace("dt", "2e-5"));
+    assert!(err.contains("`time.dt`") && err.contains("1/10 of the collision time"), "{err}");
+}
+
+#[test]
+fn unknown_integrator_and_search_are_named() {
+    let dir = tempfile::tempdir().unwrap();
+    for (flag, value, kind) in [("--integrator", "rk4", "integrator"), ("--search", "octree", "neighbour search")] {
+        let out = gbpm().args(["sandfill", "--steps", "1", flag, value, "--out"]).arg(dir.path()).output().unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2));
+        assert!(err.contains(&format!("unknown {kind} `{value}`")) && err.contains("expected one of"), "{err}");
+    }
+}
+
+#[test]
+fn initial_overlap_and_particles_outside_the_domain_are_rejected() {
+    let two = |a: Vec3, b: Vec3| {
+        let mut p = Particles::new();
+        p.push(1e-3, 2500.0, a, Vec3::zeros(), Vec3::zeros());
+        p.push(1e-3, 2500.0, b, Vec3::zeros(), Vec3::zeros());
+        p
+    };
+    let build = |p: Particles| {
+        let forces = gbpm::forces::ForceField { law: hooke_law(0.5), walls: vec![], gravity: Vec3::zeros() };
+        let domain = gbpm::simulation::Domain { min: Vec3::repeat(-0.1), max: Vec3::repeat(0.1) };
+        let integ = integrator("verlet", Default::default());
+        gbpm::simulation::Simulation::new(p, forces, integ, Box::new(gbpm::neighbour::BruteForce::new(2e-3)), domain, 1e-5)
+    };
+    let overlap = build(two(Vec3::zeros(), Vec3::new(1.5e-3, 0.0, 0.0))).err().unwrap();
+    assert!(matches!(overlap, Error::InitialOverlap { i: 0, j: 1, .. }), "{overlap}");
+    let outside = build(two(Vec3::zeros(), Vec3::new(0.5, 0.0, 0.0))).err().unwrap();
+    assert!(matches!(outside, Error::Run { step: 0, particle: 1, .. }), "{outside}");
+    assert!(outside.to_string().contains("left the domain"), "{outside}");
+}
+
+#[test]
+fn nan_during_a_run_stops_with_particle_and_step_and_keeps_the_last_good_state() {
+    let mut p = Particles::new();
+    for k in 0..4 {
+        p.push(1e-3, 2500.0, Vec3::new(3e-3 * k as f64, 0.0, 0.0), Vec3::new(0.1, 0.0, 0.0), Vec3::zeros());
+    }
+    let mut sim = simulation(p, hooke_law(0.5), vec![], Vec3::zeros(), integrator("gear5", Default::default()), 1e-5);
+    for _ in 0..10 {
+        sim.step().unwrap();
+    }
+    let good = sim.particles.position.clone();
+    sim.particles.velocity[2].y = f64::NAN;
+    let err = sim.step().err().unwrap();
+    assert!(matches!(err, Error::Run { step: 11, particle: 2, .. }), "{err}");
+    assert!(err.to_string().contains("non-finite"), "{err}");
+    assert_eq!(sim.step, 10);
+    assert_eq!(sim.particles.position, good, "the last good state is restored");
+}
+
+#[test]
+fn a_particle_leaving_the_domain_stops_the_run_and_the_last_good_state_is_written() {
+    // Gravity pointing up (a legal, finite value) lifts the column out of the domain.
+    let dir = tempfile::tempdir().unwrap();
+    let mut s = Scenario::default();
+    s.particles.count = 30;
+    s.time.gravity = -9.81;
+    let opts = RunOptions { scenario: s, steps: Some(40_000), out: dir.path().into(), check_search: false, progress: false };
+    let err = run::sandfill(&opts).err().unwrap();
+    let Error::Run { step, particle, reason } = &err else { panic!("{err}") };
+    assert!(reason.contains("left the domain"), "{err}");
+    let state = gbpm::io::state::read(&dir.path().join("state.csv")).unwrap();
+    assert_eq!(state.len(), 30);
+    let summary = gbpm::io::summary::Summary::read(&dir.path().join("summary.json")).unwrap();
+    assert!(summary.status.starts_with("stopped: step"), "{}", summary.status);
+    assert_eq!(summary.steps, step - 1, "the state written is the last good one");
+    let top = 2.0 * (opts.scenario.column_top() + opts.scenario.fill.spacing);
+    assert!(state[*particle].position.z <= top, "last good state is inside the domain");
+}

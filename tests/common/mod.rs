@@ -1,0 +1,96 @@
+//! Helpers shared by the integration tests: small systems driven through gbpm's public API.
+#![allow(dead_code)]
+
+use gbpm::contact::{ContactLaw, NormalModel};
+use gbpm::forces::ForceField;
+use gbpm::integrate::{self, CorrectorSet, Integrator};
+use gbpm::neighbour::BruteForce;
+use gbpm::particles::Particles;
+use gbpm::simulation::{Domain, Simulation};
+use gbpm::walls::Wall;
+use gbpm::{Real, Vec3};
+
+/// Every integrator variant: (name, corrector set).
+pub const VARIANTS: [(&str, CorrectorSet); 6] = [
+    ("gear4", CorrectorSet::VelocityDependent),
+    ("gear5", CorrectorSet::VelocityDependent),
+    ("gear5", CorrectorSet::PositionOnly),
+    ("gear6", CorrectorSet::VelocityDependent),
+    ("gear6", CorrectorSet::PositionOnly),
+    ("verlet", CorrectorSet::VelocityDependent),
+];
+
+pub fn integrator(name: &str, set: CorrectorSet) -> Box<dyn Integrator> {
+    integrate::by_name(name, set).unwrap()
+}
+
+/// A unit-mass particle on the spring x'' = -omega^2 x, started at x = 1, v = 0; returns the
+/// state (x, v) at `t_end` with `steps` steps of the integrator.
+pub fn oscillator(integ: &mut dyn Integrator, omega: Real, t_end: Real, steps: u64) -> (Real, Real) {
+    oscillator_with(integ, omega, t_end, steps, |_| {})
+}
+
+/// As [`oscillator`], with `init` called after the integrator's start (to set carried
+/// derivatives, for instance).
+pub fn oscillator_with<I: Integrator + ?Sized>(
+    integ: &mut I,
+    omega: Real,
+    t_end: Real,
+    steps: u64,
+    init: impl FnOnce(&mut I),
+) -> (Real, Real) {
+    let dt = t_end / steps as Real;
+    let mut p = Particles::new();
+    p.push(1.0, 1.0, Vec3::new(1.0, 0.0, 0.0), Vec3::zeros(), Vec3::zeros());
+    p.mass[0] = 1.0;
+    p.inertia[0] = 1.0;
+    let force = |p: &mut Particles| {
+        p.force[0] = -omega * omega * p.mass[0] * p.position[0];
+        p.torque[0] = Vec3::zeros();
+    };
+    force(&mut p);
+    integ.start(&p, dt);
+    init(integ);
+    for _ in 0..steps {
+        integ.predict(&mut p, dt);
+        force(&mut p);
+        integ.correct(&mut p, dt);
+    }
+    (p.position[0].x, p.velocity[0].x)
+}
+
+/// The sand-fill contact law (SPEC section 4): hooke/stiffness, kn 2000, kt 500, gamma_n 0.044.
+pub fn hooke_law(friction: Real) -> ContactLaw {
+    ContactLaw {
+        normal: NormalModel::HookeStiffness { kn: 2000.0, kt: 500.0, gamma_n: 0.044, gamma_t: 0.0 },
+        friction,
+        limit_force: true,
+        tangential_damping: false,
+    }
+}
+
+/// A simulation of the given spheres (radius 1 mm, density 2500) without gravity unless given.
+pub fn simulation(
+    p: Particles,
+    law: ContactLaw,
+    walls: Vec<Wall>,
+    gravity: Vec3,
+    integ: Box<dyn Integrator>,
+    dt: Real,
+) -> Simulation {
+    let forces = ForceField { law, walls, gravity };
+    let domain = Domain { min: Vec3::repeat(-1.0), max: Vec3::repeat(1.0) };
+    let search = Box::new(BruteForce::new(2.0 * p.max_radius()));
+    Simulation::new(p, forces, integ, search, domain, dt).unwrap()
+}
+
+/// Least-squares slope of log(err) against log(dt).
+pub fn log_slope(dts: &[Real], errs: &[Real]) -> Real {
+    let xs: Vec<Real> = dts.iter().map(|d| d.ln()).collect();
+    let ys: Vec<Real> = errs.iter().map(|e| e.ln()).collect();
+    let n = xs.len() as Real;
+    let (mx, my) = (xs.iter().sum::<Real>() / n, ys.iter().sum::<Real>() / n);
+    let sxy: Real = xs.iter().zip(&ys).map(|(x, y)| (x - mx) * (y - my)).sum();
+    let sxx: Real = xs.iter().map(|x| (x - mx) * (x - mx)).sum();
+    sxy / sxx
+}

@@ -1,0 +1,108 @@
+//! The main job end to end on a small N: `gbpm sandfill` writes trace.csv, state.csv,
+//! summary.json and VTK files with the promised columns and precision, and the default
+//! scenario printed by `gbpm scenario --print-default` is complete, commented and reads back
+//! to itself.
+
+use gbpm::io::summary::Summary;
+use gbpm::scenario::{FIELD_DOCS, Scenario};
+use std::process::Command;
+
+fn gbpm() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_gbpm"))
+}
+
+#[test]
+fn sandfill_writes_every_output_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("run");
+    let status = gbpm()
+        .args(["sandfill", "--particles", "120", "--steps", "3000", "--integrator", "gear6", "--trace-every", "500"])
+        .args(["--vtk-every", "1500", "--out"])
+        .arg(&out)
+        .status()
+        .unwrap();
+    assert!(status.success());
+
+    let trace = std::fs::read_to_string(out.join("trace.csv")).unwrap();
+    let header = trace.lines().next().unwrap();
+    for column in [
+        "step",
+        "time_s",
+        "wall_s",
+        "steps_per_s",
+        "kinetic_energy_j",
+        "rotational_energy_j",
+        "contacts",
+        "candidates",
+        "false_neighbours",
+        "search_bytes",
+        "rss_bytes",
+    ] {
+        assert!(header.split(',').any(|c| c == column), "trace.csv lacks {column}: {header}");
+    }
+    let rows = gbpm::io::trace::read(&out.join("trace.csv")).unwrap();
+    assert_eq!(rows.iter().map(|r| r.step).collect::<Vec<_>>(), vec![0, 500, 1000, 1500, 2000, 2500, 3000]);
+    assert!(rows.last().unwrap().kinetic_energy_j > 0.0, "the column is falling");
+    assert!(rows.iter().all(|r| r.false_neighbours == 0), "brute force has no false neighbours");
+
+    let state = std::fs::read_to_string(out.join("state.csv")).unwrap();
+    let mut lines = state.lines();
+    assert_eq!(lines.next().unwrap(), "id,x,y,z,vx,vy,vz,wx,wy,wz,radius");
+    let first: Vec<&str> = lines.next().unwrap().split(',').collect();
+    assert_eq!(first.len(), 11);
+    // 17 significant digits: d.dddddddddddddddde±XX.
+    let mantissa = first[1].split('e').next().unwrap().replace(['-', '.'], "");
+    assert_eq!(mantissa.len(), 17, "{}", first[1]);
+    assert_eq!(gbpm::io::state::read(&out.join("state.csv")).unwrap().len(), 120);
+
+    let summary = Summary::read(&out.join("summary.json")).unwrap();
+    assert_eq!(summary.status, "completed");
+    assert_eq!((summary.particles, summary.steps), (120, 3000));
+    assert!(summary.integrator.starts_with("gear6"));
+    assert_eq!(summary.search, "brute-force");
+    assert!(summary.ns_per_particle_step > 0.0 && summary.bed_height_m > 0.0);
+    assert_eq!(summary.scenario.particles.count, 120);
+
+    for step in [0, 1500, 3000] {
+        let vtk = std::fs::read_to_string(out.join(format!("state-{step:08}.vtk"))).unwrap();
+        assert!(vtk.starts_with("# vtk DataFile Version 3.0"));
+        for section in ["POINTS 120 double", "VERTICES 120 240", "POINT_DATA 120", "SCALARS radius", "VECTORS velocity", "VECTORS omega"] {
+            assert!(vtk.contains(section), "VTK lacks {section}");
+        }
+    }
+}
+
+#[test]
+fn printed_default_scenario_is_commented_and_reads_back() {
+    let out = gbpm().args(["scenario", "--print-default"]).output().unwrap();
+    assert!(out.status.success());
+    let text = String::from_utf8(out.stdout).unwrap();
+    let parsed: Scenario = toml::from_str(&text).unwrap();
+    assert_eq!(parsed, Scenario::default());
+    // Every key line is preceded by a comment line.
+    let lines: Vec<&str> = text.lines().collect();
+    let mut keys = 0;
+    for (k, line) in lines.iter().enumerate() {
+        if line.contains(" = ") && !line.starts_with('#') {
+            keys += 1;
+            assert!(lines[k - 1].starts_with("# "), "no comment above `{line}`");
+        }
+    }
+    assert_eq!(keys, FIELD_DOCS.len(), "every field has exactly one documented line");
+}
+
+#[test]
+fn config_file_and_command_line_combine() {
+    let dir = tempfile::tempdir().unwrap();
+    let config = dir.path().join("s.toml");
+    let mut s = Scenario::default();
+    s.particles.count = 50;
+    s.run.integrator = "verlet".into();
+    std::fs::write(&config, s.to_commented_toml()).unwrap();
+    let out = dir.path().join("run");
+    let status = gbpm().args(["sandfill", "--steps", "200", "--config"]).arg(&config).arg("--out").arg(&out).status().unwrap();
+    assert!(status.success());
+    let summary = Summary::read(&out.join("summary.json")).unwrap();
+    assert_eq!(summary.particles, 50);
+    assert!(summary.integrator.starts_with("verlet"));
+}
