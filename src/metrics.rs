@@ -20,7 +20,10 @@ pub fn bed_height(p: &Particles) -> Real {
 /// diameters wide and high.
 pub fn core_region(p: &Particles, width: Real) -> Option<(Vec3, Vec3)> {
     let d = 2.0 * p.max_radius();
-    let (lo, hi) = (Vec3::new(2.0 * d, 2.0 * d, 2.0 * d), Vec3::new(width - 2.0 * d, width - 2.0 * d, bed_height(p) - d));
+    let (lo, hi) = (
+        Vec3::new(2.0 * d, 2.0 * d, 2.0 * d),
+        Vec3::new(width - 2.0 * d, width - 2.0 * d, bed_height(p) - d),
+    );
     (hi.x - lo.x >= 2.0 * d && hi.z - lo.z >= 2.0 * d).then_some((lo, hi))
 }
 

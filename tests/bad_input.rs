@@ -40,7 +40,13 @@ fn replace(key: &str, value: &str) -> impl Fn(String) -> String {
         let prefix = format!("{key} = ");
         let lines: Vec<String> = text
             .lines()
-            .map(|l| if l.starts_with(&prefix) { format!("{key} = {value}") } else { l.to_string() })
+            .map(|l| {
+                if l.starts_with(&prefix) {
+                    format!("{key} = {value}")
+                } else {
+                    l.to_string()
+                }
+            })
             .collect();
         assert!(lines.iter().any(|l| l.starts_with(&prefix)), "no key {key}");
         lines.join("\n")
@@ -49,7 +55,12 @@ fn replace(key: &str, value: &str) -> impl Fn(String) -> String {
 
 #[test]
 fn missing_field_is_named() {
-    let err = run_edited(|t| t.lines().filter(|l| !l.starts_with("dt = ")).collect::<Vec<_>>().join("\n"));
+    let err = run_edited(|t| {
+        t.lines()
+            .filter(|l| !l.starts_with("dt = "))
+            .collect::<Vec<_>>()
+            .join("\n")
+    });
     assert!(err.contains("missing field `dt`"), "{err}");
 }
 
@@ -75,42 +86,67 @@ fn non_positive_values_are_named_with_their_bound() {
         ("duration", "0.0", "time.duration"),
     ] {
         let err = run_edited(replace(key, value));
-        assert!(err.contains(&format!("`{field}`")) && err.contains("must be"), "{key}: {err}");
+        assert!(
+            err.contains(&format!("`{field}`")) && err.contains("must be"),
+            "{key}: {err}"
+        );
     }
 }
 
 #[test]
 fn nan_is_rejected() {
     let err = run_edited(replace("kt", "nan"));
-    assert!(err.contains("`contact.kt`") && err.contains("finite"), "{err}");
+    assert!(
+        err.contains("`contact.kt`") && err.contains("finite"),
+        "{err}"
+    );
 }
 
 #[test]
 fn negative_friction_is_rejected() {
     let err = run_edited(replace("friction", "-0.1"));
-    assert!(err.contains("`contact.friction`") && err.contains(">= 0"), "{err}");
+    assert!(
+        err.contains("`contact.friction`") && err.contains(">= 0"),
+        "{err}"
+    );
 }
 
 #[test]
 fn overlapping_lattice_is_rejected() {
     let err = run_edited(replace("spacing", "0.0021"));
-    assert!(err.contains("`fill.spacing`") && err.contains("overlap"), "{err}");
+    assert!(
+        err.contains("`fill.spacing`") && err.contains("overlap"),
+        "{err}"
+    );
 }
 
 #[test]
 fn time_step_above_the_stability_limit_is_rejected() {
     let err = run_edited(replace("dt", "2e-5"));
-    assert!(err.contains("`time.dt`") && err.contains("1/10 of the collision time"), "{err}");
+    assert!(
+        err.contains("`time.dt`") && err.contains("1/10 of the collision time"),
+        "{err}"
+    );
 }
 
 #[test]
 fn unknown_integrator_and_search_are_named() {
     let dir = tempfile::tempdir().unwrap();
-    for (flag, value, kind) in [("--integrator", "rk4", "integrator"), ("--search", "octree", "neighbour search")] {
-        let out = gbpm().args(["sandfill", "--steps", "1", flag, value, "--out"]).arg(dir.path()).output().unwrap();
+    for (flag, value, kind) in [
+        ("--integrator", "rk4", "integrator"),
+        ("--search", "octree", "neighbour search"),
+    ] {
+        let out = gbpm()
+            .args(["sandfill", "--steps", "1", flag, value, "--out"])
+            .arg(dir.path())
+            .output()
+            .unwrap();
         let err = String::from_utf8_lossy(&out.stderr);
         assert_eq!(out.status.code(), Some(2));
-        assert!(err.contains(&format!("unknown {kind} `{value}`")) && err.contains("expected one of"), "{err}");
+        assert!(
+            err.contains(&format!("unknown {kind} `{value}`")) && err.contains("expected one of"),
+            "{err}"
+        );
     }
 }
 
@@ -123,15 +159,46 @@ fn initial_overlap_and_particles_outside_the_domain_are_rejected() {
         p
     };
     let build = |p: Particles| {
-        let forces = gbpm::forces::ForceField { law: hooke_law(0.5), walls: vec![], gravity: Vec3::zeros() };
-        let domain = gbpm::simulation::Domain { min: Vec3::repeat(-0.1), max: Vec3::repeat(0.1) };
+        let forces = gbpm::forces::ForceField {
+            law: hooke_law(0.5),
+            walls: vec![],
+            gravity: Vec3::zeros(),
+        };
+        let domain = gbpm::simulation::Domain {
+            min: Vec3::repeat(-0.1),
+            max: Vec3::repeat(0.1),
+        };
         let integ = integrator("verlet", Default::default());
-        gbpm::simulation::Simulation::new(p, forces, integ, Box::new(gbpm::neighbour::BruteForce::new(2e-3)), domain, 1e-5)
+        gbpm::simulation::Simulation::new(
+            p,
+            forces,
+            integ,
+            Box::new(gbpm::neighbour::BruteForce::new(2e-3)),
+            domain,
+            1e-5,
+        )
     };
-    let overlap = build(two(Vec3::zeros(), Vec3::new(1.5e-3, 0.0, 0.0))).err().unwrap();
-    assert!(matches!(overlap, Error::InitialOverlap { i: 0, j: 1, .. }), "{overlap}");
-    let outside = build(two(Vec3::zeros(), Vec3::new(0.5, 0.0, 0.0))).err().unwrap();
-    assert!(matches!(outside, Error::Run { step: 0, particle: 1, .. }), "{outside}");
+    let overlap = build(two(Vec3::zeros(), Vec3::new(1.5e-3, 0.0, 0.0)))
+        .err()
+        .unwrap();
+    assert!(
+        matches!(overlap, Error::InitialOverlap { i: 0, j: 1, .. }),
+        "{overlap}"
+    );
+    let outside = build(two(Vec3::zeros(), Vec3::new(0.5, 0.0, 0.0)))
+        .err()
+        .unwrap();
+    assert!(
+        matches!(
+            outside,
+            Error::Run {
+                step: 0,
+                particle: 1,
+                ..
+            }
+        ),
+        "{outside}"
+    );
     assert!(outside.to_string().contains("left the domain"), "{outside}");
 }
 
@@ -139,19 +206,45 @@ fn initial_overlap_and_particles_outside_the_domain_are_rejected() {
 fn nan_during_a_run_stops_with_particle_and_step_and_keeps_the_last_good_state() {
     let mut p = Particles::new();
     for k in 0..4 {
-        p.push(1e-3, 2500.0, Vec3::new(3e-3 * k as f64, 0.0, 0.0), Vec3::new(0.1, 0.0, 0.0), Vec3::zeros());
+        p.push(
+            1e-3,
+            2500.0,
+            Vec3::new(3e-3 * k as f64, 0.0, 0.0),
+            Vec3::new(0.1, 0.0, 0.0),
+            Vec3::zeros(),
+        );
     }
-    let mut sim = simulation(p, hooke_law(0.5), vec![], Vec3::zeros(), integrator("gear5", Default::default()), 1e-5);
+    let mut sim = simulation(
+        p,
+        hooke_law(0.5),
+        vec![],
+        Vec3::zeros(),
+        integrator("gear5", Default::default()),
+        1e-5,
+    );
     for _ in 0..10 {
         sim.step().unwrap();
     }
     let good = sim.particles.position.clone();
     sim.particles.velocity[2].y = f64::NAN;
     let err = sim.step().err().unwrap();
-    assert!(matches!(err, Error::Run { step: 11, particle: 2, .. }), "{err}");
+    assert!(
+        matches!(
+            err,
+            Error::Run {
+                step: 11,
+                particle: 2,
+                ..
+            }
+        ),
+        "{err}"
+    );
     assert!(err.to_string().contains("non-finite"), "{err}");
     assert_eq!(sim.step, 10);
-    assert_eq!(sim.particles.position, good, "the last good state is restored");
+    assert_eq!(
+        sim.particles.position, good,
+        "the last good state is restored"
+    );
 }
 
 #[test]
@@ -161,15 +254,39 @@ fn a_particle_leaving_the_domain_stops_the_run_and_the_last_good_state_is_writte
     let mut s = Scenario::default();
     s.particles.count = 30;
     s.time.gravity = -9.81;
-    let opts = RunOptions { scenario: s, steps: Some(40_000), out: dir.path().into(), check_search: false, progress: false };
+    let opts = RunOptions {
+        scenario: s,
+        steps: Some(40_000),
+        out: dir.path().into(),
+        check_search: false,
+        progress: false,
+    };
     let err = run::sandfill(&opts).err().unwrap();
-    let Error::Run { step, particle, reason } = &err else { panic!("{err}") };
+    let Error::Run {
+        step,
+        particle,
+        reason,
+    } = &err
+    else {
+        panic!("{err}")
+    };
     assert!(reason.contains("left the domain"), "{err}");
     let state = gbpm::io::state::read(&dir.path().join("state.csv")).unwrap();
     assert_eq!(state.len(), 30);
     let summary = gbpm::io::summary::Summary::read(&dir.path().join("summary.json")).unwrap();
-    assert!(summary.status.starts_with("stopped: step"), "{}", summary.status);
-    assert_eq!(summary.steps, step - 1, "the state written is the last good one");
+    assert!(
+        summary.status.starts_with("stopped: step"),
+        "{}",
+        summary.status
+    );
+    assert_eq!(
+        summary.steps,
+        step - 1,
+        "the state written is the last good one"
+    );
     let top = 2.0 * (opts.scenario.column_top() + opts.scenario.fill.spacing);
-    assert!(state[*particle].position.z <= top, "last good state is inside the domain");
+    assert!(
+        state[*particle].position.z <= top,
+        "last good state is inside the domain"
+    );
 }

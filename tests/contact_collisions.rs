@@ -52,8 +52,20 @@ struct Outcome {
 /// Two spheres approach head-on at relative speed `v`; runs until they separate.
 fn head_on(law: ContactLaw, name: &str, set: CorrectorSet, v: Real, dt: Real) -> Outcome {
     let mut p = Particles::new();
-    p.push(R, RHO, Vec3::new(-R - 1e-6, 0.0, 0.0), Vec3::new(v / 2.0, 0.0, 0.0), Vec3::zeros());
-    p.push(R, RHO, Vec3::new(R + 1e-6, 0.0, 0.0), Vec3::new(-v / 2.0, 0.0, 0.0), Vec3::zeros());
+    p.push(
+        R,
+        RHO,
+        Vec3::new(-R - 1e-6, 0.0, 0.0),
+        Vec3::new(v / 2.0, 0.0, 0.0),
+        Vec3::zeros(),
+    );
+    p.push(
+        R,
+        RHO,
+        Vec3::new(R + 1e-6, 0.0, 0.0),
+        Vec3::new(-v / 2.0, 0.0, 0.0),
+        Vec3::zeros(),
+    );
     let mut sim = simulation(p, law, vec![], Vec3::zeros(), integrator(name, set), dt);
     let mut in_contact = 0u64;
     let mut touched = false;
@@ -67,7 +79,10 @@ fn head_on(law: ContactLaw, name: &str, set: CorrectorSet, v: Real, dt: Real) ->
         }
     }
     let vrel = sim.particles.velocity[1].x - sim.particles.velocity[0].x;
-    Outcome { restitution: vrel / v, duration: in_contact as Real * dt }
+    Outcome {
+        restitution: vrel / v,
+        duration: in_contact as Real * dt,
+    }
 }
 
 #[test]
@@ -79,8 +94,16 @@ fn head_on_spring_dashpot_matches_closed_form_for_every_integrator() {
         for (name, set) in VARIANTS {
             let o = head_on(law, name, set, 1.0, tc / 1000.0);
             let tag = format!("{name} {set:?} limitForce {limit_force}");
-            assert!((o.restitution - e).abs() < 1e-3 * e, "{tag}: e {} vs {e}", o.restitution);
-            assert!((o.duration - tc).abs() < 3e-3 * tc, "{tag}: t_c {} vs {tc}", o.duration);
+            assert!(
+                (o.restitution - e).abs() < 1e-3 * e,
+                "{tag}: e {} vs {e}",
+                o.restitution
+            );
+            assert!(
+                (o.duration - tc).abs() < 3e-3 * tc,
+                "{tag}: t_c {} vs {tc}",
+                o.duration
+            );
         }
     }
 }
@@ -94,19 +117,33 @@ fn sand_fill_constants_give_restitution_one_half() {
     let (e_free, tc) = spring_dashpot(mass() / 2.0, 2000.0, 0.044, false);
     let (e_clamped, _) = spring_dashpot(mass() / 2.0, 2000.0, 0.044, true);
     assert!((e_free - 0.5).abs() < 0.01, "e = {e_free}");
-    assert!(e_clamped > e_free + 0.04 && e_clamped < e_free + 0.06, "clamped e = {e_clamped}");
+    assert!(
+        e_clamped > e_free + 0.04 && e_clamped < e_free + 0.06,
+        "clamped e = {e_clamped}"
+    );
     assert!((tc / 1e-5 - 16.0).abs() < 1.0, "t_c / dt = {}", tc / 1e-5);
 }
 
 fn floor() -> Wall {
-    Wall { axis: 2, position: 0.0, inward: 1.0 }
+    Wall {
+        axis: 2,
+        position: 0.0,
+        inward: 1.0,
+    }
 }
 
 /// A sphere hits the floor with velocity `v` and spin `w`; runs until it leaves the floor.
 fn wall_impact(law: ContactLaw, name: &str, v: Vec3, w: Vec3, dt: Real) -> (Particles, Outcome) {
     let mut p = Particles::new();
     p.push(R, RHO, Vec3::new(0.0, 0.0, R + 1e-6), v, w);
-    let mut sim = simulation(p, law, vec![floor()], Vec3::zeros(), integrator(name, CorrectorSet::VelocityDependent), dt);
+    let mut sim = simulation(
+        p,
+        law,
+        vec![floor()],
+        Vec3::zeros(),
+        integrator(name, CorrectorSet::VelocityDependent),
+        dt,
+    );
     let (mut in_contact, mut touched) = (0u64, false);
     for _ in 0..1_000_000 {
         sim.step().unwrap();
@@ -118,7 +155,13 @@ fn wall_impact(law: ContactLaw, name: &str, v: Vec3, w: Vec3, dt: Real) -> (Part
         }
     }
     let restitution = sim.particles.velocity[0].z / -v.z;
-    (sim.particles.clone(), Outcome { restitution, duration: in_contact as Real * dt })
+    (
+        sim.particles.clone(),
+        Outcome {
+            restitution,
+            duration: in_contact as Real * dt,
+        },
+    )
 }
 
 #[test]
@@ -126,9 +169,23 @@ fn normal_wall_impact_matches_closed_form() {
     // The wall has infinite mass: m_eff = m.
     let (e, tc) = spring_dashpot(mass(), 2000.0, 0.044, true);
     for (name, _) in VARIANTS {
-        let (_, o) = wall_impact(hooke_law(0.5), name, Vec3::new(0.0, 0.0, -1.0), Vec3::zeros(), tc / 1000.0);
-        assert!((o.restitution - e).abs() < 1e-3 * e, "{name}: e {} vs {e}", o.restitution);
-        assert!((o.duration - tc).abs() < 3e-3 * tc, "{name}: t_c {} vs {tc}", o.duration);
+        let (_, o) = wall_impact(
+            hooke_law(0.5),
+            name,
+            Vec3::new(0.0, 0.0, -1.0),
+            Vec3::zeros(),
+            tc / 1000.0,
+        );
+        assert!(
+            (o.restitution - e).abs() < 1e-3 * e,
+            "{name}: e {} vs {e}",
+            o.restitution
+        );
+        assert!(
+            (o.duration - tc).abs() < 3e-3 * tc,
+            "{name}: t_c {} vs {tc}",
+            o.duration
+        );
     }
 }
 
@@ -142,25 +199,46 @@ fn oblique_wall_impact_with_spin_slides_with_the_coulomb_impulse() {
     // The spin changes by the same impulse times the lever arm, between R - overlap_max/2 and R.
     let mu = 0.3;
     let mut law = hooke_law(mu);
-    law.normal = NormalModel::HookeStiffness { kn: 2000.0, kt: 500.0, gamma_n: 0.0, gamma_t: 0.0 };
+    law.normal = NormalModel::HookeStiffness {
+        kn: 2000.0,
+        kt: 500.0,
+        gamma_n: 0.0,
+        gamma_t: 0.0,
+    };
     let (e, tc) = spring_dashpot(mass(), 2000.0, 0.0, true);
     let v = Vec3::new(5.0, 0.0, -1.0);
     let w0 = Vec3::new(0.0, 40.0, 0.0);
     for (name, _) in VARIANTS {
         let (p, o) = wall_impact(law, name, v, w0, tc / 1000.0);
-        assert!((o.restitution - e).abs() < 1e-3 * e, "{name}: normal e {} vs {e}", o.restitution);
+        assert!(
+            (o.restitution - e).abs() < 1e-3 * e,
+            "{name}: normal e {} vs {e}",
+            o.restitution
+        );
         let dvt = p.velocity[0].x - v.x;
         let expected = -mu * (1.0 + o.restitution) * 1.0;
-        assert!((dvt - expected).abs() < 1e-3 * expected.abs(), "{name}: dv_t {dvt} vs {expected}");
+        assert!(
+            (dvt - expected).abs() < 1e-3 * expected.abs(),
+            "{name}: dv_t {dvt} vs {expected}"
+        );
         let i = 0.4 * mass() * R * R;
         let dw = p.omega[0].y - w0.y;
         let impulse = mass() * dvt; // tangential impulse along x (negative)
         let overlap_max = 1.0 * (mass() / 2000.0).sqrt(); // undamped bound v / omega0
-        let (lo, hi) = (impulse.abs() * (R - overlap_max / 2.0) / i, impulse.abs() * R / i);
+        let (lo, hi) = (
+            impulse.abs() * (R - overlap_max / 2.0) / i,
+            impulse.abs() * R / i,
+        );
         // The force -|F| x at the contact point -lever z gives the torque
         // (-lever z) x (-|F| x) = +lever |F| y: the sphere spins up towards rolling forward.
-        assert!(dw > lo * 0.999 && dw < hi * 1.001, "{name}: dw {dw}, expected in [{lo}, {hi}]");
-        assert!(p.omega[0].x.abs() < 1e-12 && p.omega[0].z.abs() < 1e-12, "{name}: spin left the y axis");
+        assert!(
+            dw > lo * 0.999 && dw < hi * 1.001,
+            "{name}: dw {dw}, expected in [{lo}, {hi}]"
+        );
+        assert!(
+            p.omega[0].x.abs() < 1e-12 && p.omega[0].z.abs() < 1e-12,
+            "{name}: spin left the y axis"
+        );
     }
 }
 
@@ -172,18 +250,39 @@ fn sliding_sphere_ends_rolling_at_five_sevenths() {
     let v0 = 0.5;
     for (name, set) in VARIANTS {
         let mut p = Particles::new();
-        p.push(R, RHO, Vec3::new(0.0, 0.0, R), Vec3::new(v0, 0.0, 0.0), Vec3::zeros());
+        p.push(
+            R,
+            RHO,
+            Vec3::new(0.0, 0.0, R),
+            Vec3::new(v0, 0.0, 0.0),
+            Vec3::zeros(),
+        );
         let g = Vec3::new(0.0, 0.0, -9.81);
-        let mut sim = simulation(p, hooke_law(0.5), vec![floor()], g, integrator(name, set), 1e-5);
+        let mut sim = simulation(
+            p,
+            hooke_law(0.5),
+            vec![floor()],
+            g,
+            integrator(name, set),
+            1e-5,
+        );
         // Sliding lasts 2 v0 / (7 mu g) = 29 ms; run 100 ms.
         for _ in 0..10_000 {
             sim.step().unwrap();
         }
         let v = sim.particles.velocity[0].x;
         let w = sim.particles.omega[0].y;
-        assert!((v - 5.0 / 7.0 * v0).abs() < 3e-3 * v0, "{name} {set:?}: v = {v}, expected {}", 5.0 / 7.0 * v0);
+        assert!(
+            (v - 5.0 / 7.0 * v0).abs() < 3e-3 * v0,
+            "{name} {set:?}: v = {v}, expected {}",
+            5.0 / 7.0 * v0
+        );
         // Rolling without slipping: the contact point is at rest, v = omega R (about +y).
-        assert!((v - w * R).abs() < 3e-3 * v0, "{name} {set:?}: v = {v}, omega R = {}", w * R);
+        assert!(
+            (v - w * R).abs() < 3e-3 * v0,
+            "{name} {set:?}: v = {v}, omega R = {}",
+            w * R
+        );
     }
 }
 
@@ -206,7 +305,15 @@ fn hertz_contact_duration_matches_hertz_theory() {
     let tc = 2.943_2 * d_max / v;
     for (name, set) in VARIANTS {
         let o = head_on(law, name, set, v, tc / 1000.0);
-        assert!((o.duration - tc).abs() < 3e-3 * tc, "{name} {set:?}: t_c {} vs {tc}", o.duration);
-        assert!((o.restitution - 1.0).abs() < 1e-3, "{name} {set:?}: elastic, e = {}", o.restitution);
+        assert!(
+            (o.duration - tc).abs() < 3e-3 * tc,
+            "{name} {set:?}: t_c {} vs {tc}",
+            o.duration
+        );
+        assert!(
+            (o.restitution - 1.0).abs() < 1e-3,
+            "{name} {set:?}: elastic, e = {}",
+            o.restitution
+        );
     }
 }

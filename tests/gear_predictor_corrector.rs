@@ -19,17 +19,43 @@ use gbpm::particles::Particles;
 #[test]
 fn coefficient_tables_are_the_chapters() {
     use CorrectorSet::*;
-    assert_eq!(coefficients(4, VelocityDependent), vec![1.0 / 6.0, 5.0 / 6.0, 1.0, 1.0 / 3.0]);
-    assert_eq!(coefficients(4, PositionOnly), coefficients(4, VelocityDependent));
-    assert_eq!(coefficients(5, VelocityDependent), vec![19.0 / 90.0, 3.0 / 4.0, 1.0, 1.0 / 2.0, 1.0 / 12.0]);
-    assert_eq!(coefficients(5, PositionOnly), vec![19.0 / 120.0, 3.0 / 4.0, 1.0, 1.0 / 2.0, 1.0 / 12.0]);
+    assert_eq!(
+        coefficients(4, VelocityDependent),
+        vec![1.0 / 6.0, 5.0 / 6.0, 1.0, 1.0 / 3.0]
+    );
+    assert_eq!(
+        coefficients(4, PositionOnly),
+        coefficients(4, VelocityDependent)
+    );
+    assert_eq!(
+        coefficients(5, VelocityDependent),
+        vec![19.0 / 90.0, 3.0 / 4.0, 1.0, 1.0 / 2.0, 1.0 / 12.0]
+    );
+    assert_eq!(
+        coefficients(5, PositionOnly),
+        vec![19.0 / 120.0, 3.0 / 4.0, 1.0, 1.0 / 2.0, 1.0 / 12.0]
+    );
     assert_eq!(
         coefficients(6, VelocityDependent),
-        vec![3.0 / 16.0, 251.0 / 360.0, 1.0, 11.0 / 18.0, 1.0 / 6.0, 1.0 / 60.0]
+        vec![
+            3.0 / 16.0,
+            251.0 / 360.0,
+            1.0,
+            11.0 / 18.0,
+            1.0 / 6.0,
+            1.0 / 60.0
+        ]
     );
     assert_eq!(
         coefficients(6, PositionOnly),
-        vec![3.0 / 20.0, 251.0 / 360.0, 1.0, 11.0 / 18.0, 1.0 / 6.0, 1.0 / 60.0]
+        vec![
+            3.0 / 20.0,
+            251.0 / 360.0,
+            1.0,
+            11.0 / 18.0,
+            1.0 / 6.0,
+            1.0 / 60.0
+        ]
     );
 }
 
@@ -47,7 +73,13 @@ fn predict_polynomial(q: usize, degree: usize, dt: f64) -> (Vec3, Vec3) {
     };
     let mut p = Particles::new();
     let axis = Vec3::new(1.0, -2.0, 0.5);
-    p.push(1.0, 1.0, axis * derivative(0, 0.0), axis * derivative(1, 0.0), Vec3::zeros());
+    p.push(
+        1.0,
+        1.0,
+        axis * derivative(0, 0.0),
+        axis * derivative(1, 0.0),
+        Vec3::zeros(),
+    );
     p.force[0] = p.mass[0] * axis * derivative(2, 0.0);
     let mut g = Gear::new(q, CorrectorSet::VelocityDependent);
     g.start(&p, dt);
@@ -66,7 +98,10 @@ fn predictor_is_exact_for_polynomials_up_to_degree_q_minus_1() {
         }
         // One degree more is beyond what q values can carry: the predictor must miss it.
         let (predicted, exact) = predict_polynomial(q, q, 0.37);
-        assert!((predicted - exact).norm() > 1e-6 * exact.norm(), "gear{q} cannot be exact at degree {q}");
+        assert!(
+            (predicted - exact).norm() > 1e-6 * exact.norm(),
+            "gear{q} cannot be exact at degree {q}"
+        );
     }
 }
 
@@ -77,7 +112,13 @@ fn free_fall_is_exact_for_every_gear_variant() {
     for (name, set) in VARIANTS {
         let mut integ = integrator(name, set);
         let mut p = Particles::new();
-        p.push(1e-3, 2500.0, Vec3::new(0.0, 0.0, 1.0), Vec3::new(0.2, 0.0, 0.0), Vec3::zeros());
+        p.push(
+            1e-3,
+            2500.0,
+            Vec3::new(0.0, 0.0, 1.0),
+            Vec3::new(0.2, 0.0, 0.0),
+            Vec3::zeros(),
+        );
         let g = Vec3::new(0.0, 0.0, -9.81);
         p.force[0] = p.mass[0] * g;
         let dt = 1e-4;
@@ -107,7 +148,10 @@ fn oscillator_slope(q: Option<usize>, name: &str, set: CorrectorSet, exact_start
                     if exact_start {
                         // x = cos t: x'' = -1, x''' = 0, x'''' = 1, x^(5) = 0 at t = 0.
                         let exact = [-1.0, 0.0, 1.0, 0.0];
-                        let d: Vec<Vec3> = exact[..q - 2].iter().map(|&c| Vec3::new(c, 0.0, 0.0)).collect();
+                        let d: Vec<Vec3> = exact[..q - 2]
+                            .iter()
+                            .map(|&c| Vec3::new(c, 0.0, 0.0))
+                            .collect();
                         g.set_translation_derivatives(0, &d);
                     }
                 })
@@ -145,7 +189,10 @@ fn zero_start_up_limits_gear5_and_gear6_to_fourth_order() {
     for q in 5..=6 {
         for set in [CorrectorSet::VelocityDependent, CorrectorSet::PositionOnly] {
             let slope = oscillator_slope(Some(q), "", set, false);
-            assert!(slope > 3.7 && slope < 4.4, "gear{q} {set:?}: slope {slope:.3}");
+            assert!(
+                slope > 3.7 && slope < 4.4,
+                "gear{q} {set:?}: slope {slope:.3}"
+            );
         }
     }
 }

@@ -16,7 +16,17 @@ fn sandfill_writes_every_output_file() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("run");
     let status = gbpm()
-        .args(["sandfill", "--particles", "120", "--steps", "3000", "--integrator", "gear6", "--trace-every", "500"])
+        .args([
+            "sandfill",
+            "--particles",
+            "120",
+            "--steps",
+            "3000",
+            "--integrator",
+            "gear6",
+            "--trace-every",
+            "500",
+        ])
         .args(["--vtk-every", "1500", "--out"])
         .arg(&out)
         .status()
@@ -38,12 +48,24 @@ fn sandfill_writes_every_output_file() {
         "search_bytes",
         "rss_bytes",
     ] {
-        assert!(header.split(',').any(|c| c == column), "trace.csv lacks {column}: {header}");
+        assert!(
+            header.split(',').any(|c| c == column),
+            "trace.csv lacks {column}: {header}"
+        );
     }
     let rows = gbpm::io::trace::read(&out.join("trace.csv")).unwrap();
-    assert_eq!(rows.iter().map(|r| r.step).collect::<Vec<_>>(), vec![0, 500, 1000, 1500, 2000, 2500, 3000]);
-    assert!(rows.last().unwrap().kinetic_energy_j > 0.0, "the column is falling");
-    assert!(rows.iter().all(|r| r.false_neighbours == 0), "brute force has no false neighbours");
+    assert_eq!(
+        rows.iter().map(|r| r.step).collect::<Vec<_>>(),
+        vec![0, 500, 1000, 1500, 2000, 2500, 3000]
+    );
+    assert!(
+        rows.last().unwrap().kinetic_energy_j > 0.0,
+        "the column is falling"
+    );
+    assert!(
+        rows.iter().all(|r| r.false_neighbours == 0),
+        "brute force has no false neighbours"
+    );
 
     let state = std::fs::read_to_string(out.join("state.csv")).unwrap();
     let mut lines = state.lines();
@@ -53,7 +75,10 @@ fn sandfill_writes_every_output_file() {
     // 17 significant digits: d.dddddddddddddddde±XX.
     let mantissa = first[1].split('e').next().unwrap().replace(['-', '.'], "");
     assert_eq!(mantissa.len(), 17, "{}", first[1]);
-    assert_eq!(gbpm::io::state::read(&out.join("state.csv")).unwrap().len(), 120);
+    assert_eq!(
+        gbpm::io::state::read(&out.join("state.csv")).unwrap().len(),
+        120
+    );
 
     let summary = Summary::read(&out.join("summary.json")).unwrap();
     assert_eq!(summary.status, "completed");
@@ -66,7 +91,14 @@ fn sandfill_writes_every_output_file() {
     for step in [0, 1500, 3000] {
         let vtk = std::fs::read_to_string(out.join(format!("state-{step:08}.vtk"))).unwrap();
         assert!(vtk.starts_with("# vtk DataFile Version 3.0"));
-        for section in ["POINTS 120 double", "VERTICES 120 240", "POINT_DATA 120", "SCALARS radius", "VECTORS velocity", "VECTORS omega"] {
+        for section in [
+            "POINTS 120 double",
+            "VERTICES 120 240",
+            "POINT_DATA 120",
+            "SCALARS radius",
+            "VECTORS velocity",
+            "VECTORS omega",
+        ] {
             assert!(vtk.contains(section), "VTK lacks {section}");
         }
     }
@@ -74,7 +106,10 @@ fn sandfill_writes_every_output_file() {
 
 #[test]
 fn printed_default_scenario_is_commented_and_reads_back() {
-    let out = gbpm().args(["scenario", "--print-default"]).output().unwrap();
+    let out = gbpm()
+        .args(["scenario", "--print-default"])
+        .output()
+        .unwrap();
     assert!(out.status.success());
     let text = String::from_utf8(out.stdout).unwrap();
     let parsed: Scenario = toml::from_str(&text).unwrap();
@@ -88,7 +123,11 @@ fn printed_default_scenario_is_commented_and_reads_back() {
             assert!(lines[k - 1].starts_with("# "), "no comment above `{line}`");
         }
     }
-    assert_eq!(keys, FIELD_DOCS.len(), "every field has exactly one documented line");
+    assert_eq!(
+        keys,
+        FIELD_DOCS.len(),
+        "every field has exactly one documented line"
+    );
 }
 
 #[test]
@@ -100,7 +139,13 @@ fn config_file_and_command_line_combine() {
     s.run.integrator = "verlet".into();
     std::fs::write(&config, s.to_commented_toml()).unwrap();
     let out = dir.path().join("run");
-    let status = gbpm().args(["sandfill", "--steps", "200", "--config"]).arg(&config).arg("--out").arg(&out).status().unwrap();
+    let status = gbpm()
+        .args(["sandfill", "--steps", "200", "--config"])
+        .arg(&config)
+        .arg("--out")
+        .arg(&out)
+        .status()
+        .unwrap();
     assert!(status.success());
     let summary = Summary::read(&out.join("summary.json")).unwrap();
     assert_eq!(summary.particles, 50);

@@ -25,7 +25,13 @@ fn force(p: &mut Particles) {
 #[test]
 fn verlet_retraces_its_path_after_velocity_reversal() {
     let mut p = Particles::new();
-    p.push(1.0, 1.0, Vec3::new(1.0, 0.2, -0.4), Vec3::new(0.0, 0.5, 0.1), Vec3::new(0.3, 0.0, -0.2));
+    p.push(
+        1.0,
+        1.0,
+        Vec3::new(1.0, 0.2, -0.4),
+        Vec3::new(0.0, 0.5, 0.1),
+        Vec3::new(0.3, 0.0, -0.2),
+    );
     p.mass[0] = 1.0;
     p.inertia[0] = 0.4;
     let start = p.clone();
@@ -41,15 +47,34 @@ fn verlet_retraces_its_path_after_velocity_reversal() {
         }
     };
     advance(&mut p, &mut v);
-    assert!((p.position[0] - start.position[0]).norm() > 0.1, "the particle must have moved");
+    assert!(
+        (p.position[0] - start.position[0]).norm() > 0.1,
+        "the particle must have moved"
+    );
     p.velocity[0] = -p.velocity[0];
     p.omega[0] = -p.omega[0];
     advance(&mut p, &mut v);
     let scale = 1.0;
-    assert!((p.position[0] - start.position[0]).norm() < 1e-10 * scale, "position {:?}", p.position[0]);
-    assert!((p.velocity[0] + start.velocity[0]).norm() < 1e-10 * scale, "velocity {:?}", p.velocity[0]);
-    assert!((p.rotation[0] - start.rotation[0]).norm() < 1e-10 * scale, "rotation {:?}", p.rotation[0]);
-    assert!((p.omega[0] + start.omega[0]).norm() < 1e-10 * scale, "omega {:?}", p.omega[0]);
+    assert!(
+        (p.position[0] - start.position[0]).norm() < 1e-10 * scale,
+        "position {:?}",
+        p.position[0]
+    );
+    assert!(
+        (p.velocity[0] + start.velocity[0]).norm() < 1e-10 * scale,
+        "velocity {:?}",
+        p.velocity[0]
+    );
+    assert!(
+        (p.rotation[0] - start.rotation[0]).norm() < 1e-10 * scale,
+        "rotation {:?}",
+        p.rotation[0]
+    );
+    assert!(
+        (p.omega[0] + start.omega[0]).norm() < 1e-10 * scale,
+        "omega {:?}",
+        p.omega[0]
+    );
 }
 
 #[test]
@@ -57,9 +82,17 @@ fn verlet_energy_is_bounded_over_a_million_steps() {
     let omega = 1.0;
     let dt = 0.05;
     let mut p = Particles::new();
-    p.push(1.0, 1.0, Vec3::new(1.0, 0.0, 0.0), Vec3::zeros(), Vec3::zeros());
+    p.push(
+        1.0,
+        1.0,
+        Vec3::new(1.0, 0.0, 0.0),
+        Vec3::zeros(),
+        Vec3::zeros(),
+    );
     p.mass[0] = 1.0;
-    let energy = |p: &Particles| 0.5 * p.velocity[0].norm_squared() + 0.5 * omega * omega * p.position[0].norm_squared();
+    let energy = |p: &Particles| {
+        0.5 * p.velocity[0].norm_squared() + 0.5 * omega * omega * p.position[0].norm_squared()
+    };
     let spring = |p: &mut Particles| p.force[0] = -omega * omega * p.position[0];
     let e0 = energy(&p);
     spring(&mut p);
@@ -79,9 +112,15 @@ fn verlet_energy_is_bounded_over_a_million_steps() {
         }
     }
     let bound = 1.01 * (omega * dt).powi(2) / 4.0;
-    assert!(first < bound && last < bound, "energy error {first:.3e} (first 10 %), {last:.3e} (last 10 %) > {bound:.3e}");
+    assert!(
+        first < bound && last < bound,
+        "energy error {first:.3e} (first 10 %), {last:.3e} (last 10 %) > {bound:.3e}"
+    );
     // No secular drift: the envelope at the end is the envelope at the start.
-    assert!((last - first).abs() < 0.01 * first, "drift: {first:.6e} -> {last:.6e}");
+    assert!(
+        (last - first).abs() < 0.01 * first,
+        "drift: {first:.6e} -> {last:.6e}"
+    );
 }
 
 #[test]
@@ -89,7 +128,13 @@ fn gear_is_not_time_reversible() {
     // The contrast that makes the reversal test meaningful: Gear's corrector is dissipative in
     // phase space, so the same experiment misses the start by far more than round-off.
     let mut p = Particles::new();
-    p.push(1.0, 1.0, Vec3::new(1.0, 0.2, -0.4), Vec3::new(0.0, 0.5, 0.1), Vec3::zeros());
+    p.push(
+        1.0,
+        1.0,
+        Vec3::new(1.0, 0.2, -0.4),
+        Vec3::new(0.0, 0.5, 0.1),
+        Vec3::zeros(),
+    );
     p.mass[0] = 1.0;
     let start = p.position[0];
     let mut g = integrator("gear5", gbpm::integrate::CorrectorSet::VelocityDependent);

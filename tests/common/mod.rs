@@ -26,7 +26,12 @@ pub fn integrator(name: &str, set: CorrectorSet) -> Box<dyn Integrator> {
 
 /// A unit-mass particle on the spring x'' = -omega^2 x, started at x = 1, v = 0; returns the
 /// state (x, v) at `t_end` with `steps` steps of the integrator.
-pub fn oscillator(integ: &mut dyn Integrator, omega: Real, t_end: Real, steps: u64) -> (Real, Real) {
+pub fn oscillator(
+    integ: &mut dyn Integrator,
+    omega: Real,
+    t_end: Real,
+    steps: u64,
+) -> (Real, Real) {
     oscillator_with(integ, omega, t_end, steps, |_| {})
 }
 
@@ -41,7 +46,13 @@ pub fn oscillator_with<I: Integrator + ?Sized>(
 ) -> (Real, Real) {
     let dt = t_end / steps as Real;
     let mut p = Particles::new();
-    p.push(1.0, 1.0, Vec3::new(1.0, 0.0, 0.0), Vec3::zeros(), Vec3::zeros());
+    p.push(
+        1.0,
+        1.0,
+        Vec3::new(1.0, 0.0, 0.0),
+        Vec3::zeros(),
+        Vec3::zeros(),
+    );
     p.mass[0] = 1.0;
     p.inertia[0] = 1.0;
     let force = |p: &mut Particles| {
@@ -62,7 +73,12 @@ pub fn oscillator_with<I: Integrator + ?Sized>(
 /// The sand-fill contact law (SPEC section 4): hooke/stiffness, kn 2000, kt 500, gamma_n 0.044.
 pub fn hooke_law(friction: Real) -> ContactLaw {
     ContactLaw {
-        normal: NormalModel::HookeStiffness { kn: 2000.0, kt: 500.0, gamma_n: 0.044, gamma_t: 0.0 },
+        normal: NormalModel::HookeStiffness {
+            kn: 2000.0,
+            kt: 500.0,
+            gamma_n: 0.044,
+            gamma_t: 0.0,
+        },
         friction,
         limit_force: true,
         tangential_damping: false,
@@ -78,8 +94,15 @@ pub fn simulation(
     integ: Box<dyn Integrator>,
     dt: Real,
 ) -> Simulation {
-    let forces = ForceField { law, walls, gravity };
-    let domain = Domain { min: Vec3::repeat(-1.0), max: Vec3::repeat(1.0) };
+    let forces = ForceField {
+        law,
+        walls,
+        gravity,
+    };
+    let domain = Domain {
+        min: Vec3::repeat(-1.0),
+        max: Vec3::repeat(1.0),
+    };
     let search = Box::new(BruteForce::new(2.0 * p.max_radius()));
     Simulation::new(p, forces, integ, search, domain, dt).unwrap()
 }
