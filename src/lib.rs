@@ -7,6 +7,8 @@
 // Numerical kernels index several arrays by the same particle or derivative index.
 #![allow(clippy::needless_range_loop)]
 
+pub mod cases;
+pub mod compare;
 pub mod contact;
 pub mod error;
 pub mod forces;

@@ -1,6 +1,7 @@
 //! The `gbpm` command line: arguments and output only; the physics lives in the library.
 
 use clap::{Parser, Subcommand};
+use gbpm::compare;
 use gbpm::integrate::CorrectorSet;
 use gbpm::run::{self, RunOptions};
 use gbpm::scenario::Scenario;
@@ -23,6 +24,37 @@ struct Cli {
 enum Command {
     /// Spheres fall from a lattice into an open box and settle (the chapter's sand fill).
     Sandfill(SandfillArgs),
+    /// Write a LIGGGHTS deck or YADE script for a validation case.
+    Deck {
+        /// liggghts | yade
+        #[arg(long)]
+        code: String,
+        /// Validation case (two-sphere, two-sphere-oblique, sphere-wall, sphere-wall-oblique,
+        /// cluster, sandfill-706, sandfill-4060, two-sphere-hertz).
+        #[arg(long)]
+        case: String,
+        /// Output directory.
+        #[arg(long)]
+        out: PathBuf,
+    },
+    /// Run a validation case in gbpm and in LIGGGHTS or YADE, and compare.
+    Compare {
+        /// liggghts | yade
+        #[arg(long)]
+        code: String,
+        /// Validation case.
+        #[arg(long)]
+        case: String,
+        /// Output directory [default: out/compare-CODE-CASE].
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// gbpm's integrator (velocity Verlet is LIGGGHTS's scheme).
+        #[arg(long, default_value = "verlet")]
+        integrator: String,
+        /// gbpm's neighbour search.
+        #[arg(long, default_value = "brute-force")]
+        search: String,
+    },
     /// Scenario files.
     Scenario {
         /// Print the default scenario as TOML, every field commented with its unit.
@@ -128,10 +160,59 @@ fn sandfill(a: SandfillArgs) -> gbpm::Result<()> {
     Ok(())
 }
 
+fn compare(
+    code: &str,
+    case: &str,
+    out: Option<PathBuf>,
+    integrator: &str,
+    search: &str,
+) -> gbpm::Result<bool> {
+    let code = compare::Code::by_name(code)?;
+    let case = gbpm::cases::by_name(case)?;
+    let out = out.unwrap_or_else(|| {
+        PathBuf::from("out").join(format!("compare-{}-{}", code.name(), case.name))
+    });
+    let reference = compare::run_reference(code, &case, &out.join(code.name()))?;
+    let ours = compare::run_gbpm(&case, integrator, search)?;
+    let metrics = compare::compare(&case, code, &ours, &reference)?;
+    print!("{}", compare::table(&metrics));
+    compare::write_csv(&out.join("compare.csv"), &metrics)?;
+    let pass = metrics.iter().all(|m| m.pass());
+    println!(
+        "{}: {} against {} ({})",
+        case.name,
+        if pass { "pass" } else { "FAIL" },
+        code.name(),
+        out.join("compare.csv").display()
+    );
+    Ok(pass)
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Sandfill(a) => sandfill(a),
+        Command::Deck { code, case, out } => (|| {
+            let code = compare::Code::by_name(&code)?;
+            compare::write_deck(code, &gbpm::cases::by_name(&case)?, &out)?;
+            println!(
+                "wrote the {} deck of {case} into {}",
+                code.name(),
+                out.display()
+            );
+            Ok(())
+        })(),
+        Command::Compare {
+            code,
+            case,
+            out,
+            integrator,
+            search,
+        } => match compare(&code, &case, out, &integrator, &search) {
+            Ok(true) => Ok(()),
+            Ok(false) => return ExitCode::from(1),
+            Err(e) => Err(e),
+        },
         Command::Scenario { print_default } => {
             if print_default {
                 print!("{}", Scenario::default().to_commented_toml());

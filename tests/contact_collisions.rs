@@ -13,6 +13,7 @@
 mod common;
 
 use common::*;
+use gbpm::contact::closed_form::{hertz_elastic_duration, spring_dashpot};
 use gbpm::contact::{ContactLaw, NormalModel};
 use gbpm::integrate::CorrectorSet;
 use gbpm::particles::Particles;
@@ -25,23 +26,6 @@ const RHO: Real = 2500.0;
 
 fn mass() -> Real {
     4.0 / 3.0 * PI * R.powi(3) * RHO
-}
-
-/// Closed form of the linear spring-dashpot contact: (restitution, duration).
-/// Without the clamp the contact lasts half a damped period; with it (limitForce) the force
-/// reaches zero at t* where kn d + gamma d' = 0, after which the spheres drift apart at
-/// constant speed until the overlap closes.
-fn spring_dashpot(m_eff: Real, kn: Real, gamma: Real, limit_force: bool) -> (Real, Real) {
-    let beta = gamma / (2.0 * m_eff);
-    let w = (kn / m_eff - beta * beta).sqrt();
-    if !limit_force {
-        return ((-beta * PI / w).exp(), PI / w);
-    }
-    let t_star = (PI - (gamma * w).atan2(kn - gamma * beta)) / w;
-    // Unit impact speed: d = e^{-bt} sin(wt) / w.
-    let d = (-beta * t_star).exp() * (w * t_star).sin() / w;
-    let dd = (-beta * t_star).exp() * ((w * t_star).cos() - beta / w * (w * t_star).sin());
-    (-dd, t_star + d / -dd)
 }
 
 struct Outcome {
@@ -298,11 +282,7 @@ fn hertz_contact_duration_matches_hertz_theory() {
         tangential_damping: false,
     };
     let v = 0.5;
-    let m_eff = mass() / 2.0;
-    let y_eff = youngs / (2.0 * (1.0 - nu * nu));
-    let r_eff = R / 2.0;
-    let d_max = (15.0 * m_eff * v * v / (16.0 * y_eff * r_eff.sqrt())).powf(0.4);
-    let tc = 2.943_2 * d_max / v;
+    let tc = hertz_elastic_duration(mass() / 2.0, youngs / (2.0 * (1.0 - nu * nu)), R / 2.0, v);
     for (name, set) in VARIANTS {
         let o = head_on(law, name, set, v, tc / 1000.0);
         assert!(

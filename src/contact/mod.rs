@@ -6,6 +6,7 @@
 //! contacts, the wall being a body of infinite mass and radius. Per-contact state (the
 //! tangential spring) lives apart from the law, in [`store::ContactStore`].
 
+pub mod closed_form;
 pub mod geometry;
 pub mod law;
 pub mod store;

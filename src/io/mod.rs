@@ -1,9 +1,11 @@
 //! gbpm's own output files: the trace, the final state, the summary and VTK snapshots.
 
+pub mod liggghts;
 pub mod state;
 pub mod summary;
 pub mod trace;
 pub mod vtk;
+pub mod yade;
 
 use crate::{Error, Result};
 use std::fs::File;
