@@ -6,8 +6,17 @@
 //! is counted; a true neighbour left out would silently drop a contact.
 
 pub mod brute_force;
+pub mod grid;
+pub mod linked_cells;
+pub mod neighbourhood_grid;
+pub mod verlet_list;
+pub mod verlet_list_cells;
 
 pub use brute_force::BruteForce;
+pub use grid::Grid;
+pub use linked_cells::LinkedCells;
+pub use neighbourhood_grid::NeighbourhoodGrid;
+pub use verlet_list::{DEFAULT_SKIN_FRACTION, VerletList};
 
 use crate::{Error, Real, Result, Vec3};
 
@@ -37,12 +46,34 @@ pub trait NeighbourSearch: Send {
 }
 
 /// The structure names accepted by `--search`.
-pub const NAMES: [&str; 1] = ["brute-force"];
+pub const NAMES: [&str; 5] = [
+    "brute-force",
+    "verlet-list",
+    "verlet-list-cells",
+    "linked-cells",
+    "neighbourhood-grid",
+];
 
-/// Builds a search structure by name for search radius `radius` (m).
+/// Builds a search structure by name for search radius `radius` (m), with the default Verlet
+/// skin ([`DEFAULT_SKIN_FRACTION`] x `radius`).
 pub fn by_name(name: &str, radius: Real) -> Result<Box<dyn NeighbourSearch>> {
+    by_name_with_skin(name, radius, None)
+}
+
+/// Builds a search structure by name for search radius `radius` (m); `skin` (m) sets the
+/// Verlet skin (ignored by the other structures), the default when `None`.
+pub fn by_name_with_skin(
+    name: &str,
+    radius: Real,
+    skin: Option<Real>,
+) -> Result<Box<dyn NeighbourSearch>> {
+    let skin = skin.unwrap_or(DEFAULT_SKIN_FRACTION * radius);
     match name {
         "brute-force" => Ok(Box::new(BruteForce::new(radius))),
+        "verlet-list" => Ok(Box::new(VerletList::new(radius, skin))),
+        "verlet-list-cells" => Ok(Box::new(VerletList::with_cells(radius, skin))),
+        "linked-cells" => Ok(Box::new(LinkedCells::new(radius))),
+        "neighbourhood-grid" => Ok(Box::new(NeighbourhoodGrid::new(radius))),
         _ => Err(Error::UnknownName {
             kind: "neighbour search",
             name: name.into(),

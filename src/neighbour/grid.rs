@@ -1,0 +1,185 @@
+//! The regular cubic grid shared by the cell-based structures: its extent, cell side and the
+//! mapping from a point to its cell.
+//!
+//! **Clamping.** The extent is fixed when the grid is fitted (bounding box of the positions,
+//! padded). A point outside it is mapped to the nearest edge cell: its integer cell coordinate
+//! is clamped to `0..dims[k]` on each axis. Clamping is 1-Lipschitz, so two points whose cell
+//! coordinates differ by at most one on an axis still do after clamping; since the cell side
+//! exceeds the search radius eps, two points within eps always land in the same or adjacent
+//! cells, inside the extent or not. Points outside therefore cost false neighbours (the edge
+//! cells gather them), never a miss.
+//!
+//! **Rounding.** Cell coordinates are `floor((x - origin) / h)`, computed in floating point. The
+//! cell side h is the requested minimum side enlarged by a relative margin larger than the
+//! rounding error of that expression over the grid (see [`Grid::fit`]), so that two points less
+//! than eps apart never get coordinates two apart. A point exactly on a face or corner goes to
+//! the cell `floor` gives, the same way every time.
+
+use crate::{Real, Vec3};
+
+/// A regular grid of cubic cells, numbered x-fastest.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Grid {
+    /// Lower corner of cell (0, 0, 0), m.
+    origin: Vec3,
+    /// Cell side h, m.
+    side: Real,
+    /// 1 / h, 1/m.
+    inv_side: Real,
+    /// Cells per axis, each >= 1.
+    dims: [u32; 3],
+}
+
+impl Grid {
+    /// Fits a grid over the finite entries of `positions`: bounding box, padded on each side by
+    /// `pad_fraction` of its extent plus `pad_cells` cells; cell side at least `min_side` (and
+    /// larger if that would make more than `max_cells` cells). Non-finite positions are ignored
+    /// here and clamped like any outside point later.
+    pub fn fit(
+        positions: &[Vec3],
+        min_side: Real,
+        pad_fraction: Real,
+        pad_cells: u32,
+        max_cells: usize,
+    ) -> Grid {
+        let mut lo = Vec3::repeat(Real::INFINITY);
+        let mut hi = Vec3::repeat(Real::NEG_INFINITY);
+        for p in positions.iter().filter(|p| p.iter().all(|c| c.is_finite())) {
+            lo = lo.inf(p);
+            hi = hi.sup(p);
+        }
+        if lo.x > hi.x {
+            lo = Vec3::zeros();
+            hi = Vec3::zeros();
+        }
+        let extent = hi - lo;
+        let mut side = min_side;
+        let dims_for = |side: Real| -> [Real; 3] {
+            let mut d = [1.0; 3];
+            for k in 0..3 {
+                let padded = extent[k] * (1.0 + 2.0 * pad_fraction);
+                d[k] = (padded / side).floor() + 1.0 + 2.0 * pad_cells as Real;
+            }
+            d
+        };
+        // Enlarge the side until the cell count is affordable (a far outlier would otherwise
+        // make a huge, empty grid).
+        let max_cells = max_cells.max(1) as Real;
+        loop {
+            let d = dims_for(side);
+            if d[0] * d[1] * d[2] <= max_cells {
+                break;
+            }
+            side *= 1.25;
+        }
+        let d = dims_for(side);
+        // Relative rounding error of (x - origin) / h: a few ulps of the largest cell
+        // coordinate and of the largest coordinate measured in cells; the margin exceeds it by
+        // far, and 1e-9 on its own is invisible in the number of false neighbours.
+        let reach = (lo.abs().max() + hi.abs().max() + extent.max()) / side + d[0] + d[1] + d[2];
+        let margin = 1e-9 + 64.0 * Real::EPSILON * reach;
+        let side = side * (1.0 + margin);
+        let mut origin = Vec3::zeros();
+        let mut dims = [1u32; 3];
+        for k in 0..3 {
+            dims[k] = d[k] as u32;
+            // Centre the padded extent in the cells.
+            let centre = 0.5 * (lo[k] + hi[k]);
+            origin[k] = centre - 0.5 * dims[k] as Real * side;
+        }
+        Grid {
+            origin,
+            side,
+            inv_side: 1.0 / side,
+            dims,
+        }
+    }
+
+    /// Lower corner of cell (0, 0, 0), m.
+    pub fn origin(&self) -> Vec3 {
+        self.origin
+    }
+
+    /// Cell side h, m (at least the requested minimum side).
+    pub fn side(&self) -> Real {
+        self.side
+    }
+
+    /// Cells per axis.
+    pub fn dims(&self) -> [u32; 3] {
+        self.dims
+    }
+
+    /// Number of cells.
+    pub fn cells(&self) -> usize {
+        self.dims.iter().map(|&d| d as usize).product()
+    }
+
+    /// Integer cell coordinates of `x`, clamped into the grid (NaN goes to 0).
+    #[inline]
+    pub fn coords(&self, x: &Vec3) -> [u32; 3] {
+        let mut c = [0u32; 3];
+        for k in 0..3 {
+            let f = ((x[k] - self.origin[k]) * self.inv_side).floor();
+            let top = (self.dims[k] - 1) as Real;
+            c[k] = if f.is_nan() || f < 0.0 {
+                0
+            } else if f >= top {
+                self.dims[k] - 1
+            } else {
+                f as u32
+            };
+        }
+        c
+    }
+
+    /// Index of the cell at coordinates `c`.
+    #[inline]
+    pub fn index(&self, c: [u32; 3]) -> u32 {
+        c[0] + self.dims[0] * (c[1] + self.dims[1] * c[2])
+    }
+
+    /// Coordinates of cell `index`.
+    #[inline]
+    pub fn coords_of(&self, index: u32) -> [u32; 3] {
+        let (dx, dy) = (self.dims[0], self.dims[1]);
+        [index % dx, (index / dx) % dy, index / (dx * dy)]
+    }
+
+    /// Index of the cell holding `x` (clamped).
+    #[inline]
+    pub fn cell_of(&self, x: &Vec3) -> u32 {
+        self.index(self.coords(x))
+    }
+
+    /// Per axis, the inclusive range of the 3-neighbourhood of `c`, clipped to the grid.
+    #[inline]
+    pub fn span(&self, c: [u32; 3]) -> [(u32, u32); 3] {
+        let mut s = [(0, 0); 3];
+        for k in 0..3 {
+            s[k] = (c[k].saturating_sub(1), (c[k] + 1).min(self.dims[k] - 1));
+        }
+        s
+    }
+
+    /// Calls `f` on every cell of the 3x3x3 neighbourhood of `c` (fewer at the edges),
+    /// x-fastest.
+    #[inline]
+    pub fn for_each_neighbour(&self, c: [u32; 3], mut f: impl FnMut(u32)) {
+        let s = self.span(c);
+        for z in s[2].0..=s[2].1 {
+            for y in s[1].0..=s[1].1 {
+                let row = self.dims[0] * (y + self.dims[1] * z);
+                for x in s[0].0..=s[0].1 {
+                    f(row + x);
+                }
+            }
+        }
+    }
+
+    /// True when cells `a` and `b` are the same or adjacent (Chebyshev distance <= 1).
+    #[inline]
+    pub fn adjacent(a: [u32; 3], b: [u32; 3]) -> bool {
+        (0..3).all(|k| a[k].abs_diff(b[k]) <= 1)
+    }
+}
