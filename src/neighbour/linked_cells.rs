@@ -46,6 +46,8 @@ pub(crate) fn fit_fixed_grid(positions: &[Vec3], eps: Real) -> Grid {
 #[derive(Debug, Clone)]
 pub struct LinkedCells {
     radius: Real,
+    /// A grid imposed at construction instead of fitting one.
+    given: Option<Grid>,
     grid: Option<Grid>,
     head: Vec<u32>,
     next: Vec<u32>,
@@ -60,12 +62,28 @@ impl LinkedCells {
     pub fn new(radius: Real) -> Self {
         LinkedCells {
             radius,
+            given: None,
             grid: None,
             head: Vec::new(),
             next: Vec::new(),
             prev: Vec::new(),
             cell: Vec::new(),
             cell_changes: 0,
+        }
+    }
+
+    /// LinkedCells on a given grid instead of one fitted at the first update (to share a grid
+    /// between structures, or to cover a known domain). Panics if the cell side is smaller
+    /// than `radius`, which could miss neighbours.
+    pub fn with_grid(radius: Real, grid: Grid) -> Self {
+        assert!(
+            grid.side() >= radius,
+            "cell side {} m below the search radius {radius} m",
+            grid.side()
+        );
+        Self {
+            given: Some(grid),
+            ..Self::new(radius)
         }
     }
 
@@ -114,7 +132,9 @@ impl LinkedCells {
     }
 
     fn build(&mut self, positions: &[Vec3]) {
-        let grid = fit_fixed_grid(positions, self.radius);
+        let grid = self
+            .given
+            .unwrap_or_else(|| fit_fixed_grid(positions, self.radius));
         let n = positions.len();
         self.head = vec![NONE; grid.cells()];
         self.next = vec![NONE; n];

@@ -48,6 +48,8 @@ pub fn slack(len: u32) -> u32 {
 #[derive(Debug, Clone)]
 pub struct NeighbourhoodGrid {
     radius: Real,
+    /// A grid imposed at construction instead of fitting one.
+    given: Option<Grid>,
     grid: Option<Grid>,
     /// Per cell: first entry of its block in `entries`.
     start: Vec<u32>,
@@ -72,6 +74,7 @@ impl NeighbourhoodGrid {
     pub fn new(radius: Real) -> Self {
         NeighbourhoodGrid {
             radius,
+            given: None,
             grid: None,
             start: Vec::new(),
             len: Vec::new(),
@@ -82,6 +85,21 @@ impl NeighbourhoodGrid {
             builds: 0,
             moves: 0,
             compactions: 0,
+        }
+    }
+
+    /// NeighbourhoodGrid on a given grid instead of one fitted at the first update (to share a grid
+    /// between structures, or to cover a known domain). Panics if the cell side is smaller
+    /// than `radius`, which could miss neighbours.
+    pub fn with_grid(radius: Real, grid: Grid) -> Self {
+        assert!(
+            grid.side() >= radius,
+            "cell side {} m below the search radius {radius} m",
+            grid.side()
+        );
+        Self {
+            given: Some(grid),
+            ..Self::new(radius)
         }
     }
 
@@ -124,7 +142,9 @@ impl NeighbourhoodGrid {
     }
 
     fn build(&mut self, positions: &[Vec3]) {
-        let grid = fit_fixed_grid(positions, self.radius);
+        let grid = self
+            .given
+            .unwrap_or_else(|| fit_fixed_grid(positions, self.radius));
         let cells = grid.cells();
         self.cell = positions.iter().map(|x| grid.cell_of(x)).collect();
         self.len = vec![0; cells];
