@@ -4,6 +4,20 @@
 //! Every structure answers through [`NeighbourSearch`], whose contract is the one that matters
 //! for physics: **never a miss**. A candidate outside eps (a *false neighbour*) costs time and
 //! is counted; a true neighbour left out would silently drop a contact.
+//!
+//! The structures (SPEC section 3), by `--search` name:
+//! - `brute-force`: [`BruteForce`], every particle tested, no false neighbour;
+//! - `verlet-list`: [`VerletList`], half lists within eps + skin, rebuilt by brute force once a
+//!   particle moved more than skin / 2;
+//! - `verlet-list-cells`: the same lists rebuilt through a cell grid
+//!   ([`verlet_list_cells`]);
+//! - `linked-cells`: [`LinkedCells`], cells of side >= eps holding their particles;
+//! - `neighbourhood-grid`: [`NeighbourhoodGrid`], the chapter's proposal: each cell lists the
+//!   particles of its 27-cell neighbourhood, updated incrementally.
+//!
+//! The two grid methods share one fixed [`Grid`] (extent set at the first update, outside
+//! points clamped to the edge cells: more false neighbours, never a miss), hence return the
+//! same candidates.
 
 pub mod brute_force;
 pub mod grid;
