@@ -1,5 +1,8 @@
 //! Helpers shared by the integration tests: small systems driven through gbpm's public API.
-#![allow(dead_code)]
+#![allow(dead_code, unused_imports)]
+
+mod search;
+pub use search::*;
 
 use gbpm::contact::{ContactLaw, NormalModel};
 use gbpm::forces::ForceField;
