@@ -203,18 +203,20 @@ pub fn by_name(name: &str) -> Result<Case> {
             400,
             hooke(),
         ),
+        // Motion in the x-y plane with spins along z: the spins are normal to the plane of
+        // motion, so YADE's twist rotation of the shear force (absent in LIGGGHTS) is zero.
         "two-sphere-oblique" => collision(
             name,
             &[
                 (
                     Vec3::new(-1.1 * R, -0.4 * R, 0.0),
-                    Vec3::new(1.0, 0.0, 0.05),
+                    Vec3::new(1.0, 0.0, 0.0),
                     Vec3::new(0.0, 0.0, 100.0),
                 ),
                 (
                     Vec3::new(1.1 * R, 0.4 * R, 0.0),
-                    Vec3::new(-1.0, 0.0, 0.0),
-                    Vec3::new(30.0, -20.0, 0.0),
+                    Vec3::new(-1.0, 0.1, 0.0),
+                    Vec3::new(0.0, 0.0, -30.0),
                 ),
             ],
             vec![],
@@ -222,7 +224,6 @@ pub fn by_name(name: &str) -> Result<Case> {
             600,
             hooke(),
         ),
-        // Without gravity, so that the restitution can be held against the closed form.
         "sphere-wall" => collision(
             name,
             &[(
@@ -310,7 +311,10 @@ impl Case {
             gravity: Vec3::new(0.0, 0.0, -self.gravity),
         };
         let integ = integrate::by_name(integrator, CorrectorSet::VelocityDependent)?;
-        let search = neighbour::by_name(search, 2.0 * self.particles.max_radius())?;
+        let eps = 2.0 * self.particles.max_radius();
+        let grid =
+            neighbour::domain_grid(self.domain.min, self.domain.max, eps, self.particles.len());
+        let search = neighbour::by_name_in(search, eps, None, Some(grid))?;
         Simulation::new(
             self.particles.clone(),
             forces,

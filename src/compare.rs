@@ -318,36 +318,78 @@ pub fn compare(
     let bound = |yade: Real, liggghts: Real| Some(if code == Code::Yade { yade } else { liggghts });
     let mut m = Vec::new();
     match case.kind {
+        CaseKind::Collision if code == Code::Yade && !case.walls.is_empty() => {
+            // YADE's lever arm against a wall is r - delta (contact point = centre projected on
+            // the plane), LIGGGHTS's and gbpm's r - delta/2. Motion normal to a flat wall does
+            // not feel the lever, so it is held to the YADE bound; the tangential velocity and
+            // the spin differ by up to the lever ratio, delta_max / (2 R).
+            let n = case.walls[0].normal();
+            let normal = |v: crate::Vec3| n * v.dot(&n);
+            let dx = max_difference(&gbpm.frames, &reference.frames, |a| normal(a.position))?;
+            let dv = max_difference(&gbpm.frames, &reference.frames, |a| normal(a.velocity))?;
+            let dvt = max_difference(&gbpm.frames, &reference.frames, |a| {
+                a.velocity - normal(a.velocity)
+            })?;
+            let dw = max_difference(&gbpm.frames, &reference.frames, |a| a.omega)?;
+            let v_n = p0.velocity[0].dot(&n).abs();
+            let delta_max = v_n * (p0.mass[0] / case.contact.kn).sqrt();
+            let lever = Some(delta_max / (2.0 * r));
+            m.push(Metric::new(
+                "normal position / R",
+                dx / r,
+                0.0,
+                1.0,
+                Some(1e-6),
+            ));
+            m.push(Metric::new(
+                "normal velocity / v0",
+                dv / v_scale,
+                0.0,
+                1.0,
+                Some(1e-6),
+            ));
+            m.push(Metric::new(
+                "tangential velocity / v0 (lever r-delta in YADE)",
+                dvt / v_scale,
+                0.0,
+                1.0,
+                lever,
+            ));
+            m.push(Metric::new(
+                "omega / (v0/R) (lever r-delta in YADE)",
+                dw * r / v_scale,
+                0.0,
+                1.0,
+                lever,
+            ));
+        }
         CaseKind::Collision => {
             let dx = max_difference(&gbpm.frames, &reference.frames, |a| a.position)?;
             let dv = max_difference(&gbpm.frames, &reference.frames, |a| a.velocity)?;
             let dw = max_difference(&gbpm.frames, &reference.frames, |a| a.omega)?;
             // Relative to the radius, the impact speed and impact speed / radius.
-            m.push(Metric {
-                metric: "trajectory position / R".into(),
-                gbpm: dx / r,
-                reference: 0.0,
-                abs_error: dx,
-                rel_error: dx / r,
-                tolerance: bound(1e-6, 1e-9),
-            });
-            m.push(Metric {
-                metric: "trajectory velocity / v0".into(),
-                gbpm: dv / v_scale,
-                reference: 0.0,
-                abs_error: dv,
-                rel_error: dv / v_scale,
-                tolerance: bound(1e-6, 1e-9),
-            });
-            let w_scale = v_scale / r;
-            m.push(Metric {
-                metric: "trajectory omega / (v0/R)".into(),
-                gbpm: dw / w_scale,
-                reference: 0.0,
-                abs_error: dw,
-                rel_error: dw / w_scale,
-                tolerance: bound(1e-6, 1e-9),
-            });
+            let tol = bound(1e-6, 1e-9);
+            m.push(Metric::new(
+                "trajectory position / R",
+                dx / r,
+                0.0,
+                1.0,
+                tol,
+            ));
+            m.push(Metric::new(
+                "trajectory velocity / v0",
+                dv / v_scale,
+                0.0,
+                1.0,
+                tol,
+            ));
+            m.push(Metric::new(
+                "trajectory omega / (v0/R)",
+                dw * r / v_scale,
+                0.0,
+                1.0,
+                tol,
+            ));
             if let (Some(g), Some(x)) = (gbpm.frames.last(), reference.frames.last()) {
                 let e = |f: &Frame| restitution(case, f);
                 if let (Some(eg), Some(ex)) = (e(g), e(x)) {
@@ -398,14 +440,21 @@ pub fn compare(
                     reason: "no common dump step with contact pairs".into(),
                 });
             }
-            m.push(Metric {
-                metric: format!("dumps whose contact sets differ (of {compared})"),
-                gbpm: mismatches as Real,
-                reference: 0.0,
-                abs_error: mismatches as Real,
-                rel_error: mismatches as Real,
-                tolerance: Some(0.0),
-            });
+            // LIGGGHTS has gbpm's law term by term: the contact sets must be equal. YADE's
+            // tangential law differs (wall lever r - delta, shear force rotated with twist), so
+            // its trajectories leave gbpm's with the first sliding wall contact: reported only.
+            let (tolerance, what) = match code {
+                Code::Liggghts => (Some(0.0), ""),
+                Code::Yade => (None, ", report: tangential laws differ"),
+            };
+            let n = mismatches as Real;
+            m.push(Metric::new(
+                format!("dumps whose contact sets differ (of {compared}{what})"),
+                n,
+                0.0,
+                1.0,
+                tolerance,
+            ));
             let horizon = chaos_horizon(&gbpm.frames, &reference.frames, 1e-6 * r);
             let metric = match horizon {
                 Some(_) => "chaos horizon: first step with |dx| > 1e-6 R (report)",

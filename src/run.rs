@@ -37,7 +37,9 @@ pub fn build_simulation(s: &Scenario) -> Result<(Simulation, Real)> {
         gravity: Vec3::new(0.0, 0.0, -s.time.gravity),
     };
     let integrator = integrate::by_name(&s.run.integrator, s.run.corrector)?;
-    let search = neighbour::by_name(&s.run.search, 2.0 * fill.particles.max_radius())?;
+    let eps = 2.0 * fill.particles.max_radius();
+    let grid = neighbour::domain_grid(fill.domain.min, fill.domain.max, eps, fill.particles.len());
+    let search = neighbour::by_name_in(&s.run.search, eps, None, Some(grid))?;
     let sim = Simulation::new(
         fill.particles,
         forces,

@@ -1,25 +1,324 @@
-//! YADE 2023.02a: the script written from a case, and the parser of its state export.
+//! YADE 2023.02a: the script written from a [`Case`], its initial-state file, and the parser of
+//! the state export its PyRunner writes.
+//!
+//! Conventions that differ from gbpm and LIGGGHTS, and how the script handles them:
+//! - **Leapfrog.** NewtonIntegrator stores velocities at half steps: after step n, `pos` is
+//!   x_n and `vel` is v_{n-1/2}. Velocity Verlet in `fix nve/sphere` order evaluates forces
+//!   with the same half-step velocities, so both are one scheme; only start and output differ.
+//!   The script starts from vel = v0 - dt/2 g (no contact at t = 0, so the initial
+//!   acceleration is gravity), and its PyRunner, placed between InteractionLoop and
+//!   NewtonIntegrator, exports x_n with the on-step velocity v_n = v_{n-1/2} + dt/2 a_n.
+//! - **Stiffness.** ViscElMat's kn, ks, cn, cs are per material; a contact gets
+//!   1 / (1/k1 + 1/k2). The script gives spheres and walls twice the contact values.
+//! - **Friction** is an angle: frictionAngle = atan(mu).
+//! - **Normal force** is always clamped at zero (LIGGGHTS `limitForce on`); a pair touches
+//!   while the overlap is >= 0 (LIGGGHTS: > 0).
+//! - **Tangential spring.** YADE keeps the shear *force*, rotates it with the normal and
+//!   also about the normal by the mean spin (twist); LIGGGHTS projects the shear
+//!   displacement and has no twist term. The collision cases keep spins normal to the plane of
+//!   motion, where the twist vanishes.
+//! - **Wall lever arm.** YADE's contact point on a wall is the sphere centre projected on the
+//!   plane, lever r - delta; LIGGGHTS and gbpm use r - delta/2. Normal motion against a flat
+//!   wall does not feel it; the tangential velocity and spin do, by O(delta / r).
+//! - **Hertz** (FrictMat + MindlinPhys): kn and the damping of LIGGGHTS's `model hertz` when
+//!   betan = betas = sqrt(5/6) (-ln e) / sqrt(ln^2 e + pi^2); the tangential force is
+//!   incremental with the current ks (LIGGGHTS: ks times the stored displacement).
+//! - **Damping.** NewtonIntegrator's default damping is 0.2; the script sets 0.
+//! - Body ids: walls come first in YADE; the export gives gbpm's sphere ids.
 
-use crate::cases::Case;
-use crate::compare::Outputs;
-use crate::{Error, Result};
+use crate::cases::{Case, CaseKind};
+use crate::compare::{Outputs, frame_every};
+use crate::io::liggghts::{DumpAtom, Frame, PairFrame, Thermo};
+use crate::scenario::ModelKind;
+use crate::{Error, Real, Result, Vec3};
+use std::fmt::Write as _;
 use std::path::Path;
 
 /// The script's file name.
 pub const SCRIPT: &str = "script.py";
+/// The initial state gbpm writes for the script.
+pub const INITIAL: &str = "initial.txt";
+/// The state export.
+pub const FRAMES: &str = "frames.txt";
+/// Kinetic energies over time.
+pub const THERMO: &str = "thermo.txt";
+/// The stepping loop's wall time.
+pub const TIMING: &str = "timing.txt";
 
-/// Writes the YADE script of `case` into `dir`.
-pub fn write_script(_case: &Case, dir: &Path) -> Result<()> {
-    Err(Error::Format {
-        path: dir.into(),
-        reason: "the YADE script writer is not written yet".into(),
-    })
+/// Writes the script and its initial state into `dir`.
+pub fn write_script(case: &Case, dir: &Path) -> Result<()> {
+    std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
+    let p = &case.particles;
+    let mut init =
+        String::from("# id x y z vx vy vz wx wy wz radius (on-step velocities at t = 0)\n");
+    for i in 0..p.len() {
+        let _ = write!(init, "{i}");
+        for v in [&p.position[i], &p.velocity[i], &p.omega[i]] {
+            for c in v.iter() {
+                let _ = write!(init, " {c:.17e}");
+            }
+        }
+        let _ = writeln!(init, " {:.17e}", p.radius[i]);
+    }
+    let path = dir.join(INITIAL);
+    std::fs::write(&path, init).map_err(|e| Error::io(&path, e))?;
+    let path = dir.join(SCRIPT);
+    std::fs::write(&path, script(case)).map_err(|e| Error::io(&path, e))
 }
 
-/// Parses the outputs of a YADE run in `dir`.
-pub fn read_outputs(_case: &Case, dir: &Path) -> Result<Outputs> {
-    Err(Error::Format {
-        path: dir.into(),
-        reason: "the YADE export parser is not written yet".into(),
-    })
+fn script(case: &Case) -> String {
+    let c = &case.contact;
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "# YADE 2023.02a script written by gbpm for case {}; run: yade -n -j1 -x {SCRIPT}",
+        case.name
+    );
+    s.push_str("import math, time\nfrom yade import *\nfrom yade import utils\n\n");
+    let _ = writeln!(
+        s,
+        "DT = {:.17e}\nSTEPS = {}\nDUMP = {}\nFRAME = {}",
+        case.dt,
+        case.steps,
+        case.dump_every,
+        frame_every(case)
+    );
+    let _ = writeln!(
+        s,
+        "G = Vector3(0.0, 0.0, {:.17e})\nDENSITY = {:.17e}",
+        -case.gravity, case.density
+    );
+    let _ = writeln!(s, "MU = {:.17e}", c.friction);
+    match c.model {
+        ModelKind::Hooke => {
+            let _ = writeln!(
+                s,
+                "# Per-material values are twice the contact values: contacts combine them in series.\n\
+                 mat = O.materials.append(ViscElMat(kn=2*{:.17e}, ks=2*{:.17e}, cn=2*{:.17e}, cs=2*{:.17e}, frictionAngle=math.atan(MU), density=DENSITY))",
+                c.kn,
+                c.kt,
+                c.gamma_n,
+                if c.tangential_damping { c.gamma_t } else { 0.0 }
+            );
+            s.push_str("IP2 = Ip2_ViscElMat_ViscElMat_ViscElPhys()\nLAW2 = Law2_ScGeom_ViscElPhys_Basic()\n");
+        }
+        ModelKind::Hertz => {
+            let _ = writeln!(
+                s,
+                "mat = O.materials.append(FrictMat(young={:.17e}, poisson={:.17e}, frictionAngle=math.atan(MU), density=DENSITY))\n\
+                 LN_E = math.log({:.17e})\n\
+                 # LIGGGHTS's damping: 2 sqrt(5/6) |beta| sqrt(S m*), beta = ln e / sqrt(ln^2 e + pi^2).\n\
+                 BETA = math.sqrt(5.0/6.0) * (-LN_E) / math.sqrt(LN_E**2 + math.pi**2)",
+                c.youngs_modulus, c.poisson_ratio, c.restitution
+            );
+            let betas = if c.tangential_damping { "BETA" } else { "0.0" };
+            let _ = writeln!(
+                s,
+                "IP2 = Ip2_FrictMat_FrictMat_MindlinPhys(betan=BETA, betas={betas})\nLAW2 = Law2_ScGeom_MindlinPhys_Mindlin()"
+            );
+        }
+    }
+    for w in &case.walls {
+        let _ = writeln!(
+            s,
+            "O.bodies.append(utils.wall({:.17e}, axis={}, sense=0, material=mat))",
+            w.position, w.axis
+        );
+    }
+    let _ = writeln!(s, "NW = {}", case.walls.len());
+    s.push_str(
+        r#"ids = []
+for line in open('initial.txt'):
+    if line.startswith('#'): continue
+    f = [float(v) for v in line.split()]
+    b = O.bodies.append(utils.sphere(Vector3(f[1], f[2], f[3]), f[10], material=mat))
+    # Leapfrog start: v_{-1/2} = v0 - dt/2 a0, with a0 = g (no contact at t = 0).
+    O.bodies[b].state.vel = Vector3(f[4], f[5], f[6]) - 0.5 * DT * G
+    O.bodies[b].state.angVel = Vector3(f[7], f[8], f[9])
+    ids.append(b)
+
+frames = open('frames.txt', 'w')
+thermo = open('thermo.txt', 'w')
+def export():
+    # Between InteractionLoop and NewtonIntegrator of step n: pos = x_n, vel = v_{n-1/2},
+    # forces and contacts at x_n. On-step velocities: v_n = v_{n-1/2} + dt/2 a_n.
+    n = O.iter
+    ke = rke = 0.0
+    rows = []
+    for k, b in enumerate(ids):
+        s = O.bodies[b].state
+        v = s.vel + 0.5 * DT * (O.forces.f(b) / s.mass + G)
+        w = s.angVel + 0.5 * DT * O.forces.t(b) / s.inertia[0]
+        ke += 0.5 * s.mass * v.dot(v)
+        rke += 0.5 * s.inertia[0] * w.dot(w)
+        rows.append('%d %r %r %r %r %r %r %r %r %r %r' % (k, s.pos[0], s.pos[1], s.pos[2], v[0], v[1], v[2], w[0], w[1], w[2], O.bodies[b].shape.radius))
+    thermo.write('%d %r %r\n' % (n, ke, rke))
+    if n % FRAME == 0:
+        frames.write('frame %d %d\n' % (n, len(rows)))
+        frames.write('\n'.join(rows) + '\n')
+        pairs = sorted((min(i.id1, i.id2) - NW, max(i.id1, i.id2) - NW) for i in O.interactions
+                       if i.isReal and i.id1 >= NW and i.id2 >= NW and i.geom.penetrationDepth > 0)
+        frames.write('pairs %d %d\n' % (n, len(pairs)))
+        for a, b in pairs:
+            frames.write('%d %d\n' % (a, b))
+
+O.engines = [
+    ForceResetter(),
+    InsertionSortCollider([Bo1_Sphere_Aabb(), Bo1_Wall_Aabb()]),
+    InteractionLoop([Ig2_Sphere_Sphere_ScGeom(), Ig2_Wall_Sphere_ScGeom()], [IP2], [LAW2]),
+    PyRunner(command='export()', iterPeriod=DUMP, initRun=True),
+    NewtonIntegrator(damping=0.0, gravity=G),
+]
+O.dt = DT
+start = time.time()
+# One step more, so that the export of step STEPS (before its integration) happens.
+O.run(STEPS + 1, True)
+elapsed = time.time() - start
+frames.close()
+thermo.close()
+open('timing.txt', 'w').write('%r\n' % elapsed)
+"#,
+    );
+    s
+}
+
+/// Parses the export of a YADE run in `dir`.
+pub fn read_outputs(case: &Case, dir: &Path) -> Result<Outputs> {
+    let read = |name: &str| -> Result<(std::path::PathBuf, String)> {
+        let path = dir.join(name);
+        let text = std::fs::read_to_string(&path).map_err(|e| Error::io(&path, e))?;
+        Ok((path, text))
+    };
+    let (path, text) = read(FRAMES)?;
+    let bad = |line: usize, reason: String| Error::Format {
+        path: path.clone(),
+        reason: format!("line {line}: {reason}"),
+    };
+    let lines: Vec<&str> = text.lines().collect();
+    let mut out = Outputs::default();
+    let mut k = 0;
+    let header = |k: usize, word: &str| -> Result<(u64, usize)> {
+        let f: Vec<&str> = lines
+            .get(k)
+            .map(|l| l.split_whitespace().collect())
+            .unwrap_or_default();
+        match f[..] {
+            [w, step, count] if w == word => Ok((
+                step.parse()
+                    .map_err(|_| bad(k + 1, format!("bad step `{step}`")))?,
+                count
+                    .parse()
+                    .map_err(|_| bad(k + 1, format!("bad count `{count}`")))?,
+            )),
+            _ => Err(bad(
+                k + 1,
+                format!(
+                    "expected `{word} STEP COUNT`, found `{}` (truncated?)",
+                    lines.get(k).unwrap_or(&"end of file")
+                ),
+            )),
+        }
+    };
+    while k < lines.len() {
+        let (step, count) = header(k, "frame")?;
+        if count != case.particles.len() {
+            return Err(bad(
+                k + 1,
+                format!(
+                    "step {step}: {count} spheres, expected {}",
+                    case.particles.len()
+                ),
+            ));
+        }
+        let mut atoms = Vec::with_capacity(count);
+        for j in 0..count {
+            let line = k + 1 + j;
+            let f: Vec<Real> = lines
+                .get(line)
+                .ok_or_else(|| {
+                    bad(
+                        line + 1,
+                        format!("step {step}: file ends after {j} of {count} spheres"),
+                    )
+                })?
+                .split_whitespace()
+                .map(|v| {
+                    v.parse()
+                        .map_err(|_| bad(line + 1, format!("`{v}` is not a number")))
+                })
+                .collect::<Result<_>>()?;
+            if f.len() != 11 {
+                return Err(bad(
+                    line + 1,
+                    format!(
+                        "expected 11 columns (id x y z vx vy vz wx wy wz radius), found {}",
+                        f.len()
+                    ),
+                ));
+            }
+            let v = |a: usize| Vec3::new(f[a], f[a + 1], f[a + 2]);
+            atoms.push(DumpAtom {
+                id: f[0] as usize,
+                radius: f[10],
+                position: v(1),
+                velocity: v(4),
+                omega: v(7),
+            });
+        }
+        k += 1 + count;
+        let (pstep, pcount) = header(k, "pairs")?;
+        let mut pairs = Vec::with_capacity(pcount);
+        for j in 0..pcount {
+            let line = k + 1 + j;
+            let ids: Vec<usize> = lines
+                .get(line)
+                .ok_or_else(|| {
+                    bad(
+                        line + 1,
+                        format!("step {pstep}: file ends after {j} of {pcount} pairs"),
+                    )
+                })?
+                .split_whitespace()
+                .filter_map(|v| v.parse().ok())
+                .collect();
+            let [a, b] = ids[..] else {
+                return Err(bad(line + 1, "expected two sphere ids".into()));
+            };
+            pairs.push((a, b));
+        }
+        k += 1 + pcount;
+        out.frames.push(Frame { step, atoms });
+        out.pairs.push(PairFrame { step: pstep, pairs });
+    }
+    let (path, text) = read(THERMO)?;
+    for (n, line) in text.lines().enumerate() {
+        let f: Vec<&str> = line.split_whitespace().collect();
+        let parsed = match f[..] {
+            [s, ke, rke] => s.parse().ok().zip(ke.parse().ok()).zip(rke.parse().ok()),
+            _ => None,
+        };
+        let Some(((step, kinetic_energy), rotational_energy)) = parsed else {
+            return Err(Error::Format {
+                path,
+                reason: format!("line {}: expected `step ke rke`", n + 1),
+            });
+        };
+        out.thermo.push(Thermo {
+            step,
+            kinetic_energy,
+            rotational_energy,
+        });
+    }
+    let (path, text) = read(TIMING)?;
+    out.wall_time_s = text.trim().parse().map_err(|_| Error::Format {
+        path,
+        reason: "no wall time: the run did not finish".into(),
+    })?;
+    if !matches!(case.kind, CaseKind::SandFill { .. }) && out.frames.is_empty() {
+        return Err(Error::Format {
+            path: dir.join(FRAMES),
+            reason: "no frame".into(),
+        });
+    }
+    Ok(out)
 }

@@ -81,13 +81,44 @@ pub fn by_name_with_skin(
     radius: Real,
     skin: Option<Real>,
 ) -> Result<Box<dyn NeighbourSearch>> {
+    by_name_in(name, radius, skin, None)
+}
+
+/// The grid over a known domain [lo, hi] for `particles` particles: one cell of padding, cell
+/// side at least `radius`, within the same cell budget as a fitted grid. Giving it to the grid
+/// structures avoids clamping the particles that later leave the first update's extent (the
+/// sand fill falls out of its initial column).
+pub fn domain_grid(lo: Vec3, hi: Vec3, radius: Real, particles: usize) -> Grid {
+    Grid::fit(
+        &[lo, hi],
+        radius,
+        0.0,
+        1,
+        linked_cells::MAX_CELLS_PER_PARTICLE * particles + 4096,
+    )
+}
+
+/// As [`by_name_with_skin`]; `grid`, when given, is the fixed grid of `linked-cells` and
+/// `neighbourhood-grid` (see [`domain_grid`]) instead of one fitted at the first update.
+pub fn by_name_in(
+    name: &str,
+    radius: Real,
+    skin: Option<Real>,
+    grid: Option<Grid>,
+) -> Result<Box<dyn NeighbourSearch>> {
     let skin = skin.unwrap_or(DEFAULT_SKIN_FRACTION * radius);
     match name {
         "brute-force" => Ok(Box::new(BruteForce::new(radius))),
         "verlet-list" => Ok(Box::new(VerletList::new(radius, skin))),
         "verlet-list-cells" => Ok(Box::new(VerletList::with_cells(radius, skin))),
-        "linked-cells" => Ok(Box::new(LinkedCells::new(radius))),
-        "neighbourhood-grid" => Ok(Box::new(NeighbourhoodGrid::new(radius))),
+        "linked-cells" => Ok(Box::new(match grid {
+            Some(g) => LinkedCells::with_grid(radius, g),
+            None => LinkedCells::new(radius),
+        })),
+        "neighbourhood-grid" => Ok(Box::new(match grid {
+            Some(g) => NeighbourhoodGrid::with_grid(radius, g),
+            None => NeighbourhoodGrid::new(radius),
+        })),
         _ => Err(Error::UnknownName {
             kind: "neighbour search",
             name: name.into(),
