@@ -174,7 +174,9 @@ pub fn sand_fill(n: usize, seed: u64) -> Case {
         gravity: s.time.gravity,
         dt: s.time.dt,
         steps: s.steps(),
-        dump_every: 1000,
+        // Kinetic energy every 100 steps resolves its decay time to 1e-3 s; states are
+        // compared at the end only (see `compare::frame_every`).
+        dump_every: 100,
         domain: fill.domain,
         scenario: Some(s),
     }

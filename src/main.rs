@@ -51,9 +51,12 @@ enum Command {
         /// gbpm's integrator (velocity Verlet is LIGGGHTS's scheme).
         #[arg(long, default_value = "verlet")]
         integrator: String,
-        /// gbpm's neighbour search.
-        #[arg(long, default_value = "brute-force")]
+        /// gbpm's neighbour search (any structure gives the same bits).
+        #[arg(long, default_value = "neighbourhood-grid")]
         search: String,
+        /// Jitter seed of a sand-fill case.
+        #[arg(long)]
+        seed: Option<u64>,
     },
     /// Scenario files.
     Scenario {
@@ -166,9 +169,19 @@ fn compare(
     out: Option<PathBuf>,
     integrator: &str,
     search: &str,
+    seed: Option<u64>,
 ) -> gbpm::Result<bool> {
     let code = compare::Code::by_name(code)?;
-    let case = gbpm::cases::by_name(case)?;
+    let mut case = gbpm::cases::by_name(case)?;
+    if let Some(seed) = seed {
+        let Some(n) = case.scenario.as_ref().map(|s| s.particles.count) else {
+            return Err(Error::field(
+                "--seed",
+                "only sand-fill cases have a jitter seed",
+            ));
+        };
+        case = gbpm::cases::sand_fill(n, seed);
+    }
     let out = out.unwrap_or_else(|| {
         PathBuf::from("out").join(format!("compare-{}-{}", code.name(), case.name))
     });
@@ -208,7 +221,8 @@ fn main() -> ExitCode {
             out,
             integrator,
             search,
-        } => match compare(&code, &case, out, &integrator, &search) {
+            seed,
+        } => match compare(&code, &case, out, &integrator, &search, seed) {
             Ok(true) => Ok(()),
             Ok(false) => return ExitCode::from(1),
             Err(e) => Err(e),

@@ -397,7 +397,8 @@ pub struct Thermo {
     pub rotational_energy: Real,
 }
 
-/// The thermo table (`step atoms c_ket c_rke`) and the loop time (s) from a LIGGGHTS log.
+/// The thermo table (`step atoms c_ket c_rke`, headed `Step Atoms ket rke`) and the loop time
+/// (s) from a LIGGGHTS log.
 pub fn read_log(path: &Path) -> Result<(Vec<Thermo>, Real)> {
     let text = read_text(path)?;
     let bad = |reason: String| Error::Format {
@@ -409,7 +410,8 @@ pub fn read_log(path: &Path) -> Result<(Vec<Thermo>, Real)> {
     let mut loop_time = None;
     for line in text.lines() {
         let fields: Vec<&str> = line.split_whitespace().collect();
-        if fields.first() == Some(&"Step") && fields.contains(&"c_ket") {
+        if fields.first() == Some(&"Step") && (fields.contains(&"c_ket") || fields.contains(&"ket"))
+        {
             in_table = true;
         } else if let Some(rest) = line.strip_prefix("Loop time of ") {
             in_table = false;

@@ -143,6 +143,7 @@ def export():
     # Between InteractionLoop and NewtonIntegrator of step n: pos = x_n, vel = v_{n-1/2},
     # forces and contacts at x_n. On-step velocities: v_n = v_{n-1/2} + dt/2 a_n.
     n = O.iter
+    frame = n % FRAME == 0
     ke = rke = 0.0
     rows = []
     for k, b in enumerate(ids):
@@ -151,9 +152,10 @@ def export():
         w = s.angVel + 0.5 * DT * O.forces.t(b) / s.inertia[0]
         ke += 0.5 * s.mass * v.dot(v)
         rke += 0.5 * s.inertia[0] * w.dot(w)
-        rows.append('%d %r %r %r %r %r %r %r %r %r %r' % (k, s.pos[0], s.pos[1], s.pos[2], v[0], v[1], v[2], w[0], w[1], w[2], O.bodies[b].shape.radius))
+        if frame:
+            rows.append('%d %r %r %r %r %r %r %r %r %r %r' % (k, s.pos[0], s.pos[1], s.pos[2], v[0], v[1], v[2], w[0], w[1], w[2], O.bodies[b].shape.radius))
     thermo.write('%d %r %r\n' % (n, ke, rke))
-    if n % FRAME == 0:
+    if frame:
         frames.write('frame %d %d\n' % (n, len(rows)))
         frames.write('\n'.join(rows) + '\n')
         pairs = sorted((min(i.id1, i.id2) - NW, max(i.id1, i.id2) - NW) for i in O.interactions

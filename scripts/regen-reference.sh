@@ -1,0 +1,37 @@
+#!/usr/bin/env bash
+# Re-records every cross-code reference under reference/<code>/<case>/: the deck gbpm writes,
+# the real program's outputs and a PROVENANCE file (program and version, exact command, date,
+# gbpm commit). Needs liggghts and yade on PATH (apt-get install -y liggghts yade).
+# Usage: scripts/regen-reference.sh [CODE...]   (default: liggghts yade)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+codes=${*:-liggghts yade}
+cases="two-sphere two-sphere-oblique sphere-wall sphere-wall-oblique cluster two-sphere-hertz sandfill-706 sandfill-4060"
+cargo build --release --quiet
+commit=$(git rev-parse HEAD)
+dirty=$(git status --porcelain --untracked-files=no | grep -q . && echo " (with uncommitted changes)" || true)
+for code in $codes; do
+  version=$(dpkg-query -W -f '${Package} ${Version}' "$code" 2>/dev/null || echo "$code (version unknown)")
+  for case in $cases; do
+    work=$(mktemp -d)
+    ./target/release/gbpm compare --code "$code" --case "$case" --out "$work" > "$work/compare.txt" || true
+    dest="reference/$code/$case"
+    rm -rf "$dest"
+    mkdir -p "$dest"
+    cp "$work/$code"/* "$dest/"
+    cp "$work/compare.txt" "$dest/compare-at-recording.txt"
+    case $code in
+      liggghts) cmd="liggghts -in deck.in -log log.liggghts" ;;
+      yade) cmd="yade -n -j1 -x script.py" ;;
+    esac
+    cat > "$dest/PROVENANCE" <<TXT
+program: $version
+command: $cmd   (run in this directory, after \`gbpm deck --code $code --case $case --out .\`)
+date: $(date -u +%Y-%m-%dT%H:%M:%SZ)
+gbpm commit: $commit$dirty
+machine: $(nproc) cores, $(uname -m), $(. /etc/os-release && echo "$PRETTY_NAME")
+TXT
+    rm -rf "$work"
+    echo "recorded $dest"
+  done
+done

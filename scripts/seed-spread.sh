@@ -1,0 +1,52 @@
+#!/usr/bin/env bash
+# Measures the seed-to-seed spread of the sand-fill statistics at N particles (default 706) in
+# gbpm, LIGGGHTS and YADE: every code re-runs the fill with jitter seeds 1..S (default 5).
+# Writes OUT/values.csv (code,seed,metric,value) and OUT/spread.md (mean, relative standard
+# deviation over all runs, and the tolerance 3 sqrt(2) sigma used by `gbpm compare`).
+# Usage: scripts/seed-spread.sh [OUT] [N] [S]   (default reference/seed-spread-706 706 5)
+set -euo pipefail
+out=${1:-reference/seed-spread-706}
+n=${2:-706}
+seeds=${3:-5}
+mkdir -p "$out"
+cargo build --release --quiet
+work=$(mktemp -d)
+echo "code,seed,metric,value" > "$out/values.csv"
+for seed in $(seq 1 "$seeds"); do
+  for code in liggghts yade; do
+    ./target/release/gbpm compare --code "$code" --case "sandfill-$n" --seed "$seed" --out "$work/$code-$seed" >/dev/null || true
+    python3 - "$work/$code-$seed/compare.csv" "$code" "$seed" >> "$out/values.csv" <<'PY'
+import csv, sys
+path, code, seed = sys.argv[1:]
+for row in csv.DictReader(open(path)):
+    if "report" in row["tolerance"]:
+        continue
+    if code == "liggghts":
+        print(f"gbpm,{seed},\"{row['metric']}\",{row['gbpm']}")
+    print(f"{code},{seed},\"{row['metric']}\",{row['reference']}")
+PY
+  done
+done
+python3 - "$out/values.csv" "$n" "$seeds" > "$out/spread.md" <<'PY'
+import csv, math, statistics, sys
+from collections import defaultdict
+path, n, seeds = sys.argv[1:]
+values = defaultdict(list)
+for row in csv.DictReader(open(path)):
+    values[row["metric"]].append((row["code"], float(row["value"])))
+print(f"# Seed spread of the sand fill at {n} particles ({seeds} jitter seeds per code)\n")
+print("Made by `scripts/seed-spread.sh`. sigma: relative standard deviation over all runs of all")
+print("codes; tolerance: 3 sqrt(2) sigma (the difference of two independent runs has standard")
+print("deviation sqrt(2) sigma).\n")
+print("| metric | mean | gbpm sigma | LIGGGHTS sigma | YADE sigma | all sigma | tolerance |")
+print("|---|---|---|---|---|---|---|")
+for metric, rows in values.items():
+    allv = [v for _, v in rows]
+    mean = statistics.mean(allv)
+    rel = lambda vs: statistics.stdev(vs) / abs(mean) if len(vs) > 1 else float("nan")
+    per = {c: rel([v for cc, v in rows if cc == c]) for c in ("gbpm", "liggghts", "yade")}
+    s = rel(allv)
+    print(f"| {metric} | {mean:.6g} | {per['gbpm']:.3g} | {per['liggghts']:.3g} | {per['yade']:.3g} | {s:.3g} | {3*math.sqrt(2)*s:.3g} |")
+PY
+cat "$out/spread.md"
+rm -rf "$work"

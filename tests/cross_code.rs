@@ -1,0 +1,115 @@
+//! gbpm against the real LIGGGHTS and YADE on every validation case (SPEC section 5), each
+//! compared on what is physically meaningful for it (see `gbpm::compare`):
+//! - collisions of one or two bodies: exact trajectories. gbpm-verlet is LIGGGHTS's scheme and
+//!   law, so they must agree to 1e-9 (measured: 0 to 3e-16); YADE is leapfrog with its own
+//!   tangential conventions, bound 1e-6 (measured 1e-14 head-on, 3e-7 oblique), and against a
+//!   wall its lever arm r - delta bounds the tangential difference by delta_max / 2R;
+//! - the cluster: identical contact sets at every dump against LIGGGHTS; the chaos horizon is
+//!   reported;
+//! - sand fills: statistics (bed height, packing, coordination, kinetic-energy decay), because
+//!   granular flow is chaotic; tolerances from the seed spread at 706 (reference/seed-spread-706)
+//!   and the 1 % / 3 % at 4060.
+//! When a program is on PATH the test runs it live; otherwise it compares with the recorded
+//! outputs under reference/<code>/<case>/ and prints a loud SKIP-LIVE line.
+//! GBPM_REQUIRE_REFERENCE_CODES=1 (as in CI) turns a missing program into a failure.
+
+use gbpm::cases::{self, Case};
+use gbpm::compare::{self, Code, Outputs};
+use std::path::PathBuf;
+
+fn recorded(code: Code, case: &Case) -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("reference")
+        .join(code.name())
+        .join(&case.name)
+}
+
+/// The reference code's outputs: live when installed, recorded otherwise.
+fn reference(code: Code, case: &Case, live_allowed: bool) -> Outputs {
+    let required = std::env::var("GBPM_REQUIRE_REFERENCE_CODES").is_ok_and(|v| v == "1");
+    if code.installed() && live_allowed {
+        let dir = tempfile::tempdir().unwrap();
+        return compare::run_reference(code, case, dir.path()).unwrap();
+    }
+    if !code.installed() {
+        assert!(
+            !required,
+            "{} is not installed and GBPM_REQUIRE_REFERENCE_CODES=1",
+            code.name()
+        );
+        eprintln!(
+            "SKIP-LIVE: {} not installed; {} compared with the recorded {}",
+            code.name(),
+            case.name,
+            recorded(code, case).display()
+        );
+    }
+    compare::load_reference(code, case, &recorded(code, case)).unwrap()
+}
+
+fn check(code: Code, name: &str, live_allowed: bool) {
+    let case = cases::by_name(name).unwrap();
+    let ours = compare::run_gbpm(&case, "verlet", "neighbourhood-grid").unwrap();
+    let theirs = reference(code, &case, live_allowed);
+    let metrics = compare::compare(&case, code, &ours, &theirs).unwrap();
+    println!(
+        "{name} against {}:\n{}",
+        code.name(),
+        compare::table(&metrics)
+    );
+    assert!(!metrics.is_empty());
+    for m in &metrics {
+        assert!(
+            m.pass(),
+            "{name} against {}: {} = {:e}, tolerance {:?}",
+            code.name(),
+            m.metric,
+            m.rel_error,
+            m.tolerance
+        );
+    }
+}
+
+macro_rules! cross_code {
+    ($($test:ident: $code:expr, $case:literal, $live:expr;)*) => {
+        $(#[test] fn $test() { check($code, $case, $live) })*
+    };
+}
+
+cross_code! {
+    two_sphere_liggghts: Code::Liggghts, "two-sphere", true;
+    two_sphere_yade: Code::Yade, "two-sphere", true;
+    two_sphere_oblique_liggghts: Code::Liggghts, "two-sphere-oblique", true;
+    two_sphere_oblique_yade: Code::Yade, "two-sphere-oblique", true;
+    sphere_wall_liggghts: Code::Liggghts, "sphere-wall", true;
+    sphere_wall_yade: Code::Yade, "sphere-wall", true;
+    sphere_wall_oblique_liggghts: Code::Liggghts, "sphere-wall-oblique", true;
+    sphere_wall_oblique_yade: Code::Yade, "sphere-wall-oblique", true;
+    two_sphere_hertz_liggghts: Code::Liggghts, "two-sphere-hertz", true;
+    two_sphere_hertz_yade: Code::Yade, "two-sphere-hertz", true;
+    cluster_liggghts: Code::Liggghts, "cluster", true;
+    cluster_yade: Code::Yade, "cluster", true;
+    sandfill_706_liggghts: Code::Liggghts, "sandfill-706", true;
+    sandfill_706_yade: Code::Yade, "sandfill-706", true;
+    // The 4060 fill takes minutes in YADE: recorded only here, live through `gbpm compare`.
+    sandfill_4060_liggghts_recorded: Code::Liggghts, "sandfill-4060", false;
+    sandfill_4060_yade_recorded: Code::Yade, "sandfill-4060", false;
+}
+
+#[test]
+fn recorded_references_carry_their_provenance() {
+    for code in [Code::Liggghts, Code::Yade] {
+        for name in cases::NAMES {
+            let dir = recorded(code, &cases::by_name(name).unwrap());
+            let provenance = std::fs::read_to_string(dir.join("PROVENANCE"))
+                .unwrap_or_else(|e| panic!("{}: {e}", dir.display()));
+            for field in ["program:", "command:", "date:", "gbpm commit:"] {
+                assert!(
+                    provenance.contains(field),
+                    "{}: PROVENANCE lacks {field}",
+                    dir.display()
+                );
+            }
+        }
+    }
+}

@@ -1,0 +1,138 @@
+//! The parsers of LIGGGHTS and YADE output read well-formed files exactly and reject malformed
+//! ones (truncated file, missing column, wrong atom count, unfinished run) with an error that
+//! names the file and says what is wrong, never a panic.
+
+use gbpm::cases;
+use gbpm::io::{liggghts, yade};
+use std::path::Path;
+
+const DUMP: &str = "ITEM: TIMESTEP
+100
+ITEM: NUMBER OF ATOMS
+2
+ITEM: BOX BOUNDS ff ff ff
+-0.01 0.01
+-0.01 0.01
+-0.01 0.01
+ITEM: ATOMS id radius x y z vx vy vz omegax omegay omegaz
+2 1.0e-03 1.5e-03 0 0 -2.5e-01 0 0 0 0 3.0e+00
+1 1.0e-03 -1.5e-03 0 0 2.5e-01 0 0 0 0 0
+";
+
+fn write(dir: &Path, name: &str, text: &str) -> std::path::PathBuf {
+    let path = dir.join(name);
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+fn error_of<T: std::fmt::Debug>(r: gbpm::Result<T>) -> String {
+    r.expect_err("a malformed file must be rejected")
+        .to_string()
+}
+
+#[test]
+fn liggghts_dump_reads_back_sorted_with_zero_based_ids() {
+    let dir = tempfile::tempdir().unwrap();
+    let frames = liggghts::read_dump(&write(dir.path(), "d", DUMP), 2).unwrap();
+    assert_eq!(frames.len(), 1);
+    assert_eq!(frames[0].step, 100);
+    assert_eq!(frames[0].atoms[0].id, 0);
+    assert_eq!(frames[0].atoms[0].position.x, -1.5e-3);
+    assert_eq!(frames[0].atoms[1].omega.z, 3.0);
+}
+
+#[test]
+fn liggghts_dump_errors_name_the_problem() {
+    let dir = tempfile::tempdir().unwrap();
+    let truncated = &DUMP[..DUMP.len() - 40];
+    let e = error_of(liggghts::read_dump(&write(dir.path(), "t", truncated), 2));
+    assert!(
+        e.contains("t:") && (e.contains("truncated") || e.contains("not a number")),
+        "{e}"
+    );
+    let cut = DUMP.lines().take(10).collect::<Vec<_>>().join("\n");
+    let e = error_of(liggghts::read_dump(&write(dir.path(), "c", &cut), 2));
+    assert!(e.contains("truncated or wrong count"), "{e}");
+    let no_omega = DUMP.replace(" omegaz", "");
+    let e = error_of(liggghts::read_dump(&write(dir.path(), "m", &no_omega), 2));
+    assert!(e.contains("missing column `omegaz`"), "{e}");
+    let e = error_of(liggghts::read_dump(&write(dir.path(), "n", DUMP), 3));
+    assert!(e.contains("2 atoms, expected 3"), "{e}");
+}
+
+#[test]
+fn liggghts_pairs_and_log() {
+    let dir = tempfile::tempdir().unwrap();
+    let local = "ITEM: TIMESTEP\n5\nITEM: NUMBER OF ENTRIES\n2\nITEM: BOX BOUNDS ff ff ff\n0 1\n0 1\n0 1\nITEM: ENTRIES c_pgl[1] c_pgl[2] \n3 1 \n1 2 \n";
+    let frames = liggghts::read_pairs(&write(dir.path(), "p", local)).unwrap();
+    assert_eq!(frames[0].pairs, vec![(0, 1), (0, 2)]);
+    let e = error_of(liggghts::read_pairs(&write(
+        dir.path(),
+        "q",
+        &local.replace("\n2\nITEM: BOX", "\n3\nITEM: BOX"),
+    )));
+    assert!(e.contains("3 rows announced"), "{e}");
+    let log = "    Step    Atoms            ket            rke \n       0      2 1.0e-05 0.0e+00 \n     100      2 5.0e-06 1.0e-07 \nLoop time of 0.25 on 1 procs for 100 steps with 2 atoms\n";
+    let (thermo, t) = liggghts::read_log(&write(dir.path(), "l", log)).unwrap();
+    assert_eq!(
+        (thermo.len(), thermo[1].step, thermo[1].rotational_energy, t),
+        (2, 100, 1.0e-7, 0.25)
+    );
+    let e = error_of(liggghts::read_log(&write(
+        dir.path(),
+        "u",
+        &log[..log.find("Loop").unwrap()],
+    )));
+    assert!(e.contains("did not finish"), "{e}");
+    let e = error_of(liggghts::read_log(&write(
+        dir.path(),
+        "x",
+        &format!("{log}ERROR: Lost atoms\n"),
+    )));
+    assert!(e.contains("Lost atoms"), "{e}");
+}
+
+#[test]
+fn yade_export_errors_name_the_problem() {
+    let case = cases::by_name("two-sphere").unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let frame =
+        "frame 0 2\n0 -1e-3 0 0 0.5 0 0 0 0 0 1e-3\n1 1e-3 0 0 -0.5 0 0 0 0 0 1e-3\npairs 0 0\n";
+    write(dir.path(), yade::THERMO, "0 1e-6 0.0\n");
+    write(dir.path(), yade::TIMING, "0.5\n");
+    write(dir.path(), yade::FRAMES, frame);
+    let out = yade::read_outputs(&case, dir.path()).unwrap();
+    assert_eq!(
+        (
+            out.frames.len(),
+            out.frames[0].atoms[1].velocity.x,
+            out.wall_time_s
+        ),
+        (1, -0.5, 0.5)
+    );
+    write(
+        dir.path(),
+        yade::FRAMES,
+        &frame[..frame.find("pairs").unwrap()],
+    );
+    let e = error_of(yade::read_outputs(&case, dir.path()));
+    assert!(e.contains("expected `pairs STEP COUNT`"), "{e}");
+    write(
+        dir.path(),
+        yade::FRAMES,
+        &frame.replace("frame 0 2", "frame 0 3"),
+    );
+    let e = error_of(yade::read_outputs(&case, dir.path()));
+    assert!(e.contains("3 spheres, expected 2"), "{e}");
+    write(
+        dir.path(),
+        yade::FRAMES,
+        &frame.replace(" 1e-3\n1 ", "\n1 "),
+    );
+    let e = error_of(yade::read_outputs(&case, dir.path()));
+    assert!(e.contains("expected 11 columns"), "{e}");
+    write(dir.path(), yade::FRAMES, frame);
+    write(dir.path(), yade::TIMING, "");
+    let e = error_of(yade::read_outputs(&case, dir.path()));
+    assert!(e.contains("did not finish"), "{e}");
+}
