@@ -10,12 +10,21 @@ cases="two-sphere two-sphere-oblique sphere-wall sphere-wall-oblique cluster two
 cargo build --release --quiet
 commit=$(git rev-parse HEAD)
 dirty=$(git status --porcelain --untracked-files=no | grep -q . && echo " (with uncommitted changes)" || true)
+# The Gear-versus-Verlet convergence test also needs LIGGGHTS at 2x and 4x the time step.
+runs() {
+  for case in $cases; do echo "$case 1 $case"; done
+  if [ "$1" = liggghts ]; then
+    for case in two-sphere sphere-wall; do
+      for k in 2 4; do echo "$case $k $case-dt${k}x"; done
+    done
+  fi
+}
 for code in $codes; do
   version=$(dpkg-query -W -f '${Package} ${Version}' "$code" 2>/dev/null || echo "$code (version unknown)")
-  for case in $cases; do
+  runs "$code" | while read -r case k name; do
     work=$(mktemp -d)
-    ./target/release/gbpm compare --code "$code" --case "$case" --out "$work" > "$work/compare.txt" || true
-    dest="reference/$code/$case"
+    ./target/release/gbpm compare --code "$code" --case "$case" --dt-scale "$k" --out "$work" > "$work/compare.txt" || true
+    dest="reference/$code/$name"
     rm -rf "$dest"
     mkdir -p "$dest"
     cp "$work/$code"/* "$dest/"
@@ -26,7 +35,7 @@ for code in $codes; do
     esac
     cat > "$dest/PROVENANCE" <<TXT
 program: $version
-command: $cmd   (run in this directory, after \`gbpm deck --code $code --case $case --out .\`)
+command: $cmd   (run in this directory; the deck is \`gbpm compare --code $code --case $case --dt-scale $k\`'s)
 date: $(date -u +%Y-%m-%dT%H:%M:%SZ)
 gbpm commit: $commit$dirty
 machine: $(nproc) cores, $(uname -m), $(. /etc/os-release && echo "$PRETTY_NAME")

@@ -296,6 +296,18 @@ pub fn skin(case: &Case) -> Real {
 }
 
 impl Case {
+    /// The same case with a time step `k` times larger (and `k` times fewer steps and dumps):
+    /// named `NAME-dtKx`, for convergence studies against the reference codes.
+    pub fn with_dt_scale(mut self, k: u64) -> Case {
+        if k > 1 {
+            self.name = format!("{}-dt{k}x", self.name);
+            self.dt *= k as Real;
+            self.steps /= k;
+            self.dump_every = (self.dump_every / k).max(1);
+        }
+        self
+    }
+
     /// The contact law of this case.
     pub fn law(&self) -> crate::contact::ContactLaw {
         Scenario {

@@ -57,6 +57,9 @@ enum Command {
         /// Jitter seed of a sand-fill case.
         #[arg(long)]
         seed: Option<u64>,
+        /// Run the case with a K times larger time step (K times fewer steps).
+        #[arg(long, default_value_t = 1)]
+        dt_scale: u64,
     },
     /// Scenario files.
     Scenario {
@@ -170,6 +173,7 @@ fn compare(
     integrator: &str,
     search: &str,
     seed: Option<u64>,
+    dt_scale: u64,
 ) -> gbpm::Result<bool> {
     let code = compare::Code::by_name(code)?;
     let mut case = gbpm::cases::by_name(case)?;
@@ -182,6 +186,7 @@ fn compare(
         };
         case = gbpm::cases::sand_fill(n, seed);
     }
+    let case = case.with_dt_scale(dt_scale);
     let out = out.unwrap_or_else(|| {
         PathBuf::from("out").join(format!("compare-{}-{}", code.name(), case.name))
     });
@@ -222,7 +227,8 @@ fn main() -> ExitCode {
             integrator,
             search,
             seed,
-        } => match compare(&code, &case, out, &integrator, &search, seed) {
+            dt_scale,
+        } => match compare(&code, &case, out, &integrator, &search, seed, dt_scale) {
             Ok(true) => Ok(()),
             Ok(false) => return ExitCode::from(1),
             Err(e) => Err(e),

@@ -9,6 +9,7 @@
 //! - sand fills: statistics (bed height, packing, coordination, kinetic-energy decay), because
 //!   granular flow is chaotic; tolerances from the seed spread at 706 (reference/seed-spread-706)
 //!   and the 1 % / 3 % at 4060.
+//!
 //! When a program is on PATH the test runs it live; otherwise it compares with the recorded
 //! outputs under reference/<code>/<case>/ and prints a loud SKIP-LIVE line.
 //! GBPM_REQUIRE_REFERENCE_CODES=1 (as in CI) turns a missing program into a failure.
@@ -111,5 +112,45 @@ fn recorded_references_carry_their_provenance() {
                 );
             }
         }
+    }
+}
+
+#[test]
+fn gear5_minus_liggghts_verlet_shrinks_first_order_in_dt() {
+    // Gear and LIGGGHTS's Verlet integrate the same law: their difference is integrator error.
+    // On the spring-dashpot collision the force has kinks (contact onset, the clamp), where
+    // every scheme drops to first order: the integrator study measures slopes 0.97-1.01 for
+    // gear4/5/6 against Verlet over dt = 1e-7..8e-7. The band [0.85, 1.15] is that spread plus
+    // the pre-asymptotic drift of a three-point fit.
+    for name in ["two-sphere", "sphere-wall"] {
+        let mut dts = Vec::new();
+        let mut diffs = Vec::new();
+        for k in [4, 2, 1] {
+            let case = cases::by_name(name).unwrap().with_dt_scale(k);
+            let gear = compare::run_gbpm(&case, "gear5", "brute-force").unwrap();
+            let verlet = reference(Code::Liggghts, &case, true);
+            let (g, v) = (gear.frames.last().unwrap(), verlet.frames.last().unwrap());
+            assert_eq!(g.step, v.step);
+            let d = g
+                .atoms
+                .iter()
+                .zip(&v.atoms)
+                .map(|(a, b)| (a.velocity - b.velocity).norm())
+                .fold(0.0, f64::max);
+            dts.push(case.dt.ln());
+            diffs.push(d.ln());
+        }
+        let n = dts.len() as f64;
+        let (mx, my) = (dts.iter().sum::<f64>() / n, diffs.iter().sum::<f64>() / n);
+        let slope = dts
+            .iter()
+            .zip(&diffs)
+            .map(|(x, y)| (x - mx) * (y - my))
+            .sum::<f64>()
+            / dts.iter().map(|x| (x - mx) * (x - mx)).sum::<f64>();
+        assert!(
+            (0.85..=1.15).contains(&slope),
+            "{name}: gear5 - LIGGGHTS slope {slope:.3}"
+        );
     }
 }

@@ -116,26 +116,54 @@ impl Gear {
         }
     }
 
-    /// Taylor-extrapolates `d[0..q]` by one step, in place (ascending order reads only
-    /// not-yet-updated higher derivatives).
-    #[inline]
-    fn predict_one(&self, d: &mut [Vec3; MAX_VALUES]) {
-        let q = self.values;
-        for k in 0..q {
-            let mut sum = d[k];
-            for m in k + 1..q {
-                sum += self.taylor[m - k] * d[m];
+    /// Predicts (or, with `correct`, corrects with the accelerations F/m and M/I) both
+    /// coordinates of every particle: position and rotation vector.
+    fn sweep(&mut self, p: &mut Particles, correct: bool) {
+        let (translation, rotation) = (&mut self.translation, &mut self.rotation);
+        for i in 0..p.len() {
+            let accelerations = [p.force[i] / p.mass[i], p.torque[i] / p.inertia[i]];
+            let coordinates = [
+                (&mut p.position[i], &mut p.velocity[i], &mut *translation),
+                (&mut p.rotation[i], &mut p.omega[i], &mut *rotation),
+            ];
+            for ((value, first, higher), a) in coordinates.into_iter().zip(accelerations) {
+                let mut d = load(value, first, higher, i);
+                if correct {
+                    correct_one(self.values, &self.correction, &mut d, a);
+                } else {
+                    predict_one(self.values, &self.taylor, &mut d);
+                }
+                store(&d, value, first, higher, i);
             }
-            d[k] = sum;
         }
     }
+}
 
-    #[inline]
-    fn correct_one(&self, d: &mut [Vec3; MAX_VALUES], acceleration: Vec3) {
-        let error = acceleration - d[2];
-        for k in 0..self.values {
-            d[k] += self.correction[k] * error;
+/// Taylor-extrapolates `d[0..q]` by one step, in place; `taylor[k]` = dt^k / k! (ascending
+/// order reads only not-yet-updated higher derivatives).
+#[inline]
+fn predict_one(q: usize, taylor: &[Real; MAX_VALUES], d: &mut [Vec3; MAX_VALUES]) {
+    for k in 0..q {
+        let mut sum = d[k];
+        for m in k + 1..q {
+            sum += taylor[m - k] * d[m];
         }
+        d[k] = sum;
+    }
+}
+
+/// Corrects `d[0..q]` with the prediction error of the acceleration (7-1, 7-2);
+/// `correction[k]` = c_k k! / dt^k dt^2 / 2.
+#[inline]
+fn correct_one(
+    q: usize,
+    correction: &[Real; MAX_VALUES],
+    d: &mut [Vec3; MAX_VALUES],
+    acceleration: Vec3,
+) {
+    let error = acceleration - d[2];
+    for k in 0..q {
+        d[k] += correction[k] * error;
     }
 }
 
@@ -189,49 +217,11 @@ impl Integrator for Gear {
     }
 
     fn predict(&mut self, p: &mut Particles, _dt: Real) {
-        for i in 0..p.len() {
-            let mut d = load(&p.position[i], &p.velocity[i], &self.translation, i);
-            self.predict_one(&mut d);
-            store(
-                &d,
-                &mut p.position[i],
-                &mut p.velocity[i],
-                &mut self.translation,
-                i,
-            );
-            let mut d = load(&p.rotation[i], &p.omega[i], &self.rotation, i);
-            self.predict_one(&mut d);
-            store(
-                &d,
-                &mut p.rotation[i],
-                &mut p.omega[i],
-                &mut self.rotation,
-                i,
-            );
-        }
+        self.sweep(p, false);
     }
 
     fn correct(&mut self, p: &mut Particles, _dt: Real) {
-        for i in 0..p.len() {
-            let mut d = load(&p.position[i], &p.velocity[i], &self.translation, i);
-            self.correct_one(&mut d, p.force[i] / p.mass[i]);
-            store(
-                &d,
-                &mut p.position[i],
-                &mut p.velocity[i],
-                &mut self.translation,
-                i,
-            );
-            let mut d = load(&p.rotation[i], &p.omega[i], &self.rotation, i);
-            self.correct_one(&mut d, p.torque[i] / p.inertia[i]);
-            store(
-                &d,
-                &mut p.rotation[i],
-                &mut p.omega[i],
-                &mut self.rotation,
-                i,
-            );
-        }
+        self.sweep(p, true);
     }
 
     fn heap_bytes(&self) -> usize {
