@@ -285,20 +285,23 @@ pub fn decay_time(thermo: &[Thermo], dt: Real, fraction: Real) -> Real {
         .map_or(Real::NAN, |t| t.step as Real * dt)
 }
 
-/// Tolerances of the statistical sand-fill comparisons: (bed height, packing, coordination,
-/// kinetic-energy decay time), relative.
-pub fn sandfill_tolerances(n: usize) -> [Real; 4] {
+/// Tolerances of the statistical sand-fill comparisons, relative: bed height, packing fraction,
+/// coordination number, kinetic-energy decay time, peak kinetic energy.
+pub fn sandfill_tolerances(n: usize) -> [Real; 5] {
     if n >= 4000 {
-        // The targets at 4060; the decay time as at 706.
-        [0.01, 0.01, 0.03, SEED_SPREAD_706[3]]
+        // The targets at 4060 for the bed; the energy rows keep the 706 spread (a
+        // larger bed fluctuates less, so this is conservative).
+        [0.01, 0.01, 0.03, SEED_SPREAD_706[3], SEED_SPREAD_706[4]]
     } else {
         SEED_SPREAD_706
     }
 }
 
-/// Tolerances at 706 particles from the spread over jitter seeds (see README: three times the
-/// largest relative deviation from the mean measured over 5 seeds in gbpm and LIGGGHTS).
-pub const SEED_SPREAD_706: [Real; 4] = [0.02, 0.05, 0.06, 0.15];
+/// Tolerances at 706 particles: 3 sqrt(2) sigma, sigma the relative standard deviation over
+/// jitter seeds 1-5 in gbpm, LIGGGHTS and YADE together (reference/seed-spread-706/spread.md,
+/// made by scripts/seed-spread.sh); the difference of two independent runs has standard
+/// deviation sqrt(2) sigma.
+pub const SEED_SPREAD_706: [Real; 5] = [0.030, 0.085, 0.043, 0.13, 0.033];
 
 /// The metrics of `case`, gbpm against `reference` from `code`.
 pub fn compare(
@@ -536,7 +539,7 @@ pub fn compare(
                 peak(gbpm),
                 peak(reference),
                 peak(reference),
-                Some(tol[3]),
+                Some(tol[4]),
             ));
             let ns = |o: &Outputs| o.wall_time_s * 1e9 / (p0.len() as Real * case.steps as Real);
             m.push(Metric {

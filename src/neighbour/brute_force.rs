@@ -4,6 +4,10 @@
 use super::NeighbourSearch;
 use crate::{Real, Vec3};
 
+/// Rows of the pair scan per parallel task.
+#[cfg(feature = "parallel")]
+const PARALLEL_ROWS: usize = 64;
+
 /// Tests all particles (all pairs); returns no false neighbour.
 #[derive(Debug, Clone)]
 pub struct BruteForce {
@@ -67,14 +71,30 @@ impl NeighbourSearch for BruteForce {
     fn candidate_pairs(&self, _positions: &[Vec3], out: &mut Vec<(u32, u32)>) {
         out.clear();
         let n = self.x.len();
-        for i in 0..n {
+        let scan = |i: usize, found: &mut Vec<(u32, u32)>| {
             let (xi, yi, zi) = (self.x[i], self.y[i], self.z[i]);
             for j in i + 1..n {
                 if self.within(self.x[j] - xi, self.y[j] - yi, self.z[j] - zi) {
-                    out.push((i as u32, j as u32));
+                    found.push((i as u32, j as u32));
                 }
             }
+        };
+        #[cfg(feature = "parallel")]
+        {
+            use rayon::prelude::*;
+            // Blocks of rows scanned in parallel, concatenated in row order: the same pairs
+            // in the same order as the serial scan.
+            let blocks: Vec<Vec<(u32, u32)>> = (0..n)
+                .into_par_iter()
+                .fold_chunks(PARALLEL_ROWS, Vec::new, |mut found, i| {
+                    scan(i, &mut found);
+                    found
+                })
+                .collect();
+            blocks.iter().for_each(|b| out.extend_from_slice(b));
         }
+        #[cfg(not(feature = "parallel"))]
+        (0..n).for_each(|i| scan(i, out));
     }
 
     fn heap_bytes(&self) -> usize {
