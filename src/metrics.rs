@@ -27,16 +27,46 @@ pub fn core_region(p: &Particles, width: Real) -> Option<(Vec3, Vec3)> {
     (hi.x - lo.x >= 2.0 * d && hi.z - lo.z >= 2.0 * d).then_some((lo, hi))
 }
 
-/// Packing fraction in the core region: the volume of the spheres whose centres lie in it over
-/// its volume (centre counting, unbiased in expectation). 0 when there is no core.
+/// Sample points per diameter when a sphere is cut by the core region's faces.
+const SAMPLES_PER_DIAMETER: usize = 24;
+
+/// Packing fraction in the core region: the volume of the spheres inside it over its volume.
+/// A sphere cut by a face counts with the fraction of it inside (from a lattice of sample points
+/// across the sphere, accurate to ~1e-3 of that sphere), so the estimate has no boundary noise:
+/// counting whole spheres by their centres, the simpler estimator, fluctuates by ~1 % at 4060
+/// particles from the grains straddling the faces alone. 0 when there is no core.
 pub fn packing_fraction(p: &Particles, width: Real) -> Real {
     let Some((lo, hi)) = core_region(p, width) else {
         return 0.0;
     };
-    let inside = |x: &Vec3| (0..3).all(|k| x[k] >= lo[k] && x[k] < hi[k]);
+    let m = SAMPLES_PER_DIAMETER;
+    let offsets: Vec<Real> = (0..m)
+        .map(|k| (k as Real + 0.5) / m as Real * 2.0 - 1.0)
+        .collect();
     let solid: Real = (0..p.len())
-        .filter(|&i| inside(&p.position[i]))
-        .map(|i| 4.0 / 3.0 * std::f64::consts::PI * p.radius[i].powi(3))
+        .map(|i| {
+            let (c, r) = (p.position[i], p.radius[i]);
+            let volume = 4.0 / 3.0 * std::f64::consts::PI * r.powi(3);
+            if (0..3).any(|a| c[a] + r <= lo[a] || c[a] - r >= hi[a]) {
+                return 0.0;
+            }
+            if (0..3).all(|a| c[a] - r >= lo[a] && c[a] + r <= hi[a]) {
+                return volume;
+            }
+            let (mut in_sphere, mut in_both) = (0u32, 0u32);
+            for &u in &offsets {
+                for &v in &offsets {
+                    for &w in &offsets {
+                        if u * u + v * v + w * w < 1.0 {
+                            in_sphere += 1;
+                            let x = c + r * Vec3::new(u, v, w);
+                            in_both += u32::from((0..3).all(|a| x[a] >= lo[a] && x[a] < hi[a]));
+                        }
+                    }
+                }
+            }
+            volume * in_both as Real / in_sphere as Real
+        })
         .sum();
     let d = hi - lo;
     solid / (d.x * d.y * d.z)

@@ -1,0 +1,74 @@
+# YADE 2023.02a script written by gbpm for case sandfill-4060; run: yade -n -j1 -x script.py
+import math, time
+from yade import *
+from yade import utils
+
+DT = 1.00000000000000008e-5
+STEPS = 40000
+DUMP = 100
+FRAME = 40000
+G = Vector3(0.0, 0.0, -9.81000000000000050e0)
+DENSITY = 2.50000000000000000e3
+MU = 5.00000000000000000e-1
+# Per-material values are twice the contact values: contacts combine them in series.
+mat = O.materials.append(ViscElMat(kn=2*2.00000000000000000e3, ks=2*5.00000000000000000e2, cn=2*4.39999999999999974e-2, cs=2*0.00000000000000000e0, frictionAngle=math.atan(MU), density=DENSITY))
+IP2 = Ip2_ViscElMat_ViscElMat_ViscElPhys()
+LAW2 = Law2_ScGeom_ViscElPhys_Basic()
+O.bodies.append(utils.wall(0.00000000000000000e0, axis=2, sense=0, material=mat))
+O.bodies.append(utils.wall(0.00000000000000000e0, axis=0, sense=0, material=mat))
+O.bodies.append(utils.wall(3.89999999999999999e-2, axis=0, sense=0, material=mat))
+O.bodies.append(utils.wall(0.00000000000000000e0, axis=1, sense=0, material=mat))
+O.bodies.append(utils.wall(3.89999999999999999e-2, axis=1, sense=0, material=mat))
+NW = 5
+ids = []
+for line in open('initial.txt'):
+    if line.startswith('#'): continue
+    f = [float(v) for v in line.split()]
+    b = O.bodies.append(utils.sphere(Vector3(f[1], f[2], f[3]), f[10], material=mat))
+    # Leapfrog start: v_{-1/2} = v0 - dt/2 a0, with a0 = g (no contact at t = 0).
+    O.bodies[b].state.vel = Vector3(f[4], f[5], f[6]) - 0.5 * DT * G
+    O.bodies[b].state.angVel = Vector3(f[7], f[8], f[9])
+    ids.append(b)
+
+frames = open('frames.txt', 'w')
+thermo = open('thermo.txt', 'w')
+def export():
+    # Between InteractionLoop and NewtonIntegrator of step n: pos = x_n, vel = v_{n-1/2},
+    # forces and contacts at x_n. On-step velocities: v_n = v_{n-1/2} + dt/2 a_n.
+    n = O.iter
+    frame = n % FRAME == 0
+    ke = rke = 0.0
+    rows = []
+    for k, b in enumerate(ids):
+        s = O.bodies[b].state
+        v = s.vel + 0.5 * DT * (O.forces.f(b) / s.mass + G)
+        w = s.angVel + 0.5 * DT * O.forces.t(b) / s.inertia[0]
+        ke += 0.5 * s.mass * v.dot(v)
+        rke += 0.5 * s.inertia[0] * w.dot(w)
+        if frame:
+            rows.append('%d %r %r %r %r %r %r %r %r %r %r' % (k, s.pos[0], s.pos[1], s.pos[2], v[0], v[1], v[2], w[0], w[1], w[2], O.bodies[b].shape.radius))
+    thermo.write('%d %r %r\n' % (n, ke, rke))
+    if frame:
+        frames.write('frame %d %d\n' % (n, len(rows)))
+        frames.write('\n'.join(rows) + '\n')
+        pairs = sorted((min(i.id1, i.id2) - NW, max(i.id1, i.id2) - NW) for i in O.interactions
+                       if i.isReal and i.id1 >= NW and i.id2 >= NW and i.geom.penetrationDepth > 0)
+        frames.write('pairs %d %d\n' % (n, len(pairs)))
+        for a, b in pairs:
+            frames.write('%d %d\n' % (a, b))
+
+O.engines = [
+    ForceResetter(),
+    InsertionSortCollider([Bo1_Sphere_Aabb(), Bo1_Wall_Aabb()]),
+    InteractionLoop([Ig2_Sphere_Sphere_ScGeom(), Ig2_Wall_Sphere_ScGeom()], [IP2], [LAW2]),
+    PyRunner(command='export()', iterPeriod=DUMP, initRun=True),
+    NewtonIntegrator(damping=0.0, gravity=G),
+]
+O.dt = DT
+start = time.time()
+# One step more, so that the export of step STEPS (before its integration) happens.
+O.run(STEPS + 1, True)
+elapsed = time.time() - start
+frames.close()
+thermo.close()
+open('timing.txt', 'w').write('%r\n' % elapsed)
