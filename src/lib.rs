@@ -19,6 +19,7 @@ pub mod run;
 pub mod sandfill;
 pub mod scenario;
 pub mod simulation;
+pub mod study;
 pub mod walls;
 
 /// The one floating-point precision of gbpm.

@@ -29,6 +29,15 @@ enum Command {
         #[arg(long)]
         print_default: bool,
     },
+    /// The integrator study (issue 6): accuracy, order, stability, drift and cost per variant.
+    Integrators {
+        /// The short version (the size the regression tests run).
+        #[arg(long)]
+        quick: bool,
+        /// Output directory [default: out/integrators].
+        #[arg(long, default_value = "out/integrators")]
+        out: PathBuf,
+    },
 }
 
 #[derive(clap::Args)]
@@ -128,10 +137,33 @@ fn sandfill(a: SandfillArgs) -> gbpm::Result<()> {
     Ok(())
 }
 
+fn integrators(quick: bool, out: &std::path::Path) -> gbpm::Result<()> {
+    use gbpm::study::{driver, plots, report};
+    let command = format!(
+        "gbpm integrators{} --out {}",
+        if quick { " --quick" } else { "" },
+        out.display()
+    );
+    let start = std::time::Instant::now();
+    let study = driver::run(quick, |what| {
+        eprintln!("[{:6.1} s] {what}", start.elapsed().as_secs_f64())
+    })?;
+    report::write_all(&study, out, &command)?;
+    plots::write_all(&study, out)?;
+    print!("{}", report::summary_markdown(&study, &command));
+    eprintln!(
+        "wrote {} in {:.1} s",
+        out.display(),
+        start.elapsed().as_secs_f64()
+    );
+    Ok(())
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Sandfill(a) => sandfill(a),
+        Command::Integrators { quick, out } => integrators(quick, &out),
         Command::Scenario { print_default } => {
             if print_default {
                 print!("{}", Scenario::default().to_commented_toml());
