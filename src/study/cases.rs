@@ -344,17 +344,16 @@ impl SpringDashpotCollision {
         }
     }
 
-    /// Errors at `n = t_c / dt`, the worst over `phases` contact onsets spread evenly within
-    /// one step (the force jumps at onset, so the error depends on where in the step the
-    /// contact begins); `None` if a run failed (blow-up).
+    /// Errors at `n = t_c / dt`, the worst over the [`onsets`] (the force jumps at onset and at
+    /// the end, so the error depends on where within a step the contact begins and ends);
+    /// `None` if a run failed (blow-up).
     pub fn errors(&self, v: Variant, n: Real, phases: usize) -> Option<CollisionErrors> {
-        let dt = self.t_c / n;
         let mut worst = CollisionErrors {
             restitution: 0.0,
             contact_time: 0.0,
         };
-        for k in 0..phases {
-            let e = self.errors_at(v, dt, 1e-6 + dt * k as Real / phases as Real)?;
+        for (dt, gap0) in onsets(self.t_c, n, phases) {
+            let e = self.errors_at(v, dt, gap0)?;
             worst.restitution = worst.restitution.max(e.restitution);
             worst.contact_time = worst.contact_time.max(e.contact_time);
         }
@@ -387,6 +386,24 @@ impl SpringDashpotCollision {
             contact_time: ((t_out - t_in) - self.t_c).abs() / self.t_c,
         })
     }
+}
+
+/// The (dt, initial gap) pairs over which a collision's worst error is taken: `phases`
+/// entry phases within one step (the initial gap 1 um + k/phases of the 1 m/s approach per
+/// step) times `phases` exit phases (n + j/phases steps per contact, j < phases). Both
+/// matter: at an integer n the exit falls at the entry's phase and the errors of the two force
+/// jumps cancel for Gear; Verlet, time-symmetric, cancels at other fractions of n. The worst
+/// over both is the envelope whose slope is the order.
+pub fn onsets(t_c: Real, n: Real, phases: usize) -> Vec<(Real, Real)> {
+    let p = phases as Real;
+    let mut out = Vec::with_capacity(phases * phases);
+    for j in 0..phases {
+        let dt = t_c / (n + j as Real / p);
+        for k in 0..phases {
+            out.push((dt, 1e-6 + dt * k as Real / p));
+        }
+    }
+    out
 }
 
 /// Steps `sim` until the signed gap has gone negative and positive again; returns the
@@ -482,17 +499,15 @@ impl FrictionalImpact {
         }
     }
 
-    /// Errors at `n = t_c / dt`, the worst over `phases` contact onsets within one step;
-    /// `None` if a run failed.
+    /// Errors at `n = t_c / dt`, the worst over the [`onsets`]; `None` if a run failed.
     pub fn errors(&self, v: Variant, n: Real, phases: usize) -> Option<ImpactErrors> {
-        let dt = self.t_c / n;
         let mut worst = ImpactErrors {
             normal_restitution: 0.0,
             tangential: 0.0,
             spin: 0.0,
         };
-        for k in 0..phases {
-            let e = self.errors_at(v, dt, 1e-6 + dt * k as Real / phases as Real)?;
+        for (dt, gap0) in onsets(self.t_c, n, phases) {
+            let e = self.errors_at(v, dt, gap0)?;
             worst.normal_restitution = worst.normal_restitution.max(e.normal_restitution);
             worst.tangential = worst.tangential.max(e.tangential);
             worst.spin = worst.spin.max(e.spin);

@@ -20,6 +20,8 @@ pub struct Chart {
     pub y_label: String,
     /// (legend, points); non-finite points are dropped.
     pub series: Vec<(String, Vec<(Real, Real)>)>,
+    /// Mark every point with a dot (for sweeps; off for long time series).
+    pub markers: bool,
 }
 
 fn register_font() {
@@ -136,6 +138,7 @@ fn error_vs_dt(c: &CaseSweep) -> Chart {
                 )
             })
             .collect(),
+        markers: true,
     }
 }
 
@@ -159,6 +162,7 @@ fn error_vs_cost(c: &CaseSweep, s: &Study) -> Chart {
                 )
             })
             .collect(),
+        markers: true,
     }
 }
 
@@ -191,6 +195,7 @@ pub fn write_all(s: &Study, dir: &Path) -> Result<()> {
                 )
             })
             .collect(),
+        markers: false,
     };
     write_chart(dir, "gas-energy", &gas)
 }
