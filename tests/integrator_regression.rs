@@ -62,7 +62,7 @@ fn order(c: &CaseSweep, v: usize, metric: usize) -> f64 {
 fn check_band(what: &str, v: Variant, value: f64, lo: f64, hi: f64) {
     assert!(
         value > lo && value < hi,
-        "{what} {}: {value:.4} outside ({lo}, {hi})",
+        "{what} {}: {value:.4e} outside ({lo:.4e}, {hi:.4e})",
         v.label()
     );
 }

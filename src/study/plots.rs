@@ -22,6 +22,8 @@ pub struct Chart {
     pub series: Vec<(String, Vec<(Real, Real)>)>,
     /// Mark every point with a dot (for sweeps; off for long time series).
     pub markers: bool,
+    /// Where the legend goes (a corner the data leave empty).
+    pub legend: SeriesLabelPosition,
 }
 
 fn register_font() {
@@ -97,6 +99,7 @@ where
             .map_err(e)?;
     }
     c.configure_series_labels()
+        .position(chart.legend.clone())
         .background_style(WHITE.mix(0.85))
         .border_style(BLACK)
         .label_font(("sans-serif", 14))
@@ -139,6 +142,7 @@ fn error_vs_dt(c: &CaseSweep) -> Chart {
             })
             .collect(),
         markers: true,
+        legend: SeriesLabelPosition::LowerRight,
     }
 }
 
@@ -163,6 +167,7 @@ fn error_vs_cost(c: &CaseSweep, s: &Study) -> Chart {
             })
             .collect(),
         markers: true,
+        legend: SeriesLabelPosition::UpperRight,
     }
 }
 
@@ -196,6 +201,7 @@ pub fn write_all(s: &Study, dir: &Path) -> Result<()> {
             })
             .collect(),
         markers: false,
+        legend: SeriesLabelPosition::LowerLeft,
     };
     write_chart(dir, "gas-energy", &gas)
 }
