@@ -26,6 +26,8 @@ pub struct StudyOptions {
     pub gas_every: u64,
     /// Gas time step, s.
     pub gas_dt: Real,
+    /// A second, finer gas time step, s (same number of steps), to see how drift scales.
+    pub gas_fine_dt: Option<Real>,
     /// Cost measurement.
     pub cost: CostOptions,
 }
@@ -41,6 +43,7 @@ impl StudyOptions {
             gas_steps: 100_000,
             gas_every: 100,
             gas_dt: 1e-5,
+            gas_fine_dt: Some(5e-6),
             cost: CostOptions {
                 particles: 706,
                 steps: 400,
@@ -60,6 +63,7 @@ impl StudyOptions {
             gas_steps: 20_000,
             gas_every: 50,
             gas_dt: 1e-5,
+            gas_fine_dt: None,
             cost: CostOptions {
                 particles: 706,
                 steps: 100,
@@ -126,6 +130,8 @@ pub struct Study {
     pub cases: Vec<CaseSweep>,
     /// The gas run of each variant.
     pub gas: Vec<GasRun>,
+    /// The gas run of each variant at the finer dt (empty without one).
+    pub gas_fine: Vec<GasRun>,
     /// Cost of each variant.
     pub cost: Vec<Cost>,
 }
@@ -328,6 +334,17 @@ pub fn run(quick: bool, mut progress: impl FnMut(&str)) -> Result<Study> {
         progress(&format!("gas {}", v.label()));
         gas.push(gas_case.run(*v, options.gas_steps, options.gas_every)?);
     }
+    let mut gas_fine = Vec::new();
+    if let Some(dt) = options.gas_fine_dt {
+        let fine = Gas {
+            side: options.gas_side,
+            dt,
+        };
+        for v in &variants {
+            progress(&format!("gas {} at dt {dt:e} s", v.label()));
+            gas_fine.push(fine.run(*v, options.gas_steps, options.gas_every)?);
+        }
+    }
     progress("cost");
     let cost = cost::measure(&variants, &options.cost)?;
     Ok(Study {
@@ -338,6 +355,7 @@ pub fn run(quick: bool, mut progress: impl FnMut(&str)) -> Result<Study> {
         rho_minus_one,
         cases: cases_out,
         gas,
+        gas_fine,
         cost,
     })
 }

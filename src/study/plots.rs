@@ -181,14 +181,22 @@ pub fn write_all(s: &Study, dir: &Path) -> Result<()> {
             write_chart(dir, &format!("error-vs-cost-{name}"), &error_vs_cost(c, s))?;
         }
     }
-    let gas = Chart {
-        title: "elastic gas: energy against time".into(),
+    write_chart(dir, "gas-energy", &gas_chart(s, &s.gas, s.options.gas_dt))?;
+    if let Some(dt) = s.options.gas_fine_dt {
+        write_chart(dir, "gas-energy-fine", &gas_chart(s, &s.gas_fine, dt))?;
+    }
+    Ok(())
+}
+
+fn gas_chart(s: &Study, runs: &[super::cases::GasRun], dt: Real) -> Chart {
+    Chart {
+        title: format!("elastic gas, dt = {dt:.1e} s: energy against time"),
         x_label: "time (s)".into(),
         y_label: "(E - E0) / E0".into(),
         series: s
             .variants
             .iter()
-            .zip(&s.gas)
+            .zip(runs)
             .map(|(v, g)| {
                 (
                     v.label(),
@@ -202,6 +210,5 @@ pub fn write_all(s: &Study, dir: &Path) -> Result<()> {
             .collect(),
         markers: false,
         legend: SeriesLabelPosition::LowerLeft,
-    };
-    write_chart(dir, "gas-energy", &gas)
+    }
 }

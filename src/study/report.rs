@@ -145,6 +145,30 @@ pub fn summary_markdown(s: &Study, command: &str) -> String {
         o.cost.integrator_steps,
     );
 
+    if let Some(dt) = o.gas_fine_dt {
+        let _ = writeln!(md, "## Gas energy drift against dt\n");
+        let _ = writeln!(
+            md,
+            "Same gas, {} steps at each dt. Drift = least-squares slope of (E - E0) / E0 against time.\n",
+            o.gas_steps
+        );
+        let _ = writeln!(
+            md,
+            "| variant | drift per s at dt = {:.1e} s (n = {:.1}) | max abs dE/E | drift per s at dt = {dt:.1e} s (n = {:.1}) | max abs dE/E |\n|---|---|---|---|---|",
+            o.gas_dt,
+            super::cases::Gas::pair_contact_time() / o.gas_dt,
+            super::cases::Gas::pair_contact_time() / dt,
+        );
+        for (i, l) in labels.iter().enumerate() {
+            let (a, b) = (&s.gas[i], &s.gas_fine[i]);
+            let _ = writeln!(
+                md,
+                "| {l} | {:+.2e} | {:.2e} | {:+.2e} | {:.2e} |",
+                a.drift_per_s, a.max_error, b.drift_per_s, b.max_error
+            );
+        }
+        let _ = writeln!(md);
+    }
     let _ = writeln!(md, "## Cheapest for a required accuracy\n");
     let _ = writeln!(
         md,
@@ -188,7 +212,7 @@ pub fn summary_markdown(s: &Study, command: &str) -> String {
     }
     let _ = writeln!(
         md,
-        "- `gas.csv`: relative energy error (E - E0) / E0 against time, every variant.\n\
+        "- `gas.csv`: relative energy error (E - E0) / E0 against time, every variant (`gas-fine.csv`: the same at the finer dt, full study only).\n\
          - `stability.csv`, `cost.csv`, `orders.csv`: the columns of the table above.\n"
     );
     let _ = writeln!(md, "## Plots\n");
@@ -196,7 +220,7 @@ pub fn summary_markdown(s: &Study, command: &str) -> String {
         md,
         "Each as PNG and SVG, labelled with an embedded DejaVu Sans font (no system fonts).\n\n\
          - `error-vs-dt-CASE`: x = dt / t_c (log), y = the case's headline error (log), one line per variant;\n\
-         - `gas-energy`: x = simulated time (s), y = (E - E0) / E0, one line per variant;\n\
+         - `gas-energy` (and `gas-energy-fine`, full study): x = simulated time (s), y = (E - E0) / E0, one line per variant;\n\
          - `error-vs-cost-CASE`: x = cost per contact time, n x ns per particle-step (log), y = error (log): the lowest line at a given cost is the cheapest integrator for that accuracy.\n"
     );
     md
@@ -222,6 +246,19 @@ pub fn write_all(s: &Study, dir: &Path, command: &str) -> Result<()> {
         &h(&["variant", "time_s", "relative_energy_error"]),
         &rows,
     )?;
+    if !s.gas_fine.is_empty() {
+        let mut rows = Vec::new();
+        for (l, g) in labels.iter().zip(&s.gas_fine) {
+            for (t, e) in g.time.iter().zip(&g.relative_error) {
+                rows.push(vec![l.clone(), num(*t), num(*e)]);
+            }
+        }
+        write_csv(
+            &dir.join("gas-fine.csv"),
+            &h(&["variant", "time_s", "relative_energy_error"]),
+            &rows,
+        )?;
+    }
 
     let rows: Vec<Vec<String>> = labels
         .iter()
