@@ -255,7 +255,9 @@ fn verlet_energy_error_in_the_elastic_gas_is_bounded() {
 fn gear_energy_drift_in_the_elastic_gas_is_under_its_bound() {
     // Same gas. Measured drift per second (quick): gear4 -6.45e-2 (dissipative, rho < 1),
     // gear5-vd +2.35e-2, gear5-po +1.68e-2, gear6-vd -5.4e-3, gear6-po +9.6e-3. Bounds
-    // about 2-3 x the measurement; gear4's sign is pinned (its rho < 1 at this dt, so its
+    // 2-4 x the measurement (0.13, 0.06, 0.05, 0.02, 0.03): the gas is chaotic and the drift
+    // of the higher orders is a random walk plus a small trend (gear6-vd's changes sign between
+    // the quick and the full gas), while a broken corrector drifts by 10-100 x; gear4's sign is pinned (its rho < 1 at this dt, so its
     // energy can only decay: a change that made it grow is a broken corrector).
     let bounds = [0.13, 0.06, 0.05, 0.02, 0.03];
     for (i, (v, bound)) in VARIANTS.iter().zip(bounds).enumerate() {
