@@ -108,13 +108,15 @@ impl Simulation {
         Ok(sim)
     }
 
-    fn check_initial_overlaps(&self) -> Result<()> {
+    /// Any overlap of the initial state, found through the simulation's own search (its
+    /// contract, never a miss, makes that exact) so that large N stays affordable.
+    fn check_initial_overlaps(&mut self) -> Result<()> {
         let p = &self.particles;
         let mut pairs = Vec::new();
-        let mut exact = BruteForce::new(2.0 * p.max_radius());
-        exact.update(&p.position);
-        exact.candidate_pairs(&p.position, &mut pairs);
-        for &(i, j) in &pairs {
+        self.search.update(&p.position);
+        self.search.candidate_pairs(&p.position, &mut pairs);
+        for &(a, b) in &pairs {
+            let (i, j) = (a.min(b) as usize, a.max(b) as usize);
             let (i, j) = (i as usize, j as usize);
             if let Some(g) = sphere_sphere(&p.position[i], p.radius[i], &p.position[j], p.radius[j])
             {

@@ -18,7 +18,9 @@ use crate::{Error, Real, Result};
 pub trait Integrator: Send {
     /// A name for reports, e.g. `gear5 (velocity-dependent corrector)`.
     fn describe(&self) -> String;
-    /// Called once with the forces of the initial state already in `p`.
+    /// Called once with the forces of the initial state already in `p`. The time step is fixed
+    /// from here on: `predict` and `correct` must be given the same `dt` (Gear's scaled
+    /// coefficients are computed here).
     fn start(&mut self, p: &Particles, dt: Real);
     /// Before the force evaluation: move positions, velocities, rotations and angular
     /// velocities to the point where the forces of the new step are evaluated.
