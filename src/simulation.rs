@@ -117,7 +117,6 @@ impl Simulation {
         self.search.candidate_pairs(&p.position, &mut pairs);
         for &(a, b) in &pairs {
             let (i, j) = (a.min(b) as usize, a.max(b) as usize);
-            let (i, j) = (i as usize, j as usize);
             if let Some(g) = sphere_sphere(&p.position[i], p.radius[i], &p.position[j], p.radius[j])
             {
                 return Err(Error::InitialOverlap {
