@@ -301,7 +301,7 @@ pub fn sandfill_tolerances(n: usize) -> [Real; 5] {
 /// jitter seeds 1-5 in gbpm, LIGGGHTS and YADE together (reference/seed-spread-706/spread.md,
 /// made by scripts/seed-spread.sh); the difference of two independent runs has standard
 /// deviation sqrt(2) sigma.
-pub const SEED_SPREAD_706: [Real; 5] = [0.030, 0.085, 0.043, 0.13, 0.033];
+pub const SEED_SPREAD_706: [Real; 5] = [0.030, 0.037, 0.043, 0.13, 0.033];
 
 /// The metrics of `case`, gbpm against `reference` from `code`.
 pub fn compare(
