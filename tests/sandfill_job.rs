@@ -24,6 +24,8 @@ fn sandfill_writes_every_output_file() {
             "3000",
             "--integrator",
             "gear6",
+            "--search",
+            "brute-force",
             "--trace-every",
             "500",
         ])
