@@ -44,7 +44,7 @@ pub struct StateRow {
     pub radius: Real,
 }
 
-/// Reads a state file written by [`write`].
+/// Reads a state file written by [`write()`].
 pub fn read(path: &Path) -> Result<Vec<StateRow>> {
     let bad = |reason: String| Error::Format {
         path: path.into(),
