@@ -89,21 +89,8 @@ pub fn hooke(gamma_n: Real, friction: Real, limit_force: bool) -> ContactLaw {
     }
 }
 
-/// Closed form of the linear spring-dashpot contact at unit impact speed: (restitution,
-/// duration). Without the clamp the contact lasts half a damped period; with it (limitForce)
-/// the force reaches zero at t* where kn d + gamma d' = 0, after which the bodies drift apart
-/// at constant speed until the overlap closes.
-pub fn spring_dashpot(m_eff: Real, kn: Real, gamma: Real, limit_force: bool) -> (Real, Real) {
-    let beta = gamma / (2.0 * m_eff);
-    let w = (kn / m_eff - beta * beta).sqrt();
-    if !limit_force {
-        return ((-beta * PI / w).exp(), PI / w);
-    }
-    let t_star = (PI - (gamma * w).atan2(kn - gamma * beta)) / w;
-    let d = (-beta * t_star).exp() * (w * t_star).sin() / w;
-    let dd = (-beta * t_star).exp() * ((w * t_star).cos() - beta / w * (w * t_star).sin());
-    (-dd, t_star + d / -dd)
-}
+/// Closed form of the linear spring-dashpot contact (restitution, duration).
+pub use crate::contact::closed_form::spring_dashpot;
 
 // ---------------------------------------------------------------------------------------
 // 1a. Undamped harmonic oscillator
