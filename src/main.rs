@@ -89,7 +89,8 @@ struct SandfillArgs {
     /// Gear corrector coefficients: velocity-dependent (chapter) or position-only.
     #[arg(long, value_enum)]
     corrector: Option<Corrector>,
-    /// Neighbour search structure [default: brute-force].
+    /// Neighbour search structure [default: verlet-list-cells, the fastest measured; every
+    /// structure gives the same bits].
     #[arg(long)]
     search: Option<String>,
     /// Number of steps (instead of the scenario's duration).

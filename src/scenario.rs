@@ -279,7 +279,7 @@ impl Default for Scenario {
             run: RunSpec {
                 integrator: "gear5".into(),
                 corrector: CorrectorSet::VelocityDependent,
-                search: "brute-force".into(),
+                search: "verlet-list-cells".into(),
             },
             output: OutputSpec {
                 trace_every: 100,
