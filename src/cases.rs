@@ -325,10 +325,8 @@ impl Case {
             gravity: Vec3::new(0.0, 0.0, -self.gravity),
         };
         let integ = integrate::by_name(integrator, CorrectorSet::VelocityDependent)?;
-        let eps = 2.0 * self.particles.max_radius();
-        let grid =
-            neighbour::domain_grid(self.domain.min, self.domain.max, eps, self.particles.len());
-        let search = neighbour::by_name_in(search, eps, None, Some(grid))?;
+        let search =
+            neighbour::for_contacts(search, &self.particles, self.domain.min, self.domain.max)?;
         Simulation::new(
             self.particles.clone(),
             forces,

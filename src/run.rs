@@ -37,9 +37,12 @@ pub fn build_simulation(s: &Scenario) -> Result<(Simulation, Real)> {
         gravity: Vec3::new(0.0, 0.0, -s.time.gravity),
     };
     let integrator = integrate::by_name(&s.run.integrator, s.run.corrector)?;
-    let eps = 2.0 * fill.particles.max_radius();
-    let grid = neighbour::domain_grid(fill.domain.min, fill.domain.max, eps, fill.particles.len());
-    let search = neighbour::by_name_in(&s.run.search, eps, None, Some(grid))?;
+    let search = neighbour::for_contacts(
+        &s.run.search,
+        &fill.particles,
+        fill.domain.min,
+        fill.domain.max,
+    )?;
     let sim = Simulation::new(
         fill.particles,
         forces,

@@ -98,6 +98,20 @@ pub fn domain_grid(lo: Vec3, hi: Vec3, radius: Real, particles: usize) -> Grid {
     )
 }
 
+/// The structure `name` for contact detection among `particles` whose centres stay in
+/// [lo, hi]: eps = twice the largest radius (the contact distance), default skin, and the grid
+/// structures on the domain's grid.
+pub fn for_contacts(
+    name: &str,
+    particles: &crate::particles::Particles,
+    lo: Vec3,
+    hi: Vec3,
+) -> Result<Box<dyn NeighbourSearch>> {
+    let eps = 2.0 * particles.max_radius();
+    let grid = domain_grid(lo, hi, eps, particles.len());
+    by_name_in(name, eps, None, Some(grid))
+}
+
 /// As [`by_name_with_skin`]; `grid`, when given, is the fixed grid of `linked-cells` and
 /// `neighbourhood-grid` (see [`domain_grid`]) instead of one fitted at the first update.
 pub fn by_name_in(
