@@ -93,17 +93,6 @@ impl Particles {
             .map(|(i, w)| 0.5 * i * w.norm_squared())
             .sum()
     }
-
-    /// The kinematic state (positions, velocities, rotations, angular velocities) for a
-    /// snapshot that can be restored.
-    pub fn kinematics(&self) -> Kinematics {
-        Kinematics {
-            position: self.position.clone(),
-            velocity: self.velocity.clone(),
-            rotation: self.rotation.clone(),
-            omega: self.omega.clone(),
-        }
-    }
 }
 
 /// A copy of the kinematic state, kept as the last good state of a run.
@@ -126,5 +115,13 @@ impl Kinematics {
         self.velocity.clone_from(&p.velocity);
         self.rotation.clone_from(&p.rotation);
         self.omega.clone_from(&p.omega);
+    }
+
+    /// Puts this snapshot back into `p`.
+    pub fn restore(&self, p: &mut Particles) {
+        p.position.clone_from(&self.position);
+        p.velocity.clone_from(&self.velocity);
+        p.rotation.clone_from(&self.rotation);
+        p.omega.clone_from(&self.omega);
     }
 }

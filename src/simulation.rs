@@ -277,11 +277,7 @@ impl Simulation {
     }
 
     fn restore_last_good(&mut self) {
-        let p = &mut self.particles;
-        p.position.clone_from(&self.last_good.position);
-        p.velocity.clone_from(&self.last_good.velocity);
-        p.rotation.clone_from(&self.last_good.rotation);
-        p.omega.clone_from(&self.last_good.omega);
+        self.last_good.restore(&mut self.particles);
         self.step -= 1;
     }
 
