@@ -6,8 +6,9 @@ use std::path::PathBuf;
 /// Everything that can go wrong in gbpm, each naming what to fix.
 #[derive(Debug, thiserror::Error)]
 pub enum Error {
-    /// A scenario field is out of its admissible range; `field` is its dotted path.
-    #[error("scenario field `{field}`: {reason}")]
+    /// A scenario field (its dotted path) or a command-line option (`--name`) is out of its
+    /// admissible range.
+    #[error("{} `{field}`: {reason}", if field.starts_with("--") { "option" } else { "scenario field" })]
     Field {
         /// Dotted path of the field, as written in the TOML file.
         field: String,

@@ -7,6 +7,7 @@
 // Numerical kernels index several arrays by the same particle or derivative index.
 #![allow(clippy::needless_range_loop)]
 
+pub mod bench;
 pub mod cases;
 pub mod compare;
 pub mod contact;
@@ -17,6 +18,7 @@ pub mod io;
 pub mod metrics;
 pub mod neighbour;
 pub mod particles;
+pub mod plot;
 pub mod run;
 pub mod sandfill;
 pub mod scenario;

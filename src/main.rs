@@ -61,6 +61,9 @@ enum Command {
         #[arg(long, default_value_t = 1)]
         dt_scale: u64,
     },
+    /// The chapter's figures 7.6-7.8: every structure x size, each run in its own process,
+    /// optionally against LIGGGHTS and YADE on the same deck.
+    Bench(BenchArgs),
     /// Scenario files.
     Scenario {
         /// Print the default scenario as TOML, every field commented with its unit.
@@ -114,6 +117,105 @@ struct SandfillArgs {
     /// Check at every step, against brute force, that the search misses no neighbour.
     #[arg(long)]
     check_search: bool,
+}
+
+#[derive(clap::Args)]
+struct BenchArgs {
+    /// Particle counts, comma separated.
+    #[arg(long, value_delimiter = ',', default_value = "706,4060,11350")]
+    sizes: Vec<usize>,
+    /// `all` or structure names, comma separated.
+    #[arg(long, value_delimiter = ',', default_value = "all")]
+    search: Vec<String>,
+    /// Integrator of the gbpm runs.
+    #[arg(long, default_value = "gear5")]
+    integrator: String,
+    /// Steps of every run [default: the full fill, 0.4 s].
+    #[arg(long)]
+    steps: Option<u64>,
+    /// Cap the steps of the brute-force runs (O(N^2) per step) at this many.
+    #[arg(long)]
+    brute_force_steps: Option<u64>,
+    /// Reference codes run on the same deck: liggghts, yade (comma separated).
+    #[arg(long, value_delimiter = ',')]
+    against: Vec<String>,
+    /// Threads of each gbpm run (the reference codes run on one).
+    #[arg(long, default_value_t = 1)]
+    threads: usize,
+    /// A speed sample every this many steps.
+    #[arg(long, default_value_t = 200)]
+    trace_every: u64,
+    /// Output directory.
+    #[arg(long, default_value = "out/bench")]
+    out: PathBuf,
+}
+
+fn bench(a: BenchArgs) -> gbpm::Result<()> {
+    use gbpm::bench::{self, BenchOptions};
+    let searches = if a.search.iter().any(|s| s == "all") {
+        gbpm::neighbour::NAMES
+            .iter()
+            .map(|s| s.to_string())
+            .collect()
+    } else {
+        a.search
+    };
+    let against = a
+        .against
+        .iter()
+        .map(|c| compare::Code::by_name(c))
+        .collect::<gbpm::Result<Vec<_>>>()?;
+    let exe = std::env::current_exe().map_err(|e| Error::io("gbpm executable", e))?;
+    let options = BenchOptions {
+        sizes: a.sizes,
+        searches,
+        integrator: a.integrator,
+        steps: a.steps,
+        brute_force_steps: a.brute_force_steps,
+        against,
+        threads: a.threads,
+        trace_every: a.trace_every,
+        out: a.out,
+        exe,
+    };
+    options.validate()?;
+    let command = std::iter::once("gbpm".to_string())
+        .chain(std::env::args().skip(1))
+        .collect::<Vec<_>>()
+        .join(" ");
+    let bar = indicatif::ProgressBar::new(0);
+    bar.set_style(
+        indicatif::ProgressStyle::with_template(
+            "{elapsed_precise} [{bar:30}] {pos}/{len} runs: {msg}",
+        )
+        .expect("valid template")
+        .progress_chars("=> "),
+    );
+    bar.enable_steady_tick(std::time::Duration::from_millis(500));
+    let start = std::time::Instant::now();
+    let result = bench::run(&options, &command, |done, total, what| {
+        bar.set_length(total as u64);
+        bar.set_position(done as u64);
+        bar.set_message(what.to_string());
+        if bar.is_hidden() {
+            eprintln!(
+                "[{:7.1} s] {done}/{total} {what}",
+                start.elapsed().as_secs_f64()
+            );
+        }
+    });
+    bar.finish_and_clear();
+    let b = result?;
+    print!(
+        "{}",
+        bench::report::markdown(&b, &bench::report::summary_rows(&b))
+    );
+    println!(
+        "wrote {} in {:.0} s",
+        options.out.display(),
+        start.elapsed().as_secs_f64()
+    );
+    Ok(())
 }
 
 #[derive(Clone, Copy, clap::ValueEnum)]
@@ -266,6 +368,7 @@ fn main() -> ExitCode {
             Err(e) => Err(e),
         },
         Command::Integrators { quick, out } => integrators(quick, &out),
+        Command::Bench(a) => bench(a),
         Command::Scenario { print_default } => {
             if print_default {
                 print!("{}", Scenario::default().to_commented_toml());

@@ -154,6 +154,7 @@ pub fn sandfill(opts: &RunOptions) -> Result<Summary> {
         simulated_time_s: sim.time,
         wall_time_s: wall_time,
         ns_per_particle_step: wall_time * 1e9 / (p.len() as Real * sim.step.max(1) as Real),
+        phase_times: sim.phase_times,
         bed_height_m: metrics::bed_height(p),
         packing_fraction: metrics::packing_fraction(p, width),
         mean_coordination: metrics::mean_coordination(sim.stats.contacts, p.len()),

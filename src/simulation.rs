@@ -14,6 +14,7 @@ use crate::integrate::Integrator;
 use crate::neighbour::{BruteForce, NeighbourSearch};
 use crate::particles::{Kinematics, Particles};
 use crate::{Error, Real, Result, Vec3};
+use std::time::Instant;
 
 /// The box particle centres must stay in, m.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -42,6 +43,37 @@ pub struct StepStats {
     pub contacts: usize,
 }
 
+/// Wall time spent in each phase of the step since the start, s: the split LIGGGHTS prints
+/// after a run (Pair, Neigh, Modify), so that the two codes' profiles read side by side.
+#[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct PhaseTimes {
+    /// Integrator predict and correct (LIGGGHTS: the nve/sphere part of Modify).
+    pub integrate_s: Real,
+    /// Search update and candidate pairs (LIGGGHTS: Neigh).
+    pub search_s: Real,
+    /// Narrow phase: distance test and canonical sort of the touching pairs.
+    pub narrow_s: Real,
+    /// Force pass: contact law on pairs and walls, gravity (LIGGGHTS: Pair + wall fixes).
+    pub force_s: Real,
+    /// State checks and the copy of the last good state.
+    pub check_s: Real,
+}
+
+impl PhaseTimes {
+    /// Sum of the phases, s.
+    pub fn total_s(&self) -> Real {
+        self.integrate_s + self.search_s + self.narrow_s + self.force_s + self.check_s
+    }
+}
+
+/// Seconds since `*t`, and moves `*t` to now.
+fn lap(t: &mut Instant) -> Real {
+    let now = Instant::now();
+    let s = (now - *t).as_secs_f64();
+    *t = now;
+    s
+}
+
 /// A running DEM simulation.
 pub struct Simulation {
     /// The spheres.
@@ -66,6 +98,8 @@ pub struct Simulation {
     pub stats: StepStats,
     /// Check every step that the search missed no neighbour (against brute force).
     pub check_search: bool,
+    /// Wall time per phase of [`step`](Self::step), accumulated.
+    pub phase_times: PhaseTimes,
     candidates: Vec<(u32, u32)>,
     touches: Vec<Touch>,
     last_good: Kinematics,
@@ -96,6 +130,7 @@ impl Simulation {
             time: 0.0,
             stats: StepStats::default(),
             check_search: false,
+            phase_times: PhaseTimes::default(),
             candidates: Vec::new(),
             touches: Vec::new(),
             last_good: Kinematics::default(),
@@ -147,10 +182,12 @@ impl Simulation {
 
     /// Search, narrow phase and force pass at the current state.
     fn evaluate_forces(&mut self, shear_update: bool) -> Result<()> {
+        let mut clock = Instant::now();
         let p = &self.particles;
         self.search.update(&p.position);
         self.search
             .candidate_pairs(&p.position, &mut self.candidates);
+        self.phase_times.search_s += lap(&mut clock);
         let eps = self.search.radius();
         let mut false_neighbours = 0;
         self.touches.clear();
@@ -172,8 +209,10 @@ impl Simulation {
             false_neighbours,
             contacts: self.touches.len(),
         };
+        self.phase_times.narrow_s += lap(&mut clock);
         if self.check_search {
             self.verify_search()?;
+            lap(&mut clock);
         }
         self.forces.evaluate(
             &mut self.particles,
@@ -182,6 +221,7 @@ impl Simulation {
             self.dt,
             shear_update,
         );
+        self.phase_times.force_s += lap(&mut clock);
         Ok(())
     }
 
@@ -257,16 +297,24 @@ impl Simulation {
     /// Advances one step. On error, `particles` (kinematics), `step` and `time` are those of
     /// the last good state.
     pub fn step(&mut self) -> Result<()> {
+        let mut clock = Instant::now();
         self.integrator.predict(&mut self.particles, self.dt);
+        self.phase_times.integrate_s += lap(&mut clock);
         self.step += 1;
         let outcome = self.evaluate_forces(true).and_then(|_| {
+            let mut clock = Instant::now();
             self.integrator.correct(&mut self.particles, self.dt);
-            self.check_state()
+            self.phase_times.integrate_s += lap(&mut clock);
+            let checked = self.check_state();
+            self.phase_times.check_s += lap(&mut clock);
+            checked
         });
         match outcome {
             Ok(()) => {
                 self.time = self.step as Real * self.dt;
+                let mut clock = Instant::now();
                 self.last_good.copy_from(&self.particles);
+                self.phase_times.check_s += lap(&mut clock);
                 Ok(())
             }
             Err(e) => {

@@ -290,3 +290,35 @@ fn a_particle_leaving_the_domain_stops_the_run_and_the_last_good_state_is_writte
         "last good state is inside the domain"
     );
 }
+
+/// `gbpm bench` options: each bad one is named, exit 2, before any run starts.
+#[test]
+fn bench_options_are_checked_before_running() {
+    for (args, expect) in [
+        (
+            &["--sizes", "0"][..],
+            "option `--sizes`: 0: scenario field `particles.count`",
+        ),
+        (&["--search", "octree"], "unknown search `octree`"),
+        (&["--steps", "0"], "option `--steps`: must be at least 1"),
+        (
+            &["--threads", "0"],
+            "option `--threads`: must be at least 1",
+        ),
+        (&["--against", "lammps"], "unknown code `lammps`"),
+        (&["--integrator", "rk4"], "unknown integrator `rk4`"),
+    ] {
+        let dir = tempfile::tempdir().unwrap();
+        let out = gbpm()
+            .arg("bench")
+            .args(args)
+            .arg("--out")
+            .arg(dir.path())
+            .output()
+            .unwrap();
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {stderr}");
+        assert!(stderr.contains(expect), "{args:?}: {stderr}");
+        assert!(!dir.path().join("runs").exists(), "{args:?} started a run");
+    }
+}

@@ -437,3 +437,16 @@ pub fn read_log(path: &Path) -> Result<(Vec<Thermo>, Real)> {
     })?;
     Ok((rows, loop_time))
 }
+
+/// The time split LIGGGHTS prints after a run (`Pair  time (%) = 3.6 (76.1)`): (section, s).
+pub fn read_time_split(path: &Path) -> Result<Vec<(String, Real)>> {
+    let text = read_text(path)?;
+    Ok(text
+        .lines()
+        .filter_map(|line| {
+            let (name, rest) = line.split_once(" time (%) = ")?;
+            let seconds = rest.split_whitespace().next()?.parse().ok()?;
+            Some((name.trim().to_string(), seconds))
+        })
+        .collect())
+}

@@ -1,6 +1,7 @@
 //! `summary.json`: the resolved scenario and the run's headline numbers.
 
 use crate::scenario::Scenario;
+use crate::simulation::PhaseTimes;
 use crate::{Error, Real, Result};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
@@ -28,6 +29,9 @@ pub struct Summary {
     pub wall_time_s: Real,
     /// Wall nanoseconds per particle and step.
     pub ns_per_particle_step: Real,
+    /// Wall time per phase of the step, s (their sum is the loop's time less tracing and
+    /// output).
+    pub phase_times: PhaseTimes,
     /// Bed height (twice the mean centre height), m.
     pub bed_height_m: Real,
     /// Packing fraction in the core region.

@@ -1,0 +1,54 @@
+//! The reference codes in the bench: LIGGGHTS or YADE run the deck gbpm writes for the same
+//! sand fill (same initial state to the last bit, same steps), one process, one thread.
+
+use super::BenchOptions;
+use crate::compare::{self, Code};
+use crate::io::liggghts;
+use crate::{Real, Result, cases};
+
+/// One reference-code run and its timing.
+#[derive(Debug, Clone)]
+pub struct ReferenceRun {
+    /// Which code.
+    pub code: Code,
+    /// Particle count.
+    pub particles: usize,
+    /// Steps run.
+    pub steps: u64,
+    /// Wall time of the stepping loop (LIGGGHTS's `Loop time`, YADE's `O.run`), s.
+    pub wall_time_s: Real,
+    /// LIGGGHTS's own split of the loop time (Pair, Neigh, Comm, Outpt, Modfy, Other), s.
+    pub time_split: Vec<(String, Real)>,
+}
+
+impl ReferenceRun {
+    /// Wall nanoseconds per particle and step.
+    pub fn ns_per_particle_step(&self) -> Real {
+        self.wall_time_s * 1e9 / (self.particles as Real * self.steps as Real)
+    }
+
+    /// Mean steps per wall second.
+    pub fn steps_per_s(&self) -> Real {
+        self.steps as Real / self.wall_time_s
+    }
+}
+
+/// Writes the deck of the bench's sand fill of `n` particles and runs `code` on it.
+pub fn run(opts: &BenchOptions, code: Code, n: usize) -> Result<ReferenceRun> {
+    let s = super::scenario(n);
+    let mut case = cases::sand_fill(n, s.fill.seed);
+    case.steps = opts.steps.unwrap_or(case.steps);
+    let dir = opts.run_dir(code.name(), n);
+    let outputs = compare::run_reference(code, &case, &dir)?;
+    let time_split = match code {
+        Code::Liggghts => liggghts::read_time_split(&dir.join(liggghts::LOG))?,
+        Code::Yade => Vec::new(),
+    };
+    Ok(ReferenceRun {
+        code,
+        particles: n,
+        steps: case.steps,
+        wall_time_s: outputs.wall_time_s,
+        time_split,
+    })
+}

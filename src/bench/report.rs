@@ -1,0 +1,310 @@
+//! The bench's numbers as files: one CSV per series (speed, false neighbours, memory), the
+//! resolved parameters of every run, and the summary table as CSV and Markdown.
+
+use super::{Bench, GbpmRun};
+use crate::compare::Code;
+use crate::{Error, Real, Result};
+use serde::Serialize;
+use std::fmt::Write as _;
+use std::path::Path;
+
+/// The resolved parameters of one run (`runs.csv`).
+#[derive(Debug, Clone, Serialize)]
+pub struct RunRow {
+    /// gbpm, liggghts or yade.
+    pub code: String,
+    /// Particle count.
+    pub particles: usize,
+    /// Search structure (gbpm) or the code's own.
+    pub search: String,
+    /// Integrator.
+    pub integrator: String,
+    /// Steps run.
+    pub steps: u64,
+    /// Time step, s.
+    pub dt_s: Real,
+    /// Lattice jitter seed.
+    pub seed: u64,
+    /// Threads.
+    pub threads: usize,
+    /// The run's directory (deck, logs, summary.json with the whole scenario).
+    pub dir: String,
+}
+
+/// One row of the summary table (`summary.csv`, `summary.md`).
+#[derive(Debug, Clone, Serialize)]
+pub struct SummaryRow {
+    /// gbpm, liggghts or yade.
+    pub code: String,
+    /// Particle count.
+    pub particles: usize,
+    /// Search structure.
+    pub search: String,
+    /// Steps run.
+    pub steps: u64,
+    /// Wall nanoseconds per particle and step.
+    pub ns_per_particle_step: Real,
+    /// Search share of the step (gbpm: search phase; LIGGGHTS: Neigh over Loop time).
+    pub search_share: Option<Real>,
+    /// Mean false neighbours per traced step.
+    pub false_neighbours: Option<Real>,
+    /// Heap bytes of the search structure per particle, at the end.
+    pub search_bytes_per_particle: Option<Real>,
+    /// Particles per GB of peak resident set.
+    pub particles_per_gb: Option<Real>,
+    /// This run's ns per particle-step over LIGGGHTS's at the same N.
+    pub time_over_liggghts: Option<Real>,
+    /// This run's ns per particle-step over YADE's at the same N.
+    pub time_over_yade: Option<Real>,
+}
+
+fn ratio(b: &Bench, code: Code, n: usize, ns: Real) -> Option<Real> {
+    b.reference(code, n).map(|r| ns / r.ns_per_particle_step())
+}
+
+/// The summary table: gbpm's structures then the reference codes, size by size.
+pub fn summary_rows(b: &Bench) -> Vec<SummaryRow> {
+    let mut rows = Vec::new();
+    for &n in &b.options.sizes {
+        for g in b.gbpm.iter().filter(|g| g.particles == n) {
+            let ns = g.summary.ns_per_particle_step;
+            rows.push(SummaryRow {
+                code: "gbpm".into(),
+                particles: n,
+                search: g.search.clone(),
+                steps: g.summary.steps,
+                ns_per_particle_step: ns,
+                search_share: Some(g.search_share()),
+                false_neighbours: Some(g.mean_false_neighbours()),
+                search_bytes_per_particle: Some(g.search_bytes_per_particle()),
+                particles_per_gb: Some(g.particles_per_gb()),
+                time_over_liggghts: ratio(b, Code::Liggghts, n, ns),
+                time_over_yade: ratio(b, Code::Yade, n, ns),
+            });
+        }
+        for r in b.references.iter().filter(|r| r.particles == n) {
+            let ns = r.ns_per_particle_step();
+            let neigh = r.time_split.iter().find(|(k, _)| k == "Neigh");
+            rows.push(SummaryRow {
+                code: r.code.name().into(),
+                particles: n,
+                search: match r.code {
+                    Code::Liggghts => "bin + Verlet list".into(),
+                    Code::Yade => "InsertionSortCollider".into(),
+                },
+                steps: r.steps,
+                ns_per_particle_step: ns,
+                search_share: neigh.map(|(_, s)| s / r.wall_time_s),
+                false_neighbours: None,
+                search_bytes_per_particle: None,
+                particles_per_gb: None,
+                time_over_liggghts: ratio(b, Code::Liggghts, n, ns),
+                time_over_yade: ratio(b, Code::Yade, n, ns),
+            });
+        }
+    }
+    rows
+}
+
+/// The resolved parameters of every run.
+pub fn run_rows(b: &Bench) -> Vec<RunRow> {
+    let o = &b.options;
+    let mut rows: Vec<RunRow> = b
+        .gbpm
+        .iter()
+        .map(|g| RunRow {
+            code: "gbpm".into(),
+            particles: g.particles,
+            search: g.search.clone(),
+            integrator: g.summary.integrator.clone(),
+            steps: g.summary.steps,
+            dt_s: g.summary.scenario.time.dt,
+            seed: g.summary.scenario.fill.seed,
+            threads: o.threads,
+            dir: g.dir.display().to_string(),
+        })
+        .collect();
+    rows.extend(b.references.iter().map(|r| {
+        let s = super::scenario(r.particles);
+        RunRow {
+            code: r.code.name().into(),
+            particles: r.particles,
+            search: String::new(),
+            integrator: match r.code {
+                Code::Liggghts => "fix nve/sphere (velocity Verlet)".into(),
+                Code::Yade => "NewtonIntegrator (leapfrog)".into(),
+            },
+            steps: r.steps,
+            dt_s: s.time.dt,
+            seed: s.fill.seed,
+            threads: 1,
+            dir: o.run_dir(r.code.name(), r.particles).display().to_string(),
+        }
+    }));
+    rows
+}
+
+#[derive(Serialize)]
+struct SpeedRow<'a> {
+    code: &'a str,
+    particles: usize,
+    search: &'a str,
+    step: u64,
+    time_s: Real,
+    steps_per_s: Real,
+}
+
+#[derive(Serialize)]
+struct NeighbourRow<'a> {
+    particles: usize,
+    search: &'a str,
+    step: u64,
+    time_s: Real,
+    candidates: usize,
+    false_neighbours: usize,
+    contacts: usize,
+}
+
+#[derive(Serialize)]
+struct MemoryRow<'a> {
+    particles: usize,
+    search: &'a str,
+    step: u64,
+    time_s: Real,
+    search_bytes: usize,
+    rss_bytes: u64,
+}
+
+fn write_csv<T: Serialize>(path: &Path, rows: impl IntoIterator<Item = T>) -> Result<()> {
+    let bad = |e: csv::Error| Error::Format {
+        path: path.into(),
+        reason: e.to_string(),
+    };
+    let mut w = csv::Writer::from_path(path).map_err(bad)?;
+    for r in rows {
+        w.serialize(r).map_err(bad)?;
+    }
+    w.flush().map_err(|e| Error::io(path, e))
+}
+
+/// Traced rows after the first (which has no step before it).
+fn stepped(g: &GbpmRun) -> &[crate::io::trace::TraceRow] {
+    &g.trace[1.min(g.trace.len())..]
+}
+
+/// Writes `runs.csv`, `speed.csv`, `false_neighbours.csv`, `memory.csv`, `summary.csv` and
+/// `summary.md` into the bench's output directory.
+pub fn write_all(b: &Bench) -> Result<()> {
+    let out = &b.options.out;
+    write_csv(&out.join("runs.csv"), run_rows(b))?;
+    let speed = b.gbpm.iter().flat_map(|g| {
+        stepped(g).iter().map(|t| SpeedRow {
+            code: "gbpm",
+            particles: g.particles,
+            search: &g.search,
+            step: t.step,
+            time_s: t.time_s,
+            steps_per_s: t.steps_per_s,
+        })
+    });
+    let means = b.references.iter().map(|r| SpeedRow {
+        code: r.code.name(),
+        particles: r.particles,
+        search: "",
+        step: r.steps,
+        time_s: r.steps as Real * super::scenario(r.particles).time.dt,
+        steps_per_s: r.steps_per_s(),
+    });
+    write_csv(&out.join("speed.csv"), speed.chain(means))?;
+    write_csv(
+        &out.join("false_neighbours.csv"),
+        b.gbpm.iter().flat_map(|g| {
+            stepped(g).iter().map(|t| NeighbourRow {
+                particles: g.particles,
+                search: &g.search,
+                step: t.step,
+                time_s: t.time_s,
+                candidates: t.candidates,
+                false_neighbours: t.false_neighbours,
+                contacts: t.contacts,
+            })
+        }),
+    )?;
+    write_csv(
+        &out.join("memory.csv"),
+        b.gbpm.iter().flat_map(|g| {
+            g.trace.iter().map(|t| MemoryRow {
+                particles: g.particles,
+                search: &g.search,
+                step: t.step,
+                time_s: t.time_s,
+                search_bytes: t.search_bytes,
+                rss_bytes: t.rss_bytes,
+            })
+        }),
+    )?;
+    let rows = summary_rows(b);
+    write_csv(&out.join("summary.csv"), rows.iter())?;
+    let md = out.join("summary.md");
+    std::fs::write(&md, markdown(b, &rows)).map_err(|e| Error::io(&md, e))
+}
+
+/// The machine, in one line, from /proc.
+pub fn machine() -> String {
+    let cpu = std::fs::read_to_string("/proc/cpuinfo")
+        .ok()
+        .and_then(|t| {
+            t.lines()
+                .find_map(|l| l.strip_prefix("model name"))
+                .map(|m| m.trim_start_matches([' ', '\t', ':']).to_string())
+        })
+        .unwrap_or_else(|| "unknown CPU".into());
+    let cores = std::thread::available_parallelism().map_or(0, |n| n.get());
+    let mem_gib = std::fs::read_to_string("/proc/meminfo")
+        .ok()
+        .and_then(|t| {
+            t.lines()
+                .find_map(|l| l.strip_prefix("MemTotal:"))
+                .and_then(|v| v.split_whitespace().next()?.parse::<f64>().ok())
+        })
+        .map_or(0.0, |kib| kib / 1024.0 / 1024.0);
+    format!("{cores} cores ({cpu}), {mem_gib:.0} GiB")
+}
+
+fn cell(v: Option<Real>, f: impl Fn(Real) -> String) -> String {
+    v.map_or_else(|| "-".into(), f)
+}
+
+/// The summary as a Markdown table, headed by the command and the machine.
+pub fn markdown(b: &Bench, rows: &[SummaryRow]) -> String {
+    let mut s = String::new();
+    let _ = writeln!(s, "Command: `{}`  ", b.command);
+    let _ = writeln!(s, "Machine: {}  ", machine());
+    let _ = writeln!(
+        s,
+        "gbpm: {} threads, integrator {}; reference codes: one process, one thread.\n",
+        b.options.threads, b.options.integrator
+    );
+    s.push_str(
+        "| N | code | search | steps | ns / particle-step | search share | false neighbours / step | search B / particle | particles / GB peak RSS | time / LIGGGHTS | time / YADE |\n",
+    );
+    s.push_str("|---:|---|---|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+    for r in rows {
+        let _ = writeln!(
+            s,
+            "| {} | {} | {} | {} | {:.0} | {} | {} | {} | {} | {} | {} |",
+            r.particles,
+            r.code,
+            r.search,
+            r.steps,
+            r.ns_per_particle_step,
+            cell(r.search_share, |v| format!("{:.0} %", 100.0 * v)),
+            cell(r.false_neighbours, |v| format!("{v:.0}")),
+            cell(r.search_bytes_per_particle, |v| format!("{v:.0}")),
+            cell(r.particles_per_gb, |v| format!("{:.2e}", v)),
+            cell(r.time_over_liggghts, |v| format!("{v:.2}")),
+            cell(r.time_over_yade, |v| format!("{v:.3}")),
+        );
+    }
+    s
+}

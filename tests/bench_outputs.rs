@@ -1,0 +1,190 @@
+//! `gbpm bench` on a tiny case: every file is there with its columns and non-empty series,
+//! the figures decode as PNG and parse as SVG, the summary's memory per particle is the
+//! structures' own accounting, and false neighbours are zero for brute force and the same
+//! for the two grid structures. Nothing here is timed.
+
+use gbpm::bench::{self, BenchOptions, figures::FIGURES};
+use gbpm::compare::Code;
+use gbpm::neighbour::NAMES;
+use gbpm::run::build_simulation;
+use std::collections::BTreeMap;
+use std::path::Path;
+use std::sync::OnceLock;
+
+const SIZES: [usize; 2] = [40, 120];
+const STEPS: u64 = 600;
+
+fn codes() -> Vec<Code> {
+    [Code::Liggghts, Code::Yade]
+        .into_iter()
+        .filter(|c| {
+            let ok = c.installed();
+            if !ok {
+                eprintln!(
+                    "SKIP-LIVE: `{}` is not installed; the bench runs without it",
+                    c.name()
+                );
+            }
+            ok
+        })
+        .collect()
+}
+
+/// The bench, run once for all tests of this file.
+fn bench() -> &'static (tempfile::TempDir, bench::Bench) {
+    static BENCH: OnceLock<(tempfile::TempDir, bench::Bench)> = OnceLock::new();
+    BENCH.get_or_init(|| {
+        let dir = tempfile::tempdir().unwrap();
+        let options = BenchOptions {
+            sizes: SIZES.to_vec(),
+            searches: NAMES.iter().map(|s| s.to_string()).collect(),
+            integrator: "gear5".into(),
+            steps: Some(STEPS),
+            brute_force_steps: None,
+            against: codes(),
+            threads: 1,
+            trace_every: 100,
+            out: dir.path().to_path_buf(),
+            exe: env!("CARGO_BIN_EXE_gbpm").into(),
+        };
+        let b = bench::run(&options, "test", |_, _, _| {}).unwrap();
+        (dir, b)
+    })
+}
+
+fn read_csv(path: &Path) -> (Vec<String>, Vec<BTreeMap<String, String>>) {
+    let mut r = csv::Reader::from_path(path).unwrap();
+    let header: Vec<String> = r.headers().unwrap().iter().map(String::from).collect();
+    let rows = r
+        .records()
+        .map(|rec| {
+            header
+                .iter()
+                .cloned()
+                .zip(rec.unwrap().iter().map(String::from))
+                .collect()
+        })
+        .collect();
+    (header, rows)
+}
+
+#[test]
+fn every_file_has_its_columns_and_every_series_is_filled() {
+    let (dir, b) = bench();
+    let expect = [
+        (
+            "runs.csv",
+            "code,particles,search,integrator,steps,dt_s,seed,threads,dir",
+        ),
+        ("speed.csv", "code,particles,search,step,time_s,steps_per_s"),
+        (
+            "false_neighbours.csv",
+            "particles,search,step,time_s,candidates,false_neighbours,contacts",
+        ),
+        (
+            "memory.csv",
+            "particles,search,step,time_s,search_bytes,rss_bytes",
+        ),
+        (
+            "summary.csv",
+            "code,particles,search,steps,ns_per_particle_step,search_share,false_neighbours,\
+             search_bytes_per_particle,particles_per_gb,time_over_liggghts,time_over_yade",
+        ),
+    ];
+    for (file, columns) in expect {
+        let (header, rows) = read_csv(&dir.path().join(file));
+        assert_eq!(header.join(","), columns, "{file}");
+        assert!(!rows.is_empty(), "{file} is empty");
+    }
+    let (_, speed) = read_csv(&dir.path().join("speed.csv"));
+    for n in SIZES {
+        for s in NAMES {
+            let series: Vec<f64> = speed
+                .iter()
+                .filter(|r| {
+                    r["code"] == "gbpm" && r["particles"] == n.to_string() && r["search"] == s
+                })
+                .map(|r| r["steps_per_s"].parse().unwrap())
+                .collect();
+            assert_eq!(series.len() as u64, STEPS / 100, "{n} {s}");
+            assert!(
+                series.iter().all(|v| v.is_finite() && *v > 0.0),
+                "{n} {s}: {series:?}"
+            );
+        }
+        for r in &b.references {
+            assert!(r.wall_time_s > 0.0 && r.steps == STEPS, "{r:?}");
+        }
+    }
+    let (_, summary) = read_csv(&dir.path().join("summary.csv"));
+    assert_eq!(
+        summary.len(),
+        SIZES.len() * (NAMES.len() + b.options.against.len())
+    );
+    let md = std::fs::read_to_string(dir.path().join("summary.md")).unwrap();
+    assert_eq!(md.matches("\n| ").count(), summary.len() + 1, "{md}");
+}
+
+#[test]
+fn figures_are_valid_png_and_svg() {
+    let (dir, _) = bench();
+    for stem in FIGURES {
+        let png = image::open(dir.path().join(format!("{stem}.png"))).unwrap();
+        assert!(png.width() >= 960 && png.height() == 640, "{stem}");
+        let text = std::fs::read_to_string(dir.path().join(format!("{stem}.svg"))).unwrap();
+        let doc = roxmltree::Document::parse(&text).unwrap();
+        assert_eq!(doc.root_element().tag_name().name(), "svg", "{stem}");
+        let lines = doc
+            .descendants()
+            .filter(|n| n.has_tag_name("polyline"))
+            .count();
+        assert!(lines >= NAMES.len(), "{stem}: {lines} polylines");
+    }
+}
+
+#[test]
+fn bytes_per_particle_are_the_structures_own_accounting() {
+    let (_, b) = bench();
+    for g in &b.gbpm {
+        let mut s = bench::scenario(g.particles);
+        s.run.search = g.search.clone();
+        s.run.integrator = b.options.integrator.clone();
+        let (mut sim, _) = build_simulation(&s).unwrap();
+        for _ in 0..STEPS {
+            sim.step().unwrap();
+        }
+        assert_eq!(
+            g.summary.search_bytes,
+            sim.search.heap_bytes(),
+            "{} {}",
+            g.particles,
+            g.search
+        );
+        assert_eq!(
+            g.search_bytes_per_particle(),
+            sim.search.heap_bytes() as f64 / g.particles as f64
+        );
+    }
+}
+
+#[test]
+fn false_neighbours_are_zero_for_brute_force_and_equal_for_the_grids() {
+    let (_, b) = bench();
+    let series = |n: usize, s: &str| -> Vec<usize> {
+        let g = b
+            .gbpm
+            .iter()
+            .find(|g| g.particles == n && g.search == s)
+            .unwrap();
+        g.trace.iter().map(|t| t.false_neighbours).collect()
+    };
+    for n in SIZES {
+        assert!(series(n, "brute-force").iter().all(|&f| f == 0));
+        let grid = series(n, "linked-cells");
+        assert!(
+            grid.iter().any(|&f| f > 0),
+            "the grids return false neighbours"
+        );
+        assert_eq!(grid, series(n, "neighbourhood-grid"), "{n}");
+    }
+}
