@@ -2,21 +2,11 @@
 //! summed into each particle in one fixed order.
 
 use crate::contact::law::Motion;
-use crate::contact::{ContactLaw, ContactStore, Geometry};
+use crate::contact::geometry::overlapping;
+use crate::contact::{ContactLaw, ContactStore};
 use crate::particles::Particles;
 use crate::walls::Wall;
 use crate::{Real, Vec3};
-
-/// A touching pair found by the narrow phase, i < j.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Touch {
-    /// Lower id.
-    pub i: u32,
-    /// Higher id.
-    pub j: u32,
-    /// Contact geometry.
-    pub geometry: Geometry,
-}
 
 /// Everything that exerts force: the contact law, the walls, gravity.
 #[derive(Debug, Clone, PartialEq)]
@@ -30,12 +20,13 @@ pub struct ForceField {
 }
 
 impl ForceField {
-    /// Overwrites `p.force` and `p.torque` with the forces at the current state. `touches` must be
-    /// sorted by (i, j) (the canonical order that makes sums independent of the search).
+    /// Overwrites `p.force` and `p.torque` with the forces at the current state. `touching`
+    /// holds the overlapping pairs (i, j), i < j, sorted (the canonical order that makes sums
+    /// independent of the search); their geometry is computed here, where it is used.
     pub fn evaluate(
         &self,
         p: &mut Particles,
-        touches: &[Touch],
+        touching: &[(u32, u32)],
         store: &mut ContactStore,
         dt: Real,
         shear_update: bool,
@@ -43,23 +34,32 @@ impl ForceField {
         p.force.iter_mut().for_each(|f| *f = Vec3::zeros());
         p.torque.iter_mut().for_each(|t| *t = Vec3::zeros());
 
+        let effective = self.law.uses_effective_properties();
         store.begin_pairs();
-        for t in touches {
-            let (i, j) = (t.i as usize, t.j as usize);
-            let (mi, mj) = (p.mass[i], p.mass[j]);
-            let (ri, rj) = (p.radius[i], p.radius[j]);
+        for &(a, b) in touching {
+            let (i, j) = (a as usize, b as usize);
+            let delta = p.position[i] - p.position[j];
+            let geometry = overlapping(&delta, delta.norm_squared(), p.radius[i], p.radius[j]);
+            // Two divisions a contact that Hooke never reads: computed for Hertz only.
+            let (mass_eff, radius_eff) = if effective {
+                let (mi, mj) = (p.mass[i], p.mass[j]);
+                let (ri, rj) = (p.radius[i], p.radius[j]);
+                (mi * mj / (mi + mj), ri * rj / (ri + rj))
+            } else {
+                (Real::NAN, Real::NAN)
+            };
             let motion = Motion {
                 relative_velocity: p.velocity[i] - p.velocity[j],
                 omega_i: p.omega[i],
                 omega_j: p.omega[j],
-                mass_eff: mi * mj / (mi + mj),
-                radius_eff: ri * rj / (ri + rj),
+                mass_eff,
+                radius_eff,
             };
-            let mut shear = store.pair_shear(t.i, t.j);
+            let mut shear = store.pair_shear(a, b);
             let r = self
                 .law
-                .respond(&t.geometry, &motion, &mut shear, dt, shear_update);
-            store.keep_pair(t.i, t.j, shear);
+                .respond(&geometry, &motion, &mut shear, dt, shear_update);
+            store.keep_pair(a, b, shear);
             p.force[i] += r.force_i;
             p.force[j] -= r.force_i;
             p.torque[i] += r.torque_i;

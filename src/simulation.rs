@@ -9,7 +9,7 @@
 
 use crate::contact::ContactStore;
 use crate::contact::geometry::sphere_sphere;
-use crate::forces::{ForceField, Touch};
+use crate::forces::ForceField;
 use crate::integrate::Integrator;
 use crate::neighbour::{BruteForce, NeighbourSearch};
 use crate::particles::{Kinematics, Particles};
@@ -101,7 +101,8 @@ pub struct Simulation {
     /// Wall time per phase of [`step`](Self::step), accumulated.
     pub phase_times: PhaseTimes,
     candidates: Vec<(u32, u32)>,
-    touches: Vec<Touch>,
+    /// Overlapping pairs of the last narrow phase, sorted.
+    touching: Vec<(u32, u32)>,
     last_good: Kinematics,
 }
 
@@ -132,7 +133,7 @@ impl Simulation {
             check_search: false,
             phase_times: PhaseTimes::default(),
             candidates: Vec::new(),
-            touches: Vec::new(),
+            touching: Vec::new(),
             last_good: Kinematics::default(),
         };
         sim.check_state()?;
@@ -188,26 +189,24 @@ impl Simulation {
         self.search
             .candidate_pairs(&p.position, &mut self.candidates);
         self.phase_times.search_s += lap(&mut clock);
-        let eps = self.search.radius();
+        let eps2 = self.search.radius() * self.search.radius();
         let mut false_neighbours = 0;
-        self.touches.clear();
+        self.touching.clear();
         for &(a, b) in &self.candidates {
             let (i, j) = (a.min(b), a.max(b));
             let (xi, xj) = (&p.position[i as usize], &p.position[j as usize]);
-            if (xi - xj).norm_squared() >= eps * eps {
-                false_neighbours += 1;
-            }
-            if let Some(geometry) =
-                sphere_sphere(xi, p.radius[i as usize], xj, p.radius[j as usize])
-            {
-                self.touches.push(Touch { i, j, geometry });
+            let rsq = (xi - xj).norm_squared();
+            false_neighbours += usize::from(rsq >= eps2);
+            let radsum = p.radius[i as usize] + p.radius[j as usize];
+            if rsq < radsum * radsum {
+                self.touching.push((i, j));
             }
         }
-        self.touches.sort_unstable_by_key(|t| (t.i, t.j));
+        self.touching.sort_unstable();
         self.stats = StepStats {
             candidates: self.candidates.len(),
             false_neighbours,
-            contacts: self.touches.len(),
+            contacts: self.touching.len(),
         };
         self.phase_times.narrow_s += lap(&mut clock);
         if self.check_search {
@@ -216,7 +215,7 @@ impl Simulation {
         }
         self.forces.evaluate(
             &mut self.particles,
-            &self.touches,
+            &self.touching,
             &mut self.contacts,
             self.dt,
             shear_update,
@@ -255,8 +254,29 @@ impl Simulation {
         Ok(())
     }
 
+    /// True when every centre is inside the domain and every velocity finite: one
+    /// branch-free pass (a NaN fails the comparisons). Non-finite forces and torques reach
+    /// the velocities in the same step's correction, so they need no pass of their own.
+    fn state_is_sound(&self) -> bool {
+        let p = &self.particles;
+        let (lo, hi) = (self.domain.min, self.domain.max);
+        let inside = p.position.iter().fold(true, |ok, x| {
+            ok & (x.x >= lo.x) & (x.x <= hi.x) & (x.y >= lo.y) & (x.y <= hi.y) & (x.z >= lo.z)
+                & (x.z <= hi.z)
+        });
+        let finite = |v: &[Vec3]| {
+            v.iter().fold(true, |ok, w| {
+                ok & (w.x - w.x == 0.0) & (w.y - w.y == 0.0) & (w.z - w.z == 0.0)
+            })
+        };
+        inside && finite(&p.velocity) && finite(&p.omega)
+    }
+
     /// First particle whose state is not finite or whose centre left the domain.
     fn check_state(&self) -> Result<()> {
+        if self.state_is_sound() {
+            return Ok(());
+        }
         let p = &self.particles;
         for i in 0..p.len() {
             let values = [

@@ -29,13 +29,20 @@ pub fn sphere_sphere(xi: &Vec3, ri: Real, xj: &Vec3, rj: Real) -> Option<Geometr
     if rsq >= radsum * radsum {
         return None;
     }
+    Some(overlapping(&delta, rsq, ri, rj))
+}
+
+/// The geometry of two spheres already known to overlap: `delta` = x_i - x_j, `rsq` its
+/// squared length, below (r_i + r_j)^2.
+#[inline]
+pub fn overlapping(delta: &Vec3, rsq: Real, ri: Real, rj: Real) -> Geometry {
     let r = rsq.sqrt();
-    let overlap = radsum - r;
-    Some(Geometry {
+    let overlap = ri + rj - r;
+    Geometry {
         normal: delta / r,
         overlap,
         // The contact point sits in the middle of the overlap lens, as in LIGGGHTS.
         lever_i: ri - 0.5 * overlap,
         lever_j: rj - 0.5 * overlap,
-    })
+    }
 }

@@ -90,6 +90,12 @@ pub struct ContactResponse {
 }
 
 impl ContactLaw {
+    /// True when the law reads the effective mass and radius of a contact (Hertz; Hooke with
+    /// absolute damping does not).
+    pub fn uses_effective_properties(&self) -> bool {
+        matches!(self.normal, NormalModel::Hertz { .. })
+    }
+
     /// Normal stiffness, normal damping, tangential stiffness and tangential damping at this
     /// overlap (constants for Hooke; functions of the overlap for Hertz).
     #[inline]
@@ -154,10 +160,15 @@ impl ContactLaw {
             *shear -= rsht * en;
         }
         let mut ft = -kt * *shear;
-        let ft_shear = kt * shear.norm();
         let ft_friction = self.friction * fn_.abs();
-        if ft_shear > ft_friction {
+        // Most contacts stick far below the Coulomb cap. Decided on squares with a margin far
+        // above their round-off, that needs no square root and agrees with the exact test,
+        // which every other contact takes.
+        let surely_sticking =
+            kt * kt * shear.norm_squared() < ft_friction * ft_friction * (1.0 - 1e-9);
+        if !surely_sticking && kt * shear.norm() > ft_friction {
             // Sliding: cap at Coulomb and truncate the spring to match.
+            let ft_shear = kt * shear.norm();
             if ft_shear != 0.0 {
                 ft *= ft_friction / ft_shear;
                 *shear = -ft / kt;

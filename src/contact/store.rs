@@ -84,10 +84,13 @@ impl ContactStore {
     #[inline]
     pub fn wall_shear(&mut self, particle: usize, wall: usize, touching: bool) -> &mut Vec3 {
         let k = particle * self.walls + wall;
-        if !touching {
-            self.wall_shear[k] = Vec3::zeros();
+        // Written only on a change: most particles touch no wall, step after step.
+        if touching != self.wall_touching[k] {
+            if !touching {
+                self.wall_shear[k] = Vec3::zeros();
+            }
+            self.wall_touching[k] = touching;
         }
-        self.wall_touching[k] = touching;
         &mut self.wall_shear[k]
     }
 
