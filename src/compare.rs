@@ -158,6 +158,11 @@ pub fn frame_every(case: &Case) -> u64 {
 
 /// Runs `case` in gbpm, recording the same frames the decks make the reference codes write.
 pub fn run_gbpm(case: &Case, integrator: &str, search: &str) -> Result<Outputs> {
+    let threads = crate::parallel::threads();
+    crate::parallel::run_in_pool(threads, || run_gbpm_in_pool(case, integrator, search))
+}
+
+fn run_gbpm_in_pool(case: &Case, integrator: &str, search: &str) -> Result<Outputs> {
     let mut sim = case.simulation(integrator, search)?;
     let every = frame_every(case);
     let mut out = Outputs::default();
@@ -169,7 +174,7 @@ pub fn run_gbpm(case: &Case, integrator: &str, search: &str) -> Result<Outputs> 
                 .contacts
                 .pairs()
                 .iter()
-                .map(|c| (c.i as usize, c.j as usize))
+                .map(|&(i, j)| (i as usize, j as usize))
                 .collect();
             out.pairs.push(PairFrame { step: k, pairs });
         }

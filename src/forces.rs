@@ -1,12 +1,14 @@
 //! The force pass: contact forces of every touching pair and sphere-wall contact, and gravity,
 //! summed into each particle in one fixed order.
 
-use crate::contact::law::Motion;
 use crate::contact::geometry::overlapping;
+use crate::contact::law::Motion;
+use crate::contact::store::{PAIR_CHUNK, PairContacts, WallSprings, wall_spring};
 use crate::contact::{ContactLaw, ContactStore};
 use crate::particles::Particles;
 use crate::walls::Wall;
 use crate::{Real, Vec3};
+use rayon::prelude::*;
 
 /// Everything that exerts force: the contact law, the walls, gravity.
 #[derive(Debug, Clone, PartialEq)]
@@ -19,10 +21,18 @@ pub struct ForceField {
     pub gravity: Vec3,
 }
 
+/// Particles per parallel task of the per-particle loops.
+pub const PARTICLE_CHUNK: usize = 512;
+
 impl ForceField {
     /// Overwrites `p.force` and `p.torque` with the forces at the current state. `touching`
     /// holds the overlapping pairs (i, j), i < j, sorted (the canonical order that makes sums
     /// independent of the search); their geometry is computed here, where it is used.
+    ///
+    /// Two parallel passes: every pair's response into its own slots, then every particle's
+    /// sum of its pairs (in canonical order), walls (in wall order) and gravity. Each
+    /// particle's sum is the sequence of additions a serial loop over the sorted pairs would
+    /// make, so the bits do not depend on the number of threads.
     pub fn evaluate(
         &self,
         p: &mut Particles,
@@ -31,60 +41,114 @@ impl ForceField {
         dt: Real,
         shear_update: bool,
     ) {
-        p.force.iter_mut().for_each(|f| *f = Vec3::zeros());
-        p.torque.iter_mut().for_each(|t| *t = Vec3::zeros());
+        let pairs = &mut store.pairs;
+        pairs.begin_pass(touching, p.len());
+        self.pair_responses(p, touching, pairs, dt, shear_update);
+        self.sum_per_particle(p, pairs, &mut store.walls, dt, shear_update);
+        pairs.end_pass(touching);
+    }
 
+    fn pair_responses(
+        &self,
+        p: &Particles,
+        touching: &[(u32, u32)],
+        pairs: &mut PairContacts,
+        dt: Real,
+        shear_update: bool,
+    ) {
+        // Two divisions a contact that Hooke never reads: computed for Hertz only.
         let effective = self.law.uses_effective_properties();
-        store.begin_pairs();
-        for &(a, b) in touching {
-            let (i, j) = (a as usize, b as usize);
-            let delta = p.position[i] - p.position[j];
-            let geometry = overlapping(&delta, delta.norm_squared(), p.radius[i], p.radius[j]);
-            // Two divisions a contact that Hooke never reads: computed for Hertz only.
-            let (mass_eff, radius_eff) = if effective {
-                let (mi, mj) = (p.mass[i], p.mass[j]);
+        let chunks = touching
+            .par_chunks(PAIR_CHUNK)
+            .zip(pairs.next_shear.par_chunks_mut(PAIR_CHUNK))
+            .zip(pairs.force.par_chunks_mut(PAIR_CHUNK))
+            .zip(pairs.torque_i.par_chunks_mut(PAIR_CHUNK))
+            .zip(pairs.torque_j.par_chunks_mut(PAIR_CHUNK));
+        chunks.for_each(|((((keys, shear), force), torque_i), torque_j)| {
+            for c in 0..keys.len() {
+                let (i, j) = (keys[c].0 as usize, keys[c].1 as usize);
+                let delta = p.position[i] - p.position[j];
                 let (ri, rj) = (p.radius[i], p.radius[j]);
-                (mi * mj / (mi + mj), ri * rj / (ri + rj))
-            } else {
-                (Real::NAN, Real::NAN)
-            };
-            let motion = Motion {
-                relative_velocity: p.velocity[i] - p.velocity[j],
-                omega_i: p.omega[i],
-                omega_j: p.omega[j],
-                mass_eff,
-                radius_eff,
-            };
-            let mut shear = store.pair_shear(a, b);
-            let r = self
-                .law
-                .respond(&geometry, &motion, &mut shear, dt, shear_update);
-            store.keep_pair(a, b, shear);
-            p.force[i] += r.force_i;
-            p.force[j] -= r.force_i;
-            p.torque[i] += r.torque_i;
-            p.torque[j] += r.torque_j;
-        }
-        store.end_pairs();
-
-        for i in 0..p.len() {
-            for (w, wall) in self.walls.iter().enumerate() {
-                let geometry = wall.contact(&p.position[i], p.radius[i]);
-                let shear = store.wall_shear(i, w, geometry.is_some());
-                if let Some(g) = geometry {
-                    let motion = Motion {
-                        relative_velocity: p.velocity[i],
-                        omega_i: p.omega[i],
-                        omega_j: Vec3::zeros(),
-                        mass_eff: p.mass[i],
-                        radius_eff: p.radius[i],
-                    };
-                    let r = self.law.respond(&g, &motion, shear, dt, shear_update);
-                    p.force[i] += r.force_i;
-                    p.torque[i] += r.torque_i;
-                }
+                let geometry = overlapping(&delta, delta.norm_squared(), ri, rj);
+                let (mass_eff, radius_eff) = if effective {
+                    let (mi, mj) = (p.mass[i], p.mass[j]);
+                    (mi * mj / (mi + mj), ri * rj / (ri + rj))
+                } else {
+                    (Real::NAN, Real::NAN)
+                };
+                let motion = Motion {
+                    relative_velocity: p.velocity[i] - p.velocity[j],
+                    omega_i: p.omega[i],
+                    omega_j: p.omega[j],
+                    mass_eff,
+                    radius_eff,
+                };
+                let r = self
+                    .law
+                    .respond(&geometry, &motion, &mut shear[c], dt, shear_update);
+                force[c] = r.force_i;
+                torque_i[c] = r.torque_i;
+                torque_j[c] = r.torque_j;
             }
-            p.force[i] += p.mass[i] * self.gravity;
-        }
+        });
+    }
+
+    fn sum_per_particle(
+        &self,
+        p: &mut Particles,
+        pairs: &PairContacts,
+        walls: &mut WallSprings,
+        dt: Real,
+        shear_update: bool,
+    ) {
+        let stride = walls.stride();
+        let (x, v, omega) = (&p.position, &p.velocity, &p.omega);
+        let (radius, mass) = (&p.radius, &p.mass);
+        let chunks = p
+            .force
+            .par_chunks_mut(PARTICLE_CHUNK)
+            .zip(p.torque.par_chunks_mut(PARTICLE_CHUNK))
+            .zip(walls.shear.par_chunks_mut(PARTICLE_CHUNK * stride))
+            .zip(walls.touching.par_chunks_mut(PARTICLE_CHUNK * stride))
+            .enumerate();
+        chunks.for_each(|(chunk, (((force, torque), wall_shear), wall_touching))| {
+            for local in 0..force.len() {
+                let k = chunk * PARTICLE_CHUNK + local;
+                let mut f = Vec3::zeros();
+                let mut t = Vec3::zeros();
+                for &c in pairs.pairs_as_j(k) {
+                    f -= pairs.force[c as usize];
+                    t += pairs.torque_j[c as usize];
+                }
+                for c in pairs.pairs_as_i(k) {
+                    f += pairs.force[c];
+                    t += pairs.torque_i[c];
+                }
+                for (w, wall) in self.walls.iter().enumerate() {
+                    let geometry = wall.contact(&x[k], radius[k]);
+                    let slot = local * stride + w;
+                    let spring = wall_spring(
+                        &mut wall_shear[slot],
+                        &mut wall_touching[slot],
+                        geometry.is_some(),
+                    );
+                    if let Some(g) = geometry {
+                        let motion = Motion {
+                            relative_velocity: v[k],
+                            omega_i: omega[k],
+                            omega_j: Vec3::zeros(),
+                            mass_eff: mass[k],
+                            radius_eff: radius[k],
+                        };
+                        let r = self.law.respond(&g, &motion, spring, dt, shear_update);
+                        f += r.force_i;
+                        t += r.torque_i;
+                    }
+                }
+                f += mass[k] * self.gravity;
+                force[local] = f;
+                torque[local] = t;
+            }
+        });
     }
 }

@@ -17,6 +17,7 @@ pub mod integrate;
 pub mod io;
 pub mod metrics;
 pub mod neighbour;
+pub mod parallel;
 pub mod particles;
 pub mod plot;
 pub mod run;

@@ -109,12 +109,25 @@ pub struct Kinematics {
 }
 
 impl Kinematics {
-    /// Overwrites this snapshot with the state of `p`, reusing the allocations.
+    /// Overwrites this snapshot with the state of `p`, reusing the allocations; in
+    /// parallel blocks, so that each thread copies the particles it works on.
     pub fn copy_from(&mut self, p: &Particles) {
-        self.position.clone_from(&p.position);
-        self.velocity.clone_from(&p.velocity);
-        self.rotation.clone_from(&p.rotation);
-        self.omega.clone_from(&p.omega);
+        use rayon::prelude::*;
+        const BLOCK: usize = 2048;
+        for (to, from) in [
+            (&mut self.position, &p.position),
+            (&mut self.velocity, &p.velocity),
+            (&mut self.rotation, &p.rotation),
+            (&mut self.omega, &p.omega),
+        ] {
+            if to.len() != from.len() {
+                to.clone_from(from);
+                continue;
+            }
+            to.par_chunks_mut(BLOCK)
+                .zip(from.par_chunks(BLOCK))
+                .for_each(|(t, f)| t.copy_from_slice(f));
+        }
     }
 
     /// Puts this snapshot back into `p`.

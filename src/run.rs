@@ -74,6 +74,11 @@ fn trace_row(sim: &Simulation, wall_s: Real, steps_per_s: Real) -> TraceRow {
 /// Runs a sand fill and writes its outputs into `opts.out`. Returns the summary; a run stopped
 /// by an error returns that error after writing the last good state.
 pub fn sandfill(opts: &RunOptions) -> Result<Summary> {
+    let threads = crate::parallel::threads();
+    crate::parallel::run_in_pool(threads, || sandfill_in_pool(opts, threads))
+}
+
+fn sandfill_in_pool(opts: &RunOptions, threads: usize) -> Result<Summary> {
     let s = &opts.scenario;
     let (mut sim, width) = build_simulation(s)?;
     sim.check_search = opts.check_search;
@@ -155,6 +160,7 @@ pub fn sandfill(opts: &RunOptions) -> Result<Summary> {
         wall_time_s: wall_time,
         ns_per_particle_step: wall_time * 1e9 / (p.len() as Real * sim.step.max(1) as Real),
         phase_times: sim.phase_times,
+        threads,
         bed_height_m: metrics::bed_height(p),
         packing_fraction: metrics::packing_fraction(p, width),
         mean_coordination: metrics::mean_coordination(sim.stats.contacts, p.len()),

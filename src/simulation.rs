@@ -14,7 +14,13 @@ use crate::integrate::Integrator;
 use crate::neighbour::{BruteForce, NeighbourSearch};
 use crate::particles::{Kinematics, Particles};
 use crate::{Error, Real, Result, Vec3};
+use rayon::prelude::*;
 use std::time::Instant;
+
+/// Candidate pairs per parallel task of the narrow phase.
+const NARROW_CHUNK: usize = 4096;
+/// Particles per parallel task of the state check.
+const CHECK_CHUNK: usize = 2048;
 
 /// The box particle centres must stay in, m.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -190,19 +196,37 @@ impl Simulation {
             .candidate_pairs(&p.position, &mut self.candidates);
         self.phase_times.search_s += lap(&mut clock);
         let eps2 = self.search.radius() * self.search.radius();
-        let mut false_neighbours = 0;
+        let (x, radius) = (&p.position, &p.radius);
+        // Blocks of candidates in parallel, concatenated in order: the serial result.
+        let blocks: Vec<(Vec<(u32, u32)>, usize)> = self
+            .candidates
+            .par_chunks(NARROW_CHUNK)
+            .map(|block| {
+                let mut touching = Vec::new();
+                let mut false_neighbours = 0;
+                for &(a, b) in block {
+                    let (i, j) = (a.min(b), a.max(b));
+                    let rsq = (x[i as usize] - x[j as usize]).norm_squared();
+                    false_neighbours += usize::from(rsq >= eps2);
+                    let radsum = radius[i as usize] + radius[j as usize];
+                    if rsq < radsum * radsum {
+                        touching.push((i, j));
+                    }
+                }
+                (touching, false_neighbours)
+            })
+            .collect();
         self.touching.clear();
-        for &(a, b) in &self.candidates {
-            let (i, j) = (a.min(b), a.max(b));
-            let (xi, xj) = (&p.position[i as usize], &p.position[j as usize]);
-            let rsq = (xi - xj).norm_squared();
-            false_neighbours += usize::from(rsq >= eps2);
-            let radsum = p.radius[i as usize] + p.radius[j as usize];
-            if rsq < radsum * radsum {
-                self.touching.push((i, j));
-            }
+        let mut false_neighbours = 0;
+        for (touching, f) in blocks {
+            self.touching.extend_from_slice(&touching);
+            false_neighbours += f;
         }
-        self.touching.sort_unstable();
+        // Verlet lists deliver sorted pairs; the grids do not. The keys are unique, so the
+        // sorted order is one, however it is reached.
+        if !self.touching.is_sorted() {
+            self.touching.par_sort_unstable();
+        }
         self.stats = StepStats {
             candidates: self.candidates.len(),
             false_neighbours,
@@ -260,13 +284,21 @@ impl Simulation {
     fn state_is_sound(&self) -> bool {
         let p = &self.particles;
         let (lo, hi) = (self.domain.min, self.domain.max);
-        let inside = p.position.iter().fold(true, |ok, x| {
-            ok & (x.x >= lo.x) & (x.x <= hi.x) & (x.y >= lo.y) & (x.y <= hi.y) & (x.z >= lo.z)
-                & (x.z <= hi.z)
+        let inside = p.position.par_chunks(CHECK_CHUNK).all(|block| {
+            block.iter().fold(true, |ok, x| {
+                ok & (x.x >= lo.x)
+                    & (x.x <= hi.x)
+                    & (x.y >= lo.y)
+                    & (x.y <= hi.y)
+                    & (x.z >= lo.z)
+                    & (x.z <= hi.z)
+            })
         });
         let finite = |v: &[Vec3]| {
-            v.iter().fold(true, |ok, w| {
-                ok & (w.x - w.x == 0.0) & (w.y - w.y == 0.0) & (w.z - w.z == 0.0)
+            v.par_chunks(CHECK_CHUNK).all(|block| {
+                block.iter().fold(true, |ok, w| {
+                    ok & w.x.is_finite() & w.y.is_finite() & w.z.is_finite()
+                })
             })
         };
         inside && finite(&p.velocity) && finite(&p.omega)

@@ -128,7 +128,9 @@ impl ContactLaw {
     /// Evaluates the contact. `shear` is the contact's tangential spring (its history); it is
     /// advanced by `dt` when `shear_update` is set (LIGGGHTS does not advance it in the set-up
     /// force evaluation before the first step).
-    #[inline]
+    // Inlined into both callers (pair and wall loops): the call and its returned struct cost
+    // a tenth of the pair loop otherwise.
+    #[inline(always)]
     pub fn respond(
         &self,
         g: &Geometry,

@@ -1,108 +1,251 @@
-//! Per-contact state: the tangential spring of every touching pair and sphere-wall contact.
+//! Per-contact state: the tangential spring of every touching pair and sphere-wall contact,
+//! and the pair responses of the current force pass.
 //!
-//! Pair contacts are kept sorted by (i, j). Each force evaluation walks the new contacts in that
-//! canonical order and merges them with the old ones, so that the history found for a pair,
-//! and the order in which forces are summed, do not depend on which neighbour-search structure
-//! produced the candidates: the physics is bitwise independent of the search.
+//! Pair contacts are kept sorted by (i, j), the canonical order. Each force pass joins the new
+//! touching pairs with the old ones to find their springs, so that the history found for a
+//! pair, and the order in which forces are summed into each particle, do not depend on which
+//! neighbour-search structure produced the candidates: the physics is bitwise independent of
+//! the search, and of the number of threads (every parallel loop writes disjoint slots, and
+//! every sum runs in the canonical order).
 
 use crate::Vec3;
+use rayon::prelude::*;
 
-/// A touching pair and its tangential spring, m.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct PairContact {
-    /// Lower particle id.
-    pub i: u32,
-    /// Higher particle id.
-    pub j: u32,
-    /// Tangential spring (accumulated tangential displacement), m.
-    pub shear: Vec3,
-}
+/// Contacts per parallel task of the pair loops (small enough to balance two threads, large
+/// enough that the task costs nothing).
+pub const PAIR_CHUNK: usize = 1024;
 
 /// The contact histories, pairs and walls.
 #[derive(Debug, Clone, Default)]
 pub struct ContactStore {
-    pairs: Vec<PairContact>,
-    next: Vec<PairContact>,
-    cursor: usize,
-    walls: usize,
-    wall_shear: Vec<Vec3>,
-    wall_touching: Vec<bool>,
+    /// Particle pairs: springs, responses of the pass under way, index by particle.
+    pub pairs: PairContacts,
+    /// Sphere-wall springs.
+    pub walls: WallSprings,
 }
 
 impl ContactStore {
     /// A store for `particles` spheres and `walls` walls, with no contact yet.
     pub fn new(particles: usize, walls: usize) -> Self {
         ContactStore {
-            walls,
-            wall_shear: vec![Vec3::zeros(); particles * walls],
-            wall_touching: vec![false; particles * walls],
-            ..Default::default()
+            pairs: PairContacts::default(),
+            walls: WallSprings {
+                walls,
+                shear: vec![Vec3::zeros(); particles * walls.max(1)],
+                touching: vec![false; particles * walls.max(1)],
+            },
         }
-    }
-
-    /// Starts a pass over the pair contacts; they must then be visited in increasing (i, j).
-    pub fn begin_pairs(&mut self) {
-        self.next.clear();
-        self.cursor = 0;
-    }
-
-    /// The spring of pair (i, j), i < j, from the last pass, or zero for a new contact.
-    #[inline]
-    pub fn pair_shear(&mut self, i: u32, j: u32) -> Vec3 {
-        let key = (i, j);
-        while let Some(old) = self.pairs.get(self.cursor) {
-            match (old.i, old.j).cmp(&key) {
-                std::cmp::Ordering::Less => self.cursor += 1,
-                std::cmp::Ordering::Equal => return old.shear,
-                std::cmp::Ordering::Greater => break,
-            }
-        }
-        Vec3::zeros()
-    }
-
-    /// Records pair (i, j) as touching with its updated spring.
-    #[inline]
-    pub fn keep_pair(&mut self, i: u32, j: u32, shear: Vec3) {
-        debug_assert!(
-            self.next.last().is_none_or(|c| (c.i, c.j) < (i, j)),
-            "pairs out of canonical order"
-        );
-        self.next.push(PairContact { i, j, shear });
-    }
-
-    /// Ends the pass: pairs not kept have separated and lose their history.
-    pub fn end_pairs(&mut self) {
-        std::mem::swap(&mut self.pairs, &mut self.next);
     }
 
     /// The touching pairs of the last pass, sorted by (i, j).
-    pub fn pairs(&self) -> &[PairContact] {
-        &self.pairs
-    }
-
-    /// The spring of the contact of `particle` with `wall`; `touching` false resets it.
-    #[inline]
-    pub fn wall_shear(&mut self, particle: usize, wall: usize, touching: bool) -> &mut Vec3 {
-        let k = particle * self.walls + wall;
-        // Written only on a change: most particles touch no wall, step after step.
-        if touching != self.wall_touching[k] {
-            if !touching {
-                self.wall_shear[k] = Vec3::zeros();
-            }
-            self.wall_touching[k] = touching;
-        }
-        &mut self.wall_shear[k]
+    pub fn pairs(&self) -> &[(u32, u32)] {
+        &self.pairs.keys
     }
 
     /// Number of sphere-wall contacts of the last pass.
     pub fn wall_contacts(&self) -> usize {
-        self.wall_touching.iter().filter(|&&t| t).count()
+        let w = &self.walls;
+        w.touching
+            .chunks(w.stride())
+            .map(|c| c[..w.walls].iter().filter(|&&t| t).count())
+            .sum()
     }
 
     /// Heap bytes held.
     pub fn heap_bytes(&self) -> usize {
-        (self.pairs.capacity() + self.next.capacity()) * std::mem::size_of::<PairContact>()
-            + self.wall_shear.capacity() * std::mem::size_of::<Vec3>()
-            + self.wall_touching.capacity()
+        self.pairs.heap_bytes() + self.walls.heap_bytes()
     }
+}
+
+/// The particle pairs in contact and what the force pass computes for them.
+#[derive(Debug, Clone, Default)]
+pub struct PairContacts {
+    /// Touching pairs of the last pass, sorted.
+    keys: Vec<(u32, u32)>,
+    /// Their springs (accumulated tangential displacement), m.
+    shear: Vec<Vec3>,
+    /// The springs of the pass under way, aligned with its touching pairs.
+    pub(crate) next_shear: Vec<Vec3>,
+    /// Force on i of each pair of the pass under way (j receives its negative), N.
+    pub(crate) force: Vec<Vec3>,
+    /// Torque on i of each pair, N m.
+    pub(crate) torque_i: Vec<Vec3>,
+    /// Torque on j of each pair, N m.
+    pub(crate) torque_j: Vec<Vec3>,
+    /// Pairs where a particle is the lower id: `first_as_i[k]..first_as_i[k + 1]`.
+    first_as_i: Vec<u32>,
+    /// Pairs where a particle is the higher id, grouped by particle (CSR), each group in
+    /// increasing lower id: the canonical order.
+    first_as_j: Vec<u32>,
+    as_j: Vec<u32>,
+}
+
+impl PairContacts {
+    /// Starts a pass over `touching` (sorted, i < j): each pair gets its spring from the last
+    /// pass, or zero for a new contact, and the by-particle index is rebuilt.
+    pub fn begin_pass(&mut self, touching: &[(u32, u32)], particles: usize) {
+        let c = touching.len();
+        self.next_shear.resize(c, Vec3::zeros());
+        for v in [&mut self.force, &mut self.torque_i, &mut self.torque_j] {
+            v.resize(c, Vec3::zeros());
+        }
+        let (old_keys, old_shear) = (&self.keys, &self.shear);
+        touching
+            .par_chunks(PAIR_CHUNK)
+            .zip(self.next_shear.par_chunks_mut(PAIR_CHUNK))
+            .for_each(|(keys, springs)| {
+                // A merge walk from where this chunk's first key sits among the old keys.
+                let mut cursor = old_keys.partition_point(|k| *k < keys[0]);
+                for (key, spring) in keys.iter().zip(springs) {
+                    while cursor < old_keys.len() && old_keys[cursor] < *key {
+                        cursor += 1;
+                    }
+                    *spring = if old_keys.get(cursor) == Some(key) {
+                        old_shear[cursor]
+                    } else {
+                        Vec3::zeros()
+                    };
+                }
+            });
+        self.index(touching, particles);
+    }
+
+    /// The pairs by particle: as the lower id, a range of the sorted pairs (binary search);
+    /// as the higher id, a stable counting sort by j, in one block per thread. The stable
+    /// sort has one result, whatever the blocks, hence the same bits for any thread count.
+    fn index(&mut self, touching: &[(u32, u32)], particles: usize) {
+        let n = particles;
+        self.first_as_i.resize(n + 1, 0);
+        self.first_as_i
+            .par_iter_mut()
+            .enumerate()
+            .for_each(|(k, first)| {
+                *first = touching.partition_point(|p| (p.0 as usize) < k) as u32
+            });
+
+        let blocks = rayon::current_num_threads().max(1);
+        let block = touching.len().div_ceil(blocks).max(1);
+        // Per block, per particle: how many pairs have that particle as j.
+        let mut starts: Vec<Vec<u32>> = touching
+            .par_chunks(block)
+            .map(|pairs| {
+                let mut count = vec![0u32; n];
+                pairs.iter().for_each(|&(_, j)| count[j as usize] += 1);
+                count
+            })
+            .collect();
+        // Where each block's pairs of each particle start: particles in order, blocks in
+        // order within a particle.
+        self.first_as_j.resize(n + 1, 0);
+        let mut next = 0u32;
+        for k in 0..n {
+            self.first_as_j[k] = next;
+            for s in starts.iter_mut() {
+                let c = s[k];
+                s[k] = next;
+                next += c;
+            }
+        }
+        self.first_as_j[n] = next;
+        self.as_j.resize(touching.len(), 0);
+        let slots = SharedSlots(self.as_j.as_mut_ptr());
+        touching
+            .par_chunks(block)
+            .zip(starts.par_iter_mut())
+            .enumerate()
+            .for_each(|(b, (pairs, start))| {
+                for (c, &(_, j)) in pairs.iter().enumerate() {
+                    let slot = &mut start[j as usize];
+                    // SAFETY: the slots of block b for particle j are
+                    // [start_b(j), start_b(j) + count_b(j)), disjoint from every other
+                    // (block, particle) range and inside `as_j` (their union is 0..len).
+                    unsafe { slots.write(*slot as usize, (b * block + c) as u32) };
+                    *slot += 1;
+                }
+            });
+    }
+
+    /// The pairs where `k` is the higher id, in increasing lower id.
+    #[inline]
+    pub(crate) fn pairs_as_j(&self, k: usize) -> &[u32] {
+        &self.as_j[self.first_as_j[k] as usize..self.first_as_j[k + 1] as usize]
+    }
+
+    /// The pairs where `k` is the lower id (a range of the sorted pairs).
+    #[inline]
+    pub(crate) fn pairs_as_i(&self, k: usize) -> std::ops::Range<usize> {
+        self.first_as_i[k] as usize..self.first_as_i[k + 1] as usize
+    }
+
+    /// Ends the pass: the touching pairs and their springs become the history; pairs not
+    /// touching any more lose theirs.
+    pub fn end_pass(&mut self, touching: &[(u32, u32)]) {
+        self.keys.clear();
+        self.keys.par_extend(touching.par_iter().copied());
+        std::mem::swap(&mut self.shear, &mut self.next_shear);
+    }
+
+    fn heap_bytes(&self) -> usize {
+        let v3 = std::mem::size_of::<Vec3>();
+        self.keys.capacity() * 8
+            + (self.shear.capacity()
+                + self.next_shear.capacity()
+                + self.force.capacity()
+                + self.torque_i.capacity()
+                + self.torque_j.capacity())
+                * v3
+            + (self.first_as_i.capacity() + self.first_as_j.capacity() + self.as_j.capacity()) * 4
+    }
+}
+
+/// The tangential spring of every sphere-wall pair, particle-major (`stride` slots a
+/// particle), and whether it touched at the last pass.
+#[derive(Debug, Clone, Default)]
+pub struct WallSprings {
+    /// Number of walls.
+    pub(crate) walls: usize,
+    pub(crate) shear: Vec<Vec3>,
+    pub(crate) touching: Vec<bool>,
+}
+
+impl WallSprings {
+    /// Slots per particle: one per wall, at least one so that particle chunks stay aligned.
+    pub(crate) fn stride(&self) -> usize {
+        self.walls.max(1)
+    }
+
+    fn heap_bytes(&self) -> usize {
+        self.shear.capacity() * std::mem::size_of::<Vec3>() + self.touching.capacity()
+    }
+}
+
+/// `as_j`'s buffer, written by several threads at disjoint slots.
+struct SharedSlots(*mut u32);
+
+// SAFETY: the only use, in `index`, writes disjoint slots from each thread.
+unsafe impl Sync for SharedSlots {}
+
+impl SharedSlots {
+    /// # Safety
+    /// `k` is in bounds and no other thread writes slot `k`.
+    unsafe fn write(&self, k: usize, value: u32) {
+        unsafe { *self.0.add(k) = value };
+    }
+}
+
+/// The spring of one sphere-wall contact; `touching` false resets it.
+#[inline]
+pub(crate) fn wall_spring<'a>(
+    shear: &'a mut Vec3,
+    was_touching: &mut bool,
+    touching: bool,
+) -> &'a mut Vec3 {
+    // Written only on a change: most particles touch no wall, step after step.
+    if touching != *was_touching {
+        if !touching {
+            *shear = Vec3::zeros();
+        }
+        *was_touching = touching;
+    }
+    shear
 }

@@ -5,9 +5,10 @@
 //! after the one force evaluation, the prediction error of the acceleration
 //! Delta a = a_cor - a_pr (7-1) corrects the n-th derivative by c_n n!/dt^n dt^2/2 Delta a (7-2).
 
-use super::Integrator;
+use super::{CHUNK, Integrator};
 use crate::particles::Particles;
 use crate::{Real, Vec3};
+use rayon::prelude::*;
 
 /// Largest number of values carried.
 const MAX_VALUES: usize = 6;
@@ -48,10 +49,12 @@ pub fn coefficients(values: usize, set: CorrectorSet) -> Vec<Real> {
     }
 }
 
-/// The derivatives of order 2..q-1 of one coordinate for all particles: `higher[k-2][i]`.
+/// The derivatives of order 2..q-1 of one coordinate for all particles, particle-major:
+/// order k of particle i at `higher[i * (q - 2) + k - 2]`, so that a chunk of particles is
+/// one slice (for the parallel sweep) and one particle's derivatives share a cache line.
 #[derive(Debug, Clone, Default)]
 struct Derivatives {
-    higher: Vec<Vec<Vec3>>,
+    higher: Vec<Vec3>,
 }
 
 /// Gear predictor-corrector carrying `values` values per coordinate.
@@ -94,14 +97,13 @@ impl Gear {
     /// Sets the carried derivatives of order 2..q-1 of particle `i`'s position (for tests of
     /// the predictor on polynomial motion).
     pub fn set_translation_derivatives(&mut self, i: usize, derivatives: &[Vec3]) {
-        for (k, d) in derivatives.iter().enumerate() {
-            self.translation.higher[k][i] = *d;
-        }
+        let m = self.values - 2;
+        self.translation.higher[i * m..i * m + derivatives.len()].copy_from_slice(derivatives);
     }
 
     /// Carried derivative of order `order` (>= 2) of particle `i`'s position.
     pub fn translation_derivative(&self, order: usize, i: usize) -> Vec3 {
-        self.translation.higher[order - 2][i]
+        self.translation.higher[i * (self.values - 2) + order - 2]
     }
 
     fn set_step(&mut self, dt: Real) {
@@ -117,25 +119,66 @@ impl Gear {
     }
 
     /// Predicts (or, with `correct`, corrects with the accelerations F/m and M/I) both
-    /// coordinates of every particle: position and rotation vector.
+    /// coordinates of every particle: position and rotation vector. Particles are
+    /// independent: chunks run in parallel.
     fn sweep(&mut self, p: &mut Particles, correct: bool) {
-        let (translation, rotation) = (&mut self.translation, &mut self.rotation);
-        for i in 0..p.len() {
-            let accelerations = [p.force[i] / p.mass[i], p.torque[i] / p.inertia[i]];
-            let coordinates = [
-                (&mut p.position[i], &mut p.velocity[i], &mut *translation),
-                (&mut p.rotation[i], &mut p.omega[i], &mut *rotation),
-            ];
-            for ((value, first, higher), a) in coordinates.into_iter().zip(accelerations) {
-                let mut d = load(value, first, higher, i);
-                if correct {
-                    correct_one(self.values, &self.correction, &mut d, a);
-                } else {
-                    predict_one(self.values, &self.taylor, &mut d);
-                }
-                store(&d, value, first, higher, i);
-            }
+        match self.values {
+            4 => self.sweep_carrying::<2>(p, correct),
+            5 => self.sweep_carrying::<3>(p, correct),
+            _ => self.sweep_carrying::<4>(p, correct),
         }
+    }
+
+    /// The sweep with `M` = q - 2 carried higher derivatives, known at compile time so that
+    /// the Pascal-triangle loops unroll.
+    fn sweep_carrying<const M: usize>(&mut self, p: &mut Particles, correct: bool) {
+        let (taylor, correction) = (&self.taylor, &self.correction);
+        let chunks = p
+            .position
+            .par_chunks_mut(CHUNK)
+            .zip(p.velocity.par_chunks_mut(CHUNK))
+            .zip(p.rotation.par_chunks_mut(CHUNK))
+            .zip(p.omega.par_chunks_mut(CHUNK))
+            .zip(self.translation.higher.par_chunks_mut(CHUNK * M))
+            .zip(self.rotation.higher.par_chunks_mut(CHUNK * M))
+            .zip(p.force.par_chunks(CHUNK))
+            .zip(p.torque.par_chunks(CHUNK))
+            .zip(p.mass.par_chunks(CHUNK))
+            .zip(p.inertia.par_chunks(CHUNK));
+        chunks.for_each(
+            |(((((((((x, v), phi), omega), dx), dphi), force), torque), mass), inertia)| {
+                let particles = x
+                    .iter_mut()
+                    .zip(v.iter_mut())
+                    .zip(dx.chunks_exact_mut(M))
+                    .zip(
+                        phi.iter_mut()
+                            .zip(omega.iter_mut())
+                            .zip(dphi.chunks_exact_mut(M)),
+                    )
+                    .enumerate();
+                for (i, (translation, rotation)) in particles {
+                    let coordinates = [
+                        (translation, force[i] / mass[i]),
+                        (rotation, torque[i] / inertia[i]),
+                    ];
+                    for (((value, first), higher), a) in coordinates {
+                        let mut d = [Vec3::zeros(); MAX_VALUES];
+                        d[0] = *value;
+                        d[1] = *first;
+                        d[2..2 + M].copy_from_slice(higher);
+                        if correct {
+                            correct_one(M + 2, correction, &mut d, a);
+                        } else {
+                            predict_one(M + 2, taylor, &mut d);
+                        }
+                        *value = d[0];
+                        *first = d[1];
+                        higher.copy_from_slice(&d[2..2 + M]);
+                    }
+                }
+            },
+        );
     }
 }
 
@@ -167,33 +210,6 @@ fn correct_one(
     }
 }
 
-/// Loads value, first derivative and the carried higher derivatives of particle `i`.
-#[inline]
-fn load(value: &Vec3, first: &Vec3, higher: &Derivatives, i: usize) -> [Vec3; MAX_VALUES] {
-    let mut d = [Vec3::zeros(); MAX_VALUES];
-    d[0] = *value;
-    d[1] = *first;
-    for (k, h) in higher.higher.iter().enumerate() {
-        d[k + 2] = h[i];
-    }
-    d
-}
-
-#[inline]
-fn store(
-    d: &[Vec3; MAX_VALUES],
-    value: &mut Vec3,
-    first: &mut Vec3,
-    higher: &mut Derivatives,
-    i: usize,
-) {
-    *value = d[0];
-    *first = d[1];
-    for (k, h) in higher.higher.iter_mut().enumerate() {
-        h[i] = d[k + 2];
-    }
-}
-
 impl Integrator for Gear {
     fn describe(&self) -> String {
         let set = match self.set {
@@ -205,14 +221,14 @@ impl Integrator for Gear {
 
     fn start(&mut self, p: &Particles, dt: Real) {
         self.set_step(dt);
-        let n = p.len();
+        let (n, m) = (p.len(), self.values - 2);
         // Start-up: the acceleration from the initial forces, higher derivatives zero.
         for d in [&mut self.translation, &mut self.rotation] {
-            d.higher = vec![vec![Vec3::zeros(); n]; self.values - 2];
+            d.higher = vec![Vec3::zeros(); n * m];
         }
         for i in 0..n {
-            self.translation.higher[0][i] = p.force[i] / p.mass[i];
-            self.rotation.higher[0][i] = p.torque[i] / p.inertia[i];
+            self.translation.higher[i * m] = p.force[i] / p.mass[i];
+            self.rotation.higher[i * m] = p.torque[i] / p.inertia[i];
         }
     }
 
@@ -225,10 +241,7 @@ impl Integrator for Gear {
     }
 
     fn heap_bytes(&self) -> usize {
-        [&self.translation, &self.rotation]
-            .iter()
-            .flat_map(|d| d.higher.iter())
-            .map(|h| h.capacity() * std::mem::size_of::<Vec3>())
-            .sum()
+        (self.translation.higher.capacity() + self.rotation.higher.capacity())
+            * std::mem::size_of::<Vec3>()
     }
 }

@@ -2,9 +2,10 @@
 //! new positions with the half-step velocities, half kick. YADE's leapfrog is the same scheme
 //! with velocities stored at half steps.
 
-use super::Integrator;
+use super::{CHUNK, Integrator};
 use crate::Real;
 use crate::particles::Particles;
+use rayon::prelude::*;
 
 /// Velocity Verlet for translation and rotation.
 #[derive(Debug, Clone, Copy, Default)]
@@ -19,20 +20,44 @@ impl Integrator for VelocityVerlet {
 
     fn predict(&mut self, p: &mut Particles, dt: Real) {
         let half = 0.5 * dt;
-        for i in 0..p.len() {
-            p.velocity[i] += half / p.mass[i] * p.force[i];
-            p.position[i] += dt * p.velocity[i];
-            p.omega[i] += half / p.inertia[i] * p.torque[i];
-            p.rotation[i] += dt * p.omega[i];
-        }
+        let chunks = p
+            .velocity
+            .par_chunks_mut(CHUNK)
+            .zip(p.position.par_chunks_mut(CHUNK))
+            .zip(p.omega.par_chunks_mut(CHUNK))
+            .zip(p.rotation.par_chunks_mut(CHUNK))
+            .zip(p.force.par_chunks(CHUNK))
+            .zip(p.torque.par_chunks(CHUNK))
+            .zip(p.mass.par_chunks(CHUNK))
+            .zip(p.inertia.par_chunks(CHUNK));
+        chunks.for_each(
+            |(((((((v, x), omega), phi), force), torque), mass), inertia)| {
+                for i in 0..v.len() {
+                    v[i] += half / mass[i] * force[i];
+                    x[i] += dt * v[i];
+                    omega[i] += half / inertia[i] * torque[i];
+                    phi[i] += dt * omega[i];
+                }
+            },
+        );
     }
 
     fn correct(&mut self, p: &mut Particles, dt: Real) {
         let half = 0.5 * dt;
-        for i in 0..p.len() {
-            p.velocity[i] += half / p.mass[i] * p.force[i];
-            p.omega[i] += half / p.inertia[i] * p.torque[i];
-        }
+        let chunks = p
+            .velocity
+            .par_chunks_mut(CHUNK)
+            .zip(p.omega.par_chunks_mut(CHUNK))
+            .zip(p.force.par_chunks(CHUNK))
+            .zip(p.torque.par_chunks(CHUNK))
+            .zip(p.mass.par_chunks(CHUNK))
+            .zip(p.inertia.par_chunks(CHUNK));
+        chunks.for_each(|(((((v, omega), force), torque), mass), inertia)| {
+            for i in 0..v.len() {
+                v[i] += half / mass[i] * force[i];
+                omega[i] += half / inertia[i] * torque[i];
+            }
+        });
     }
 
     fn heap_bytes(&self) -> usize {

@@ -29,6 +29,8 @@ pub struct Summary {
     pub wall_time_s: Real,
     /// Wall nanoseconds per particle and step.
     pub ns_per_particle_step: Real,
+    /// Threads of the run's pool.
+    pub threads: usize,
     /// Wall time per phase of the step, s (their sum is the loop's time less tracing and
     /// output).
     pub phase_times: PhaseTimes,

@@ -10,7 +10,8 @@
 //! # Memory layout
 //!
 //! Half lists (j > i only, each pair once) in compressed sparse rows: `offsets: Vec<u32>`
-//! (n + 1) and `neighbours: Vec<u32>`, plus the positions of the last build
+//! (n + 1) and `neighbours: Vec<u32>` (with `owner: Vec<u32>`, the row of each entry, so that
+//! the pairs are read out in parallel), plus the positions of the last build
 //! (`reference: Vec<Vec3>`, needed for the displacement check and for point queries).
 //!
 //! # Point queries
@@ -24,6 +25,10 @@
 use super::NeighbourSearch;
 use super::verlet_list_cells::CellBins;
 use crate::{Real, Vec3};
+use rayon::prelude::*;
+
+/// Rows of the lists per parallel task.
+const BUILD_ROWS: usize = 256;
 
 /// Default skin as a fraction of the search radius eps: 1/4, i.e. half a particle radius for
 /// monodisperse spheres (eps = 2 r).
@@ -46,6 +51,8 @@ pub struct VerletList {
     reference: Vec<Vec3>,
     offsets: Vec<u32>,
     neighbours: Vec<u32>,
+    /// The row (i) of every entry of `neighbours`: the pairs read out in parallel.
+    owner: Vec<u32>,
     /// Largest displacement since the last build, at the last update, m.
     max_displacement: Real,
     builds: u64,
@@ -62,6 +69,7 @@ impl VerletList {
             reference: Vec::new(),
             offsets: Vec::new(),
             neighbours: Vec::new(),
+            owner: Vec::new(),
             max_displacement: 0.0,
             builds: 0,
             bins: None,
@@ -105,9 +113,6 @@ impl VerletList {
     fn build(&mut self, positions: &[Vec3]) {
         self.reference.clear();
         self.reference.extend_from_slice(positions);
-        self.offsets.clear();
-        self.neighbours.clear();
-        self.offsets.push(0);
         let r = self.list_radius();
         let r2 = r * r;
         let within = |a: &Vec3, b: &Vec3| {
@@ -115,33 +120,55 @@ impl VerletList {
             d.x.abs() < r && d.y.abs() < r && d.z.abs() < r && d.norm_squared() < r2
         };
         let n = positions.len();
-        match &mut self.bins {
-            None => {
-                for i in 0..n {
+        if let Some(bins) = &mut self.bins {
+            bins.build(positions, r);
+        }
+        let bins = self.bins.as_ref();
+        // Rows in parallel blocks, concatenated in row order: the lists of a serial build.
+        let blocks: Vec<(Vec<u32>, Vec<u32>)> = (0..n.div_ceil(BUILD_ROWS))
+            .into_par_iter()
+            .map(|b| {
+                let (mut list, mut ends) = (Vec::new(), Vec::new());
+                for i in b * BUILD_ROWS..((b + 1) * BUILD_ROWS).min(n) {
                     let xi = positions[i];
-                    for j in i + 1..n {
-                        if within(&xi, &positions[j]) {
-                            self.neighbours.push(j as u32);
+                    match bins {
+                        None => list.extend(
+                            (i + 1..n)
+                                .filter(|&j| within(&xi, &positions[j]))
+                                .map(|j| j as u32),
+                        ),
+                        Some(bins) => {
+                            let first = list.len();
+                            bins.for_each_near(&xi, |j| {
+                                if j as usize > i && within(&xi, &positions[j as usize]) {
+                                    list.push(j);
+                                }
+                            });
+                            // Bin order depends on the grid; sorted, the lists are brute
+                            // force's.
+                            list[first..].sort_unstable();
                         }
                     }
-                    self.offsets.push(self.neighbours.len() as u32);
+                    ends.push(list.len() as u32);
                 }
+                (list, ends)
+            })
+            .collect();
+        self.offsets.clear();
+        self.neighbours.clear();
+        self.owner.clear();
+        self.offsets.push(0);
+        for (list, ends) in blocks {
+            let base = self.neighbours.len() as u32;
+            let row0 = self.offsets.len() as u32 - 1;
+            let mut start = 0;
+            for (k, &end) in ends.iter().enumerate() {
+                self.offsets.push(base + end);
+                self.owner
+                    .extend(std::iter::repeat_n(row0 + k as u32, (end - start) as usize));
+                start = end;
             }
-            Some(bins) => {
-                bins.build(positions, r);
-                for i in 0..n {
-                    let xi = positions[i];
-                    let first = self.neighbours.len();
-                    bins.for_each_near(&xi, |j| {
-                        if j as usize > i && within(&xi, &positions[j as usize]) {
-                            self.neighbours.push(j);
-                        }
-                    });
-                    // Bin order depends on the grid; sort for lists identical to brute force's.
-                    self.neighbours[first..].sort_unstable();
-                    self.offsets.push(self.neighbours.len() as u32);
-                }
-            }
+            self.neighbours.extend_from_slice(&list);
         }
         self.max_displacement = 0.0;
         self.builds += 1;
@@ -166,10 +193,16 @@ impl NeighbourSearch for VerletList {
             self.build(positions);
             return;
         }
-        let mut max2: Real = 0.0;
-        for (x, x0) in positions.iter().zip(&self.reference) {
-            max2 = max2.max((x - x0).norm_squared());
-        }
+        // A maximum: the same for any split, hence in parallel.
+        let max2 = positions
+            .par_chunks(BUILD_ROWS)
+            .zip(self.reference.par_chunks(BUILD_ROWS))
+            .map(|(x, x0)| {
+                x.iter()
+                    .zip(x0)
+                    .fold(0.0, |m: Real, (x, x0)| m.max((x - x0).norm_squared()))
+            })
+            .reduce(|| 0.0, Real::max);
         let max = max2.sqrt();
         // A non-finite position (NaN) also forces a rebuild.
         if max.is_nan() || max > 0.5 * self.skin {
@@ -195,14 +228,18 @@ impl NeighbourSearch for VerletList {
 
     fn candidate_pairs(&self, _positions: &[Vec3], out: &mut Vec<(u32, u32)>) {
         out.clear();
-        for i in 0..self.offsets.len().saturating_sub(1) as u32 {
-            out.extend(self.list(i).iter().map(|&j| (i, j)));
-        }
+        out.par_extend(
+            self.owner
+                .par_iter()
+                .zip(self.neighbours.par_iter())
+                .map(|(&i, &j)| (i, j)),
+        );
     }
 
     fn heap_bytes(&self) -> usize {
         self.reference.capacity() * std::mem::size_of::<Vec3>()
-            + (self.offsets.capacity() + self.neighbours.capacity()) * std::mem::size_of::<u32>()
+            + (self.offsets.capacity() + self.neighbours.capacity() + self.owner.capacity())
+                * std::mem::size_of::<u32>()
             + self.bins.as_ref().map_or(0, CellBins::heap_bytes)
     }
 }

@@ -286,7 +286,13 @@ pub fn impact_case(grid: &[Real], limits: &[Real], phases: usize) -> CaseSweep {
 }
 
 /// Runs the whole study. `progress` is told what is being done.
-pub fn run(quick: bool, mut progress: impl FnMut(&str)) -> Result<Study> {
+pub fn run(quick: bool, progress: impl FnMut(&str) + Send) -> Result<Study> {
+    // One thread: the study's costs are per-core costs, and its small systems would only
+    // measure the threads' hand-offs.
+    crate::parallel::run_in_pool(1, || run_in_pool(quick, progress))
+}
+
+fn run_in_pool(quick: bool, mut progress: impl FnMut(&str)) -> Result<Study> {
     let options = if quick {
         StudyOptions::quick()
     } else {
