@@ -153,7 +153,7 @@ fn sandfill_in_pool(opts: &RunOptions, threads: usize) -> Result<Summary> {
         },
         scenario: s.clone(),
         integrator: sim.integrator.describe(),
-        search: sim.search.name().into(),
+        search: sim.search.describe(),
         particles: p.len(),
         steps: sim.step,
         simulated_time_s: sim.time,

@@ -194,7 +194,8 @@ impl Simulation {
         self.search.update(&p.position);
         self.search
             .candidate_pairs(&p.position, &mut self.candidates);
-        self.phase_times.search_s += lap(&mut clock);
+        let search_s = lap(&mut clock);
+        self.phase_times.search_s += search_s;
         let eps2 = self.search.radius() * self.search.radius();
         let (x, radius) = (&p.position, &p.radius);
         // Blocks of candidates in parallel, concatenated in order: the serial result.
@@ -232,7 +233,9 @@ impl Simulation {
             false_neighbours,
             contacts: self.touching.len(),
         };
-        self.phase_times.narrow_s += lap(&mut clock);
+        let narrow_s = lap(&mut clock);
+        self.phase_times.narrow_s += narrow_s;
+        self.search.observe_cost(search_s + narrow_s);
         if self.check_search {
             self.verify_search()?;
             lap(&mut clock);

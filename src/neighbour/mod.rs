@@ -13,12 +13,15 @@
 //!   ([`verlet_list_cells`]);
 //! - `linked-cells`: [`LinkedCells`], cells of side >= eps holding their particles;
 //! - `neighbourhood-grid`: [`NeighbourhoodGrid`], the chapter's proposal: each cell lists the
-//!   particles of its 27-cell neighbourhood, updated incrementally.
+//!   particles of its 27-cell neighbourhood, updated incrementally;
+//! - `auto`: [`Auto`], holds several of these and runs the one measured fastest, re-measured
+//!   as the fill goes from dilute to dense.
 //!
 //! The two grid methods share one fixed [`Grid`] (extent set at the first update, outside
 //! points clamped to the edge cells: more false neighbours, never a miss), hence return the
 //! same candidates.
 
+pub mod auto;
 pub mod brute_force;
 pub mod grid;
 pub mod linked_cells;
@@ -26,6 +29,7 @@ pub mod neighbourhood_grid;
 pub mod verlet_list;
 pub mod verlet_list_cells;
 
+pub use auto::Auto;
 pub use brute_force::BruteForce;
 pub use grid::Grid;
 pub use linked_cells::LinkedCells;
@@ -46,6 +50,10 @@ use crate::{Error, Real, Result, Vec3};
 pub trait NeighbourSearch: Send {
     /// The name used on the command line.
     fn name(&self) -> &'static str;
+    /// The name, with what a run should report about the structure's choices.
+    fn describe(&self) -> String {
+        self.name().into()
+    }
     /// The search radius eps, m.
     fn radius(&self) -> Real;
     /// Brings the structure up to date with the current positions; called once per step
@@ -57,15 +65,19 @@ pub trait NeighbourSearch: Send {
     fn candidate_pairs(&self, positions: &[Vec3], out: &mut Vec<(u32, u32)>);
     /// Exact heap bytes held by the structure.
     fn heap_bytes(&self) -> usize;
+    /// Told after each step's narrow phase what search and narrow phase cost, s (the part of
+    /// the step the choice of structure changes); only [`Auto`] listens.
+    fn observe_cost(&mut self, _seconds: Real) {}
 }
 
 /// The structure names accepted by `--search`.
-pub const NAMES: [&str; 5] = [
+pub const NAMES: [&str; 6] = [
     "brute-force",
     "verlet-list",
     "verlet-list-cells",
     "linked-cells",
     "neighbourhood-grid",
+    "auto",
 ];
 
 /// Builds a search structure by name for search radius `radius` (m), with the default Verlet
@@ -133,6 +145,12 @@ pub fn by_name_in(
             Some(g) => NeighbourhoodGrid::with_grid(radius, g),
             None => NeighbourhoodGrid::new(radius),
         })),
+        "auto" => Ok(Box::new(Auto::new(
+            auto::CHOICES
+                .iter()
+                .map(|name| by_name_in(name, radius, Some(skin), grid))
+                .collect::<Result<_>>()?,
+        ))),
         _ => Err(Error::UnknownName {
             kind: "neighbour search",
             name: name.into(),
