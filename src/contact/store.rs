@@ -15,6 +15,9 @@ use rayon::prelude::*;
 /// enough that the task costs nothing).
 pub const PAIR_CHUNK: usize = 1024;
 
+/// Particles per parallel task of the by-particle index.
+const INDEX_CHUNK: usize = 4096;
+
 /// The contact histories, pairs and walls.
 #[derive(Debug, Clone, Default)]
 pub struct ContactStore {
@@ -116,11 +119,19 @@ impl PairContacts {
     fn index(&mut self, touching: &[(u32, u32)], particles: usize) {
         let n = particles;
         self.first_as_i.resize(n + 1, 0);
+        // A binary search for each block's first particle, then a walk.
         self.first_as_i
-            .par_iter_mut()
+            .par_chunks_mut(INDEX_CHUNK)
             .enumerate()
-            .for_each(|(k, first)| {
-                *first = touching.partition_point(|p| (p.0 as usize) < k) as u32
+            .for_each(|(b, firsts)| {
+                let k0 = b * INDEX_CHUNK;
+                let mut c = touching.partition_point(|p| (p.0 as usize) < k0);
+                for (k, first) in (k0..).zip(firsts) {
+                    while c < touching.len() && (touching[c].0 as usize) < k {
+                        c += 1;
+                    }
+                    *first = c as u32;
+                }
             });
 
         let blocks = rayon::current_num_threads().max(1);

@@ -122,16 +122,19 @@ impl Gear {
     /// coordinates of every particle: position and rotation vector. Particles are
     /// independent: chunks run in parallel.
     fn sweep(&mut self, p: &mut Particles, correct: bool) {
-        match self.values {
-            4 => self.sweep_carrying::<2>(p, correct),
-            5 => self.sweep_carrying::<3>(p, correct),
-            _ => self.sweep_carrying::<4>(p, correct),
+        match (self.values, correct) {
+            (4, false) => self.sweep_carrying::<2, false>(p),
+            (4, true) => self.sweep_carrying::<2, true>(p),
+            (5, false) => self.sweep_carrying::<3, false>(p),
+            (5, true) => self.sweep_carrying::<3, true>(p),
+            (_, false) => self.sweep_carrying::<4, false>(p),
+            (_, true) => self.sweep_carrying::<4, true>(p),
         }
     }
 
-    /// The sweep with `M` = q - 2 carried higher derivatives, known at compile time so that
-    /// the Pascal-triangle loops unroll.
-    fn sweep_carrying<const M: usize>(&mut self, p: &mut Particles, correct: bool) {
+    /// The sweep with `M` = q - 2 carried higher derivatives and the phase known at compile
+    /// time, so that the Pascal-triangle loops unroll and the predictor divides nothing.
+    fn sweep_carrying<const M: usize, const CORRECT: bool>(&mut self, p: &mut Particles) {
         let (taylor, correction) = (&self.taylor, &self.correction);
         let chunks = p
             .position
@@ -158,16 +161,18 @@ impl Gear {
                     )
                     .enumerate();
                 for (i, (translation, rotation)) in particles {
-                    let coordinates = [
-                        (translation, force[i] / mass[i]),
-                        (rotation, torque[i] / inertia[i]),
-                    ];
-                    for (((value, first), higher), a) in coordinates {
+                    for (((value, first), higher), coordinate) in [(translation, 0), (rotation, 1)]
+                    {
                         let mut d = [Vec3::zeros(); MAX_VALUES];
                         d[0] = *value;
                         d[1] = *first;
                         d[2..2 + M].copy_from_slice(higher);
-                        if correct {
+                        if CORRECT {
+                            let a = if coordinate == 0 {
+                                force[i] / mass[i]
+                            } else {
+                                torque[i] / inertia[i]
+                            };
                             correct_one(M + 2, correction, &mut d, a);
                         } else {
                             predict_one(M + 2, taylor, &mut d);
