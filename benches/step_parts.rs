@@ -1,0 +1,115 @@
+//! Micro-benchmarks of the parts of a step, on a settled pile of 4060 spheres (a sand fill
+//! under 20 g, 2500 steps: ~9000 contacts): the force pass, the search update (a rebuild
+//! from scratch, and the incremental update after a step's motion) and the pair query, per
+//! structure. `cargo bench`; numbers are for comparing changes on one machine, one run.
+
+use gbpm::Vec3;
+use gbpm::contact::ContactStore;
+use gbpm::forces::ForceField;
+use gbpm::neighbour::{self, NAMES};
+use gbpm::particles::Particles;
+use gbpm::run::build_simulation;
+use gbpm::scenario::Scenario;
+use gbpm::simulation::Domain;
+use std::sync::OnceLock;
+
+fn main() {
+    // Inside a one-thread pool: the parallel loops run inline, as in a one-thread run.
+    gbpm::parallel::run_in_pool(1, divan::main);
+}
+
+/// What the benchmarks read of the settled pile.
+struct Pile {
+    particles: Particles,
+    contacts: ContactStore,
+    forces: ForceField,
+    domain: Domain,
+    dt: f64,
+}
+
+/// The settled pile, built once.
+fn pile() -> &'static Pile {
+    static PILE: OnceLock<Pile> = OnceLock::new();
+    PILE.get_or_init(|| {
+        let mut s = Scenario::default();
+        s.particles.count = 4060;
+        s.time.gravity *= 20.0;
+        let (mut sim, _) = build_simulation(&s).unwrap();
+        for _ in 0..2500 {
+            sim.step().unwrap();
+        }
+        Pile {
+            particles: sim.particles.clone(),
+            contacts: sim.contacts.clone(),
+            forces: sim.forces.clone(),
+            domain: sim.domain,
+            dt: sim.dt,
+        }
+    })
+}
+
+/// The pile's positions moved by one step at the speeds they have.
+fn moved() -> Vec<Vec3> {
+    let p = &pile().particles;
+    let dt = pile().dt;
+    p.position
+        .iter()
+        .zip(&p.velocity)
+        .map(|(x, v)| x + dt * v)
+        .collect()
+}
+
+fn search_for(name: &str) -> Box<dyn neighbour::NeighbourSearch> {
+    let sim = pile();
+    neighbour::for_contacts(name, &sim.particles, sim.domain.min, sim.domain.max).unwrap()
+}
+
+/// The force pass over the pile's touching pairs, one thread.
+#[divan::bench]
+fn force_pass(bencher: divan::Bencher) {
+    let sim = pile();
+    let touching = sim.contacts.pairs().to_vec();
+    let mut particles = sim.particles.clone();
+    let mut store = sim.contacts.clone();
+    bencher.bench_local(|| {
+        sim.forces
+            .evaluate(&mut particles, &touching, &mut store, sim.dt, true)
+    });
+}
+
+/// A structure built from nothing on the pile (what a Verlet list rebuild costs).
+#[divan::bench(args = NAMES)]
+fn search_build(bencher: divan::Bencher, name: &str) {
+    let x = &pile().particles.position;
+    bencher.bench_local(|| {
+        let mut s = search_for(name);
+        s.update(x);
+        s
+    });
+}
+
+/// The update after one step of motion (a grid moves the particles that changed cell).
+#[divan::bench(args = NAMES)]
+fn search_update(bencher: divan::Bencher, name: &str) {
+    let (x0, x1) = (&pile().particles.position, moved());
+    let mut s = search_for(name);
+    s.update(x0);
+    let mut flip = false;
+    bencher.bench_local(|| {
+        flip = !flip;
+        s.update(if flip { &x1 } else { x0 });
+    });
+}
+
+/// All candidate pairs of the pile.
+#[divan::bench(args = NAMES)]
+fn candidate_pairs(bencher: divan::Bencher, name: &str) {
+    let x = &pile().particles.position;
+    let mut s = search_for(name);
+    s.update(x);
+    let mut out = Vec::new();
+    bencher.bench_local(|| {
+        s.candidate_pairs(x, &mut out);
+        out.len()
+    });
+}
