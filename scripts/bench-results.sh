@@ -1,0 +1,26 @@
+#!/usr/bin/env bash
+# The runs behind the README's "Results" section, in one go (about an hour on 2 cores).
+# Usage: scripts/bench-results.sh [OUT]   (default out/results)
+# A: the chapter's figures 7.6-7.8 (every structure, Gear-5, one thread) against LIGGGHTS and
+#    YADE; brute force capped at 4000 steps (O(N^2): a full fill at 11350 takes ~40 min).
+# B: the speed target: velocity Verlet + verlet-list-cells, full fills, against LIGGGHTS.
+# C: two threads against one: 11350 over the full fill, 1e5 over 20000 steps (0.2 s: the fall
+#    and the impact of the lower half of the column).
+# D: the cost curve from 706 to 1e6 particles (1000 steps), Gear-5, both list structures.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+out=${1:-out/results}
+cargo build --release
+gbpm=target/release/gbpm
+$gbpm bench --sizes 706,4060,11350 --search all --integrator gear5 --brute-force-steps 4000 \
+  --against liggghts,yade --out "$out/A-figures"
+$gbpm bench --sizes 706,4060,11350 --search verlet-list-cells --integrator verlet \
+  --against liggghts --out "$out/B-speed"
+for t in 1 2; do
+  $gbpm bench --sizes 11350 --search verlet-list-cells --integrator verlet \
+    --threads $t --out "$out/C-threads-$t-11350"
+  $gbpm bench --sizes 100000 --search verlet-list-cells --integrator verlet --steps 20000 \
+    --threads $t --out "$out/C-threads-$t-100000"
+done
+$gbpm bench --sizes 706,4060,11350,100000,1000000 --search verlet-list-cells,neighbourhood-grid \
+  --integrator gear5 --steps 1000 --out "$out/D-scaling"
