@@ -125,9 +125,14 @@ impl GbpmRun {
         t.search_s / t.total_s().max(1e-300)
     }
 
-    /// Mean false neighbours per traced step (the initial row excluded: no step yet).
+    /// The traced rows after the first (written before any step).
+    pub fn stepped_trace(&self) -> &[TraceRow] {
+        &self.trace[1.min(self.trace.len())..]
+    }
+
+    /// Mean false neighbours per traced step.
     pub fn mean_false_neighbours(&self) -> Real {
-        let rows = &self.trace[1.min(self.trace.len())..];
+        let rows = self.stepped_trace();
         rows.iter()
             .map(|r| r.false_neighbours as Real)
             .sum::<Real>()

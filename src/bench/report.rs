@@ -1,7 +1,7 @@
 //! The bench's numbers as files: one CSV per series (speed, false neighbours, memory), the
 //! resolved parameters of every run, and the summary table as CSV and Markdown.
 
-use super::{Bench, GbpmRun};
+use super::Bench;
 use crate::compare::Code;
 use crate::{Error, Real, Result};
 use serde::Serialize;
@@ -187,18 +187,13 @@ fn write_csv<T: Serialize>(path: &Path, rows: impl IntoIterator<Item = T>) -> Re
     w.flush().map_err(|e| Error::io(path, e))
 }
 
-/// Traced rows after the first (which has no step before it).
-fn stepped(g: &GbpmRun) -> &[crate::io::trace::TraceRow] {
-    &g.trace[1.min(g.trace.len())..]
-}
-
 /// Writes `runs.csv`, `speed.csv`, `false_neighbours.csv`, `memory.csv`, `summary.csv` and
 /// `summary.md` into the bench's output directory.
 pub fn write_all(b: &Bench) -> Result<()> {
     let out = &b.options.out;
     write_csv(&out.join("runs.csv"), run_rows(b))?;
     let speed = b.gbpm.iter().flat_map(|g| {
-        stepped(g).iter().map(|t| SpeedRow {
+        g.stepped_trace().iter().map(|t| SpeedRow {
             code: "gbpm",
             particles: g.particles,
             search: &g.search,
@@ -219,7 +214,7 @@ pub fn write_all(b: &Bench) -> Result<()> {
     write_csv(
         &out.join("false_neighbours.csv"),
         b.gbpm.iter().flat_map(|g| {
-            stepped(g).iter().map(|t| NeighbourRow {
+            g.stepped_trace().iter().map(|t| NeighbourRow {
                 particles: g.particles,
                 search: &g.search,
                 step: t.step,
