@@ -50,9 +50,8 @@ impl BenchOptions {
             return Err(Error::field("--sizes", "at least one particle count"));
         }
         for &n in &self.sizes {
-            let mut s = Scenario::default();
-            s.particles.count = n;
-            s.validate()
+            scenario(n)
+                .validate()
                 .map_err(|e| Error::field("--sizes", format!("{n}: {e}")))?;
         }
         if self.searches.is_empty() {
