@@ -9,6 +9,7 @@
 
 use crate::contact::ContactStore;
 use crate::contact::geometry::sphere_sphere;
+use crate::contact::narrow::NarrowPhase;
 use crate::forces::ForceField;
 use crate::integrate::Integrator;
 use crate::neighbour::{BruteForce, NeighbourSearch};
@@ -17,8 +18,6 @@ use crate::{Error, Real, Result, Vec3};
 use rayon::prelude::*;
 use std::time::Instant;
 
-/// Candidate pairs per parallel task of the narrow phase.
-const NARROW_CHUNK: usize = 4096;
 /// Particles per parallel task of the state check.
 const CHECK_CHUNK: usize = 2048;
 
@@ -107,6 +106,7 @@ pub struct Simulation {
     /// Wall time per phase of [`step`](Self::step), accumulated.
     pub phase_times: PhaseTimes,
     candidates: Vec<(u32, u32)>,
+    narrow: NarrowPhase,
     /// Overlapping pairs of the last narrow phase, sorted.
     touching: Vec<(u32, u32)>,
     last_good: Kinematics,
@@ -139,6 +139,7 @@ impl Simulation {
             check_search: false,
             phase_times: PhaseTimes::default(),
             candidates: Vec::new(),
+            narrow: NarrowPhase::default(),
             touching: Vec::new(),
             last_good: Kinematics::default(),
         };
@@ -196,38 +197,14 @@ impl Simulation {
             .candidate_pairs(&p.position, &mut self.candidates);
         let search_s = lap(&mut clock);
         self.phase_times.search_s += search_s;
-        let eps2 = self.search.radius() * self.search.radius();
-        let (x, radius) = (&p.position, &p.radius);
-        // Blocks of candidates in parallel, concatenated in order: the serial result.
-        let blocks: Vec<(Vec<(u32, u32)>, usize)> = self
-            .candidates
-            .par_chunks(NARROW_CHUNK)
-            .map(|block| {
-                let mut touching = Vec::new();
-                let mut false_neighbours = 0;
-                for &(a, b) in block {
-                    let (i, j) = (a.min(b), a.max(b));
-                    let rsq = (x[i as usize] - x[j as usize]).norm_squared();
-                    false_neighbours += usize::from(rsq >= eps2);
-                    let radsum = radius[i as usize] + radius[j as usize];
-                    if rsq < radsum * radsum {
-                        touching.push((i, j));
-                    }
-                }
-                (touching, false_neighbours)
-            })
-            .collect();
-        self.touching.clear();
-        let mut false_neighbours = 0;
-        for (touching, f) in blocks {
-            self.touching.extend_from_slice(&touching);
-            false_neighbours += f;
-        }
-        // Verlet lists deliver sorted pairs; the grids do not. The keys are unique, so the
-        // sorted order is one, however it is reached.
-        if !self.touching.is_sorted() {
-            self.touching.par_sort_unstable();
-        }
+        let p = &self.particles;
+        let false_neighbours = self.narrow.run(
+            &self.candidates,
+            &p.position,
+            &p.radius,
+            self.search.radius(),
+            &mut self.touching,
+        );
         self.stats = StepStats {
             candidates: self.candidates.len(),
             false_neighbours,

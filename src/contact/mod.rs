@@ -9,6 +9,7 @@
 pub mod closed_form;
 pub mod geometry;
 pub mod law;
+pub mod narrow;
 pub mod store;
 
 pub use geometry::Geometry;

@@ -15,7 +15,7 @@ use rayon::prelude::*;
 /// enough that the task costs nothing).
 pub const PAIR_CHUNK: usize = 1024;
 
-/// Particles per parallel task of the by-particle index.
+/// Particles per parallel task of the by-particle index (its prefix pass).
 const INDEX_CHUNK: usize = 4096;
 
 /// The contact histories, pairs and walls.
@@ -81,6 +81,8 @@ pub struct PairContacts {
     /// increasing lower id: the canonical order.
     first_as_j: Vec<u32>,
     as_j: Vec<u32>,
+    /// Scratch of the by-j sort: per block of pairs, per particle, a count, then a start.
+    counts: Vec<Vec<u32>>,
 }
 
 impl PairContacts {
@@ -97,13 +99,16 @@ impl PairContacts {
             .par_chunks(PAIR_CHUNK)
             .zip(self.next_shear.par_chunks_mut(PAIR_CHUNK))
             .for_each(|(keys, springs)| {
-                // A merge walk from where this chunk's first key sits among the old keys.
+                // A merge walk from where this chunk's first key sits among the old keys,
+                // comparing each pair as one integer (i, then j: the same order).
                 let mut cursor = old_keys.partition_point(|k| *k < keys[0]);
                 for (key, spring) in keys.iter().zip(springs) {
-                    while cursor < old_keys.len() && old_keys[cursor] < *key {
+                    let key = as_u64(*key);
+                    while cursor < old_keys.len() && as_u64(old_keys[cursor]) < key {
                         cursor += 1;
                     }
-                    *spring = if old_keys.get(cursor) == Some(key) {
+                    let found = cursor < old_keys.len() && as_u64(old_keys[cursor]) == key;
+                    *spring = if found {
                         old_shear[cursor]
                     } else {
                         Vec3::zeros()
@@ -113,64 +118,110 @@ impl PairContacts {
         self.index(touching, particles);
     }
 
-    /// The pairs by particle: as the lower id, a range of the sorted pairs (binary search);
-    /// as the higher id, a stable counting sort by j, in one block per thread. The stable
-    /// sort has one result, whatever the blocks, hence the same bits for any thread count.
+    /// The pairs by particle: as the lower id, a range of the sorted pairs; as the higher id,
+    /// a stable counting sort by j. Three parallel passes, none serial in the particles: per
+    /// block of pairs, the counts by j and the starts of each run of i; per range of
+    /// particles, the exclusive prefix of the counts (block order within a particle); per
+    /// block, the scatter. The stable sort has one result, whatever the blocks, hence the same
+    /// bits for any thread count.
     fn index(&mut self, touching: &[(u32, u32)], particles: usize) {
         let n = particles;
+        let len = touching.len();
         self.first_as_i.resize(n + 1, 0);
-        // A binary search for each block's first particle, then a walk.
-        self.first_as_i
-            .par_chunks_mut(INDEX_CHUNK)
+        self.first_as_j.resize(n + 1, 0);
+        self.as_j.resize(len, 0);
+        if len == 0 {
+            self.first_as_i.fill(0);
+            self.first_as_j.fill(0);
+            return;
+        }
+        let block = len.div_ceil(rayon::current_num_threads().max(1));
+        let blocks = len.div_ceil(block);
+        self.counts.resize_with(blocks, Vec::new);
+
+        // Pass 1. Block b's pairs are c0..c1; it writes first_as_i for the particles after
+        // the i before c0 up to its own last i (the last block: up to n), disjoint ranges.
+        let firsts = SharedSlots(self.first_as_i.as_mut_ptr());
+        touching
+            .par_chunks(block)
+            .zip(self.counts.par_iter_mut())
             .enumerate()
-            .for_each(|(b, firsts)| {
-                let k0 = b * INDEX_CHUNK;
-                let mut c = touching.partition_point(|p| (p.0 as usize) < k0);
-                for (k, first) in (k0..).zip(firsts) {
-                    while c < touching.len() && (touching[c].0 as usize) < k {
-                        c += 1;
+            .for_each(|(b, (pairs, count))| {
+                count.clear();
+                count.resize(n, 0);
+                let c0 = b * block;
+                let mut next_k = if c0 == 0 {
+                    0
+                } else {
+                    touching[c0 - 1].0 as usize + 1
+                };
+                for (c, &(i, j)) in (c0..).zip(pairs) {
+                    count[j as usize] += 1;
+                    for k in next_k..=i as usize {
+                        // SAFETY: k is in this block's range of first_as_i (above).
+                        unsafe { firsts.write(k, c as u32) };
                     }
-                    *first = c as u32;
+                    next_k = next_k.max(i as usize + 1);
+                }
+                if c0 + pairs.len() == len {
+                    for k in next_k..=n {
+                        // SAFETY: the particles after the last pair's i: the last block's.
+                        unsafe { firsts.write(k, len as u32) };
+                    }
                 }
             });
 
-        let blocks = rayon::current_num_threads().max(1);
-        let block = touching.len().div_ceil(blocks).max(1);
-        // Per block, per particle: how many pairs have that particle as j.
-        let mut starts: Vec<Vec<u32>> = touching
-            .par_chunks(block)
-            .map(|pairs| {
-                let mut count = vec![0u32; n];
-                pairs.iter().for_each(|&(_, j)| count[j as usize] += 1);
-                count
+        // Pass 2: each range's total, their exclusive scan, then each range's prefix.
+        let totals: Vec<u32> = (0..n.div_ceil(INDEX_CHUNK))
+            .into_par_iter()
+            .map(|r| {
+                let range = r * INDEX_CHUNK..((r + 1) * INDEX_CHUNK).min(n);
+                self.counts
+                    .iter()
+                    .map(|c| c[range.clone()].iter().sum::<u32>())
+                    .sum()
             })
             .collect();
-        // Where each block's pairs of each particle start: particles in order, blocks in
-        // order within a particle.
-        self.first_as_j.resize(n + 1, 0);
-        let mut next = 0u32;
-        for k in 0..n {
-            self.first_as_j[k] = next;
-            for s in starts.iter_mut() {
-                let c = s[k];
-                s[k] = next;
-                next += c;
+        let offsets: Vec<u32> = totals
+            .iter()
+            .scan(0, |next, &t| Some(std::mem::replace(next, *next + t)))
+            .collect();
+        // The counts by (range, block), so that each range owns its slices.
+        let mut by_range: Vec<Vec<&mut [u32]>> = offsets.iter().map(|_| Vec::new()).collect();
+        for count in &mut self.counts {
+            for (r, part) in count.chunks_mut(INDEX_CHUNK).enumerate() {
+                by_range[r].push(part);
             }
         }
-        self.first_as_j[n] = next;
-        self.as_j.resize(touching.len(), 0);
+        self.first_as_j[n] = len as u32;
+        self.first_as_j[..n]
+            .par_chunks_mut(INDEX_CHUNK)
+            .zip(by_range)
+            .zip(offsets)
+            .for_each(|((firsts, mut counts), mut next)| {
+                for (k, first) in firsts.iter_mut().enumerate() {
+                    *first = next;
+                    for count in counts.iter_mut() {
+                        let c = count[k];
+                        count[k] = next;
+                        next += c;
+                    }
+                }
+            });
+
+        // Pass 3: each block writes its pairs at its particles' slots.
         let slots = SharedSlots(self.as_j.as_mut_ptr());
         touching
             .par_chunks(block)
-            .zip(starts.par_iter_mut())
+            .zip(self.counts.par_iter_mut())
             .enumerate()
             .for_each(|(b, (pairs, start))| {
-                for (c, &(_, j)) in pairs.iter().enumerate() {
+                for (c, &(_, j)) in (b * block..).zip(pairs) {
                     let slot = &mut start[j as usize];
                     // SAFETY: the slots of block b for particle j are
                     // [start_b(j), start_b(j) + count_b(j)), disjoint from every other
                     // (block, particle) range and inside `as_j` (their union is 0..len).
-                    unsafe { slots.write(*slot as usize, (b * block + c) as u32) };
+                    unsafe { slots.write(*slot as usize, c as u32) };
                     *slot += 1;
                 }
             });
@@ -206,6 +257,7 @@ impl PairContacts {
                 + self.torque_j.capacity())
                 * v3
             + (self.first_as_i.capacity() + self.first_as_j.capacity() + self.as_j.capacity()) * 4
+            + self.counts.iter().map(|c| c.capacity() * 4).sum::<usize>()
     }
 }
 
@@ -230,10 +282,16 @@ impl WallSprings {
     }
 }
 
-/// `as_j`'s buffer, written by several threads at disjoint slots.
+/// A pair as one integer that sorts as the pair does.
+#[inline(always)]
+fn as_u64((i, j): (u32, u32)) -> u64 {
+    (u64::from(i) << 32) | u64::from(j)
+}
+
+/// An index buffer written by several threads at disjoint slots.
 struct SharedSlots(*mut u32);
 
-// SAFETY: the only use, in `index`, writes disjoint slots from each thread.
+// SAFETY: its uses, in `index`, write disjoint slots from each thread.
 unsafe impl Sync for SharedSlots {}
 
 impl SharedSlots {

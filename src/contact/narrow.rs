@@ -1,0 +1,184 @@
+//! The narrow phase: of the search's candidate pairs, those that overlap, as (i, j) with
+//! i < j in sorted order (the canonical order the force pass sums in), and how many
+//! candidates were false neighbours (beyond the search radius).
+//!
+//! Blocks of candidates run in parallel, each into its own buffer (kept from step to step),
+//! and are copied into place in parallel: the result is the serial loop's, for any number of
+//! threads. The loop has no data-dependent branch: every candidate is written, and the end
+//! advances only for an overlap (half the candidates are not, which a branch mispredicts).
+
+use crate::{Real, Vec3};
+use rayon::prelude::*;
+
+/// Candidate pairs per parallel task.
+const CHUNK: usize = 4096;
+
+/// The buffers of the narrow phase.
+#[derive(Debug, Clone, Default)]
+pub struct NarrowPhase {
+    blocks: Vec<Block>,
+}
+
+#[derive(Debug, Clone, Default)]
+struct Block {
+    /// The first `len` entries are the block's overlapping pairs.
+    touching: Vec<(u32, u32)>,
+    len: usize,
+    false_neighbours: usize,
+    /// Whether the block's pairs came in increasing order.
+    sorted: bool,
+}
+
+impl NarrowPhase {
+    /// Writes into `touching` the overlapping pairs among `candidates`, sorted; returns the
+    /// number of false neighbours (candidates at `search_radius` or more).
+    pub fn run(
+        &mut self,
+        candidates: &[(u32, u32)],
+        x: &[Vec3],
+        radius: &[Real],
+        search_radius: Real,
+        touching: &mut Vec<(u32, u32)>,
+    ) -> usize {
+        let eps2 = search_radius * search_radius;
+        self.blocks
+            .resize_with(candidates.len().div_ceil(CHUNK), Block::default);
+        candidates
+            .par_chunks(CHUNK)
+            .zip(self.blocks.par_iter_mut())
+            .for_each(|(candidates, block)| block.run(candidates, x, radius, eps2));
+
+        let total = self.blocks.iter().map(|b| b.len).sum();
+        // Every entry is overwritten below: only a growth writes first.
+        if touching.len() < total {
+            touching.resize(total, (0, 0));
+        }
+        touching.truncate(total);
+        let mut rest = &mut touching[..];
+        let places: Vec<&mut [(u32, u32)]> = self
+            .blocks
+            .iter()
+            .map(|b| {
+                let (place, after) = std::mem::take(&mut rest).split_at_mut(b.len);
+                rest = after;
+                place
+            })
+            .collect();
+        places
+            .into_par_iter()
+            .zip(self.blocks.par_iter())
+            .for_each(|(place, b)| place.copy_from_slice(&b.touching[..b.len]));
+
+        let in_blocks = self.blocks.iter().all(|b| b.sorted);
+        let across = self
+            .blocks
+            .iter()
+            .filter(|b| b.len > 0)
+            .map(|b| (b.touching[0], b.touching[b.len - 1]))
+            .collect::<Vec<_>>()
+            .windows(2)
+            .all(|w| w[0].1 < w[1].0);
+        // Verlet lists deliver sorted pairs; the grids do not. The keys are unique, so the
+        // sorted order is one, however it is reached.
+        if !(in_blocks && across) {
+            touching.par_sort_unstable();
+        }
+        self.blocks.iter().map(|b| b.false_neighbours).sum()
+    }
+}
+
+impl Block {
+    fn run(&mut self, candidates: &[(u32, u32)], x: &[Vec3], radius: &[Real], eps2: Real) {
+        if self.touching.len() < candidates.len() {
+            self.touching.resize(candidates.len(), (0, 0));
+        }
+        let out = &mut self.touching[..candidates.len()];
+        let (mut len, mut false_neighbours, mut sorted) = (0, 0, true);
+        let mut last = (0u32, 0u32);
+        for &(a, b) in candidates {
+            let (i, j) = (a.min(b), a.max(b));
+            let rsq = (x[i as usize] - x[j as usize]).norm_squared();
+            false_neighbours += usize::from(rsq >= eps2);
+            let radsum = radius[i as usize] + radius[j as usize];
+            let overlaps = rsq < radsum * radsum;
+            out[len] = (i, j);
+            sorted &= !overlaps || (len == 0 || last < (i, j));
+            last = if overlaps { (i, j) } else { last };
+            len += usize::from(overlaps);
+        }
+        self.len = len;
+        self.false_neighbours = false_neighbours;
+        self.sorted = sorted;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{Rng, SeedableRng};
+
+    /// The serial definition: filter, order each pair, sort.
+    fn serial(candidates: &[(u32, u32)], x: &[Vec3], radius: &[Real]) -> Vec<(u32, u32)> {
+        let mut out: Vec<_> = candidates
+            .iter()
+            .map(|&(a, b)| (a.min(b), a.max(b)))
+            .filter(|&(i, j)| {
+                let r = radius[i as usize] + radius[j as usize];
+                (x[i as usize] - x[j as usize]).norm_squared() < r * r
+            })
+            .collect();
+        out.sort_unstable();
+        out
+    }
+
+    #[test]
+    fn gives_the_serial_pairs_whatever_the_candidate_order_and_threads() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+        let n = 3000;
+        let x: Vec<Vec3> = (0..n)
+            .map(|_| Vec3::new(rng.r#gen(), rng.r#gen(), rng.r#gen()) * 0.3)
+            .collect();
+        let radius: Vec<Real> = (0..n).map(|_| rng.gen_range(0.01..0.02)).collect();
+        // Every pair (i, j), i < j, within 0.05: sorted, as a Verlet list gives them, over
+        // several blocks.
+        let mut sorted = Vec::new();
+        for i in 0..n as u32 {
+            for j in i + 1..n as u32 {
+                if (x[i as usize] - x[j as usize]).norm() < 0.05 {
+                    sorted.push((i, j));
+                }
+            }
+        }
+        assert!(sorted.len() > 3 * CHUNK, "{} candidates", sorted.len());
+        // Sorted within each block but not across them (blocks swapped), and shuffled with
+        // some pairs reversed, as a grid gives them.
+        let mut swapped = sorted[CHUNK..2 * CHUNK].to_vec();
+        swapped.extend_from_slice(&sorted[..CHUNK]);
+        swapped.extend_from_slice(&sorted[2 * CHUNK..]);
+        let mut shuffled = sorted.clone();
+        for k in (1..shuffled.len()).rev() {
+            shuffled.swap(k, rng.gen_range(0..=k));
+            if rng.gen_bool(0.5) {
+                shuffled[k] = (shuffled[k].1, shuffled[k].0);
+            }
+        }
+        let expected = serial(&sorted, &x, &radius);
+        let eps = 0.04;
+        let expected_false = sorted
+            .iter()
+            .filter(|&&(i, j)| (x[i as usize] - x[j as usize]).norm_squared() >= eps * eps)
+            .count();
+        assert!(!expected.is_empty() && expected_false > 0);
+        for threads in [1, 2, 3] {
+            crate::parallel::run_in_pool(threads, || {
+                let mut narrow = NarrowPhase::default();
+                for candidates in [&sorted, &swapped, &shuffled] {
+                    let mut touching = vec![(9, 9); 5];
+                    let f = narrow.run(candidates, &x, &radius, eps, &mut touching);
+                    assert_eq!(touching, expected, "{threads} threads");
+                    assert_eq!(f, expected_false, "{threads} threads");
+                }
+            });
+        }
+    }
+}
