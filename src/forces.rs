@@ -3,7 +3,7 @@
 
 use crate::contact::geometry::overlapping;
 use crate::contact::law::Motion;
-use crate::contact::store::{PAIR_CHUNK, PairContacts, WallSprings, wall_spring};
+use crate::contact::store::{PairContacts, WallSprings, wall_spring};
 use crate::contact::{ContactLaw, ContactStore};
 use crate::particles::Particles;
 use crate::walls::Wall;
@@ -21,8 +21,11 @@ pub struct ForceField {
     pub gravity: Vec3,
 }
 
-/// Particles per parallel task of the per-particle loops.
-pub const PARTICLE_CHUNK: usize = 512;
+/// Pairs per parallel task of the pair responses (a few microseconds: see
+/// [`crate::parallel`]).
+const PAIR_CHUNK: usize = 256;
+/// Particles per parallel task of the per-particle sums.
+const PARTICLE_CHUNK: usize = 256;
 
 impl ForceField {
     /// Overwrites `p.force` and `p.torque` with the forces at the current state. `touching`
@@ -63,7 +66,8 @@ impl ForceField {
             .zip(pairs.next_shear.par_chunks_mut(PAIR_CHUNK))
             .zip(pairs.force.par_chunks_mut(PAIR_CHUNK))
             .zip(pairs.torque_i.par_chunks_mut(PAIR_CHUNK))
-            .zip(pairs.torque_j.par_chunks_mut(PAIR_CHUNK));
+            .zip(pairs.torque_j.par_chunks_mut(PAIR_CHUNK))
+            .with_max_len(1);
         chunks.for_each(|((((keys, shear), force), torque_i), torque_j)| {
             for c in 0..keys.len() {
                 let (i, j) = (keys[c].0 as usize, keys[c].1 as usize);
@@ -110,6 +114,7 @@ impl ForceField {
             .zip(p.torque.par_chunks_mut(PARTICLE_CHUNK))
             .zip(walls.shear.par_chunks_mut(PARTICLE_CHUNK * stride))
             .zip(walls.touching.par_chunks_mut(PARTICLE_CHUNK * stride))
+            .with_max_len(1)
             .enumerate();
         chunks.for_each(|(chunk, (((force, torque), wall_shear), wall_touching))| {
             for local in 0..force.len() {

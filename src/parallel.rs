@@ -8,6 +8,13 @@
 //! (a halted virtual CPU, on a cloud machine) takes 50-100 us, more than a parallel loop of
 //! a few thousand particles saves. So while the loop runs, every other worker spins,
 //! looking for work ([`rayon::yield_now`]); the spinning costs a core the run has anyway.
+//!
+//! For the same reason every loop of the step is cut into tasks of a few microseconds, each
+//! chunk its own task (`with_max_len(1)`): the thread that finishes first then waits for at
+//! most one task. Rayon puts a worker that has found no work for some 30 rounds (~20 us here)
+//! to sleep, even while it waits for the other half of its own loop; with chunks of 30-40 us
+//! that happened in most loops, and waking it cost more than the loop's second thread saved
+//! (a 4060-candidate chunk of the narrow phase: 1.54x on two threads; 1024: 1.8x).
 
 use std::sync::atomic::{AtomicBool, Ordering};
 

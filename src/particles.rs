@@ -126,6 +126,7 @@ impl Kinematics {
             }
             to.par_chunks_mut(BLOCK)
                 .zip(from.par_chunks(BLOCK))
+                .with_max_len(1)
                 .for_each(|(t, f)| t.copy_from_slice(f));
         }
     }

@@ -19,7 +19,7 @@ use rayon::prelude::*;
 use std::time::Instant;
 
 /// Particles per parallel task of the state check.
-const CHECK_CHUNK: usize = 2048;
+const CHECK_CHUNK: usize = 1024;
 
 /// The box particle centres must stay in, m.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -264,18 +264,22 @@ impl Simulation {
     fn state_is_sound(&self) -> bool {
         let p = &self.particles;
         let (lo, hi) = (self.domain.min, self.domain.max);
-        let inside = p.position.par_chunks(CHECK_CHUNK).all(|block| {
-            block.iter().fold(true, |ok, x| {
-                ok & (x.x >= lo.x)
-                    & (x.x <= hi.x)
-                    & (x.y >= lo.y)
-                    & (x.y <= hi.y)
-                    & (x.z >= lo.z)
-                    & (x.z <= hi.z)
-            })
-        });
+        let inside = p
+            .position
+            .par_chunks(CHECK_CHUNK)
+            .with_max_len(1)
+            .all(|block| {
+                block.iter().fold(true, |ok, x| {
+                    ok & (x.x >= lo.x)
+                        & (x.x <= hi.x)
+                        & (x.y >= lo.y)
+                        & (x.y <= hi.y)
+                        & (x.z >= lo.z)
+                        & (x.z <= hi.z)
+                })
+            });
         let finite = |v: &[Vec3]| {
-            v.par_chunks(CHECK_CHUNK).all(|block| {
+            v.par_chunks(CHECK_CHUNK).with_max_len(1).all(|block| {
                 block.iter().fold(true, |ok, w| {
                     ok & w.x.is_finite() & w.y.is_finite() & w.z.is_finite()
                 })

@@ -10,8 +10,8 @@
 use crate::{Real, Vec3};
 use rayon::prelude::*;
 
-/// Candidate pairs per parallel task.
-const CHUNK: usize = 4096;
+/// Candidate pairs per parallel task (a few microseconds: see [`crate::parallel`]).
+const CHUNK: usize = 1024;
 
 /// The buffers of the narrow phase.
 #[derive(Debug, Clone, Default)]
@@ -46,6 +46,7 @@ impl NarrowPhase {
         candidates
             .par_chunks(CHUNK)
             .zip(self.blocks.par_iter_mut())
+            .with_max_len(1)
             .for_each(|(candidates, block)| block.run(candidates, x, radius, eps2));
 
         let total = self.blocks.iter().map(|b| b.len).sum();
@@ -67,6 +68,7 @@ impl NarrowPhase {
         places
             .into_par_iter()
             .zip(self.blocks.par_iter())
+            .with_max_len(1)
             .for_each(|(place, b)| place.copy_from_slice(&b.touching[..b.len]));
 
         let in_blocks = self.blocks.iter().all(|b| b.sorted);

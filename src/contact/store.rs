@@ -11,12 +11,14 @@
 use crate::Vec3;
 use rayon::prelude::*;
 
-/// Contacts per parallel task of the pair loops (small enough to balance two threads, large
-/// enough that the task costs nothing).
-pub const PAIR_CHUNK: usize = 1024;
+/// Pairs per parallel task of the spring join (a few microseconds: see [`crate::parallel`]).
+const JOIN_CHUNK: usize = 2048;
 
 /// Particles per parallel task of the by-particle index (its prefix pass).
 const INDEX_CHUNK: usize = 4096;
+
+/// Pairs per parallel task of a copy.
+const COPY_CHUNK: usize = 8192;
 
 /// The contact histories, pairs and walls.
 #[derive(Debug, Clone, Default)]
@@ -96,8 +98,9 @@ impl PairContacts {
         }
         let (old_keys, old_shear) = (&self.keys, &self.shear);
         touching
-            .par_chunks(PAIR_CHUNK)
-            .zip(self.next_shear.par_chunks_mut(PAIR_CHUNK))
+            .par_chunks(JOIN_CHUNK)
+            .zip(self.next_shear.par_chunks_mut(JOIN_CHUNK))
+            .with_max_len(1)
             .for_each(|(keys, springs)| {
                 // A merge walk from where this chunk's first key sits among the old keys,
                 // comparing each pair as one integer (i, then j: the same order).
@@ -198,6 +201,7 @@ impl PairContacts {
             .par_chunks_mut(INDEX_CHUNK)
             .zip(by_range)
             .zip(offsets)
+            .with_max_len(1)
             .for_each(|((firsts, mut counts), mut next)| {
                 for (k, first) in firsts.iter_mut().enumerate() {
                     *first = next;
@@ -243,7 +247,8 @@ impl PairContacts {
     /// touching any more lose theirs.
     pub fn end_pass(&mut self, touching: &[(u32, u32)]) {
         self.keys.clear();
-        self.keys.par_extend(touching.par_iter().copied());
+        self.keys
+            .par_extend(touching.par_iter().copied().with_max_len(COPY_CHUNK));
         std::mem::swap(&mut self.shear, &mut self.next_shear);
     }
 

@@ -147,7 +147,8 @@ impl Gear {
             .zip(p.force.par_chunks(CHUNK))
             .zip(p.torque.par_chunks(CHUNK))
             .zip(p.mass.par_chunks(CHUNK))
-            .zip(p.inertia.par_chunks(CHUNK));
+            .zip(p.inertia.par_chunks(CHUNK))
+            .with_max_len(1);
         chunks.for_each(
             |(((((((((x, v), phi), omega), dx), dphi), force), torque), mass), inertia)| {
                 let particles = x

@@ -14,8 +14,9 @@ pub use verlet::VelocityVerlet;
 use crate::particles::Particles;
 use crate::{Error, Real, Result};
 
-/// Particles per parallel task of the integrators' sweeps.
-pub const CHUNK: usize = 1024;
+/// Particles per parallel task of the integrators' sweeps (a few microseconds: see
+/// [`crate::parallel`]).
+pub const CHUNK: usize = 512;
 
 /// One time-stepping scheme for translation and rotation of spheres.
 pub trait Integrator: Send {

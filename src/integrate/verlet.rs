@@ -29,7 +29,8 @@ impl Integrator for VelocityVerlet {
             .zip(p.force.par_chunks(CHUNK))
             .zip(p.torque.par_chunks(CHUNK))
             .zip(p.mass.par_chunks(CHUNK))
-            .zip(p.inertia.par_chunks(CHUNK));
+            .zip(p.inertia.par_chunks(CHUNK))
+            .with_max_len(1);
         chunks.for_each(
             |(((((((v, x), omega), phi), force), torque), mass), inertia)| {
                 for i in 0..v.len() {
@@ -51,7 +52,8 @@ impl Integrator for VelocityVerlet {
             .zip(p.force.par_chunks(CHUNK))
             .zip(p.torque.par_chunks(CHUNK))
             .zip(p.mass.par_chunks(CHUNK))
-            .zip(p.inertia.par_chunks(CHUNK));
+            .zip(p.inertia.par_chunks(CHUNK))
+            .with_max_len(1);
         chunks.for_each(|(((((v, omega), force), torque), mass), inertia)| {
             for i in 0..v.len() {
                 v[i] += half / mass[i] * force[i];

@@ -27,8 +27,8 @@ use super::verlet_list_cells::CellBins;
 use crate::{Real, Vec3};
 use rayon::prelude::*;
 
-/// Rows of the lists per parallel task.
-const BUILD_ROWS: usize = 256;
+/// Rows of the lists per parallel task of a build (a few microseconds: see [`crate::parallel`]).
+const BUILD_ROWS: usize = 32;
 
 /// Default skin as a fraction of the search radius eps: 1/4, i.e. half a particle radius for
 /// monodisperse spheres (eps = 2 r).
@@ -127,6 +127,7 @@ impl VerletList {
         // Rows in parallel blocks, concatenated in row order: the lists of a serial build.
         let blocks: Vec<(Vec<u32>, Vec<u32>)> = (0..n.div_ceil(BUILD_ROWS))
             .into_par_iter()
+            .with_max_len(1)
             .map(|b| {
                 let (mut list, mut ends) = (Vec::new(), Vec::new());
                 for i in b * BUILD_ROWS..((b + 1) * BUILD_ROWS).min(n) {
@@ -197,6 +198,7 @@ impl NeighbourSearch for VerletList {
         let max2 = positions
             .par_chunks(BUILD_ROWS)
             .zip(self.reference.par_chunks(BUILD_ROWS))
+            .with_max_len(128)
             .map(|(x, x0)| {
                 x.iter()
                     .zip(x0)
@@ -232,7 +234,8 @@ impl NeighbourSearch for VerletList {
             self.owner
                 .par_iter()
                 .zip(self.neighbours.par_iter())
-                .map(|(&i, &j)| (i, j)),
+                .map(|(&i, &j)| (i, j))
+                .with_max_len(8192),
         );
     }
 
