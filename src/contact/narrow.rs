@@ -5,7 +5,8 @@
 //! Blocks of candidates run in parallel, each into its own buffer (kept from step to step),
 //! and are copied into place in parallel: the result is the serial loop's, for any number of
 //! threads. The loop has no data-dependent branch: every candidate is written, and the end
-//! advances only for an overlap (half the candidates are not, which a branch mispredicts).
+//! advances only for an overlap (half the candidates are not, which a branch mispredicts);
+//! a small buffer takes the writes, so that a block keeps only its overlaps.
 
 use crate::{Real, Vec3};
 use rayon::prelude::*;
@@ -21,9 +22,8 @@ pub struct NarrowPhase {
 
 #[derive(Debug, Clone, Default)]
 struct Block {
-    /// The first `len` entries are the block's overlapping pairs.
+    /// The block's overlapping pairs.
     touching: Vec<(u32, u32)>,
-    len: usize,
     false_neighbours: usize,
     /// Whether the block's pairs came in increasing order.
     sorted: bool,
@@ -49,7 +49,7 @@ impl NarrowPhase {
             .with_max_len(1)
             .for_each(|(candidates, block)| block.run(candidates, x, radius, eps2));
 
-        let total = self.blocks.iter().map(|b| b.len).sum();
+        let total = self.blocks.iter().map(|b| b.touching.len()).sum();
         // Every entry is overwritten below: only a growth writes first.
         if touching.len() < total {
             touching.resize(total, (0, 0));
@@ -60,7 +60,7 @@ impl NarrowPhase {
             .blocks
             .iter()
             .map(|b| {
-                let (place, after) = std::mem::take(&mut rest).split_at_mut(b.len);
+                let (place, after) = std::mem::take(&mut rest).split_at_mut(b.touching.len());
                 rest = after;
                 place
             })
@@ -69,14 +69,13 @@ impl NarrowPhase {
             .into_par_iter()
             .zip(self.blocks.par_iter())
             .with_max_len(1)
-            .for_each(|(place, b)| place.copy_from_slice(&b.touching[..b.len]));
+            .for_each(|(place, b)| place.copy_from_slice(&b.touching));
 
         let in_blocks = self.blocks.iter().all(|b| b.sorted);
         let across = self
             .blocks
             .iter()
-            .filter(|b| b.len > 0)
-            .map(|b| (b.touching[0], b.touching[b.len - 1]))
+            .filter_map(|b| Some((*b.touching.first()?, *b.touching.last()?)))
             .collect::<Vec<_>>()
             .windows(2)
             .all(|w| w[0].1 < w[1].0);
@@ -91,26 +90,24 @@ impl NarrowPhase {
 
 impl Block {
     fn run(&mut self, candidates: &[(u32, u32)], x: &[Vec3], radius: &[Real], eps2: Real) {
-        if self.touching.len() < candidates.len() {
-            self.touching.resize(candidates.len(), (0, 0));
+        const BUFFER: usize = 256;
+        let mut buffer = [(0u32, 0u32); BUFFER];
+        self.touching.clear();
+        let mut false_neighbours = 0;
+        for part in candidates.chunks(BUFFER) {
+            let mut len = 0;
+            for &(a, b) in part {
+                let (i, j) = (a.min(b), a.max(b));
+                let rsq = (x[i as usize] - x[j as usize]).norm_squared();
+                false_neighbours += usize::from(rsq >= eps2);
+                let radsum = radius[i as usize] + radius[j as usize];
+                buffer[len] = (i, j);
+                len += usize::from(rsq < radsum * radsum);
+            }
+            self.touching.extend_from_slice(&buffer[..len]);
         }
-        let out = &mut self.touching[..candidates.len()];
-        let (mut len, mut false_neighbours, mut sorted) = (0, 0, true);
-        let mut last = (0u32, 0u32);
-        for &(a, b) in candidates {
-            let (i, j) = (a.min(b), a.max(b));
-            let rsq = (x[i as usize] - x[j as usize]).norm_squared();
-            false_neighbours += usize::from(rsq >= eps2);
-            let radsum = radius[i as usize] + radius[j as usize];
-            let overlaps = rsq < radsum * radsum;
-            out[len] = (i, j);
-            sorted &= !overlaps || (len == 0 || last < (i, j));
-            last = if overlaps { (i, j) } else { last };
-            len += usize::from(overlaps);
-        }
-        self.len = len;
         self.false_neighbours = false_neighbours;
-        self.sorted = sorted;
+        self.sorted = self.touching.is_sorted();
     }
 }
 
