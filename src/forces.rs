@@ -3,7 +3,7 @@
 
 use crate::contact::geometry::overlapping;
 use crate::contact::law::Motion;
-use crate::contact::store::{PairContacts, WallSprings, wall_spring};
+use crate::contact::store::{PairContacts, WallSprings};
 use crate::contact::{ContactLaw, ContactStore};
 use crate::particles::Particles;
 use crate::walls::Wall;
@@ -105,18 +105,18 @@ impl ForceField {
         dt: Real,
         shear_update: bool,
     ) {
-        let stride = walls.stride();
         let (x, v, omega) = (&p.position, &p.velocity, &p.omega);
         let (radius, mass) = (&p.radius, &p.mass);
+        let wall_blocks = walls.blocks(x.len(), PARTICLE_CHUNK);
         let chunks = p
             .force
             .par_chunks_mut(PARTICLE_CHUNK)
             .zip(p.torque.par_chunks_mut(PARTICLE_CHUNK))
-            .zip(walls.shear.par_chunks_mut(PARTICLE_CHUNK * stride))
-            .zip(walls.touching.par_chunks_mut(PARTICLE_CHUNK * stride))
+            .zip(wall_blocks.par_iter_mut())
             .with_max_len(1)
             .enumerate();
-        chunks.for_each(|(chunk, (((force, torque), wall_shear), wall_touching))| {
+        chunks.for_each(|(chunk, ((force, torque), springs))| {
+            springs.begin();
             for local in 0..force.len() {
                 let k = chunk * PARTICLE_CHUNK + local;
                 let mut f = Vec3::zeros();
@@ -130,14 +130,8 @@ impl ForceField {
                     t += pairs.torque_i[c];
                 }
                 for (w, wall) in self.walls.iter().enumerate() {
-                    let geometry = wall.contact(&x[k], radius[k]);
-                    let slot = local * stride + w;
-                    let spring = wall_spring(
-                        &mut wall_shear[slot],
-                        &mut wall_touching[slot],
-                        geometry.is_some(),
-                    );
-                    if let Some(g) = geometry {
+                    if let Some(g) = wall.contact(&x[k], radius[k]) {
+                        let spring = springs.touching(k as u32, w as u32);
                         let motion = Motion {
                             relative_velocity: v[k],
                             omega_i: omega[k],
@@ -154,6 +148,7 @@ impl ForceField {
                 force[local] = f;
                 torque[local] = t;
             }
+            springs.end();
         });
     }
 }

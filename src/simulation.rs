@@ -124,9 +124,8 @@ impl Simulation {
         domain: Domain,
         dt: Real,
     ) -> Result<Self> {
-        let n = particles.len();
         let mut sim = Simulation {
-            contacts: ContactStore::new(n, forces.walls.len()),
+            contacts: ContactStore::default(),
             particles,
             forces,
             integrator,

@@ -145,7 +145,9 @@ fn figures_are_valid_png_and_svg() {
 #[test]
 fn bytes_per_particle_are_the_structures_own_accounting() {
     let (_, b) = bench();
-    for g in &b.gbpm {
+    // Not `auto`: its memory depends on which structure won its timed trials (the loser is
+    // left as it was), which two runs of the same scenario need not agree on.
+    for g in b.gbpm.iter().filter(|g| g.search != "auto") {
         let mut s = bench::scenario(g.particles);
         s.run.search = g.search.clone();
         s.run.integrator = b.options.integrator.clone();

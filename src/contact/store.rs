@@ -30,18 +30,6 @@ pub struct ContactStore {
 }
 
 impl ContactStore {
-    /// A store for `particles` spheres and `walls` walls, with no contact yet.
-    pub fn new(particles: usize, walls: usize) -> Self {
-        ContactStore {
-            pairs: PairContacts::default(),
-            walls: WallSprings {
-                walls,
-                shear: vec![Vec3::zeros(); particles * walls.max(1)],
-                touching: vec![false; particles * walls.max(1)],
-            },
-        }
-    }
-
     /// The touching pairs of the last pass, sorted by (i, j).
     pub fn pairs(&self) -> &[(u32, u32)] {
         &self.pairs.keys
@@ -49,11 +37,7 @@ impl ContactStore {
 
     /// Number of sphere-wall contacts of the last pass.
     pub fn wall_contacts(&self) -> usize {
-        let w = &self.walls;
-        w.touching
-            .chunks(w.stride())
-            .map(|c| c[..w.walls].iter().filter(|&&t| t).count())
-            .sum()
+        self.walls.blocks.iter().map(|b| b.last.len()).sum()
     }
 
     /// Heap bytes held.
@@ -266,24 +250,86 @@ impl PairContacts {
     }
 }
 
-/// The tangential spring of every sphere-wall pair, particle-major (`stride` slots a
-/// particle), and whether it touched at the last pass.
+/// The tangential springs of the sphere-wall contacts, kept only for the contacts touching at
+/// the last pass (a slot for every particle and wall cost 125 B a particle with five walls,
+/// and most particles touch no wall). They are kept by block of particles, the blocks of the
+/// per-particle loop, so that each task walks its own list: a block's contacts in (particle,
+/// wall) order, as the loop meets them.
 #[derive(Debug, Clone, Default)]
 pub struct WallSprings {
-    /// Number of walls.
-    pub(crate) walls: usize,
-    pub(crate) shear: Vec<Vec3>,
-    pub(crate) touching: Vec<bool>,
+    pub(crate) blocks: Vec<WallBlock>,
 }
 
 impl WallSprings {
-    /// Slots per particle: one per wall, at least one so that particle chunks stay aligned.
-    pub(crate) fn stride(&self) -> usize {
-        self.walls.max(1)
+    /// The blocks for `particles` particles in blocks of `block`; a change of either forgets
+    /// every spring (it happens only at the first pass).
+    pub(crate) fn blocks(&mut self, particles: usize, block: usize) -> &mut [WallBlock] {
+        let count = particles.div_ceil(block);
+        if self.blocks.len() != count {
+            self.blocks = vec![WallBlock::default(); count];
+        }
+        &mut self.blocks
     }
 
     fn heap_bytes(&self) -> usize {
-        self.shear.capacity() * std::mem::size_of::<Vec3>() + self.touching.capacity()
+        let spring = std::mem::size_of::<WallSpring>();
+        self.blocks.capacity() * std::mem::size_of::<WallBlock>()
+            + self
+                .blocks
+                .iter()
+                .map(|b| (b.last.capacity() + b.next.capacity()) * spring)
+                .sum::<usize>()
+    }
+}
+
+/// The wall springs of one block of particles, last pass's and this pass's.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct WallBlock {
+    last: Vec<WallSpring>,
+    next: Vec<WallSpring>,
+    /// Where the walk through `last` is.
+    cursor: usize,
+}
+
+#[derive(Debug, Clone, Copy)]
+struct WallSpring {
+    particle: u32,
+    wall: u32,
+    /// Accumulated tangential displacement, m.
+    shear: Vec3,
+}
+
+impl WallBlock {
+    /// Starts a pass over the block.
+    pub(crate) fn begin(&mut self) {
+        self.next.clear();
+        self.cursor = 0;
+    }
+
+    /// The spring of `particle` on `wall`, touching in this pass: the last pass's if it
+    /// touched then, zero for a new contact. Calls come in (particle, wall) order.
+    pub(crate) fn touching(&mut self, particle: u32, wall: u32) -> &mut Vec3 {
+        let key = (particle, wall);
+        let last = &self.last;
+        while self.cursor < last.len() && (last[self.cursor].particle, last[self.cursor].wall) < key
+        {
+            self.cursor += 1;
+        }
+        let shear = match last.get(self.cursor) {
+            Some(s) if (s.particle, s.wall) == key => s.shear,
+            _ => Vec3::zeros(),
+        };
+        self.next.push(WallSpring {
+            particle,
+            wall,
+            shear,
+        });
+        &mut self.next.last_mut().expect("just pushed").shear
+    }
+
+    /// Ends the pass: contacts not met in it are forgotten (their springs reset).
+    pub(crate) fn end(&mut self) {
+        std::mem::swap(&mut self.last, &mut self.next);
     }
 }
 
@@ -307,19 +353,34 @@ impl SharedSlots {
     }
 }
 
-/// The spring of one sphere-wall contact; `touching` false resets it.
-#[inline]
-pub(crate) fn wall_spring<'a>(
-    shear: &'a mut Vec3,
-    was_touching: &mut bool,
-    touching: bool,
-) -> &'a mut Vec3 {
-    // Written only on a change: most particles touch no wall, step after step.
-    if touching != *was_touching {
-        if !touching {
-            *shear = Vec3::zeros();
-        }
-        *was_touching = touching;
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_wall_spring_lasts_while_touching_and_resets_at_separation() {
+        let mut block = WallBlock::default();
+        let pass = |block: &mut WallBlock, contacts: &[(u32, u32)]| -> Vec<Vec3> {
+            block.begin();
+            let seen = contacts
+                .iter()
+                .map(|&(k, w)| {
+                    let spring = block.touching(k, w);
+                    let before = *spring;
+                    *spring += Vec3::new(1.0, 0.0, 0.0);
+                    before
+                })
+                .collect();
+            block.end();
+            seen
+        };
+        let x = |v: f64| Vec3::new(v, 0.0, 0.0);
+        assert_eq!(pass(&mut block, &[(3, 0), (3, 2), (7, 1)]), [x(0.0); 3]);
+        // (3, 2) keeps touching, (3, 0) and (7, 1) separate, (5, 4) is new.
+        assert_eq!(pass(&mut block, &[(3, 2), (5, 4)]), [x(1.0), x(0.0)]);
+        assert_eq!(
+            pass(&mut block, &[(3, 0), (3, 2), (5, 4), (7, 1)]),
+            [x(0.0), x(2.0), x(1.0), x(0.0)]
+        );
     }
-    shear
 }

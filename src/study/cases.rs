@@ -274,7 +274,7 @@ impl HertzSqueeze {
             walls: self.walls.clone(),
             gravity: Vec3::zeros(),
         };
-        let mut store = ContactStore::new(1, 2);
+        let mut store = ContactStore::default();
         forces.evaluate(&mut p, &[], &mut store, dt, false);
         let mut integ = v.build();
         integ.start(&p, dt);
