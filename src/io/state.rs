@@ -12,21 +12,25 @@ pub const HEADER: &str = "id,x,y,z,vx,vy,vz,wx,wy,wz,radius";
 /// Writes the state of `p` to `path`.
 pub fn write(path: &Path, p: &Particles) -> Result<()> {
     let mut w = super::create(path)?;
-    let mut text = String::with_capacity(p.len() * 260 + 64);
-    text.push_str(HEADER);
-    text.push('\n');
-    for i in 0..p.len() {
-        text.push_str(&i.to_string());
-        for v in [&p.position[i], &p.velocity[i], &p.omega[i]] {
-            for c in v.iter() {
-                text.push_str(&format!(",{c:.16e}"));
-            }
-        }
-        text.push_str(&format!(",{:.16e}\n", p.radius[i]));
-    }
-    w.write_all(text.as_bytes())
+    // Streamed, not built as one string: a million spheres are 260 MB of text, which would
+    // raise the run's peak memory by a third.
+    rows(&mut w, p)
         .and_then(|_| w.flush())
         .map_err(|e| Error::io(path, e))
+}
+
+fn rows(w: &mut impl Write, p: &Particles) -> std::io::Result<()> {
+    writeln!(w, "{HEADER}")?;
+    for i in 0..p.len() {
+        write!(w, "{i}")?;
+        for v in [&p.position[i], &p.velocity[i], &p.omega[i]] {
+            for c in v.iter() {
+                write!(w, ",{c:.16e}")?;
+            }
+        }
+        writeln!(w, ",{:.16e}", p.radius[i])?;
+    }
+    Ok(())
 }
 
 /// One row of a state file.
