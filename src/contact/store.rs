@@ -112,6 +112,8 @@ impl PairContacts {
     /// block, the scatter. The stable sort has one result, whatever the blocks, hence the same
     /// bits for any thread count.
     fn index(&mut self, touching: &[(u32, u32)], particles: usize) {
+        // Pass 1's writes are disjoint only for pairs sorted by i.
+        debug_assert!(touching.is_sorted());
         let n = particles;
         let len = touching.len();
         self.first_as_i.resize(n + 1, 0);
