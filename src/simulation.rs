@@ -196,7 +196,6 @@ impl Simulation {
             .candidate_pairs(&p.position, &mut self.candidates);
         let search_s = lap(&mut clock);
         self.phase_times.search_s += search_s;
-        let p = &self.particles;
         let false_neighbours = self.narrow.run(
             &self.candidates,
             &p.position,

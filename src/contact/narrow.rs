@@ -71,17 +71,19 @@ impl NarrowPhase {
             .with_max_len(1)
             .for_each(|(place, b)| place.copy_from_slice(&b.touching));
 
-        let in_blocks = self.blocks.iter().all(|b| b.sorted);
-        let across = self
-            .blocks
-            .iter()
-            .filter_map(|b| Some((*b.touching.first()?, *b.touching.last()?)))
-            .collect::<Vec<_>>()
-            .windows(2)
-            .all(|w| w[0].1 < w[1].0);
+        // Sorted if every block is, and each block starts above the last pair before it.
+        let mut last = None;
+        let sorted = self.blocks.iter().all(|b| {
+            let follows = match (last, b.touching.first()) {
+                (Some(l), Some(f)) => l < *f,
+                _ => true,
+            };
+            last = b.touching.last().copied().or(last);
+            b.sorted && follows
+        });
         // Verlet lists deliver sorted pairs; the grids do not. The keys are unique, so the
         // sorted order is one, however it is reached.
-        if !(in_blocks && across) {
+        if !sorted {
             touching.par_sort_unstable();
         }
         self.blocks.iter().map(|b| b.false_neighbours).sum()
