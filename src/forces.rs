@@ -1,7 +1,7 @@
 //! The force pass: contact forces of every touching pair and sphere-wall contact, and gravity,
 //! summed into each particle in one fixed order.
 
-use crate::contact::geometry::overlapping;
+use crate::contact::lanes::{BATCH, PairBatch};
 use crate::contact::law::Motion;
 use crate::contact::store::{PairContacts, WallSprings};
 use crate::contact::{ContactLaw, ContactStore};
@@ -59,8 +59,6 @@ impl ForceField {
         dt: Real,
         shear_update: bool,
     ) {
-        // Two divisions a contact that Hooke never reads: computed for Hertz only.
-        let effective = self.law.uses_effective_properties();
         let chunks = touching
             .par_chunks(PAIR_CHUNK)
             .zip(pairs.next_shear.par_chunks_mut(PAIR_CHUNK))
@@ -69,30 +67,17 @@ impl ForceField {
             .zip(pairs.torque_j.par_chunks_mut(PAIR_CHUNK))
             .with_max_len(1);
         chunks.for_each(|((((keys, shear), force), torque_i), torque_j)| {
-            for c in 0..keys.len() {
-                let (i, j) = (keys[c].0 as usize, keys[c].1 as usize);
-                let delta = p.position[i] - p.position[j];
-                let (ri, rj) = (p.radius[i], p.radius[j]);
-                let geometry = overlapping(&delta, delta.norm_squared(), ri, rj);
-                let (mass_eff, radius_eff) = if effective {
-                    let (mi, mj) = (p.mass[i], p.mass[j]);
-                    (mi * mj / (mi + mj), ri * rj / (ri + rj))
-                } else {
-                    (Real::NAN, Real::NAN)
-                };
-                let motion = Motion {
-                    relative_velocity: p.velocity[i] - p.velocity[j],
-                    omega_i: p.omega[i],
-                    omega_j: p.omega[j],
-                    mass_eff,
-                    radius_eff,
-                };
-                let r = self
-                    .law
-                    .respond(&geometry, &motion, &mut shear[c], dt, shear_update);
-                force[c] = r.force_i;
-                torque_i[c] = r.torque_i;
-                torque_j[c] = r.torque_j;
+            let mut batch = PairBatch::default();
+            for start in (0..keys.len()).step_by(BATCH) {
+                let end = (start + BATCH).min(keys.len());
+                batch.gather(&self.law, p, &keys[start..end], &shear[start..end]);
+                batch.respond(&self.law, dt, shear_update);
+                batch.scatter(
+                    &mut shear[start..end],
+                    &mut force[start..end],
+                    &mut torque_i[start..end],
+                    &mut torque_j[start..end],
+                );
             }
         });
     }

@@ -98,8 +98,8 @@ impl ContactLaw {
 
     /// Normal stiffness, normal damping, tangential stiffness and tangential damping at this
     /// overlap (constants for Hooke; functions of the overlap for Hertz).
-    #[inline]
-    fn coefficients(
+    #[inline(always)]
+    pub(crate) fn coefficients(
         &self,
         overlap: Real,
         mass_eff: Real,
@@ -139,9 +139,37 @@ impl ContactLaw {
         dt: Real,
         shear_update: bool,
     ) -> ContactResponse {
-        let en = g.normal;
-        let (kn, gamma_n, kt, gamma_t) = self.coefficients(g.overlap, m.mass_eff, m.radius_eff);
+        let coefficients = self.coefficients(g.overlap, m.mass_eff, m.radius_eff);
+        let sticking = self.respond_sticking(g, m, coefficients, shear, dt, shear_update);
+        if sticking.surely {
+            return sticking.response;
+        }
+        let kt = coefficients.2;
+        let fn_ = sticking.response.normal_force;
+        let ft_friction = self.friction * fn_.abs();
+        let ft_shear = kt * shear.norm();
+        if ft_shear > ft_friction {
+            Self::respond_sliding(g, fn_, kt, shear, ft_friction, ft_shear)
+        } else {
+            sticking.response
+        }
+    }
 
+    /// The response of a contact whose spring sticks (below the Coulomb cap), the shear
+    /// advanced, and whether it surely sticks; [`Self::respond`] corrects the others. Branch
+    /// free, so that [`super::lanes`] evaluates it for several contacts at once with the same
+    /// operations, in the same order.
+    #[inline(always)]
+    pub(crate) fn respond_sticking(
+        &self,
+        g: &Geometry,
+        m: &Motion,
+        (kn, gamma_n, kt, gamma_t): (Real, Real, Real, Real),
+        shear: &mut Vec3,
+        dt: Real,
+        shear_update: bool,
+    ) -> Sticking {
+        let en = g.normal;
         let vr = m.relative_velocity;
         let vn = vr.dot(&en);
         let vt = vr - vn * en;
@@ -161,32 +189,56 @@ impl ContactLaw {
             let rsht = shear.dot(&en);
             *shear -= rsht * en;
         }
-        let mut ft = -kt * *shear;
         let ft_friction = self.friction * fn_.abs();
         // Most contacts stick far below the Coulomb cap. Decided on squares with a margin far
         // above their round-off, that needs no square root and agrees with the exact test,
         // which every other contact takes.
-        let surely_sticking =
-            kt * kt * shear.norm_squared() < ft_friction * ft_friction * (1.0 - 1e-9);
-        if !surely_sticking && kt * shear.norm() > ft_friction {
-            // Sliding: cap at Coulomb and truncate the spring to match.
-            let ft_shear = kt * shear.norm();
-            if ft_shear != 0.0 {
-                ft *= ft_friction / ft_shear;
-                *shear = -ft / kt;
-            } else {
-                ft = Vec3::zeros();
-            }
-        } else {
-            ft -= gamma_t * vtr;
+        let surely = kt * kt * shear.norm_squared() < ft_friction * ft_friction * (1.0 - 1e-9);
+        let ft = -kt * *shear - gamma_t * vtr;
+        Sticking {
+            response: Self::response(g, fn_, ft),
+            surely,
         }
+    }
 
-        let tor = en.cross(&ft);
+    /// The response of a sliding contact: the spring's force capped at Coulomb (`ft_friction`,
+    /// below `ft_shear` = kt |shear|) and the spring truncated to match.
+    #[inline(always)]
+    pub(crate) fn respond_sliding(
+        g: &Geometry,
+        fn_: Real,
+        kt: Real,
+        shear: &mut Vec3,
+        ft_friction: Real,
+        ft_shear: Real,
+    ) -> ContactResponse {
+        let mut ft = -kt * *shear;
+        if ft_shear != 0.0 {
+            ft *= ft_friction / ft_shear;
+            *shear = -ft / kt;
+        } else {
+            ft = Vec3::zeros();
+        }
+        Self::response(g, fn_, ft)
+    }
+
+    /// What the normal force `fn_` and tangential force `ft` on i do to both bodies.
+    #[inline(always)]
+    fn response(g: &Geometry, fn_: Real, ft: Vec3) -> ContactResponse {
+        let tor = g.normal.cross(&ft);
         ContactResponse {
-            force_i: fn_ * en + ft,
+            force_i: fn_ * g.normal + ft,
             torque_i: -g.lever_i * tor,
             torque_j: -g.lever_j * tor,
             normal_force: fn_,
         }
     }
+}
+
+/// A contact's response if its spring sticks.
+pub(crate) struct Sticking {
+    /// The response with the spring below the Coulomb cap.
+    pub response: ContactResponse,
+    /// The spring is below the cap by more than round-off: the response is the contact's.
+    pub surely: bool,
 }

@@ -8,6 +8,7 @@
 
 pub mod closed_form;
 pub mod geometry;
+pub mod lanes;
 pub mod law;
 pub mod narrow;
 pub mod store;
