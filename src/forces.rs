@@ -101,9 +101,18 @@ impl ForceField {
             .with_max_len(1)
             .enumerate();
         chunks.for_each(|(chunk, ((force, torque), springs))| {
+            let first = chunk * PARTICLE_CHUNK;
+            let block = first..first + force.len();
+            let mut near_wall = [false; PARTICLE_CHUNK];
+            mark_near_walls(
+                &self.walls,
+                &x[block.clone()],
+                &radius[block],
+                &mut near_wall,
+            );
             springs.begin();
             for local in 0..force.len() {
-                let k = chunk * PARTICLE_CHUNK + local;
+                let k = first + local;
                 let mut f = Vec3::zeros();
                 let mut t = Vec3::zeros();
                 for &c in pairs.pairs_as_j(k) {
@@ -114,7 +123,12 @@ impl ForceField {
                     f += pairs.force[c];
                     t += pairs.torque_i[c];
                 }
-                for (w, wall) in self.walls.iter().enumerate() {
+                let walls = if near_wall[local] {
+                    &self.walls[..]
+                } else {
+                    &[]
+                };
+                for (w, wall) in walls.iter().enumerate() {
                     if let Some(g) = wall.contact(&x[k], radius[k]) {
                         let spring = springs.touching(k as u32, w as u32);
                         let motion = Motion {
@@ -135,5 +149,25 @@ impl ForceField {
             }
             springs.end();
         });
+    }
+}
+
+/// Marks the spheres of a block that touch some wall, by [`Wall::contact`]'s test (a NaN
+/// centre counts as touching), in one branch-free pass per wall: most spheres touch none,
+/// and testing the five walls one by one, branch by branch, cost 1.4 ns a test.
+fn mark_near_walls(walls: &[Wall], x: &[Vec3], radius: &[Real], near: &mut [bool]) {
+    /// One wall, its axis a constant so that the loop reads one coordinate of every centre.
+    #[allow(clippy::neg_cmp_op_on_partial_ord)] // !(d >= r): NaN counts as touching.
+    fn mark<const AXIS: usize>(wall: &Wall, x: &[Vec3], radius: &[Real], near: &mut [bool]) {
+        for ((near, x), r) in near.iter_mut().zip(x).zip(radius) {
+            *near |= !(wall.inward * (x[AXIS] - wall.position) >= *r);
+        }
+    }
+    for wall in walls {
+        match wall.axis {
+            0 => mark::<0>(wall, x, radius, near),
+            1 => mark::<1>(wall, x, radius, near),
+            _ => mark::<2>(wall, x, radius, near),
+        }
     }
 }
