@@ -25,6 +25,7 @@ pub mod sandfill;
 pub mod scenario;
 pub mod simulation;
 pub mod study;
+pub mod vector;
 pub mod walls;
 
 /// The one floating-point precision of gbpm.

@@ -203,3 +203,55 @@ fn velocity_verlet_is_second_order() {
     let slope = oscillator_slope(None, "verlet", CorrectorSet::VelocityDependent, false);
     assert!((slope - 2.0).abs() < 0.05, "verlet slope {slope:.3}");
 }
+
+/// After a force ends, the corrector's error modes decay (gear4: by round-off, ~1e-16 a
+/// step); left alone they reach the subnormal range, where each operation is ~100x slower.
+/// Gear sets them to zero first: every carried derivative stays zero or at least
+/// `NEGLIGIBLE`, and the particle ends in free flight.
+#[test]
+fn decayed_derivatives_become_zero_not_subnormal() {
+    use gbpm::integrate::gear::NEGLIGIBLE;
+    let mut smallest = f64::INFINITY;
+    for q in 4..=6 {
+        let mut p = Particles::new();
+        p.push(
+            1.0,
+            1.0,
+            Vec3::zeros(),
+            Vec3::new(1.0, 0.0, 0.0),
+            Vec3::zeros(),
+        );
+        let mut g = Gear::new(q, CorrectorSet::VelocityDependent);
+        let dt = 1e-3;
+        g.start(&p, dt);
+        // A jolt in the carried derivatives, then no force at all.
+        let jolt: Vec<Vec3> = (2..q)
+            .map(|k| Vec3::new(1.0, -2.0, 3.0) * k as f64)
+            .collect();
+        g.set_translation_derivatives(0, &jolt);
+        for _ in 0..100 {
+            g.predict(&mut p, dt);
+            g.correct(&mut p, dt);
+            for k in 2..q {
+                for c in g.translation_derivative(k, 0).iter() {
+                    assert!(
+                        *c == 0.0 || c.abs() >= NEGLIGIBLE,
+                        "gear{q}: derivative {k} = {c:e}"
+                    );
+                    if *c != 0.0 {
+                        smallest = smallest.min(c.abs());
+                    }
+                }
+            }
+        }
+        for k in 2..q {
+            assert_eq!(
+                g.translation_derivative(k, 0),
+                Vec3::zeros(),
+                "gear{q}, order {k}"
+            );
+        }
+    }
+    // Some derivative did decay through the range, so the check above saw small values.
+    assert!(smallest < 1e-150, "smallest derivative {smallest:e}");
+}

@@ -5,8 +5,8 @@
 //! own code ([`ContactLaw::respond_sticking`], then [`ContactLaw::respond_sliding`]), with
 //! the slide decision, the one branch of [`ContactLaw::respond`], taken as a select: every
 //! lane performs the scalar operations in the scalar order, and IEEE arithmetic gives the
-//! same bits in a vector lane (Rust never fuses a multiply and an add unasked). On a CPU with
-//! AVX-512 the lanes are eight doubles wide; elsewhere the baseline width. One thread, 4060
+//! same bits in a vector lane. On a CPU with AVX-512 the lanes are eight doubles wide,
+//! elsewhere two ([`crate::vector`]). One thread, 4060
 //! spheres settled: 28.6 -> 20.4 ns a contact, of which the divisions and square roots the
 //! bits require (delta / r, the Coulomb ratio, the truncated spring) are about 9.
 
@@ -106,7 +106,7 @@ impl PairBatch {
     /// Evaluates every contact of the batch; [`Self::scatter`] writes them out.
     pub fn respond(&mut self, law: &ContactLaw, dt: Real, shear_update: bool) {
         #[cfg(target_arch = "x86_64")]
-        if std::arch::is_x86_feature_detected!("avx512f") {
+        if crate::vector::avx512() {
             // SAFETY: the CPU has AVX-512F, checked just above.
             unsafe { self.respond_avx512(law, dt, shear_update) };
             return;
@@ -114,7 +114,7 @@ impl PairBatch {
         self.respond_lanes(law, dt, shear_update);
     }
 
-    /// [`Self::respond_lanes`] compiled for AVX-512 (eight doubles a vector).
+    /// [`Self::respond_lanes`] compiled for AVX-512 (see [`crate::vector`]).
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx512f")]
     fn respond_avx512(&mut self, law: &ContactLaw, dt: Real, shear_update: bool) {

@@ -13,6 +13,11 @@ use rayon::prelude::*;
 /// Largest number of values carried.
 const MAX_VALUES: usize = 6;
 
+/// Below this magnitude (SI units) a carried higher derivative is zero: its products with
+/// the predictor's dt^k / k! (> 1e-40 for any stable step) stay far from the subnormal range
+/// (< 2.2e-308), and no physical motion has a derivative this small.
+pub const NEGLIGIBLE: Real = 1e-200;
+
 /// Which corrector coefficients c0 to use for 5 and 6 values (c1..c5 are shared).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "kebab-case")]
@@ -49,12 +54,23 @@ pub fn coefficients(values: usize, set: CorrectorSet) -> Vec<Real> {
     }
 }
 
-/// The derivatives of order 2..q-1 of one coordinate for all particles, particle-major:
-/// order k of particle i at `higher[i * (q - 2) + k - 2]`, so that a chunk of particles is
-/// one slice (for the parallel sweep) and one particle's derivatives share a cache line.
+/// The derivatives of order 2..q-1 of one coordinate for all particles, by block of
+/// [`CHUNK`] particles and, inside a block, by order: order k of particle i (block b = i /
+/// CHUNK, of `len` particles) at `higher[b * CHUNK * (q - 2) + (k - 2) * len + i % CHUNK]`.
+/// A block is one slice (a parallel task); inside it each order is contiguous, like the
+/// position and the velocity, so that the sweep runs down all of them in vector lanes.
 #[derive(Debug, Clone, Default)]
 struct Derivatives {
     higher: Vec<Vec3>,
+}
+
+impl Derivatives {
+    /// Where order `order` (>= 2) of particle `i` lives, of `n` particles carrying `m` orders.
+    fn slot(n: usize, m: usize, order: usize, i: usize) -> usize {
+        let block = i / CHUNK;
+        let len = CHUNK.min(n - block * CHUNK);
+        block * CHUNK * m + (order - 2) * len + i % CHUNK
+    }
 }
 
 /// Gear predictor-corrector carrying `values` values per coordinate.
@@ -97,13 +113,21 @@ impl Gear {
     /// Sets the carried derivatives of order 2..q-1 of particle `i`'s position (for tests of
     /// the predictor on polynomial motion).
     pub fn set_translation_derivatives(&mut self, i: usize, derivatives: &[Vec3]) {
-        let m = self.values - 2;
-        self.translation.higher[i * m..i * m + derivatives.len()].copy_from_slice(derivatives);
+        let (n, m) = (self.particles(), self.values - 2);
+        for (k, d) in derivatives.iter().enumerate() {
+            self.translation.higher[Derivatives::slot(n, m, k + 2, i)] = *d;
+        }
     }
 
     /// Carried derivative of order `order` (>= 2) of particle `i`'s position.
     pub fn translation_derivative(&self, order: usize, i: usize) -> Vec3 {
-        self.translation.higher[i * (self.values - 2) + order - 2]
+        let (n, m) = (self.particles(), self.values - 2);
+        self.translation.higher[Derivatives::slot(n, m, order, i)]
+    }
+
+    /// Number of particles carried (0 before `start`).
+    fn particles(&self) -> usize {
+        self.translation.higher.len() / (self.values - 2)
     }
 
     fn set_step(&mut self, dt: Real) {
@@ -151,47 +175,96 @@ impl Gear {
             .with_max_len(1);
         chunks.for_each(
             |(((((((((x, v), phi), omega), dx), dphi), force), torque), mass), inertia)| {
-                let particles = x
-                    .iter_mut()
-                    .zip(v.iter_mut())
-                    .zip(dx.chunks_exact_mut(M))
-                    .zip(
-                        phi.iter_mut()
-                            .zip(omega.iter_mut())
-                            .zip(dphi.chunks_exact_mut(M)),
-                    )
-                    .enumerate();
-                for (i, (translation, rotation)) in particles {
-                    for (((value, first), higher), coordinate) in [(translation, 0), (rotation, 1)]
-                    {
-                        let mut d = [Vec3::zeros(); MAX_VALUES];
-                        d[0] = *value;
-                        d[1] = *first;
-                        d[2..2 + M].copy_from_slice(higher);
-                        if CORRECT {
-                            let a = if coordinate == 0 {
-                                force[i] / mass[i]
-                            } else {
-                                torque[i] / inertia[i]
-                            };
-                            correct_one(M + 2, correction, &mut d, a);
-                        } else {
-                            predict_one(M + 2, taylor, &mut d);
+                let coordinates = [(x, v, dx, force, mass), (phi, omega, dphi, torque, inertia)];
+                for (value, first, higher, cause, resistance) in coordinates {
+                    // Every component of every particle follows the same recurrence: the
+                    // block as flat arrays of doubles, one per order.
+                    let mut orders = higher.chunks_exact_mut(value.len());
+                    let higher: [&mut [Real]; M] =
+                        std::array::from_fn(|_| flat_mut(orders.next().unwrap()));
+                    let (value, first) = (flat_mut(value), flat_mut(first));
+                    // F / m (and M / I) as the Vec3 division makes it, component by component.
+                    let mut acceleration = [0.0; 3 * CHUNK];
+                    if CORRECT {
+                        for (i, (f, m)) in cause.iter().zip(resistance).enumerate() {
+                            acceleration[3 * i..3 * i + 3].copy_from_slice((f / *m).as_slice());
                         }
-                        *value = d[0];
-                        *first = d[1];
-                        higher.copy_from_slice(&d[2..2 + M]);
                     }
+                    let a = &acceleration;
+                    #[cfg(target_arch = "x86_64")]
+                    if crate::vector::avx512() {
+                        // SAFETY: the CPU has AVX-512F, checked just above.
+                        unsafe {
+                            sweep_avx512::<M, CORRECT>(value, first, higher, a, taylor, correction)
+                        };
+                        continue;
+                    }
+                    sweep_lanes::<M, CORRECT>(value, first, higher, a, taylor, correction);
                 }
             },
         );
     }
 }
 
+/// A slice of vectors as the doubles it holds, x, y, z of each in turn.
+fn flat_mut(v: &mut [Vec3]) -> &mut [Real] {
+    bytemuck::cast_slice_mut(v)
+}
+
+/// [`sweep_lanes`] compiled for AVX-512 (see [`crate::vector`]).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f")]
+fn sweep_avx512<const M: usize, const CORRECT: bool>(
+    value: &mut [Real],
+    first: &mut [Real],
+    higher: [&mut [Real]; M],
+    acceleration: &[Real],
+    taylor: &[Real; MAX_VALUES],
+    correction: &[Real; MAX_VALUES],
+) {
+    sweep_lanes::<M, CORRECT>(value, first, higher, acceleration, taylor, correction);
+}
+
+/// Predicts (or corrects, with the accelerations `acceleration`) the value, first and
+/// higher derivatives of every component of a block: a loop the compiler runs in vector
+/// lanes, each lane the scalar recurrence of one component.
+#[inline(always)]
+fn sweep_lanes<const M: usize, const CORRECT: bool>(
+    value: &mut [Real],
+    first: &mut [Real],
+    higher: [&mut [Real]; M],
+    acceleration: &[Real],
+    taylor: &[Real; MAX_VALUES],
+    correction: &[Real; MAX_VALUES],
+) {
+    // Every slice cut to the block's length: no bounds check left in the loop.
+    let n = value.len();
+    let (first, acceleration) = (&mut first[..n], &acceleration[..n]);
+    let higher = higher.map(|h| &mut h[..n]);
+    for c in 0..n {
+        let mut d = [0.0; MAX_VALUES];
+        d[0] = value[c];
+        d[1] = first[c];
+        for m in 0..M {
+            d[2 + m] = higher[m][c];
+        }
+        if CORRECT {
+            correct_one(M + 2, correction, &mut d, acceleration[c]);
+        } else {
+            predict_one(M + 2, taylor, &mut d);
+        }
+        value[c] = d[0];
+        first[c] = d[1];
+        for m in 0..M {
+            higher[m][c] = d[2 + m];
+        }
+    }
+}
+
 /// Taylor-extrapolates `d[0..q]` by one step, in place; `taylor[k]` = dt^k / k! (ascending
 /// order reads only not-yet-updated higher derivatives).
-#[inline]
-fn predict_one(q: usize, taylor: &[Real; MAX_VALUES], d: &mut [Vec3; MAX_VALUES]) {
+#[inline(always)]
+fn predict_one(q: usize, taylor: &[Real; MAX_VALUES], d: &mut [Real; MAX_VALUES]) {
     for k in 0..q {
         let mut sum = d[k];
         for m in k + 1..q {
@@ -203,16 +276,24 @@ fn predict_one(q: usize, taylor: &[Real; MAX_VALUES], d: &mut [Vec3; MAX_VALUES]
 
 /// Corrects `d[0..q]` with the prediction error of the acceleration (7-1, 7-2);
 /// `correction[k]` = c_k k! / dt^k dt^2 / 2.
-#[inline]
+#[inline(always)]
 fn correct_one(
     q: usize,
     correction: &[Real; MAX_VALUES],
-    d: &mut [Vec3; MAX_VALUES],
-    acceleration: Vec3,
+    d: &mut [Real; MAX_VALUES],
+    acceleration: Real,
 ) {
     let error = acceleration - d[2];
     for k in 0..q {
         d[k] += correction[k] * error;
+    }
+    // Once the force is steady, the corrector's error modes decay geometrically: left alone,
+    // the higher derivatives reach the subnormal range, where every operation on them is
+    // ~100x slower (Gear's sweeps took most of a settled fill). Set to zero far above it.
+    for dk in &mut d[2..q] {
+        if dk.abs() < NEGLIGIBLE {
+            *dk = 0.0;
+        }
     }
 }
 
@@ -233,8 +314,9 @@ impl Integrator for Gear {
             d.higher = vec![Vec3::zeros(); n * m];
         }
         for i in 0..n {
-            self.translation.higher[i * m] = p.force[i] / p.mass[i];
-            self.rotation.higher[i * m] = p.torque[i] / p.inertia[i];
+            let slot = Derivatives::slot(n, m, 2, i);
+            self.translation.higher[slot] = p.force[i] / p.mass[i];
+            self.rotation.higher[slot] = p.torque[i] / p.inertia[i];
         }
     }
 
