@@ -156,6 +156,9 @@ impl PairBatch {
         law.coefficients(overlap, mi * mj / (mi + mj), ri * rj / (ri + rj))
     }
 
+    /// Every lane through the scalar law's operations, in its order: the sticking response,
+    /// then the slide test and cap of [`ContactLaw::respond`], computed for every lane and
+    /// selected (the unit test below holds the two to the same bits).
     #[inline(always)]
     fn respond_with<const SHEAR_UPDATE: bool>(
         &mut self,
@@ -182,7 +185,6 @@ impl PairBatch {
             let c = coefficients(self, l, g.overlap);
             let kt = c.2;
             let sticking = law.respond_sticking(&g, &motion, c, &mut shear, dt, SHEAR_UPDATE);
-            // The scalar law's slide test and cap, computed for every lane and selected.
             let fn_ = sticking.response.normal_force;
             let ft_friction = law.friction * fn_.abs();
             let ft_shear = kt * shear.norm();
