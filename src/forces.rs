@@ -123,12 +123,12 @@ impl ForceField {
                     f += pairs.force[c];
                     t += pairs.torque_i[c];
                 }
-                let walls = if near_wall[local] {
+                let near = if near_wall[local] {
                     &self.walls[..]
                 } else {
                     &[]
                 };
-                for (w, wall) in walls.iter().enumerate() {
+                for (w, wall) in near.iter().enumerate() {
                     if let Some(g) = wall.contact(&x[k], radius[k]) {
                         let spring = springs.touching(k as u32, w as u32);
                         let motion = Motion {
@@ -167,7 +167,8 @@ fn mark_near_walls(walls: &[Wall], x: &[Vec3], radius: &[Real], near: &mut [bool
         match wall.axis {
             0 => mark::<0>(wall, x, radius, near),
             1 => mark::<1>(wall, x, radius, near),
-            _ => mark::<2>(wall, x, radius, near),
+            2 => mark::<2>(wall, x, radius, near),
+            axis => unreachable!("a wall's axis is 0, 1 or 2, not {axis}"),
         }
     }
 }

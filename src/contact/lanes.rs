@@ -7,7 +7,7 @@
 //! lane performs the scalar operations in the scalar order, and IEEE arithmetic gives the
 //! same bits in a vector lane. On a CPU with AVX-512 the lanes are eight doubles wide,
 //! elsewhere two ([`crate::vector`]). One thread, 4060
-//! spheres settled: 28.6 -> 20.4 ns a contact, of which the divisions and square roots the
+//! spheres settled: 28.6 -> 19.8 ns a contact, of which the divisions and square roots the
 //! bits require (delta / r, the Coulomb ratio, the truncated spring) are about 9.
 
 use super::geometry::overlapping;
@@ -143,7 +143,7 @@ impl PairBatch {
     }
 
     /// The Hertz coefficients of lane `l`, from the effective mass and radius computed as the
-    /// force pass's scalar path does.
+    /// scalar callers of [`ContactLaw::respond`] do.
     #[inline(always)]
     fn hertz_coefficients(
         &self,
@@ -282,12 +282,33 @@ mod tests {
             .collect();
         let dt = 1.0e-5;
         let (mut slid, mut stuck) = (0, 0);
+        // Full batches and partial ones, through one batch (stale lanes from the last), at
+        // the baseline width and, where the CPU has it, AVX-512.
+        let mut cuts = Vec::new();
+        let mut start = 0;
+        for size in [BATCH, 37, BATCH, 1, BATCH].iter().cycle() {
+            let end = (start + size).min(keys.len());
+            cuts.push(start..end);
+            start = end;
+            if start == keys.len() {
+                break;
+            }
+        }
+        let mut batch = PairBatch::default();
         for law in laws() {
             for shear_update in [true, false] {
-                for (keys, springs) in keys.chunks(BATCH - 27).zip(springs.chunks(BATCH - 27)) {
-                    let mut batch = PairBatch::default();
+                for (k, cut) in cuts.iter().enumerate() {
+                    let (keys, springs) = (&keys[cut.clone()], &springs[cut.clone()]);
                     batch.gather(&law, &p, keys, springs);
-                    batch.respond(&law, dt, shear_update);
+                    #[cfg(target_arch = "x86_64")]
+                    if k % 2 == 1 && crate::vector::avx512() {
+                        // SAFETY: the CPU has AVX-512F, checked just above.
+                        unsafe { batch.respond_avx512(&law, dt, shear_update) };
+                    } else {
+                        batch.respond_lanes(&law, dt, shear_update);
+                    }
+                    #[cfg(not(target_arch = "x86_64"))]
+                    batch.respond_lanes(&law, dt, shear_update);
                     let n = keys.len();
                     let (mut s, mut f) = (vec![Vec3::zeros(); n], vec![Vec3::zeros(); n]);
                     let (mut ti, mut tj) = (vec![Vec3::zeros(); n], vec![Vec3::zeros(); n]);

@@ -14,8 +14,12 @@ use rayon::prelude::*;
 const MAX_VALUES: usize = 6;
 
 /// Below this magnitude (SI units) a carried higher derivative is zero: its products with
-/// the predictor's dt^k / k! (> 1e-40 for any stable step) stay far from the subnormal range
-/// (< 2.2e-308), and no physical motion has a derivative this small.
+/// the predictor's dt^k / k! stay normal (> 2.2e-308) for any dt above 1e-21 s, and no
+/// physical motion has a derivative this small. Order 2 included: with a zero force, the
+/// corrected acceleration is the prediction times the round-off of c2 2!/dt^2 dt^2/2 - 1,
+/// and decays like the others. A deliberate change of the scheme, not of rounding: the full
+/// 4060 and 11350 fills came out bitwise unchanged, since a term below 1e-200 only moves a
+/// sum whose other terms are below ~1e-184.
 pub const NEGLIGIBLE: Real = 1e-200;
 
 /// Which corrector coefficients c0 to use for 5 and 6 values (c1..c5 are shared).
@@ -67,6 +71,10 @@ struct Derivatives {
 impl Derivatives {
     /// Where order `order` (>= 2) of particle `i` lives, of `n` particles carrying `m` orders.
     fn slot(n: usize, m: usize, order: usize, i: usize) -> usize {
+        debug_assert!(
+            i < n && (2..m + 2).contains(&order),
+            "no order {order} of particle {i}"
+        );
         let block = i / CHUNK;
         let len = CHUNK.min(n - block * CHUNK);
         block * CHUNK * m + (order - 2) * len + i % CHUNK
@@ -114,6 +122,10 @@ impl Gear {
     /// the predictor on polynomial motion).
     pub fn set_translation_derivatives(&mut self, i: usize, derivatives: &[Vec3]) {
         let (n, m) = (self.particles(), self.values - 2);
+        assert!(
+            n > 0 && derivatives.len() <= m,
+            "start first; at most {m} derivatives"
+        );
         for (k, d) in derivatives.iter().enumerate() {
             self.translation.higher[Derivatives::slot(n, m, k + 2, i)] = *d;
         }
@@ -160,6 +172,8 @@ impl Gear {
     /// time, so that the Pascal-triangle loops unroll and the predictor divides nothing.
     fn sweep_carrying<const M: usize, const CORRECT: bool>(&mut self, p: &mut Particles) {
         let (taylor, correction) = (&self.taylor, &self.correction);
+        debug_assert_eq!(self.translation.higher.len(), p.len() * M, "start first");
+        let wide = crate::vector::avx512();
         let chunks = p
             .position
             .par_chunks_mut(CHUNK)
@@ -185,21 +199,23 @@ impl Gear {
                     let (value, first) = (flat_mut(value), flat_mut(first));
                     // F / m (and M / I) as the Vec3 division makes it, component by component.
                     let mut acceleration = [0.0; 3 * CHUNK];
-                    if CORRECT {
+                    let a = if CORRECT {
                         for (i, (f, m)) in cause.iter().zip(resistance).enumerate() {
                             acceleration[3 * i..3 * i + 3].copy_from_slice((f / *m).as_slice());
                         }
-                    }
-                    let a = &acceleration;
-                    #[cfg(target_arch = "x86_64")]
-                    if crate::vector::avx512() {
-                        // SAFETY: the CPU has AVX-512F, checked just above.
+                        &acceleration[..value.len()]
+                    } else {
+                        &[]
+                    };
+                    if wide {
+                        #[cfg(target_arch = "x86_64")]
+                        // SAFETY: the CPU has AVX-512F (`wide`).
                         unsafe {
                             sweep_avx512::<M, CORRECT>(value, first, higher, a, taylor, correction)
                         };
-                        continue;
+                    } else {
+                        sweep_lanes::<M, CORRECT>(value, first, higher, a, taylor, correction);
                     }
-                    sweep_lanes::<M, CORRECT>(value, first, higher, a, taylor, correction);
                 }
             },
         );
@@ -239,7 +255,13 @@ fn sweep_lanes<const M: usize, const CORRECT: bool>(
 ) {
     // Every slice cut to the block's length: no bounds check left in the loop.
     let n = value.len();
-    let (first, acceleration) = (&mut first[..n], &acceleration[..n]);
+    let first = &mut first[..n];
+    // Read only when correcting (the predictor is given none).
+    let acceleration = if CORRECT {
+        &acceleration[..n]
+    } else {
+        acceleration
+    };
     let higher = higher.map(|h| &mut h[..n]);
     for c in 0..n {
         let mut d = [0.0; MAX_VALUES];
