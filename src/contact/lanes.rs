@@ -185,8 +185,7 @@ impl PairBatch {
             let c = coefficients(self, l, g.overlap);
             let kt = c.2;
             let sticking = law.respond_sticking(&g, &motion, c, &mut shear, dt, SHEAR_UPDATE);
-            let fn_ = sticking.response.normal_force;
-            let ft_friction = law.friction * fn_.abs();
+            let (fn_, ft_friction) = (sticking.response.normal_force, sticking.ft_friction);
             let ft_shear = kt * shear.norm();
             let mut capped = shear;
             let sliding =

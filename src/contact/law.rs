@@ -145,8 +145,7 @@ impl ContactLaw {
             return sticking.response;
         }
         let kt = coefficients.2;
-        let fn_ = sticking.response.normal_force;
-        let ft_friction = self.friction * fn_.abs();
+        let (fn_, ft_friction) = (sticking.response.normal_force, sticking.ft_friction);
         let ft_shear = kt * shear.norm();
         if ft_shear > ft_friction {
             Self::respond_sliding(g, fn_, kt, shear, ft_friction, ft_shear)
@@ -197,6 +196,7 @@ impl ContactLaw {
         let ft = -kt * *shear - gamma_t * vtr;
         Sticking {
             response: Self::response(g, fn_, ft),
+            ft_friction,
             surely,
         }
     }
@@ -239,6 +239,8 @@ impl ContactLaw {
 pub(crate) struct Sticking {
     /// The response with the spring below the Coulomb cap.
     pub response: ContactResponse,
+    /// The Coulomb cap mu |Fn|, N.
+    pub ft_friction: Real,
     /// The spring is below the cap by more than round-off: the response is the contact's.
     pub surely: bool,
 }
