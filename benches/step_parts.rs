@@ -1,10 +1,12 @@
 //! Micro-benchmarks of the parts of a step, on a settled pile of 4060 spheres (a sand fill
 //! under 20 g, 2500 steps: ~9000 contacts): the force pass, the search update (a rebuild
 //! from scratch, and the incremental update after a step's motion) and the pair query, per
-//! structure. `cargo bench`; numbers are for comparing changes on one machine, one run.
+//! structure. `cargo bench`; numbers are for comparing changes on one machine, one run. One
+//! thread; `GBPM_BENCH_THREADS=2 cargo bench` runs the same parts in a two-thread pool.
 
 use gbpm::Vec3;
 use gbpm::contact::ContactStore;
+use gbpm::contact::narrow::{Candidates, NarrowPhase};
 use gbpm::forces::ForceField;
 use gbpm::neighbour::{self, NAMES};
 use gbpm::particles::Particles;
@@ -14,8 +16,13 @@ use gbpm::simulation::Domain;
 use std::sync::OnceLock;
 
 fn main() {
-    // Inside a one-thread pool: the parallel loops run inline, as in a one-thread run.
-    gbpm::parallel::run_in_pool(1, divan::main);
+    // Inside a one-thread pool by default: the parallel loops run inline, as in a one-thread
+    // run.
+    let threads = std::env::var("GBPM_BENCH_THREADS")
+        .ok()
+        .and_then(|t| t.parse().ok())
+        .unwrap_or(1);
+    gbpm::parallel::run_in_pool(threads, divan::main);
 }
 
 /// What the benchmarks read of the settled pile.
@@ -109,6 +116,29 @@ fn search_update(bencher: divan::Bencher, name: &str) {
     bencher.bench_local(|| {
         flip = !flip;
         s.update(if flip { &x1 } else { x0 });
+    });
+}
+
+/// The narrow phase over the pile's candidates, read as each structure hands them over.
+#[divan::bench(args = NAMES)]
+fn narrow_phase(bencher: divan::Bencher, name: &str) {
+    let p = &pile().particles;
+    let mut s = search_for(name);
+    s.update(&p.position);
+    let mut list = Vec::new();
+    if s.pair_columns().is_none() {
+        s.candidate_pairs(&p.position, &mut list);
+    }
+    let candidates = Candidates::of(s.as_ref(), &list);
+    let (mut narrow, mut touching) = (NarrowPhase::default(), Vec::new());
+    bencher.bench_local(|| {
+        narrow.run(
+            candidates,
+            &p.position,
+            &p.radius,
+            s.radius(),
+            &mut touching,
+        )
     });
 }
 

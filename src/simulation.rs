@@ -9,7 +9,7 @@
 
 use crate::contact::ContactStore;
 use crate::contact::geometry::sphere_sphere;
-use crate::contact::narrow::NarrowPhase;
+use crate::contact::narrow::{Candidates, NarrowPhase};
 use crate::forces::ForceField;
 use crate::integrate::Integrator;
 use crate::neighbour::{BruteForce, NeighbourSearch};
@@ -192,19 +192,23 @@ impl Simulation {
         let mut clock = Instant::now();
         let p = &self.particles;
         self.search.update(&p.position);
-        self.search
-            .candidate_pairs(&p.position, &mut self.candidates);
+        self.candidates.clear();
+        if self.search.pair_columns().is_none() {
+            self.search
+                .candidate_pairs(&p.position, &mut self.candidates);
+        }
+        let candidates = Candidates::of(self.search.as_ref(), &self.candidates);
         let search_s = lap(&mut clock);
         self.phase_times.search_s += search_s;
         let false_neighbours = self.narrow.run(
-            &self.candidates,
+            candidates,
             &p.position,
             &p.radius,
             self.search.radius(),
             &mut self.touching,
         );
         self.stats = StepStats {
-            candidates: self.candidates.len(),
+            candidates: candidates.len(),
             false_neighbours,
             contacts: self.touching.len(),
         };
@@ -230,10 +234,10 @@ impl Simulation {
     fn verify_search(&self) -> Result<()> {
         let p = &self.particles;
         let eps = self.search.radius();
-        let mut found: Vec<(u32, u32)> = self
-            .candidates
+        let candidates = Candidates::of(self.search.as_ref(), &self.candidates);
+        let mut found: Vec<(u32, u32)> = candidates
             .iter()
-            .map(|&(a, b)| (a.min(b), a.max(b)))
+            .map(|(a, b)| (a.min(b), a.max(b)))
             .collect();
         found.sort_unstable();
         let mut exact = BruteForce::new(eps);

@@ -12,7 +12,7 @@ mod common;
 
 use common::{all_structures, assert_exact, candidate_pairs, point_candidates, rng, uniform};
 use gbpm::Vec3;
-use gbpm::neighbour::{Grid, LinkedCells, NeighbourSearch, NeighbourhoodGrid};
+use gbpm::neighbour::{Grid, LinkedCells, NeighbourSearch, NeighbourhoodGrid, VerletList};
 use rand::Rng;
 use rand_chacha::ChaCha8Rng;
 
@@ -201,4 +201,55 @@ fn neighbourhood_grid_survives_relocations_and_compactions() {
         "heap grew from {bytes0} to {} B",
         ng.heap_bytes()
     );
+}
+
+/// The Verlet lists stand while the displacements since their build differ by at most the
+/// skin (neighbour::verlet_list): through a common motion of any length, and while one
+/// particle crosses almost a whole skin on its own; they are rebuilt once the relative motion
+/// exceeds it, or a position is not finite. Exact against brute force at every step.
+#[test]
+fn verlet_lists_stand_through_common_motion_and_rebuild_on_relative_motion() {
+    let skin = 0.1;
+    let mut r = rng(3);
+    let start = uniform(&mut r, 800, 3.0);
+    let q = queries(&mut r);
+    for mut lists in [
+        VerletList::new(EPS, skin),
+        VerletList::with_cells(EPS, skin),
+    ] {
+        let name = lists.name();
+        let mut p = start.clone();
+        lists.update(&p);
+        // A fall together, 30 skins long, in steps of 0.3 skin: no rebuild.
+        let step = Vec3::new(0.1, -0.2, -1.0).normalize() * (0.3 * skin);
+        for k in 0..100 {
+            p.iter_mut().for_each(|x| *x += step);
+            lists.update(&p);
+            assert_eq!(lists.builds(), 1, "{name}: common motion, step {k}");
+            let moved_q: Vec<Vec3> = q.iter().map(|x| x + step * k as f64).collect();
+            assert_exact(
+                &lists,
+                &p,
+                &moved_q,
+                EPS,
+                &format!("{name}: common motion {k}"),
+            );
+        }
+        // One particle alone moves 0.95 skin (the textbook rule stops at half): no rebuild.
+        for _ in 0..19 {
+            p[17] += Vec3::new(0.05 * skin, 0.0, 0.0);
+            lists.update(&p);
+            assert_exact(&lists, &p, &q, EPS, &format!("{name}: one particle"));
+        }
+        assert_eq!(lists.builds(), 1, "{name}: one particle within the skin");
+        // Past the skin relative to the rest: rebuilt.
+        p[17] += Vec3::new(0.1 * skin, 0.0, 0.0);
+        lists.update(&p);
+        assert_eq!(lists.builds(), 2, "{name}: one particle past the skin");
+        assert_exact(&lists, &p, &q, EPS, &format!("{name}: after the rebuild"));
+        // A non-finite position forces a rebuild too.
+        p[3].x = f64::NAN;
+        lists.update(&p);
+        assert_eq!(lists.builds(), 3, "{name}: NaN");
+    }
 }

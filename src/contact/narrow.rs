@@ -7,12 +7,68 @@
 //! threads. The loop has no data-dependent branch: every candidate is written, and the end
 //! advances only for an overlap (half the candidates are not, which a branch mispredicts);
 //! a small buffer takes the writes, so that a block keeps only its overlaps.
+//!
+//! The candidates come as a list of pairs or, from a structure that keeps them so (the Verlet
+//! lists), as two columns read in place ([`Candidates`]): copying 8 bytes a candidate into a
+//! list every step cost more than the search's own update.
 
+use crate::neighbour::NeighbourSearch;
 use crate::{Real, Vec3};
 use rayon::prelude::*;
 
 /// Candidate pairs per parallel task (a few microseconds: see [`crate::parallel`]).
 const CHUNK: usize = 1024;
+/// Candidate pairs per write buffer of a task.
+const BUFFER: usize = 256;
+
+/// The search's candidate pairs, as the structure holds them.
+#[derive(Debug, Clone, Copy)]
+pub enum Candidates<'a> {
+    /// A list of pairs, in any order, either way round.
+    Pairs(&'a [(u32, u32)]),
+    /// Columns of the same length: pair k is (`i[k]`, `j[k]`).
+    Columns {
+        /// First particles.
+        i: &'a [u32],
+        /// Second particles.
+        j: &'a [u32],
+    },
+}
+
+impl<'a> Candidates<'a> {
+    /// The candidates of `search`: its own columns when it keeps them, else the `list` it
+    /// filled through [`candidate_pairs`](NeighbourSearch::candidate_pairs).
+    pub fn of(search: &'a dyn NeighbourSearch, list: &'a [(u32, u32)]) -> Candidates<'a> {
+        match search.pair_columns() {
+            Some((i, j)) => Candidates::Columns { i, j },
+            None => Candidates::Pairs(list),
+        }
+    }
+
+    /// Number of candidate pairs.
+    pub fn len(&self) -> usize {
+        match self {
+            Candidates::Pairs(pairs) => pairs.len(),
+            Candidates::Columns { i, .. } => i.len(),
+        }
+    }
+
+    /// True when there is no candidate.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// Every candidate, in order.
+    pub fn iter(&self) -> impl Iterator<Item = (u32, u32)> + '_ {
+        let (pairs, columns) = match *self {
+            Candidates::Pairs(pairs) => (pairs, None),
+            Candidates::Columns { i, j } => {
+                (&[][..], Some(i.iter().copied().zip(j.iter().copied())))
+            }
+        };
+        pairs.iter().copied().chain(columns.into_iter().flatten())
+    }
+}
 
 /// The buffers of the narrow phase.
 #[derive(Debug, Clone, Default)]
@@ -34,7 +90,7 @@ impl NarrowPhase {
     /// number of false neighbours (candidates at `search_radius` or more).
     pub fn run(
         &mut self,
-        candidates: &[(u32, u32)],
+        candidates: Candidates,
         x: &[Vec3],
         radius: &[Real],
         search_radius: Real,
@@ -43,11 +99,29 @@ impl NarrowPhase {
         let eps2 = search_radius * search_radius;
         self.blocks
             .resize_with(candidates.len().div_ceil(CHUNK), Block::default);
-        candidates
-            .par_chunks(CHUNK)
-            .zip(self.blocks.par_iter_mut())
-            .with_max_len(1)
-            .for_each(|(candidates, block)| block.run(candidates, x, radius, eps2));
+        let blocks = self.blocks.par_iter_mut();
+        match candidates {
+            Candidates::Pairs(pairs) => pairs
+                .par_chunks(CHUNK)
+                .zip(blocks)
+                .with_max_len(1)
+                .for_each(|(pairs, block)| {
+                    let parts = pairs.chunks(BUFFER).map(|p| p.iter().copied());
+                    block.run(parts, x, radius, eps2)
+                }),
+            Candidates::Columns { i, j } => {
+                assert_eq!(i.len(), j.len(), "candidate columns of different lengths");
+                i.par_chunks(CHUNK)
+                    .zip(j.par_chunks(CHUNK))
+                    .zip(blocks)
+                    .with_max_len(1)
+                    .for_each(|((i, j), block)| {
+                        let parts = (i.chunks(BUFFER).zip(j.chunks(BUFFER)))
+                            .map(|(i, j)| i.iter().copied().zip(j.iter().copied()));
+                        block.run(parts, x, radius, eps2)
+                    })
+            }
+        }
 
         let total = self.blocks.iter().map(|b| b.touching.len()).sum();
         // Every entry is overwritten below: only a growth writes first.
@@ -91,14 +165,20 @@ impl NarrowPhase {
 }
 
 impl Block {
-    fn run(&mut self, candidates: &[(u32, u32)], x: &[Vec3], radius: &[Real], eps2: Real) {
-        const BUFFER: usize = 256;
+    /// `parts`: the block's candidates, at most [`BUFFER`] a part.
+    fn run<P: Iterator<Item = (u32, u32)>>(
+        &mut self,
+        parts: impl Iterator<Item = P>,
+        x: &[Vec3],
+        radius: &[Real],
+        eps2: Real,
+    ) {
         let mut buffer = [(0u32, 0u32); BUFFER];
         self.touching.clear();
         let mut false_neighbours = 0;
-        for part in candidates.chunks(BUFFER) {
+        for part in parts {
             let mut len = 0;
-            for &(a, b) in part {
+            for (a, b) in part {
                 let (i, j) = (a.min(b), a.max(b));
                 let rsq = (x[i as usize] - x[j as usize]).norm_squared();
                 false_neighbours += usize::from(rsq >= eps2);
@@ -130,6 +210,27 @@ mod tests {
             .collect();
         out.sort_unstable();
         out
+    }
+
+    #[test]
+    fn keeps_every_candidate_when_all_overlap() {
+        // More overlaps in a block than its write buffer holds.
+        let n = 3 * CHUNK as u32;
+        let x: Vec<Vec3> = (0..=n)
+            .map(|k| Vec3::new(k as Real * 1e-3, 0.0, 0.0))
+            .collect();
+        let radius = vec![1.0; x.len()];
+        let (i, j): (Vec<u32>, Vec<u32>) = (0..n).map(|k| (k, k + 1)).unzip();
+        let mut touching = Vec::new();
+        let f = NarrowPhase::default().run(
+            Candidates::Columns { i: &i, j: &j },
+            &x,
+            &radius,
+            1.0,
+            &mut touching,
+        );
+        assert_eq!(f, 0);
+        assert_eq!(touching, i.into_iter().zip(j).collect::<Vec<_>>());
     }
 
     #[test]
@@ -173,7 +274,13 @@ mod tests {
         for threads in [1, 2, 3] {
             crate::parallel::run_in_pool(threads, || {
                 let mut narrow = NarrowPhase::default();
-                for candidates in [&sorted, &swapped, &shuffled] {
+                let (i, j): (Vec<u32>, Vec<u32>) = sorted.iter().copied().unzip();
+                let columns = Candidates::Columns { i: &i, j: &j };
+                for candidates in [&sorted, &swapped, &shuffled]
+                    .map(|c| Candidates::Pairs(c))
+                    .into_iter()
+                    .chain([columns])
+                {
                     let mut touching = vec![(9, 9); 5];
                     let f = narrow.run(candidates, &x, &radius, eps, &mut touching);
                     assert_eq!(touching, expected, "{threads} threads");

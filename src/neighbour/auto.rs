@@ -135,6 +135,10 @@ impl NeighbourSearch for Auto {
         self.active().candidate_pairs(positions, out)
     }
 
+    fn pair_columns(&self) -> Option<(&[u32], &[u32])> {
+        self.active().pair_columns()
+    }
+
     fn heap_bytes(&self) -> usize {
         self.structures.iter().map(|s| s.heap_bytes()).sum()
     }

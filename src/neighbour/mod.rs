@@ -7,8 +7,8 @@
 //!
 //! The structures (SPEC section 3), by `--search` name:
 //! - `brute-force`: [`BruteForce`], every particle tested, no false neighbour;
-//! - `verlet-list`: [`VerletList`], half lists within eps + skin, rebuilt by brute force once a
-//!   particle moved more than skin / 2;
+//! - `verlet-list`: [`VerletList`], half lists within eps + skin, rebuilt by brute force once
+//!   two particles may have closed in by more than the skin;
 //! - `verlet-list-cells`: the same lists rebuilt through a cell grid
 //!   ([`verlet_list_cells`]);
 //! - `linked-cells`: [`LinkedCells`], cells of side >= eps holding their particles;
@@ -63,6 +63,12 @@ pub trait NeighbourSearch: Send {
     fn query_point(&self, positions: &[Vec3], x: &Vec3, out: &mut Vec<u32>);
     /// Replaces the content of `out` with the candidate pairs.
     fn candidate_pairs(&self, positions: &[Vec3], out: &mut Vec<(u32, u32)>);
+    /// The candidate pairs as two columns (i, j), when the structure keeps them so (the
+    /// Verlet lists): read in place, they need no copy per step. The same pairs as
+    /// [`candidate_pairs`](Self::candidate_pairs).
+    fn pair_columns(&self) -> Option<(&[u32], &[u32])> {
+        None
+    }
     /// Exact heap bytes held by the structure.
     fn heap_bytes(&self) -> usize;
     /// Told after each step's narrow phase what search and narrow phase cost, s (the part of

@@ -1,11 +1,20 @@
 //! Verlet lists (chapter section 7.2, SPEC section 3 item 2): per particle, the particles
 //! within eps + skin at the last build; the lists stay valid while no particle has moved more
-//! than skin / 2 since then, which [`update`](NeighbourSearch::update) checks every step. Once
-//! one has, all lists are rebuilt: by brute force (`verlet-list`, as in the chapter) or with a
-//! cell grid (`verlet-list-cells`, see [`verlet_list_cells`](super::verlet_list_cells)).
+//! than the skin allows since then, which [`update`](NeighbourSearch::update) checks every
+//! step. Once one has, all lists are rebuilt: by brute force (`verlet-list`, as in the chapter)
+//! or with a cell grid (`verlet-list-cells`, see [`verlet_list_cells`](super::verlet_list_cells)).
 //!
-//! Why skin / 2 suffices: if |x_i - x_j| < eps now and each moved at most skin / 2 since the
-//! build, then |x_i0 - x_j0| < eps + skin, so j is in i's list (or i in j's).
+//! What the skin allows: if |x_i - x_j| < eps now, and d_i, d_j are the displacements since the
+//! build, then |x_i0 - x_j0| <= |x_i - x_j| + |d_i - d_j| < eps + |d_i - d_j|, so j is in i's
+//! list (or i in j's) while |d_i - d_j| <= skin for every pair. For any common vector c,
+//! |d_i - d_j| <= |d_i - c| + |d_j - c|, so the lists stand while every |d - c| <= skin / 2:
+//! the textbook rule is c = 0. Every step checks that against the list's current c (one pass,
+//! a maximum); only when it fails does a second pass measure the box holding every d: if its
+//! diagonal is within the skin (every |d_i - d_j| is at most the diagonal), c moves to the
+//! box's centre and the lists stand; if not, and the textbook rule fails too, they are
+//! rebuilt. Spheres falling together do not move relative to each other, so the lists of a
+//! free fall stay valid however far it goes; one grain bouncing on a bed at rest may cross a
+//! whole skin, not half. Point queries use c too (see below).
 //!
 //! # Memory layout
 //!
@@ -17,9 +26,10 @@
 //! # Point queries
 //!
 //! A Verlet list has no point structure. [`query_point`](NeighbourSearch::query_point)`(x)`
-//! returns the particles j with |x - x_j0| < eps + d, where x_j0 is j's position at the last
-//! build and d the largest displacement since (measured at the last update): every j with
-//! |x - x_j| < eps satisfies it, so there is never a miss, for any x. The brute-force variant
+//! returns the particles j with |x - c - x_j0| < eps + d, where x_j0 is j's position at the
+//! last build, c the list's common displacement and d the largest |d_j - c| (measured at the
+//! last update): every j with |x - x_j| < eps satisfies it, so there is never a miss, for any
+//! x. The brute-force variant
 //! tests all particles; the cell variant scans the 27 cells of its rebuild grid.
 
 use super::NeighbourSearch;
@@ -53,7 +63,9 @@ pub struct VerletList {
     neighbours: Vec<u32>,
     /// The row (i) of every entry of `neighbours`: the pairs read out in parallel.
     owner: Vec<u32>,
-    /// Largest displacement since the last build, at the last update, m.
+    /// The common displacement c the particles' own are measured from (see the module), m.
+    common: Vec3,
+    /// Largest |d - c| at the last update, m.
     max_displacement: Real,
     builds: u64,
     /// The rebuild grid of the cell variant.
@@ -70,6 +82,7 @@ impl VerletList {
             offsets: Vec::new(),
             neighbours: Vec::new(),
             owner: Vec::new(),
+            common: Vec3::zeros(),
             max_displacement: 0.0,
             builds: 0,
             bins: None,
@@ -94,7 +107,8 @@ impl VerletList {
         self.builds
     }
 
-    /// Largest displacement since the last build, at the last update, m.
+    /// Largest displacement since the last build, relative to the common one, at the last
+    /// update, m.
     pub fn max_displacement(&self) -> Real {
         self.max_displacement
     }
@@ -140,10 +154,19 @@ impl VerletList {
                         ),
                         Some(bins) => {
                             let first = list.len();
-                            bins.for_each_near(&xi, |j| {
-                                if j as usize > i && within(&xi, &positions[j as usize]) {
-                                    list.push(j);
+                            // Every particle of a run is written, the end advancing only for a
+                            // neighbour: no branch to mispredict on the half that is not.
+                            // (Needs no per-axis test first: a component's square never
+                            // exceeds the rounded sum of the three.)
+                            bins.for_each_near_run(&xi, |run| {
+                                let mut end = list.len();
+                                list.resize(end + run.len(), 0);
+                                for &j in run {
+                                    let near = (positions[j as usize] - xi).norm_squared() < r2;
+                                    list[end] = j;
+                                    end += usize::from((j as usize > i) & near);
                                 }
+                                list.truncate(end);
                             });
                             // Bin order depends on the grid; sorted, the lists are brute
                             // force's.
@@ -171,8 +194,105 @@ impl VerletList {
             }
             self.neighbours.extend_from_slice(&list);
         }
+        self.common = Vec3::zeros();
         self.max_displacement = 0.0;
         self.builds += 1;
+    }
+}
+
+/// The box (component-wise extremes) holding the displacements d since the last build, and
+/// the largest |d|^2.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Drift {
+    lo: Vec3,
+    hi: Vec3,
+    largest: Real,
+}
+
+impl Drift {
+    /// No displacement seen.
+    const NONE: Drift = Drift {
+        lo: Vec3::new(Real::INFINITY, Real::INFINITY, Real::INFINITY),
+        hi: Vec3::new(Real::NEG_INFINITY, Real::NEG_INFINITY, Real::NEG_INFINITY),
+        largest: 0.0,
+    };
+
+    fn with(self, d: Vec3) -> Drift {
+        Drift {
+            lo: self.lo.inf(&d),
+            hi: self.hi.sup(&d),
+            largest: self.largest.max(d.norm_squared()),
+        }
+    }
+
+    fn merge(a: Drift, b: Drift) -> Drift {
+        Drift {
+            lo: a.lo.inf(&b.lo),
+            hi: a.hi.sup(&b.hi),
+            largest: a.largest.max(b.largest),
+        }
+    }
+}
+
+impl VerletList {
+    /// Largest |x - x0 - c|^2 over the particles, or NaN if a position is not finite (a
+    /// maximum: the same for any split, hence in parallel).
+    fn largest_drift2(&self, positions: &[Vec3]) -> Real {
+        let c = self.common;
+        positions
+            .par_chunks(BUILD_ROWS)
+            .zip(self.reference.par_chunks(BUILD_ROWS))
+            .with_max_len(128)
+            .map(|(x, x0)| {
+                // A NaN is kept (f64::max would drop it): it fails every comparison below.
+                x.iter().zip(x0).fold(0.0, |m: Real, (x, x0)| {
+                    let d2 = (x - x0 - c).norm_squared();
+                    if d2 > m || d2.is_nan() { d2 } else { m }
+                })
+            })
+            .reduce(|| 0.0, |a, b| if b > a || b.is_nan() { b } else { a })
+    }
+
+    /// The box and largest |d| of the displacements since the build (a second pass, run only
+    /// when the first fails).
+    fn drift(&self, positions: &[Vec3]) -> Drift {
+        positions
+            .par_chunks(BUILD_ROWS)
+            .zip(self.reference.par_chunks(BUILD_ROWS))
+            .with_max_len(128)
+            .map(|(x, x0)| {
+                x.iter()
+                    .zip(x0)
+                    .fold(Drift::NONE, |drift, (x, x0)| drift.with(x - x0))
+            })
+            .reduce(|| Drift::NONE, Drift::merge)
+    }
+
+    /// Whether the lists still hold every neighbour (module doc); moves `common` if the box
+    /// rule is the one that holds.
+    fn lists_stand(&mut self, positions: &[Vec3]) -> bool {
+        let half = 0.5 * self.skin;
+        let largest = self.largest_drift2(positions).sqrt();
+        if largest <= half {
+            self.max_displacement = largest;
+            return true;
+        }
+        if largest.is_nan() {
+            return false;
+        }
+        let drift = self.drift(positions);
+        let spread = drift.hi - drift.lo;
+        if spread.norm() <= self.skin {
+            self.common = 0.5 * (drift.lo + drift.hi);
+            self.max_displacement = self.largest_drift2(positions).sqrt();
+            return true;
+        }
+        if drift.largest.sqrt() <= half {
+            self.common = Vec3::zeros();
+            self.max_displacement = drift.largest.sqrt();
+            return true;
+        }
+        false
     }
 }
 
@@ -194,29 +314,15 @@ impl NeighbourSearch for VerletList {
             self.build(positions);
             return;
         }
-        // A maximum: the same for any split, hence in parallel.
-        let max2 = positions
-            .par_chunks(BUILD_ROWS)
-            .zip(self.reference.par_chunks(BUILD_ROWS))
-            .with_max_len(128)
-            .map(|(x, x0)| {
-                x.iter()
-                    .zip(x0)
-                    .fold(0.0, |m: Real, (x, x0)| m.max((x - x0).norm_squared()))
-            })
-            .reduce(|| 0.0, Real::max);
-        let max = max2.sqrt();
-        // A non-finite position (NaN) also forces a rebuild.
-        if max.is_nan() || max > 0.5 * self.skin {
+        if !self.lists_stand(positions) {
             self.build(positions);
-        } else {
-            self.max_displacement = max;
         }
     }
 
     fn query_point(&self, _positions: &[Vec3], x: &Vec3, out: &mut Vec<u32>) {
         let r = (self.radius + self.max_displacement) * (1.0 + ROUND_MARGIN);
         let r2 = r * r;
+        let x = &(x - self.common);
         let within = |j: u32| (self.reference[j as usize] - x).norm_squared() < r2;
         match &self.bins {
             None => out.extend((0..self.reference.len() as u32).filter(|&j| within(j))),
@@ -237,6 +343,10 @@ impl NeighbourSearch for VerletList {
                 .map(|(&i, &j)| (i, j))
                 .with_max_len(8192),
         );
+    }
+
+    fn pair_columns(&self) -> Option<(&[u32], &[u32])> {
+        Some((&self.owner, &self.neighbours))
     }
 
     fn heap_bytes(&self) -> usize {

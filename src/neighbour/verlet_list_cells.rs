@@ -64,13 +64,24 @@ impl CellBins {
     /// Calls `f` on every particle in the 27 cells around `x`.
     #[inline]
     pub fn for_each_near(&self, x: &Vec3, mut f: impl FnMut(u32)) {
+        self.for_each_near_run(x, |run| run.iter().for_each(|&j| f(j)));
+    }
+
+    /// Calls `f` on the particles of the 27 cells around `x` as 9 runs, one per row of three
+    /// cells along x: consecutive cells are consecutive in the sort, so a row is one slice.
+    #[inline]
+    pub fn for_each_near_run(&self, x: &Vec3, mut f: impl FnMut(&[u32])) {
         let Some(grid) = &self.grid else { return };
-        grid.for_each_neighbour(grid.coords(x), |c| {
-            let c = c as usize;
-            for &j in &self.sorted[self.cell_start[c] as usize..self.cell_start[c + 1] as usize] {
-                f(j);
+        let [sx, sy, sz] = grid.span(grid.coords(x));
+        let [dx, dy, _] = grid.dims();
+        for z in sz.0..=sz.1 {
+            for y in sy.0..=sy.1 {
+                let row = (dx * (y + dy * z)) as usize;
+                let start = self.cell_start[row + sx.0 as usize] as usize;
+                let end = self.cell_start[row + sx.1 as usize + 1] as usize;
+                f(&self.sorted[start..end]);
             }
-        });
+        }
     }
 
     /// Exact heap bytes.
