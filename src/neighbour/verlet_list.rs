@@ -29,8 +29,8 @@
 //! returns the particles j with |x - c - x_j0| < eps + d, where x_j0 is j's position at the
 //! last build, c the list's common displacement and d the largest |d_j - c| (measured at the
 //! last update): every j with |x - x_j| < eps satisfies it, so there is never a miss, for any
-//! x. The brute-force variant
-//! tests all particles; the cell variant scans the 27 cells of its rebuild grid.
+//! x. The brute-force variant tests all particles; the cell variant scans the 27 cells of its
+//! rebuild grid.
 
 use super::NeighbourSearch;
 use super::verlet_list_cells::CellBins;
