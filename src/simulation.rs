@@ -235,10 +235,10 @@ impl Simulation {
         let p = &self.particles;
         let eps = self.search.radius();
         let candidates = Candidates::of(self.search.as_ref(), &self.candidates);
-        let mut found: Vec<(u32, u32)> = candidates
-            .iter()
-            .map(|(a, b)| (a.min(b), a.max(b)))
-            .collect();
+        let mut found = candidates.to_vec();
+        found
+            .iter_mut()
+            .for_each(|p| *p = (p.0.min(p.1), p.0.max(p.1)));
         found.sort_unstable();
         let mut exact = BruteForce::new(eps);
         exact.update(&p.position);
