@@ -6,9 +6,9 @@
 //! the slide decision, the one branch of [`ContactLaw::respond`], taken as a select: every
 //! lane performs the scalar operations in the scalar order, and IEEE arithmetic gives the
 //! same bits in a vector lane. On a CPU with AVX-512 the lanes are eight doubles wide,
-//! elsewhere two ([`crate::vector`]). One thread, 4060
-//! spheres settled: 28.6 -> 19.8 ns a contact, of which the divisions and square roots the
-//! bits require (delta / r, the Coulomb ratio, the truncated spring) are about 9.
+//! elsewhere two ([`crate::vector`]). One thread, 4060 spheres settled: 28.6 -> 19.8 ns a
+//! contact, of which the divisions and square roots the bits require (delta / r, the Coulomb
+//! ratio, the truncated spring) are about 9.
 
 use super::geometry::overlapping;
 use super::law::{ContactLaw, Motion, NormalModel};

@@ -65,7 +65,8 @@ pub struct VerletList {
     owner: Vec<u32>,
     /// The common displacement c the particles' own are measured from (see the module), m.
     common: Vec3,
-    /// Largest |d - c| at the last update, m.
+    /// Largest |d - c| at the last update (a bound on it, half the box's diagonal, when that
+    /// update moved c), m.
     max_displacement: Real,
     builds: u64,
     /// The rebuild grid of the cell variant.
@@ -108,7 +109,7 @@ impl VerletList {
     }
 
     /// Largest displacement since the last build, relative to the common one, at the last
-    /// update, m.
+    /// update (or the bound on it, see the field), m.
     pub fn max_displacement(&self) -> Real {
         self.max_displacement
     }
@@ -283,8 +284,9 @@ impl VerletList {
         let drift = self.drift(positions);
         let spread = drift.hi - drift.lo;
         if spread.norm() <= self.skin {
+            // Every d lies in the box, so |d - c| is at most half its diagonal.
             self.common = 0.5 * (drift.lo + drift.hi);
-            self.max_displacement = self.largest_drift2(positions).sqrt();
+            self.max_displacement = 0.5 * spread.norm();
             return true;
         }
         if drift.largest.sqrt() <= half {
