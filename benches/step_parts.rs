@@ -126,10 +126,7 @@ fn narrow_phase(bencher: divan::Bencher, name: &str) {
     let mut s = search_for(name);
     s.update(&p.position);
     let mut list = Vec::new();
-    if s.pair_columns().is_none() {
-        s.candidate_pairs(&p.position, &mut list);
-    }
-    let candidates = Candidates::of(s.as_ref(), &list);
+    let candidates = Candidates::gather(s.as_ref(), &p.position, &mut list);
     let (mut narrow, mut touching) = (NarrowPhase::default(), Vec::new());
     bencher.bench_local(|| {
         narrow.run(

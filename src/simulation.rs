@@ -192,15 +192,11 @@ impl Simulation {
         let mut clock = Instant::now();
         let p = &self.particles;
         self.search.update(&p.position);
-        self.candidates.clear();
-        if self.search.pair_columns().is_none() {
-            self.search
-                .candidate_pairs(&p.position, &mut self.candidates);
-        }
-        let candidates = Candidates::of(self.search.as_ref(), &self.candidates);
+        let candidates =
+            Candidates::gather(self.search.as_ref(), &p.position, &mut self.candidates);
         let search_s = lap(&mut clock);
         self.phase_times.search_s += search_s;
-        let false_neighbours = self.narrow.run(
+        let counts = self.narrow.run(
             candidates,
             &p.position,
             &p.radius,
@@ -208,8 +204,8 @@ impl Simulation {
             &mut self.touching,
         );
         self.stats = StepStats {
-            candidates: candidates.len(),
-            false_neighbours,
+            candidates: counts.candidates,
+            false_neighbours: counts.false_neighbours,
             contacts: self.touching.len(),
         };
         let narrow_s = lap(&mut clock);

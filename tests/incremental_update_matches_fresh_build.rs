@@ -55,7 +55,8 @@ fn queries(r: &mut ChaCha8Rng) -> Vec<Vec3> {
         .collect()
 }
 
-/// Checks the neighbourhood grid's lists against their definition.
+/// Checks the neighbourhood grid's lists against their definition, order included (increasing
+/// particle ids).
 fn assert_lists_by_definition(g: &NeighbourhoodGrid, n: usize) {
     let grid = *g.grid().unwrap();
     let mut members: Vec<Vec<u32>> = vec![Vec::new(); grid.cells()];
@@ -76,8 +77,7 @@ fn assert_lists_by_definition(g: &NeighbourhoodGrid, n: usize) {
     assert_eq!(g.total_entries(), expected_total);
     let mut interior_count = vec![0usize; n];
     for (cell, want) in members.iter().enumerate() {
-        let mut have = g.list(cell as u32).to_vec();
-        have.sort_unstable();
+        let have = g.list(cell as u32).to_vec();
         assert_eq!(&have, want, "list of cell {cell}");
         for &i in &have {
             interior_count[i as usize] += 1;
@@ -157,11 +157,7 @@ fn grid_methods_match_a_fresh_build_on_the_same_grid() {
         assert_same_candidates(&lc, &ng, &p);
         assert_lists_by_definition(&ng, p.len());
         for c in 0..grid.cells() as u32 {
-            let mut a = ng.list(c).to_vec();
-            let mut b = fresh_ng.list(c).to_vec();
-            a.sort_unstable();
-            b.sort_unstable();
-            assert_eq!(a, b, "cell {c}, round {round}");
+            assert_eq!(ng.list(c), fresh_ng.list(c), "cell {c}, round {round}");
         }
     }
     assert_eq!(ng.builds(), 1, "the neighbourhood grid was rebuilt");
@@ -200,6 +196,35 @@ fn neighbourhood_grid_survives_relocations_and_compactions() {
         ng.heap_bytes() < 2 * bytes0.max(entries * 4) + 4096,
         "heap grew from {bytes0} to {} B",
         ng.heap_bytes()
+    );
+}
+
+/// A cluster carried along a long grid: the cells it leaves give their bricks of records back
+/// at the compactions, so the records held follow the particles instead of the path they
+/// swept (the sand fill's column falls through half its domain). The lists stay exact.
+#[test]
+fn neighbourhood_grid_records_follow_the_particles() {
+    let mut r = rng(4);
+    let mut p = uniform(&mut r, 300, 1.0);
+    let grid = gbpm::neighbour::domain_grid(Vec3::zeros(), Vec3::new(30.0, 1.0, 1.0), EPS, 300);
+    let mut ng = NeighbourhoodGrid::with_grid(EPS, grid);
+    ng.update(&p);
+    let bricks0 = ng.bricks_in_use();
+    for round in 0..140 {
+        p.iter_mut().for_each(|x| x.x += 0.2);
+        small_moves(&mut r, &mut p, 0.02);
+        ng.update(&p);
+        if round % 35 == 34 {
+            assert_lists_by_definition(&ng, p.len());
+        }
+    }
+    assert_exact(&ng, &p, &queries(&mut r), EPS, "after the carry");
+    assert!(ng.compactions() > 0, "the carry should force compactions");
+    let swept = grid.cells() / 64;
+    assert!(
+        ng.bricks_in_use() <= 2 * bricks0 && 4 * bricks0 < swept,
+        "{} bricks in use, {bricks0} at the start; the grid has {swept} bricks' worth of cells",
+        ng.bricks_in_use()
     );
 }
 

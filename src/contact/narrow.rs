@@ -8,12 +8,13 @@
 //! advances only for an overlap (half the candidates are not, which a branch mispredicts);
 //! a small buffer takes the writes, so that a block keeps only its overlaps.
 //!
-//! The candidates come as a list of pairs or, from a structure that keeps them so (the Verlet
-//! lists), as two columns read in place ([`Candidates`]): copying 8 bytes a candidate into a
-//! list every step was a fifth of the search phase (11350 Verlet fill: 9.7 -> 7.7 ns a
-//! particle-step without it).
+//! The candidates come as a list of pairs or, from a structure that keeps them so, read in
+//! place ([`Candidates`]): two columns (the Verlet lists) or one list per particle (the
+//! neighbourhood grid). Copying 8 bytes a candidate into a list every step was a fifth of the
+//! search phase (11350 Verlet fill: 9.7 -> 7.7 ns a particle-step without it), and the list
+//! is 27 bytes a particle of a dense pile's peak memory with the neighbourhood grid.
 
-use crate::neighbour::NeighbourSearch;
+use crate::neighbour::{NeighbourSearch, ParticleLists};
 use crate::{Real, Vec3};
 use rayon::prelude::*;
 
@@ -21,6 +22,9 @@ use rayon::prelude::*;
 const CHUNK: usize = 1024;
 /// Candidate pairs per write buffer of a task.
 const BUFFER: usize = 256;
+/// Particles per parallel task when the candidates are lists per particle (a dense pile's
+/// lists hold ~60 entries, so about four [`CHUNK`]s).
+const LIST_CHUNK: usize = 64;
 
 /// The search's candidate pairs, as the structure holds them.
 #[derive(Debug, Clone, Copy)]
@@ -34,29 +38,36 @@ pub enum Candidates<'a> {
         /// Second particles.
         j: &'a [u32],
     },
+    /// One list per particle, in increasing order: pair (i, j) for every j > i in the list
+    /// of i.
+    Lists(&'a dyn ParticleLists),
 }
 
 impl<'a> Candidates<'a> {
-    /// The candidates of `search`: its own columns when it keeps them, else the `list` it
-    /// filled through [`candidate_pairs`](NeighbourSearch::candidate_pairs).
+    /// The candidates of `search`: its own columns or lists when it keeps them, else the
+    /// `list` it filled through [`candidate_pairs`](NeighbourSearch::candidate_pairs).
     pub fn of(search: &'a dyn NeighbourSearch, list: &'a [(u32, u32)]) -> Candidates<'a> {
-        match search.pair_columns() {
-            Some((i, j)) => Candidates::Columns { i, j },
-            None => Candidates::Pairs(list),
+        if let Some((i, j)) = search.pair_columns() {
+            Candidates::Columns { i, j }
+        } else if let Some(lists) = search.particle_lists() {
+            Candidates::Lists(lists)
+        } else {
+            Candidates::Pairs(list)
         }
     }
 
-    /// Number of candidate pairs.
-    pub fn len(&self) -> usize {
-        match self {
-            Candidates::Pairs(pairs) => pairs.len(),
-            Candidates::Columns { i, .. } => i.len(),
+    /// As [`of`](Self::of), filling `list` first when `search` keeps its candidates in no
+    /// form that can be read in place.
+    pub fn gather(
+        search: &'a dyn NeighbourSearch,
+        positions: &[Vec3],
+        list: &'a mut Vec<(u32, u32)>,
+    ) -> Candidates<'a> {
+        list.clear();
+        if search.pair_columns().is_none() && search.particle_lists().is_none() {
+            search.candidate_pairs(positions, list);
         }
-    }
-
-    /// True when there is no candidate.
-    pub fn is_empty(&self) -> bool {
-        self.len() == 0
+        Candidates::of(search, list)
     }
 
     /// Every candidate, in order, as a list of pairs.
@@ -64,8 +75,23 @@ impl<'a> Candidates<'a> {
         match *self {
             Candidates::Pairs(pairs) => pairs.to_vec(),
             Candidates::Columns { i, j } => i.iter().copied().zip(j.iter().copied()).collect(),
+            Candidates::Lists(lists) => (0..lists.particles() as u32)
+                .flat_map(|i| {
+                    let later = lists.list_of(i).iter().filter(move |&&j| j > i);
+                    later.map(move |&j| (i, j))
+                })
+                .collect(),
         }
     }
+}
+
+/// What a narrow phase counted.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct Counts {
+    /// Candidate pairs.
+    pub candidates: usize,
+    /// Candidates at the search radius or more.
+    pub false_neighbours: usize,
 }
 
 /// The buffers of the narrow phase.
@@ -78,14 +104,14 @@ pub struct NarrowPhase {
 struct Block {
     /// The block's overlapping pairs.
     touching: Vec<(u32, u32)>,
-    false_neighbours: usize,
+    counts: Counts,
     /// Whether the block's pairs came in increasing order.
     sorted: bool,
 }
 
 impl NarrowPhase {
-    /// Writes into `touching` the overlapping pairs among `candidates`, sorted; returns the
-    /// number of false neighbours (candidates at `search_radius` or more).
+    /// Writes into `touching` the overlapping pairs among `candidates`, sorted; counts the
+    /// candidates and the false neighbours (candidates at `search_radius` or more).
     pub fn run(
         &mut self,
         candidates: Candidates,
@@ -93,10 +119,14 @@ impl NarrowPhase {
         radius: &[Real],
         search_radius: Real,
         touching: &mut Vec<(u32, u32)>,
-    ) -> usize {
+    ) -> Counts {
         let eps2 = search_radius * search_radius;
-        self.blocks
-            .resize_with(candidates.len().div_ceil(CHUNK), Block::default);
+        let blocks = match candidates {
+            Candidates::Pairs(pairs) => pairs.len().div_ceil(CHUNK),
+            Candidates::Columns { i, .. } => i.len().div_ceil(CHUNK),
+            Candidates::Lists(lists) => lists.particles().div_ceil(LIST_CHUNK),
+        };
+        self.blocks.resize_with(blocks, Block::default);
         let blocks = self.blocks.par_iter_mut();
         match candidates {
             Candidates::Pairs(pairs) => pairs
@@ -118,6 +148,13 @@ impl NarrowPhase {
                             .map(|(i, j)| i.iter().copied().zip(j.iter().copied()));
                         block.run(parts, x, radius, eps2)
                     })
+            }
+            Candidates::Lists(lists) => {
+                blocks.enumerate().with_max_len(1).for_each(|(k, block)| {
+                    let first = k * LIST_CHUNK;
+                    let last = (first + LIST_CHUNK).min(lists.particles());
+                    block.run_lists(lists, first as u32..last as u32, x, radius, eps2)
+                })
             }
         }
 
@@ -158,7 +195,10 @@ impl NarrowPhase {
         if !sorted {
             touching.par_sort_unstable();
         }
-        self.blocks.iter().map(|b| b.false_neighbours).sum()
+        self.blocks.iter().fold(Counts::default(), |sum, b| Counts {
+            candidates: sum.candidates + b.counts.candidates,
+            false_neighbours: sum.false_neighbours + b.counts.false_neighbours,
+        })
     }
 }
 
@@ -173,10 +213,11 @@ impl Block {
     ) {
         let mut buffer = [(0u32, 0u32); BUFFER];
         self.touching.clear();
-        let mut false_neighbours = 0;
+        let (mut candidates, mut false_neighbours) = (0, 0);
         for part in parts {
             let mut len = 0;
             for (a, b) in part {
+                candidates += 1;
                 let (i, j) = (a.min(b), a.max(b));
                 let rsq = (x[i as usize] - x[j as usize]).norm_squared();
                 false_neighbours += usize::from(rsq >= eps2);
@@ -186,7 +227,46 @@ impl Block {
             }
             self.touching.extend_from_slice(&buffer[..len]);
         }
-        self.false_neighbours = false_neighbours;
+        self.counts = Counts {
+            candidates,
+            false_neighbours,
+        };
+        self.sorted = self.touching.is_sorted();
+    }
+
+    /// The same over the lists of `particles`: the later particles of each list, its tail.
+    fn run_lists(
+        &mut self,
+        lists: &dyn ParticleLists,
+        particles: std::ops::Range<u32>,
+        x: &[Vec3],
+        radius: &[Real],
+        eps2: Real,
+    ) {
+        let mut buffer = [(0u32, 0u32); BUFFER];
+        self.touching.clear();
+        let (mut candidates, mut false_neighbours) = (0, 0);
+        for i in particles {
+            let (xi, ri) = (x[i as usize], radius[i as usize]);
+            let list = lists.list_of(i);
+            let later = &list[list.partition_point(|&j| j <= i)..];
+            candidates += later.len();
+            for part in later.chunks(BUFFER) {
+                let mut len = 0;
+                for &j in part {
+                    let rsq = (xi - x[j as usize]).norm_squared();
+                    false_neighbours += usize::from(rsq >= eps2);
+                    let radsum = ri + radius[j as usize];
+                    buffer[len] = (i, j);
+                    len += usize::from(rsq < radsum * radsum);
+                }
+                self.touching.extend_from_slice(&buffer[..len]);
+            }
+        }
+        self.counts = Counts {
+            candidates,
+            false_neighbours,
+        };
         self.sorted = self.touching.is_sorted();
     }
 }
@@ -227,7 +307,13 @@ mod tests {
             1.0,
             &mut touching,
         );
-        assert_eq!(f, 0);
+        assert_eq!(
+            f,
+            Counts {
+                candidates: n as usize,
+                false_neighbours: 0
+            }
+        );
         assert_eq!(touching, i.into_iter().zip(j).collect::<Vec<_>>());
     }
 
@@ -269,6 +355,21 @@ mod tests {
             .filter(|&&(i, j)| (x[i as usize] - x[j as usize]).norm_squared() >= eps * eps)
             .count();
         assert!(!expected.is_empty() && expected_false > 0);
+        // Per particle, every candidate either way round and the particle itself, in
+        // increasing order, as the neighbourhood grid's lists hold them.
+        let mut lists = Lists(vec![Vec::new(); n]);
+        for &(i, j) in &shuffled {
+            lists.0[i as usize].push(j);
+            lists.0[j as usize].push(i);
+        }
+        for (i, list) in lists.0.iter_mut().enumerate() {
+            list.push(i as u32);
+            list.sort_unstable();
+        }
+        let expected_counts = Counts {
+            candidates: sorted.len(),
+            false_neighbours: expected_false,
+        };
         for threads in [1, 2, 3] {
             crate::parallel::run_in_pool(threads, || {
                 let mut narrow = NarrowPhase::default();
@@ -277,14 +378,27 @@ mod tests {
                 for candidates in [&sorted, &swapped, &shuffled]
                     .map(|c| Candidates::Pairs(c))
                     .into_iter()
-                    .chain([columns])
+                    .chain([columns, Candidates::Lists(&lists)])
                 {
                     let mut touching = vec![(9, 9); 5];
                     let f = narrow.run(candidates, &x, &radius, eps, &mut touching);
                     assert_eq!(touching, expected, "{threads} threads");
-                    assert_eq!(f, expected_false, "{threads} threads");
+                    assert_eq!(f, expected_counts, "{threads} threads");
                 }
             });
+        }
+    }
+
+    #[derive(Debug)]
+    struct Lists(Vec<Vec<u32>>);
+
+    impl ParticleLists for Lists {
+        fn particles(&self) -> usize {
+            self.0.len()
+        }
+
+        fn list_of(&self, i: u32) -> &[u32] {
+            &self.0[i as usize]
         }
     }
 }

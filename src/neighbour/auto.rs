@@ -139,6 +139,10 @@ impl NeighbourSearch for Auto {
         self.active().pair_columns()
     }
 
+    fn particle_lists(&self) -> Option<&dyn super::ParticleLists> {
+        self.active().particle_lists()
+    }
+
     fn heap_bytes(&self) -> usize {
         self.structures.iter().map(|s| s.heap_bytes()).sum()
     }

@@ -23,6 +23,7 @@
 
 pub mod auto;
 pub mod brute_force;
+pub mod cell_table;
 pub mod grid;
 pub mod linked_cells;
 pub mod neighbourhood_grid;
@@ -69,11 +70,27 @@ pub trait NeighbourSearch: Send {
     fn pair_columns(&self) -> Option<(&[u32], &[u32])> {
         None
     }
+    /// The candidate pairs as one sorted list per particle, when the structure keeps them so
+    /// (the neighbourhood grid): pair (i, j) for every j > i in the list of i, the same pairs
+    /// as [`candidate_pairs`](Self::candidate_pairs), read in place.
+    fn particle_lists(&self) -> Option<&dyn ParticleLists> {
+        None
+    }
     /// Exact heap bytes held by the structure.
     fn heap_bytes(&self) -> usize;
     /// Told after each step's narrow phase what search and narrow phase cost, s (the part of
     /// the step the choice of structure changes); only [`Auto`] listens.
     fn observe_cost(&mut self, _seconds: Real) {}
+}
+
+/// Per particle, a list in increasing order holding every neighbour of the particle, and
+/// maybe the particle itself and false neighbours (the neighbourhood grid: the list of its
+/// cell).
+pub trait ParticleLists: Sync + std::fmt::Debug {
+    /// Number of particles.
+    fn particles(&self) -> usize;
+    /// The list of particle `i`, in increasing order.
+    fn list_of(&self, i: u32) -> &[u32];
 }
 
 /// The structure names accepted by `--search`.

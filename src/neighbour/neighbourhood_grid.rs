@@ -9,9 +9,10 @@
 //! # Memory layout
 //!
 //! All lists live in **one arena** `entries: Vec<u32>` of particle ids, one contiguous block
-//! per cell, described by three `u32` per cell: `start`, `len`, `cap`. Each particle occupies
-//! 27 entries (fewer at the grid's edges) plus its own cell index, `cell: Vec<u32>`. There is
-//! no heap block per cell.
+//! per cell, described by a [`Record`] of three `u32` (`start`, `len`, `cap`) kept only for
+//! the cells that hold a list, in bricks of 64 cells ([`cell_table`](super::cell_table)).
+//! Each particle occupies 27 entries (fewer at the grid's edges) plus the key of its cell,
+//! `cell: Vec<u32>`. There is no heap block per cell.
 //!
 //! - A block is sized at build time to its count plus [`slack`] (1/8 + 2 entries), so most
 //!   insertions land in place; an insertion into a full block moves the block to the end of the
@@ -22,9 +23,16 @@
 //! - The arena grows by `reserve_exact` of 1/8 of its length, not by doubling, so its
 //!   capacity stays close to its length.
 //!
+//! Each list is kept in increasing order of particle id (the build writes them so; a move
+//! inserts and removes in place, shifting at most the list's length), so that the later
+//! neighbours of particle i, the pairs (i, j > i) of the narrow phase, are the tail of the list
+//! of its cell, read in place ([`ParticleLists`]).
+//!
 //! So the heap is about 27 x 4 x (1 + 1/8 + garbage <= 1/4) bytes per particle, plus 4 bytes
-//! per particle and 12 bytes per cell; [`heap_bytes`](NeighbourSearch::heap_bytes) reports the
-//! exact capacities.
+//! per particle, and 12 bytes and 2 entries of slack per cell of the bricks in use;
+//! [`heap_bytes`](NeighbourSearch::heap_bytes) reports the exact capacities. (The sand fill's
+//! lattice at 1e6 particles, before the fall: 201 bytes a particle, of which 108 the entries,
+//! 38 their slack and 45 the records; with a record for every cell of the domain it was 256.)
 //!
 //! # Extent
 //!
@@ -33,9 +41,10 @@
 //! edge cells, never a miss (see [`grid`](super::grid)). It is refitted (a rebuild) only when
 //! the number of particles changes.
 
-use super::NeighbourSearch;
+use super::cell_table::{CellTable, Record};
 use super::grid::Grid;
 use super::linked_cells::fit_fixed_grid;
+use super::{NeighbourSearch, ParticleLists};
 use crate::{Real, Vec3};
 
 /// Free room given to a block holding `len` entries when it is laid out.
@@ -51,15 +60,11 @@ pub struct NeighbourhoodGrid {
     /// A grid imposed at construction instead of fitting one.
     given: Option<Grid>,
     grid: Option<Grid>,
-    /// Per cell: first entry of its block in `entries`.
-    start: Vec<u32>,
-    /// Per cell: entries in use.
-    len: Vec<u32>,
-    /// Per cell: entries reserved.
-    cap: Vec<u32>,
+    /// Per cell that holds a list: its block in `entries`.
+    cells: CellTable,
     /// The arena of all lists.
     entries: Vec<u32>,
-    /// Per particle: its cell.
+    /// Per particle: the key of its cell in `cells`.
     cell: Vec<u32>,
     /// Arena entries no block owns any more.
     garbage: usize,
@@ -76,9 +81,7 @@ impl NeighbourhoodGrid {
             radius,
             given: None,
             grid: None,
-            start: Vec::new(),
-            len: Vec::new(),
-            cap: Vec::new(),
+            cells: CellTable::default(),
             entries: Vec::new(),
             cell: Vec::new(),
             garbage: 0,
@@ -108,22 +111,37 @@ impl NeighbourhoodGrid {
         self.grid.as_ref()
     }
 
-    /// The list L_c of cell `c`: every particle in `c` or one of its neighbours, in no
-    /// particular order. Inspection for tests and diagnostics.
+    /// The list L_c of the grid's cell `c`: every particle in `c` or one of its neighbours, in
+    /// increasing order.
     pub fn list(&self, c: u32) -> &[u32] {
-        let s = self.start[c as usize] as usize;
-        &self.entries[s..s + self.len[c as usize] as usize]
+        match &self.grid {
+            Some(grid) => self.list_at(self.cells.key(grid.coords_of(c))),
+            None => &[],
+        }
     }
 
-    /// The cell particle `i` was in at the last update.
+    /// The list of the cell of key `key`.
+    #[inline]
+    fn list_at(&self, key: u32) -> &[u32] {
+        let r = self.cells.get(key);
+        &self.entries[r.start as usize..(r.start + r.len) as usize]
+    }
+
+    /// The grid's cell particle `i` was in at the last update.
     pub fn cell_of_particle(&self, i: u32) -> u32 {
-        self.cell[i as usize]
+        let grid = self.grid.as_ref().expect("a particle implies an update");
+        grid.index(self.cells.coords(self.cell[i as usize]))
     }
 
     /// Sum of all list lengths: 27 per particle whose cell is off the grid's edges, 18 or 12
     /// or 8 at a face, edge or corner.
     pub fn total_entries(&self) -> usize {
-        self.len.iter().map(|&l| l as usize).sum()
+        self.cells.records().iter().map(|r| r.len as usize).sum()
+    }
+
+    /// Bricks of 4 x 4 x 4 cells holding records (see [`cell_table`](super::cell_table)).
+    pub fn bricks_in_use(&self) -> usize {
+        self.cells.bricks_in_use()
     }
 
     /// Full builds so far: 1 in normal operation (more only if the particle count changed).
@@ -145,69 +163,74 @@ impl NeighbourhoodGrid {
         let grid = self
             .given
             .unwrap_or_else(|| fit_fixed_grid(positions, self.radius));
-        let cells = grid.cells();
-        self.cell = positions.iter().map(|x| grid.cell_of(x)).collect();
-        self.len = vec![0; cells];
-        for &c in &self.cell {
-            grid.for_each_neighbour(grid.coords_of(c), |n| self.len[n as usize] += 1);
-        }
-        self.cap = self
-            .len
+        let mut cells = CellTable::new(&grid);
+        self.cell = positions
             .iter()
-            .map(|&l| if l == 0 { 0 } else { l + slack(l) })
+            .map(|x| cells.key(grid.coords(x)))
             .collect();
-        self.start = Vec::with_capacity(cells);
+        for &key in &self.cell {
+            for_each_neighbour_coords(&grid, cells.coords(key), |c| {
+                cells.get_mut(cells.key(c)).len += 1
+            });
+        }
         let mut total = 0u32;
-        for &cap in &self.cap {
-            self.start.push(total);
+        for r in cells.records_mut() {
+            // A block with no room starts at 0, so that it stays a valid empty slice whatever
+            // the arena's length becomes.
+            let cap = if r.len == 0 { 0 } else { r.len + slack(r.len) };
+            *r = Record {
+                start: if cap == 0 { 0 } else { total },
+                len: 0,
+                cap,
+            };
             total += cap;
         }
         self.entries = Vec::new();
         self.entries.reserve_exact(total as usize);
         self.entries.resize(total as usize, 0);
-        self.len.iter_mut().for_each(|l| *l = 0);
-        for i in 0..self.cell.len() {
-            let c = grid.coords_of(self.cell[i]);
-            grid.for_each_neighbour(c, |n| {
-                let n = n as usize;
-                self.entries[(self.start[n] + self.len[n]) as usize] = i as u32;
-                self.len[n] += 1;
+        for (i, &key) in self.cell.iter().enumerate() {
+            for_each_neighbour_coords(&grid, cells.coords(key), |c| {
+                let r = cells.get_mut(cells.key(c));
+                self.entries[(r.start + r.len) as usize] = i as u32;
+                r.len += 1;
             });
         }
+        self.cells = cells;
         self.garbage = 0;
         self.grid = Some(grid);
         self.builds += 1;
     }
 
-    fn remove(&mut self, c: u32, i: u32) {
-        let c = c as usize;
-        let s = self.start[c] as usize;
-        let l = self.len[c] as usize;
-        let block = &mut self.entries[s..s + l];
-        let at = block.iter().position(|&e| e == i);
-        debug_assert!(at.is_some(), "particle {i} missing from list {c}");
-        if let Some(at) = at {
-            block[at] = block[l - 1];
-            self.len[c] -= 1;
-        }
-    }
-
-    fn insert(&mut self, c: u32, i: u32) {
-        let c = c as usize;
-        if self.len[c] == self.cap[c] {
-            self.relocate(c);
-        }
-        self.entries[(self.start[c] + self.len[c]) as usize] = i;
-        self.len[c] += 1;
-    }
-
-    /// Moves the full block of cell `c` to the end of the arena with more room.
-    fn relocate(&mut self, c: usize) {
-        let (s, l, cap) = (
-            self.start[c] as usize,
-            self.len[c] as usize,
-            self.cap[c] as usize,
+    fn remove(&mut self, key: u32, i: u32) {
+        let r = self.cells.get_mut(key);
+        let block = &mut self.entries[r.start as usize..(r.start + r.len) as usize];
+        let at = block.binary_search(&i);
+        debug_assert!(
+            at.is_ok(),
+            "particle {i} missing from the list of cell key {key}"
         );
+        if let Ok(at) = at {
+            block.copy_within(at + 1.., at);
+            r.len -= 1;
+        }
+    }
+
+    fn insert(&mut self, key: u32, i: u32) {
+        let mut r = *self.cells.get_mut(key);
+        if r.len == r.cap {
+            r = self.relocate(r);
+        }
+        let block = &mut self.entries[r.start as usize..=(r.start + r.len) as usize];
+        let at = block[..r.len as usize].partition_point(|&e| e < i);
+        block.copy_within(at..r.len as usize, at + 1);
+        block[at] = i;
+        r.len += 1;
+        *self.cells.get_mut(key) = r;
+    }
+
+    /// Moves the full block `r` to the end of the arena with more room; returns its new record.
+    fn relocate(&mut self, r: Record) -> Record {
+        let (s, l, cap) = (r.start as usize, r.len as usize, r.cap as usize);
         let new_cap = cap + cap / 4 + 4;
         let end = self.entries.len();
         if end + new_cap > self.entries.capacity() {
@@ -216,51 +239,59 @@ impl NeighbourhoodGrid {
         self.entries.extend_from_within(s..s + l);
         self.entries.resize(end + new_cap, 0);
         self.garbage += cap;
-        self.start[c] = u32::try_from(end).expect("arena index fits in u32");
-        self.cap[c] = new_cap as u32;
+        Record {
+            start: u32::try_from(end).expect("arena index fits in u32"),
+            len: r.len,
+            cap: new_cap as u32,
+        }
     }
 
-    /// Packs the blocks to the left of the arena, trimming each to its length plus slack.
+    /// Packs the blocks to the left of the arena, trimming each to its length plus slack, and
+    /// gives back the bricks left with no block.
     fn compact(&mut self) {
-        let mut order: Vec<u32> = (0..self.cap.len() as u32)
-            .filter(|&c| self.cap[c as usize] > 0)
+        let records = self.cells.records_mut();
+        let mut order: Vec<u32> = (0..records.len() as u32)
+            .filter(|&k| records[k as usize].cap > 0)
             .collect();
-        order.sort_unstable_by_key(|&c| self.start[c as usize]);
-        let mut at = 0usize;
-        for c in order {
-            let c = c as usize;
-            let (s, l) = (self.start[c] as usize, self.len[c]);
-            let cap = if l == 0 {
+        order.sort_unstable_by_key(|&k| records[k as usize].start);
+        let mut at = 0u32;
+        for k in order {
+            let r = &mut records[k as usize];
+            let cap = if r.len == 0 {
                 0
             } else {
-                self.cap[c].min(l + slack(l))
+                r.cap.min(r.len + slack(r.len))
             };
-            self.entries.copy_within(s..s + l as usize, at);
-            self.start[c] = at as u32;
-            self.cap[c] = cap;
-            at += cap as usize;
+            self.entries
+                .copy_within(r.start as usize..(r.start + r.len) as usize, at as usize);
+            r.start = if cap == 0 { 0 } else { at };
+            r.cap = cap;
+            at += cap;
         }
+        let at = at as usize;
         self.entries.truncate(at);
         self.entries.shrink_to(at + at / 8);
+        self.cells.release_empty_bricks();
         self.garbage = 0;
         self.compactions += 1;
     }
 
-    /// Moves particle `i` from cell `a` to cell `b` (any distance apart).
-    fn move_particle(&mut self, grid: &Grid, i: u32, a: u32, b: u32) {
-        let (ca, cb) = (grid.coords_of(a), grid.coords_of(b));
+    /// Moves particle `i` from the cell of key `a` to the cell at coordinates `cb` (any
+    /// distance apart).
+    fn move_particle(&mut self, grid: &Grid, i: u32, a: u32, cb: [u32; 3]) {
+        let ca = self.cells.coords(a);
         // At most 27 cells each way; fixed arrays keep the move allocation-free.
         let (mut leave, mut n_leave) = ([0u32; 27], 0);
         let (mut enter, mut n_enter) = ([0u32; 27], 0);
         for_each_neighbour_coords(grid, ca, |c| {
             if !Grid::adjacent(c, cb) {
-                leave[n_leave] = grid.index(c);
+                leave[n_leave] = self.cells.key(c);
                 n_leave += 1;
             }
         });
         for_each_neighbour_coords(grid, cb, |c| {
             if !Grid::adjacent(c, ca) {
-                enter[n_enter] = grid.index(c);
+                enter[n_enter] = self.cells.key(c);
                 n_enter += 1;
             }
         });
@@ -270,7 +301,7 @@ impl NeighbourhoodGrid {
         for &c in &enter[..n_enter] {
             self.insert(c, i);
         }
-        self.cell[i as usize] = b;
+        self.cell[i as usize] = self.cells.key(cb);
         self.moves += 1;
     }
 }
@@ -285,6 +316,16 @@ fn for_each_neighbour_coords(grid: &Grid, c: [u32; 3], mut f: impl FnMut([u32; 3
                 f([x, y, z]);
             }
         }
+    }
+}
+
+impl ParticleLists for NeighbourhoodGrid {
+    fn particles(&self) -> usize {
+        self.cell.len()
+    }
+
+    fn list_of(&self, i: u32) -> &[u32] {
+        self.list_at(self.cell[i as usize])
     }
 }
 
@@ -303,10 +344,10 @@ impl NeighbourSearch for NeighbourhoodGrid {
             return;
         };
         for (i, x) in positions.iter().enumerate() {
-            let b = grid.cell_of(x);
+            let cb = grid.coords(x);
             let a = self.cell[i];
-            if a != b {
-                self.move_particle(&grid, i as u32, a, b);
+            if a != self.cells.key(cb) {
+                self.move_particle(&grid, i as u32, a, cb);
             }
         }
         if self.garbage > self.entries.len() / 4 {
@@ -316,7 +357,7 @@ impl NeighbourSearch for NeighbourhoodGrid {
 
     fn query_point(&self, _positions: &[Vec3], x: &Vec3, out: &mut Vec<u32>) {
         if let Some(grid) = &self.grid {
-            out.extend_from_slice(self.list(grid.cell_of(x)));
+            out.extend_from_slice(self.list_at(self.cells.key(grid.coords(x))));
         }
     }
 
@@ -324,16 +365,16 @@ impl NeighbourSearch for NeighbourhoodGrid {
         out.clear();
         for (i, &c) in self.cell.iter().enumerate() {
             let i = i as u32;
-            out.extend(self.list(c).iter().filter(|&&j| j > i).map(|&j| (i, j)));
+            out.extend(self.list_at(c).iter().filter(|&&j| j > i).map(|&j| (i, j)));
         }
     }
 
+    fn particle_lists(&self) -> Option<&dyn ParticleLists> {
+        Some(self)
+    }
+
     fn heap_bytes(&self) -> usize {
-        (self.start.capacity()
-            + self.len.capacity()
-            + self.cap.capacity()
-            + self.entries.capacity()
-            + self.cell.capacity())
-            * std::mem::size_of::<u32>()
+        self.cells.heap_bytes()
+            + (self.entries.capacity() + self.cell.capacity()) * std::mem::size_of::<u32>()
     }
 }
