@@ -235,6 +235,8 @@ impl Block {
     }
 
     /// The same over the lists of `particles`: the later particles of each list, its tail.
+    /// The buffer is shared by consecutive particles (a lattice's tails hold ~4 entries),
+    /// emptied when the next tail might not fit.
     fn run_lists(
         &mut self,
         lists: &dyn ParticleLists,
@@ -245,14 +247,20 @@ impl Block {
     ) {
         let mut buffer = [(0u32, 0u32); BUFFER];
         self.touching.clear();
-        let (mut candidates, mut false_neighbours) = (0, 0);
+        let (mut candidates, mut false_neighbours, mut len) = (0, 0, 0);
         for i in particles {
             let (xi, ri) = (x[i as usize], radius[i as usize]);
             let list = lists.list_of(i);
-            let later = &list[list.partition_point(|&j| j <= i)..];
+            // A count, not a binary search: the lists are short (~8 entries in a lattice,
+            // ~60 in a pile) and a search's branches mispredict.
+            let earlier = list.iter().map(|&j| usize::from(j <= i)).sum::<usize>();
+            let later = &list[earlier..];
             candidates += later.len();
             for part in later.chunks(BUFFER) {
-                let mut len = 0;
+                if len + part.len() > BUFFER {
+                    self.touching.extend_from_slice(&buffer[..len]);
+                    len = 0;
+                }
                 for &j in part {
                     let rsq = (xi - x[j as usize]).norm_squared();
                     false_neighbours += usize::from(rsq >= eps2);
@@ -260,9 +268,9 @@ impl Block {
                     buffer[len] = (i, j);
                     len += usize::from(rsq < radsum * radsum);
                 }
-                self.touching.extend_from_slice(&buffer[..len]);
             }
         }
+        self.touching.extend_from_slice(&buffer[..len]);
         self.counts = Counts {
             candidates,
             false_neighbours,

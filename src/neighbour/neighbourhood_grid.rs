@@ -173,17 +173,28 @@ impl NeighbourhoodGrid {
                 cells.get_mut(cells.key(c)).len += 1
             });
         }
+        // Blocks laid out in the grid's row-major order, the order of a lattice's particles,
+        // so that a sweep over the particles reads the arena forwards (in brick order, a
+        // 1e6 fill's narrow phase took twice as long). A block with no room starts at 0, so
+        // that it stays a valid empty slice whatever the arena's length becomes.
         let mut total = 0u32;
-        for r in cells.records_mut() {
-            // A block with no room starts at 0, so that it stays a valid empty slice whatever
-            // the arena's length becomes.
-            let cap = if r.len == 0 { 0 } else { r.len + slack(r.len) };
-            *r = Record {
-                start: if cap == 0 { 0 } else { total },
-                len: 0,
-                cap,
-            };
-            total += cap;
+        let d = grid.dims();
+        for z in 0..d[2] {
+            for y in 0..d[1] {
+                for x in 0..d[0] {
+                    let key = cells.key([x, y, z]);
+                    let len = cells.get(key).len;
+                    if len > 0 {
+                        let cap = len + slack(len);
+                        *cells.get_mut(key) = Record {
+                            start: total,
+                            len: 0,
+                            cap,
+                        };
+                        total += cap;
+                    }
+                }
+            }
         }
         self.entries = Vec::new();
         self.entries.reserve_exact(total as usize);
