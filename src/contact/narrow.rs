@@ -11,8 +11,9 @@
 //! The candidates come as a list of pairs or, from a structure that keeps them so, read in
 //! place ([`Candidates`]): two columns (the Verlet lists) or one list per particle (the
 //! neighbourhood grid). Copying 8 bytes a candidate into a list every step was a fifth of the
-//! search phase (11350 Verlet fill: 9.7 -> 7.7 ns a particle-step without it), and the list
-//! is 27 bytes a particle of a dense pile's peak memory with the neighbourhood grid.
+//! search phase (11350 Verlet fill: 9.7 -> 7.7 ns a particle-step without it), and with the
+//! neighbourhood grid the list was 27 bytes a particle of the 1e6 fill's peak memory (3.4e6
+//! candidates a step).
 
 use crate::neighbour::{NeighbourSearch, ParticleLists};
 use crate::{Real, Vec3};
