@@ -114,8 +114,12 @@ impl CellTable {
             }
             None => {
                 let s = u32::try_from(self.brick_of_slot.len()).expect("brick slots fit in u32");
-                self.records
-                    .resize(self.records.len() + BRICK_CELLS, Record::default());
+                // Grown by an eighth, not doubled, as the arena of lists is.
+                let len = self.records.len();
+                if len + BRICK_CELLS > self.records.capacity() {
+                    self.records.reserve_exact(BRICK_CELLS.max(len / 8));
+                }
+                self.records.resize(len + BRICK_CELLS, Record::default());
                 self.brick_of_slot.push(brick);
                 s
             }
