@@ -31,7 +31,7 @@
 //! So the heap is about 27 x 4 x (1 + 1/8 + garbage <= 1/4) bytes per particle, plus 4 bytes
 //! per particle, and 12 bytes and 2 entries of slack per cell of the bricks in use;
 //! [`heap_bytes`](NeighbourSearch::heap_bytes) reports the exact capacities. (The sand fill's
-//! lattice at 1e6 particles, before the fall: 201 bytes a particle, of which 108 the entries,
+//! lattice at 1e6 particles, before the fall: 200 bytes a particle, of which 108 the entries,
 //! 38 their slack and 45 the records; with a record for every cell of the domain it was 256.)
 //!
 //! # Extent
