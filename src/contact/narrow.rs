@@ -220,11 +220,11 @@ impl Block {
             for (a, b) in part {
                 candidates += 1;
                 let (i, j) = (a.min(b), a.max(b));
-                let rsq = (x[i as usize] - x[j as usize]).norm_squared();
-                false_neighbours += usize::from(rsq >= eps2);
-                let radsum = radius[i as usize] + radius[j as usize];
+                let (iu, ju) = (i as usize, j as usize);
+                let (far, touching) = classify(x[iu], x[ju], radius[iu] + radius[ju], eps2);
+                false_neighbours += usize::from(far);
                 buffer[len] = (i, j);
-                len += usize::from(rsq < radsum * radsum);
+                len += usize::from(touching);
             }
             self.touching.extend_from_slice(&buffer[..len]);
         }
@@ -263,11 +263,11 @@ impl Block {
                     len = 0;
                 }
                 for &j in part {
-                    let rsq = (xi - x[j as usize]).norm_squared();
-                    false_neighbours += usize::from(rsq >= eps2);
-                    let radsum = ri + radius[j as usize];
+                    let (far, touching) =
+                        classify(xi, x[j as usize], ri + radius[j as usize], eps2);
+                    false_neighbours += usize::from(far);
                     buffer[len] = (i, j);
-                    len += usize::from(rsq < radsum * radsum);
+                    len += usize::from(touching);
                 }
             }
         }
@@ -278,6 +278,14 @@ impl Block {
         };
         self.sorted = self.touching.is_sorted();
     }
+}
+
+/// One candidate's test: (farther than eps: a false neighbour, closer than the sum of the
+/// radii: touching). Two flags, not a branch, so that the loops above stay branch-free.
+#[inline(always)]
+fn classify(xi: Vec3, xj: Vec3, radsum: Real, eps2: Real) -> (bool, bool) {
+    let rsq = (xi - xj).norm_squared();
+    (rsq >= eps2, rsq < radsum * radsum)
 }
 
 #[cfg(test)]
