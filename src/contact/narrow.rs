@@ -191,8 +191,9 @@ impl NarrowPhase {
             last = b.touching.last().copied().or(last);
             b.sorted && follows
         });
-        // Verlet lists deliver sorted pairs; the grids do not. The keys are unique, so the
-        // sorted order is one, however it is reached.
+        // Columns (the Verlet lists) and sorted lists (the neighbourhood grid) deliver sorted
+        // pairs; a list of pairs need not. The keys are unique, so the sorted order is one,
+        // however it is reached.
         if !sorted {
             touching.par_sort_unstable();
         }
