@@ -32,10 +32,13 @@ impl ForceField {
     /// holds the overlapping pairs (i, j), i < j, sorted (the canonical order that makes sums
     /// independent of the search); their geometry is computed here, where it is used.
     ///
-    /// Two parallel passes: every pair's response into its own slots, then every particle's
-    /// sum of its pairs (in canonical order), walls (in wall order) and gravity. Each
-    /// particle's sum is the sequence of additions a serial loop over the sorted pairs would
-    /// make, so the bits do not depend on the number of threads.
+    /// Each particle's sum is the sequence of additions a serial loop over the sorted pairs
+    /// makes, starting from zero: its pairs (i, k) as the higher id k, in increasing i, then
+    /// its pairs (k, j), in increasing j (sorted pairs meet them in that order), then walls
+    /// in wall order, then gravity. On one thread it is that loop, the responses added into
+    /// the particles as they come. On more, two parallel passes: every pair's response into
+    /// its own slots, then every particle's sum of its pairs through a by-particle index, in
+    /// the same order. So the bits do not depend on the number of threads.
     pub fn evaluate(
         &self,
         p: &mut Particles,
@@ -45,10 +48,44 @@ impl ForceField {
         shear_update: bool,
     ) {
         let pairs = &mut store.pairs;
-        pairs.begin_pass(touching, p.len());
-        self.pair_responses(p, touching, pairs, dt, shear_update);
-        self.sum_per_particle(p, pairs, &mut store.walls, dt, shear_update);
+        if rayon::current_num_threads() == 1 {
+            pairs.begin_serial_pass(touching);
+            self.pair_sums_in_order(p, touching, pairs, dt, shear_update);
+            self.sum_per_particle(p, None, &mut store.walls, dt, shear_update);
+        } else {
+            pairs.begin_pass(touching, p.len());
+            self.pair_responses(p, touching, pairs, dt, shear_update);
+            self.sum_per_particle(p, Some(pairs), &mut store.walls, dt, shear_update);
+        }
         pairs.end_pass(touching);
+    }
+
+    /// One thread: every pair's response, added into `p.force` and `p.torque` in pair order.
+    /// The index and the per-pair response slots of the parallel pass are not needed, and
+    /// the per-particle sums do not branch on each particle's number of pairs.
+    fn pair_sums_in_order(
+        &self,
+        p: &mut Particles,
+        touching: &[(u32, u32)],
+        pairs: &mut PairContacts,
+        dt: Real,
+        shear_update: bool,
+    ) {
+        let (mut force, mut torque) = (std::mem::take(&mut p.force), std::mem::take(&mut p.torque));
+        for sums in [&mut force, &mut torque] {
+            sums.clear();
+            sums.resize(p.len(), Vec3::zeros());
+        }
+        let mut batch = PairBatch::default();
+        for (keys, shear) in touching
+            .chunks(BATCH)
+            .zip(pairs.next_shear.chunks_mut(BATCH))
+        {
+            batch.gather(&self.law, p, keys, shear);
+            batch.respond(&self.law, dt, shear_update);
+            batch.accumulate(keys, shear, &mut force, &mut torque);
+        }
+        (p.force, p.torque) = (force, torque);
     }
 
     fn pair_responses(
@@ -82,10 +119,12 @@ impl ForceField {
         });
     }
 
+    /// Every particle's total: its pair sum (from `pairs`' responses, or, when `pairs` is
+    /// `None`, the one already in `p.force` and `p.torque`), walls, gravity.
     fn sum_per_particle(
         &self,
         p: &mut Particles,
-        pairs: &PairContacts,
+        pairs: Option<&PairContacts>,
         walls: &mut WallSprings,
         dt: Real,
         shear_update: bool,
@@ -113,16 +152,10 @@ impl ForceField {
             springs.begin();
             for local in 0..force.len() {
                 let k = first + local;
-                let mut f = Vec3::zeros();
-                let mut t = Vec3::zeros();
-                for &c in pairs.pairs_as_j(k) {
-                    f -= pairs.force[c as usize];
-                    t += pairs.torque_j[c as usize];
-                }
-                for c in pairs.pairs_as_i(k) {
-                    f += pairs.force[c];
-                    t += pairs.torque_i[c];
-                }
+                let (mut f, mut t) = match pairs {
+                    Some(pairs) => pair_sum(pairs, k),
+                    None => (force[local], torque[local]),
+                };
                 let near = if near_wall[local] {
                     &self.walls[..]
                 } else {
@@ -150,6 +183,22 @@ impl ForceField {
             springs.end();
         });
     }
+}
+
+/// Particle `k`'s sum of its pair responses, in the canonical order.
+#[inline]
+fn pair_sum(pairs: &PairContacts, k: usize) -> (Vec3, Vec3) {
+    let mut f = Vec3::zeros();
+    let mut t = Vec3::zeros();
+    for &c in pairs.pairs_as_j(k) {
+        f -= pairs.force[c as usize];
+        t += pairs.torque_j[c as usize];
+    }
+    for c in pairs.pairs_as_i(k) {
+        f += pairs.force[c];
+        t += pairs.torque_i[c];
+    }
+    (f, t)
 }
 
 /// Marks the spheres of a block that touch some wall, by [`Wall::contact`]'s test (a NaN

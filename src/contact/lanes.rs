@@ -217,6 +217,27 @@ impl PairBatch {
             torque_j[l] = self.torque_j.get(l);
         }
     }
+
+    /// Writes the batch's springs, and adds its responses to the particles' sums: `force[i]`
+    /// gets the force, `force[j]` its negative, in the batch's order (see
+    /// [`crate::forces::ForceField::evaluate`] for why that order is the canonical one).
+    pub fn accumulate(
+        &self,
+        keys: &[(u32, u32)],
+        shear: &mut [Vec3],
+        force: &mut [Vec3],
+        torque: &mut [Vec3],
+    ) {
+        for (l, &(i, j)) in keys.iter().enumerate().take(self.len) {
+            let (i, j) = (i as usize, j as usize);
+            shear[l] = self.next_shear.get(l);
+            let f = self.force.get(l);
+            force[i] += f;
+            force[j] -= f;
+            torque[i] += self.torque_i.get(l);
+            torque[j] += self.torque_j.get(l);
+        }
+    }
 }
 
 #[cfg(test)]

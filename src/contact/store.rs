@@ -72,14 +72,26 @@ pub struct PairContacts {
 }
 
 impl PairContacts {
-    /// Starts a pass over `touching` (sorted, i < j): each pair gets its spring from the last
-    /// pass, or zero for a new contact, and the by-particle index is rebuilt.
+    /// Starts a pass over `touching` (sorted, i < j) whose responses are summed by particle
+    /// ([`Self::pairs_as_i`], [`Self::pairs_as_j`]): each pair gets its spring, and slots for
+    /// its response, and the by-particle index is rebuilt.
     pub fn begin_pass(&mut self, touching: &[(u32, u32)], particles: usize) {
-        let c = touching.len();
-        self.next_shear.resize(c, Vec3::zeros());
         for v in [&mut self.force, &mut self.torque_i, &mut self.torque_j] {
-            v.resize(c, Vec3::zeros());
+            v.resize(touching.len(), Vec3::zeros());
         }
+        self.find_springs(touching);
+        self.index(touching, particles);
+    }
+
+    /// Starts a pass over `touching` (sorted, i < j) whose responses go straight into the
+    /// particles, in pair order: each pair gets its spring, and nothing else is needed.
+    pub fn begin_serial_pass(&mut self, touching: &[(u32, u32)]) {
+        self.find_springs(touching);
+    }
+
+    /// Each pair's spring from the last pass, or zero for a new contact, into `next_shear`.
+    fn find_springs(&mut self, touching: &[(u32, u32)]) {
+        self.next_shear.resize(touching.len(), Vec3::zeros());
         let (old_keys, old_shear) = (&self.keys, &self.shear);
         touching
             .par_chunks(JOIN_CHUNK)
@@ -102,7 +114,6 @@ impl PairContacts {
                     };
                 }
             });
-        self.index(touching, particles);
     }
 
     /// The pairs by particle: as the lower id, a range of the sorted pairs; as the higher id,
