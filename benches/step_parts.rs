@@ -84,15 +84,13 @@ fn force_pass(bencher: divan::Bencher) {
     });
 }
 
-/// The start of a force pass: every pair's spring found among the last pass's, and the
-/// pairs indexed by particle.
+/// The start of a force pass: every pair's spring found among the last pass's.
 #[divan::bench]
-fn contact_index(bencher: divan::Bencher) {
+fn contact_springs(bencher: divan::Bencher) {
     let sim = pile();
     let touching = sim.contacts.pairs().to_vec();
     let mut store = sim.contacts.clone();
-    let n = sim.particles.len();
-    bencher.bench_local(|| store.pairs.begin_pass(&touching, n));
+    bencher.bench_local(|| store.pairs.begin_pass(&touching));
 }
 
 /// A structure built from nothing on the pile (what a Verlet list rebuild costs).

@@ -1,7 +1,7 @@
 //! The force pass: contact forces of every touching pair and sphere-wall contact, and gravity,
 //! summed into each particle in one fixed order.
 
-use crate::contact::lanes::{BATCH, PairBatch};
+use crate::contact::lanes::{BATCH, PairBatch, PairSums};
 use crate::contact::law::Motion;
 use crate::contact::store::{PairContacts, WallSprings};
 use crate::contact::{ContactLaw, ContactStore};
@@ -9,6 +9,7 @@ use crate::particles::Particles;
 use crate::walls::Wall;
 use crate::{Real, Vec3};
 use rayon::prelude::*;
+use std::ops::Range;
 
 /// Everything that exerts force: the contact law, the walls, gravity.
 #[derive(Debug, Clone, PartialEq)]
@@ -21,9 +22,6 @@ pub struct ForceField {
     pub gravity: Vec3,
 }
 
-/// Pairs per parallel task of the pair responses (a few microseconds: see
-/// [`crate::parallel`]).
-const PAIR_CHUNK: usize = 256;
 /// Particles per parallel task of the per-particle sums.
 const PARTICLE_CHUNK: usize = 256;
 
@@ -35,10 +33,8 @@ impl ForceField {
     /// Each particle's sum is the sequence of additions a serial loop over the sorted pairs
     /// makes, starting from zero: its pairs (i, k) as the higher id k, in increasing i, then
     /// its pairs (k, j), in increasing j (sorted pairs meet them in that order), then walls
-    /// in wall order, then gravity. On one thread it is that loop, the responses added into
-    /// the particles as they come. On more, two parallel passes: every pair's response into
-    /// its own slots, then every particle's sum of its pairs through a by-particle index, in
-    /// the same order. So the bits do not depend on the number of threads.
+    /// in wall order, then gravity. The pairs are summed in [`Part`]s, one a thread, each
+    /// that loop over its own particles, so the bits do not depend on the number of threads.
     pub fn evaluate(
         &self,
         p: &mut Particles,
@@ -48,22 +44,15 @@ impl ForceField {
         shear_update: bool,
     ) {
         let pairs = &mut store.pairs;
-        if rayon::current_num_threads() == 1 {
-            pairs.begin_serial_pass(touching);
-            self.pair_sums_in_order(p, touching, pairs, dt, shear_update);
-            self.sum_per_particle(p, None, &mut store.walls, dt, shear_update);
-        } else {
-            pairs.begin_pass(touching, p.len());
-            self.pair_responses(p, touching, pairs, dt, shear_update);
-            self.sum_per_particle(p, Some(pairs), &mut store.walls, dt, shear_update);
-        }
+        pairs.begin_pass(touching);
+        self.pair_sums(p, touching, pairs, dt, shear_update);
+        self.sum_per_particle(p, &mut store.walls, dt, shear_update);
         pairs.end_pass(touching);
     }
 
-    /// One thread: every pair's response, added into `p.force` and `p.torque` in pair order.
-    /// The index and the per-pair response slots of the parallel pass are not needed, and
-    /// the per-particle sums do not branch on each particle's number of pairs.
-    fn pair_sums_in_order(
+    /// Every pair's response, added into `p.force` and `p.torque` (from zero) part by part,
+    /// the parts in parallel; every spring written once, by the part of its pair's i.
+    fn pair_sums(
         &self,
         p: &mut Particles,
         touching: &[(u32, u32)],
@@ -72,59 +61,38 @@ impl ForceField {
         shear_update: bool,
     ) {
         let (mut force, mut torque) = (std::mem::take(&mut p.force), std::mem::take(&mut p.torque));
-        for sums in [&mut force, &mut torque] {
-            sums.clear();
-            sums.resize(p.len(), Vec3::zeros());
-        }
-        let mut batch = PairBatch::default();
-        for (keys, shear) in touching
-            .chunks(BATCH)
-            .zip(pairs.next_shear.chunks_mut(BATCH))
-        {
-            batch.gather(&self.law, p, keys, shear);
-            batch.respond(&self.law, dt, shear_update);
-            batch.accumulate(keys, shear, &mut force, &mut torque);
-        }
+        let parts = Part::cut(touching, p.len(), rayon::current_num_threads());
+        let particles = || parts.iter().map(|part| part.particles.len());
+        let forces = split(&mut force, particles());
+        let torques = split(&mut torque, particles());
+        let springs = split(&mut pairs.shear, parts.iter().map(|part| part.pairs.len()));
+        let (state, found) = (&*p, &pairs.found[..]);
+        (parts.par_iter().zip(forces).zip(torques).zip(springs))
+            .with_max_len(1)
+            .for_each(|(((part, force), torque), springs)| {
+                force.fill(Vec3::zeros());
+                torque.fill(Vec3::zeros());
+                let mut sums = PairSums {
+                    first: part.particles.start,
+                    force,
+                    torque,
+                };
+                let mut law = BatchLaw {
+                    law: &self.law,
+                    p: state,
+                    dt,
+                    shear_update,
+                    batch: PairBatch::default(),
+                };
+                part.sum(&mut law, touching, found, springs, &mut sums);
+            });
         (p.force, p.torque) = (force, torque);
     }
 
-    fn pair_responses(
-        &self,
-        p: &Particles,
-        touching: &[(u32, u32)],
-        pairs: &mut PairContacts,
-        dt: Real,
-        shear_update: bool,
-    ) {
-        let chunks = touching
-            .par_chunks(PAIR_CHUNK)
-            .zip(pairs.next_shear.par_chunks_mut(PAIR_CHUNK))
-            .zip(pairs.force.par_chunks_mut(PAIR_CHUNK))
-            .zip(pairs.torque_i.par_chunks_mut(PAIR_CHUNK))
-            .zip(pairs.torque_j.par_chunks_mut(PAIR_CHUNK))
-            .with_max_len(1);
-        chunks.for_each(|((((keys, shear), force), torque_i), torque_j)| {
-            let mut batch = PairBatch::default();
-            for start in (0..keys.len()).step_by(BATCH) {
-                let end = (start + BATCH).min(keys.len());
-                batch.gather(&self.law, p, &keys[start..end], &shear[start..end]);
-                batch.respond(&self.law, dt, shear_update);
-                batch.scatter(
-                    &mut shear[start..end],
-                    &mut force[start..end],
-                    &mut torque_i[start..end],
-                    &mut torque_j[start..end],
-                );
-            }
-        });
-    }
-
-    /// Every particle's total: its pair sum (from `pairs`' responses, or, when `pairs` is
-    /// `None`, the one already in `p.force` and `p.torque`), walls, gravity.
+    /// Every particle's total: its pair sum (in `p.force` and `p.torque`), walls, gravity.
     fn sum_per_particle(
         &self,
         p: &mut Particles,
-        pairs: Option<&PairContacts>,
         walls: &mut WallSprings,
         dt: Real,
         shear_update: bool,
@@ -152,10 +120,7 @@ impl ForceField {
             springs.begin();
             for local in 0..force.len() {
                 let k = first + local;
-                let (mut f, mut t) = match pairs {
-                    Some(pairs) => pair_sum(pairs, k),
-                    None => (force[local], torque[local]),
-                };
+                let (mut f, mut t) = (force[local], torque[local]);
                 let near = if near_wall[local] {
                     &self.walls[..]
                 } else {
@@ -185,20 +150,101 @@ impl ForceField {
     }
 }
 
-/// Particle `k`'s sum of its pair responses, in the canonical order.
-#[inline]
-fn pair_sum(pairs: &PairContacts, k: usize) -> (Vec3, Vec3) {
-    let mut f = Vec3::zeros();
-    let mut t = Vec3::zeros();
-    for &c in pairs.pairs_as_j(k) {
-        f -= pairs.force[c as usize];
-        t += pairs.torque_j[c as usize];
+/// A part of the pair sums: a range of particles, and the pairs whose i is among them (a
+/// range of the sorted pairs).
+struct Part {
+    particles: Range<usize>,
+    pairs: Range<usize>,
+}
+
+impl Part {
+    /// `count` parts of about as many pairs each, cut between particles (so between runs of
+    /// pairs of the same i), covering all `particles` and all `touching` pairs.
+    fn cut(touching: &[(u32, u32)], particles: usize, count: usize) -> Vec<Part> {
+        let count = count.max(1);
+        let bounds: Vec<usize> = (0..=count)
+            .map(|t| match t {
+                0 => 0,
+                t if t == count => particles,
+                t if touching.is_empty() => t * particles / count,
+                t => touching[t * touching.len() / count].0 as usize,
+            })
+            .collect();
+        let first_pair = |k: usize| touching.partition_point(|&(i, _)| (i as usize) < k);
+        bounds
+            .windows(2)
+            .map(|b| Part {
+                particles: b[0]..b[1],
+                pairs: first_pair(b[0])..first_pair(b[1]),
+            })
+            .collect()
     }
-    for c in pairs.pairs_as_i(k) {
-        f += pairs.force[c];
-        t += pairs.torque_i[c];
+
+    /// This part's pair sums: first the pairs of earlier parts whose j is among its particles
+    /// (evaluated again here, from the same inputs, hence to the same bits as in the part
+    /// that owns them; their i are lower than all of this part's, so they come first in its
+    /// particles' sums), then its own pairs, in order, their springs written to `springs`.
+    fn sum(
+        &self,
+        law: &mut BatchLaw,
+        touching: &[(u32, u32)],
+        found: &[Vec3],
+        springs: &mut [Vec3],
+        sums: &mut PairSums,
+    ) {
+        let (mut keys, mut starts) = ([(0, 0); BATCH], [Vec3::zeros(); BATCH]);
+        let mut len = 0;
+        let earlier = touching[..self.pairs.start].iter().zip(found);
+        for (&key, &start) in earlier.filter(|((_, j), _)| self.particles.contains(&(*j as usize)))
+        {
+            (keys[len], starts[len]) = (key, start);
+            len += 1;
+            if len == BATCH {
+                law.respond(&keys, &starts).accumulate_on_j(&keys, sums);
+                len = 0;
+            }
+        }
+        if len > 0 {
+            law.respond(&keys[..len], &starts[..len])
+                .accumulate_on_j(&keys[..len], sums);
+        }
+        let own = (touching[self.pairs.clone()].chunks(BATCH))
+            .zip(found[self.pairs.clone()].chunks(BATCH))
+            .zip(springs.chunks_mut(BATCH));
+        for ((keys, found), springs) in own {
+            law.respond(keys, found).accumulate(keys, springs, sums);
+        }
     }
-    (f, t)
+}
+
+/// The contact law over batches of pairs, at one state.
+struct BatchLaw<'a> {
+    law: &'a ContactLaw,
+    p: &'a Particles,
+    dt: Real,
+    shear_update: bool,
+    batch: PairBatch,
+}
+
+impl BatchLaw<'_> {
+    /// The responses of the pairs `keys` from their springs `springs`.
+    fn respond(&mut self, keys: &[(u32, u32)], springs: &[Vec3]) -> &PairBatch {
+        self.batch.gather(self.law, self.p, keys, springs);
+        self.batch.respond(self.law, self.dt, self.shear_update);
+        &self.batch
+    }
+}
+
+/// `items` cut into consecutive slices of the lengths `lens` (which sum to its length).
+fn split<T>(mut items: &mut [T], lens: impl Iterator<Item = usize>) -> Vec<&mut [T]> {
+    let mut out = Vec::new();
+    for len in lens {
+        let (head, tail) = std::mem::take(&mut items).split_at_mut(len);
+        out.push(head);
+        items = tail;
+    }
+    debug_assert!(items.is_empty());
+    out
 }
 
 /// Marks the spheres of a block that touch some wall, by [`Wall::contact`]'s test (a NaN
@@ -219,5 +265,36 @@ fn mark_near_walls(walls: &[Wall], x: &[Vec3], radius: &[Real], near: &mut [bool
             2 => mark::<2>(wall, x, radius, near),
             axis => unreachable!("a wall's axis is 0, 1 or 2, not {axis}"),
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The parts tile the particles and the pairs, each pair in the part of its i, for any
+    /// count, with no pairs, and with every pair on one particle.
+    #[test]
+    fn parts_tile_the_particles_and_the_pairs() {
+        let spread: Vec<(u32, u32)> = (0..40).flat_map(|i| [(i, i + 1), (i, i + 7)]).collect();
+        let one: Vec<(u32, u32)> = (1..30).map(|j| (0, j)).collect();
+        for touching in [&spread[..], &one[..], &[]] {
+            for count in 1..5 {
+                let parts = Part::cut(touching, 50, count);
+                assert_eq!(parts.len(), count);
+                let (mut particle, mut pair) = (0, 0);
+                for part in &parts {
+                    assert_eq!((part.particles.start, part.pairs.start), (particle, pair));
+                    for &(i, _) in &touching[part.pairs.clone()] {
+                        assert!(part.particles.contains(&(i as usize)), "pair of {i}");
+                    }
+                    (particle, pair) = (part.particles.end, part.pairs.end);
+                }
+                assert_eq!((particle, pair), (50, touching.len()));
+            }
+        }
+        // Balanced when the pairs spread: two parts of 40 pairs each.
+        let halves = Part::cut(&spread, 50, 2);
+        assert_eq!((halves[0].pairs.len(), halves[1].pairs.len()), (40, 40));
     }
 }

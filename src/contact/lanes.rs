@@ -203,7 +203,8 @@ impl PairBatch {
     }
 
     /// Writes the batch's springs and responses.
-    pub fn scatter(
+    #[cfg(test)]
+    fn scatter(
         &self,
         shear: &mut [Vec3],
         force: &mut [Vec3],
@@ -218,26 +219,42 @@ impl PairBatch {
         }
     }
 
-    /// Writes the batch's springs, and adds its responses to the particles' sums: `force[i]`
-    /// gets the force, `force[j]` its negative, in the batch's order (see
-    /// [`crate::forces::ForceField::evaluate`] for why that order is the canonical one).
-    pub fn accumulate(
-        &self,
-        keys: &[(u32, u32)],
-        shear: &mut [Vec3],
-        force: &mut [Vec3],
-        torque: &mut [Vec3],
-    ) {
+    /// Writes the batch's springs, and adds its responses into `sums`, in the batch's order:
+    /// the force to `i`, its negative to `j` when `j` is among the sums' particles (when not,
+    /// the part that holds `j` adds it: see [`crate::forces`]).
+    pub fn accumulate(&self, keys: &[(u32, u32)], shear: &mut [Vec3], sums: &mut PairSums) {
         for (l, &(i, j)) in keys.iter().enumerate().take(self.len) {
-            let (i, j) = (i as usize, j as usize);
             shear[l] = self.next_shear.get(l);
+            let (i, j) = (i as usize - sums.first, j as usize - sums.first);
             let f = self.force.get(l);
-            force[i] += f;
-            force[j] -= f;
-            torque[i] += self.torque_i.get(l);
-            torque[j] += self.torque_j.get(l);
+            sums.force[i] += f;
+            sums.torque[i] += self.torque_i.get(l);
+            if j < sums.force.len() {
+                sums.force[j] -= f;
+                sums.torque[j] += self.torque_j.get(l);
+            }
         }
     }
+
+    /// Adds the batch's responses on `j` into `sums`, in the batch's order: pairs whose `j`
+    /// only is among the sums' particles.
+    pub fn accumulate_on_j(&self, keys: &[(u32, u32)], sums: &mut PairSums) {
+        for (l, &(_, j)) in keys.iter().enumerate().take(self.len) {
+            let j = j as usize - sums.first;
+            sums.force[j] -= self.force.get(l);
+            sums.torque[j] += self.torque_j.get(l);
+        }
+    }
+}
+
+/// The pair sums of force and torque of the particles `first..first + force.len()`.
+pub struct PairSums<'a> {
+    /// The first particle's id.
+    pub first: usize,
+    /// Force of each particle, N.
+    pub force: &'a mut [Vec3],
+    /// Torque of each particle, N m.
+    pub torque: &'a mut [Vec3],
 }
 
 #[cfg(test)]

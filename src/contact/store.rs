@@ -1,5 +1,4 @@
-//! Per-contact state: the tangential spring of every touching pair and sphere-wall contact,
-//! and the pair responses of the current force pass.
+//! Per-contact state: the tangential spring of every touching pair and sphere-wall contact.
 //!
 //! Pair contacts are kept sorted by (i, j), the canonical order. Each force pass joins the new
 //! touching pairs with the old ones to find their springs, so that the history found for a
@@ -14,16 +13,13 @@ use rayon::prelude::*;
 /// Pairs per parallel task of the spring join (a few microseconds: see [`crate::parallel`]).
 const JOIN_CHUNK: usize = 2048;
 
-/// Particles per parallel task of the by-particle index (its prefix pass).
-const INDEX_CHUNK: usize = 4096;
-
 /// Pairs per parallel task of a copy.
 const COPY_CHUNK: usize = 8192;
 
 /// The contact histories, pairs and walls.
 #[derive(Debug, Clone, Default)]
 pub struct ContactStore {
-    /// Particle pairs: springs, responses of the pass under way, index by particle.
+    /// Particle pairs and their springs.
     pub pairs: PairContacts,
     /// Sphere-wall springs.
     pub walls: WallSprings,
@@ -46,56 +42,29 @@ impl ContactStore {
     }
 }
 
-/// The particle pairs in contact and what the force pass computes for them.
+/// The particle pairs in contact and their springs.
 #[derive(Debug, Clone, Default)]
 pub struct PairContacts {
     /// Touching pairs of the last pass, sorted.
     keys: Vec<(u32, u32)>,
-    /// Their springs (accumulated tangential displacement), m.
-    shear: Vec<Vec3>,
-    /// The springs of the pass under way, aligned with its touching pairs.
-    pub(crate) next_shear: Vec<Vec3>,
-    /// Force on i of each pair of the pass under way (j receives its negative), N.
-    pub(crate) force: Vec<Vec3>,
-    /// Torque on i of each pair, N m.
-    pub(crate) torque_i: Vec<Vec3>,
-    /// Torque on j of each pair, N m.
-    pub(crate) torque_j: Vec<Vec3>,
-    /// Pairs where a particle is the lower id: `first_as_i[k]..first_as_i[k + 1]`.
-    first_as_i: Vec<u32>,
-    /// Pairs where a particle is the higher id, grouped by particle (CSR), each group in
-    /// increasing lower id: the canonical order.
-    first_as_j: Vec<u32>,
-    as_j: Vec<u32>,
-    /// Scratch of the by-j sort: per block of pairs, per particle, a count, then a start.
-    counts: Vec<Vec<u32>>,
+    /// Their springs (accumulated tangential displacement), m; during a pass, the springs the
+    /// pass writes, aligned with its touching pairs.
+    pub(crate) shear: Vec<Vec3>,
+    /// The springs the pass under way starts from (the last pass's, or zero for a new
+    /// contact), aligned with its touching pairs; read only during the pass, so that a pair
+    /// may be evaluated twice (see [`crate::forces`]) from the same spring.
+    pub(crate) found: Vec<Vec3>,
 }
 
 impl PairContacts {
-    /// Starts a pass over `touching` (sorted, i < j) whose responses are summed by particle
-    /// ([`Self::pairs_as_i`], [`Self::pairs_as_j`]): each pair gets its spring, and slots for
-    /// its response, and the by-particle index is rebuilt.
-    pub fn begin_pass(&mut self, touching: &[(u32, u32)], particles: usize) {
-        for v in [&mut self.force, &mut self.torque_i, &mut self.torque_j] {
-            v.resize(touching.len(), Vec3::zeros());
-        }
-        self.find_springs(touching);
-        self.index(touching, particles);
-    }
-
-    /// Starts a pass over `touching` (sorted, i < j) whose responses go straight into the
-    /// particles, in pair order: each pair gets its spring, and nothing else is needed.
-    pub fn begin_serial_pass(&mut self, touching: &[(u32, u32)]) {
-        self.find_springs(touching);
-    }
-
-    /// Each pair's spring from the last pass, or zero for a new contact, into `next_shear`.
-    fn find_springs(&mut self, touching: &[(u32, u32)]) {
-        self.next_shear.resize(touching.len(), Vec3::zeros());
+    /// Starts a pass over `touching` (sorted, i < j): each pair's spring from the last pass,
+    /// or zero for a new contact, into `found`; `shear` gets a slot per pair.
+    pub fn begin_pass(&mut self, touching: &[(u32, u32)]) {
+        self.found.resize(touching.len(), Vec3::zeros());
         let (old_keys, old_shear) = (&self.keys, &self.shear);
         touching
             .par_chunks(JOIN_CHUNK)
-            .zip(self.next_shear.par_chunks_mut(JOIN_CHUNK))
+            .zip(self.found.par_chunks_mut(JOIN_CHUNK))
             .with_max_len(1)
             .for_each(|(keys, springs)| {
                 // A merge walk from where this chunk's first key sits among the old keys,
@@ -114,152 +83,20 @@ impl PairContacts {
                     };
                 }
             });
+        self.shear.resize(touching.len(), Vec3::zeros());
     }
 
-    /// The pairs by particle: as the lower id, a range of the sorted pairs; as the higher id,
-    /// a stable counting sort by j. Three parallel passes, none serial in the particles: per
-    /// block of pairs, the counts by j and the starts of each run of i; per range of
-    /// particles, the exclusive prefix of the counts (block order within a particle); per
-    /// block, the scatter. The stable sort has one result, whatever the blocks, hence the same
-    /// bits for any thread count.
-    fn index(&mut self, touching: &[(u32, u32)], particles: usize) {
-        // Pass 1's writes are disjoint only for pairs sorted by i.
-        debug_assert!(touching.is_sorted());
-        let n = particles;
-        let len = touching.len();
-        self.first_as_i.resize(n + 1, 0);
-        self.first_as_j.resize(n + 1, 0);
-        self.as_j.resize(len, 0);
-        if len == 0 {
-            self.first_as_i.fill(0);
-            self.first_as_j.fill(0);
-            return;
-        }
-        let block = len.div_ceil(rayon::current_num_threads().max(1));
-        let blocks = len.div_ceil(block);
-        self.counts.resize_with(blocks, Vec::new);
-
-        // Pass 1. Block b's pairs are c0..c1; it writes first_as_i for the particles after
-        // the i before c0 up to its own last i (the last block: up to n), disjoint ranges.
-        let firsts = SharedSlots(self.first_as_i.as_mut_ptr());
-        touching
-            .par_chunks(block)
-            .zip(self.counts.par_iter_mut())
-            .enumerate()
-            .for_each(|(b, (pairs, count))| {
-                count.clear();
-                count.resize(n, 0);
-                let c0 = b * block;
-                let mut next_k = if c0 == 0 {
-                    0
-                } else {
-                    touching[c0 - 1].0 as usize + 1
-                };
-                for (c, &(i, j)) in (c0..).zip(pairs) {
-                    count[j as usize] += 1;
-                    for k in next_k..=i as usize {
-                        // SAFETY: k is in this block's range of first_as_i (above).
-                        unsafe { firsts.write(k, c as u32) };
-                    }
-                    next_k = next_k.max(i as usize + 1);
-                }
-                if c0 + pairs.len() == len {
-                    for k in next_k..=n {
-                        // SAFETY: the particles after the last pair's i: the last block's.
-                        unsafe { firsts.write(k, len as u32) };
-                    }
-                }
-            });
-
-        // Pass 2: each range's total, their exclusive scan, then each range's prefix.
-        let totals: Vec<u32> = (0..n.div_ceil(INDEX_CHUNK))
-            .into_par_iter()
-            .map(|r| {
-                let range = r * INDEX_CHUNK..((r + 1) * INDEX_CHUNK).min(n);
-                self.counts
-                    .iter()
-                    .map(|c| c[range.clone()].iter().sum::<u32>())
-                    .sum()
-            })
-            .collect();
-        let offsets: Vec<u32> = totals
-            .iter()
-            .scan(0, |next, &t| Some(std::mem::replace(next, *next + t)))
-            .collect();
-        // The counts by (range, block), so that each range owns its slices.
-        let mut by_range: Vec<Vec<&mut [u32]>> = offsets.iter().map(|_| Vec::new()).collect();
-        for count in &mut self.counts {
-            for (r, part) in count.chunks_mut(INDEX_CHUNK).enumerate() {
-                by_range[r].push(part);
-            }
-        }
-        self.first_as_j[n] = len as u32;
-        self.first_as_j[..n]
-            .par_chunks_mut(INDEX_CHUNK)
-            .zip(by_range)
-            .zip(offsets)
-            .with_max_len(1)
-            .for_each(|((firsts, mut counts), mut next)| {
-                for (k, first) in firsts.iter_mut().enumerate() {
-                    *first = next;
-                    for count in counts.iter_mut() {
-                        let c = count[k];
-                        count[k] = next;
-                        next += c;
-                    }
-                }
-            });
-
-        // Pass 3: each block writes its pairs at its particles' slots.
-        let slots = SharedSlots(self.as_j.as_mut_ptr());
-        touching
-            .par_chunks(block)
-            .zip(self.counts.par_iter_mut())
-            .enumerate()
-            .for_each(|(b, (pairs, start))| {
-                for (c, &(_, j)) in (b * block..).zip(pairs) {
-                    let slot = &mut start[j as usize];
-                    // SAFETY: the slots of block b for particle j are
-                    // [start_b(j), start_b(j) + count_b(j)), disjoint from every other
-                    // (block, particle) range and inside `as_j` (their union is 0..len).
-                    unsafe { slots.write(*slot as usize, c as u32) };
-                    *slot += 1;
-                }
-            });
-    }
-
-    /// The pairs where `k` is the higher id, in increasing lower id.
-    #[inline]
-    pub(crate) fn pairs_as_j(&self, k: usize) -> &[u32] {
-        &self.as_j[self.first_as_j[k] as usize..self.first_as_j[k + 1] as usize]
-    }
-
-    /// The pairs where `k` is the lower id (a range of the sorted pairs).
-    #[inline]
-    pub(crate) fn pairs_as_i(&self, k: usize) -> std::ops::Range<usize> {
-        self.first_as_i[k] as usize..self.first_as_i[k + 1] as usize
-    }
-
-    /// Ends the pass: the touching pairs and their springs become the history; pairs not
-    /// touching any more lose theirs.
+    /// Ends the pass: the touching pairs and the springs written in `shear` become the
+    /// history; pairs not touching any more lose theirs.
     pub fn end_pass(&mut self, touching: &[(u32, u32)]) {
         self.keys.clear();
         self.keys
             .par_extend(touching.par_iter().copied().with_max_len(COPY_CHUNK));
-        std::mem::swap(&mut self.shear, &mut self.next_shear);
     }
 
     fn heap_bytes(&self) -> usize {
         let v3 = std::mem::size_of::<Vec3>();
-        self.keys.capacity() * 8
-            + (self.shear.capacity()
-                + self.next_shear.capacity()
-                + self.force.capacity()
-                + self.torque_i.capacity()
-                + self.torque_j.capacity())
-                * v3
-            + (self.first_as_i.capacity() + self.first_as_j.capacity() + self.as_j.capacity()) * 4
-            + self.counts.iter().map(|c| c.capacity() * 4).sum::<usize>()
+        self.keys.capacity() * 8 + (self.shear.capacity() + self.found.capacity()) * v3
     }
 }
 
@@ -350,20 +187,6 @@ impl WallBlock {
 #[inline(always)]
 fn as_u64((i, j): (u32, u32)) -> u64 {
     (u64::from(i) << 32) | u64::from(j)
-}
-
-/// An index buffer written by several threads at disjoint slots.
-struct SharedSlots(*mut u32);
-
-// SAFETY: its uses, in `index`, write disjoint slots from each thread.
-unsafe impl Sync for SharedSlots {}
-
-impl SharedSlots {
-    /// # Safety
-    /// `k` is in bounds and no other thread writes slot `k`.
-    unsafe fn write(&self, k: usize, value: u32) {
-        unsafe { *self.0.add(k) = value };
-    }
 }
 
 #[cfg(test)]
