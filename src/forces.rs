@@ -33,7 +33,7 @@ impl ForceField {
     /// Each particle's sum is the sequence of additions a serial loop over the sorted pairs
     /// makes, starting from zero: its pairs (i, k) as the higher id k, in increasing i, then
     /// its pairs (k, j), in increasing j (sorted pairs meet them in that order), then walls
-    /// in wall order, then gravity. The pairs are summed in [`Part`]s, one a thread, each
+    /// in wall order, then gravity. The pairs are summed in parts, one a thread, each
     /// that loop over its own particles, so the bits do not depend on the number of threads.
     pub fn evaluate(
         &self,

@@ -103,7 +103,8 @@ impl PairBatch {
         }
     }
 
-    /// Evaluates every contact of the batch; [`Self::scatter`] writes them out.
+    /// Evaluates every contact of the batch; [`Self::accumulate`] and
+    /// [`Self::accumulate_on_j`] add the responses into the particles.
     pub fn respond(&mut self, law: &ContactLaw, dt: Real, shear_update: bool) {
         #[cfg(target_arch = "x86_64")]
         if crate::vector::avx512() {
@@ -202,7 +203,7 @@ impl PairBatch {
         }
     }
 
-    /// Writes the batch's springs and responses.
+    /// Writes the batch's springs and responses, lane by lane: the unit test's view of a batch.
     #[cfg(test)]
     fn scatter(
         &self,
