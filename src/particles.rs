@@ -4,6 +4,7 @@
 //! integrators stream through memory.
 
 use crate::{Real, Vec3};
+use rayon::prelude::*;
 
 /// Moment of inertia factor of a solid sphere, I = 2/5 m r^2.
 pub const SPHERE_INERTIA_FACTOR: Real = 0.4;
@@ -95,7 +96,9 @@ impl Particles {
     }
 }
 
-/// A copy of the kinematic state, kept as the last good state of a run.
+/// A copy of the kinematic state: the state a step started from, kept by the integrator's
+/// predictor (see [`crate::integrate::Integrator::started_from`]) so that a failed step can
+/// be undone and the run's last good state reported.
 #[derive(Debug, Clone, Default)]
 pub struct Kinematics {
     /// Positions, m.
@@ -108,34 +111,61 @@ pub struct Kinematics {
     pub omega: Vec<Vec3>,
 }
 
+/// One block of a [`Kinematics`]: position, velocity, rotation, angular velocity.
+pub type KinematicsBlock<'a> = (
+    &'a mut [Vec3],
+    &'a mut [Vec3],
+    &'a mut [Vec3],
+    &'a mut [Vec3],
+);
+
 impl Kinematics {
-    /// Overwrites this snapshot with the state of `p`, reusing the allocations; in
-    /// parallel blocks, so that each thread copies the particles it works on.
-    pub fn copy_from(&mut self, p: &Particles) {
-        use rayon::prelude::*;
-        const BLOCK: usize = 2048;
-        for (to, from) in [
-            (&mut self.position, &p.position),
-            (&mut self.velocity, &p.velocity),
-            (&mut self.rotation, &p.rotation),
-            (&mut self.omega, &p.omega),
+    /// Room for `n` particles, whose values the predictor then overwrites (nothing to do
+    /// after the first step).
+    pub fn resize(&mut self, n: usize) {
+        for v in [
+            &mut self.position,
+            &mut self.velocity,
+            &mut self.rotation,
+            &mut self.omega,
         ] {
-            if to.len() != from.len() {
-                to.clone_from(from);
-                continue;
-            }
-            to.par_chunks_mut(BLOCK)
-                .zip(from.par_chunks(BLOCK))
-                .with_max_len(1)
-                .for_each(|(t, f)| t.copy_from_slice(f));
+            v.resize(n, Vec3::zeros());
         }
     }
 
-    /// Puts this snapshot back into `p`.
+    /// Number of particles held.
+    pub fn len(&self) -> usize {
+        self.position.len()
+    }
+
+    /// True when no particle is held.
+    pub fn is_empty(&self) -> bool {
+        self.position.is_empty()
+    }
+
+    /// The state in blocks of `chunk` particles, for a sweep that writes it as it goes.
+    pub fn blocks_mut(
+        &mut self,
+        chunk: usize,
+    ) -> impl IndexedParallelIterator<Item = KinematicsBlock<'_>> {
+        (self.position.par_chunks_mut(chunk))
+            .zip(self.velocity.par_chunks_mut(chunk))
+            .zip(self.rotation.par_chunks_mut(chunk))
+            .zip(self.omega.par_chunks_mut(chunk))
+            .map(|(((x, v), phi), omega)| (x, v, phi, omega))
+    }
+
+    /// Puts this state back into `p`.
     pub fn restore(&self, p: &mut Particles) {
         p.position.clone_from(&self.position);
         p.velocity.clone_from(&self.velocity);
         p.rotation.clone_from(&self.rotation);
         p.omega.clone_from(&self.omega);
+    }
+
+    /// Heap bytes of the copy.
+    pub fn heap_bytes(&self) -> usize {
+        let vectors = [&self.position, &self.velocity, &self.rotation, &self.omega];
+        vectors.iter().map(|v| v.capacity()).sum::<usize>() * std::mem::size_of::<Vec3>()
     }
 }

@@ -5,7 +5,8 @@
 //! 3. narrow phase: keep touching pairs, sorted by (i, j) (the canonical order);
 //! 4. force pass: pair contacts, wall contacts, gravity;
 //! 5. integrator correct;
-//! 6. check the new state (finite, inside the domain); on failure restore the last good one.
+//! 6. check the new state (finite, inside the domain); on failure restore the last good one,
+//!    the state the predictor started from.
 
 use crate::contact::ContactStore;
 use crate::contact::geometry::sphere_sphere;
@@ -13,7 +14,7 @@ use crate::contact::narrow::{Candidates, NarrowPhase};
 use crate::forces::ForceField;
 use crate::integrate::Integrator;
 use crate::neighbour::{BruteForce, NeighbourSearch};
-use crate::particles::{Kinematics, Particles};
+use crate::particles::Particles;
 use crate::{Error, Real, Result, Vec3};
 use rayon::prelude::*;
 use std::time::Instant;
@@ -35,6 +36,31 @@ impl Domain {
     pub fn contains(&self, x: &Vec3) -> bool {
         (0..3).all(|k| x[k] >= self.min[k] && x[k] <= self.max[k])
     }
+
+    /// True when every point of `x` lies inside: counted without a branch, so that the
+    /// loop runs in vector lanes (NaN counts as outside).
+    fn holds_all(&self, x: &[Vec3]) -> bool {
+        let (lo, hi) = (self.min, self.max);
+        let outside = x.iter().fold(0u32, |n, x| {
+            let inside = (x.x >= lo.x)
+                & (x.x <= hi.x)
+                & (x.y >= lo.y)
+                & (x.y <= hi.y)
+                & (x.z >= lo.z)
+                & (x.z <= hi.z);
+            n + u32::from(!inside)
+        });
+        outside == 0
+    }
+}
+
+/// True when every component of `v` is finite (counted, as [`Domain::holds_all`]).
+fn all_finite(v: &[Vec3]) -> bool {
+    let components: &[Real] = bytemuck::cast_slice(v);
+    let bad = components
+        .iter()
+        .fold(0u32, |n, c| n + u32::from(!c.is_finite()));
+    bad == 0
 }
 
 /// Counts of the last step's search and narrow phase.
@@ -60,7 +86,7 @@ pub struct PhaseTimes {
     pub narrow_s: Real,
     /// Force pass: contact law on pairs and walls, gravity (LIGGGHTS: Pair + wall fixes).
     pub force_s: Real,
-    /// State checks and the copy of the last good state.
+    /// State checks (the last good state is kept by the predictor, in `integrate_s`).
     pub check_s: Real,
 }
 
@@ -109,7 +135,6 @@ pub struct Simulation {
     narrow: NarrowPhase,
     /// Overlapping pairs of the last narrow phase, sorted.
     touching: Vec<(u32, u32)>,
-    last_good: Kinematics,
 }
 
 impl Simulation {
@@ -140,13 +165,11 @@ impl Simulation {
             candidates: Vec::new(),
             narrow: NarrowPhase::default(),
             touching: Vec::new(),
-            last_good: Kinematics::default(),
         };
         sim.check_state()?;
         sim.check_initial_overlaps()?;
         sim.evaluate_forces(false)?;
         sim.integrator.start(&sim.particles, dt);
-        sim.last_good.copy_from(&sim.particles);
         Ok(sim)
     }
 
@@ -256,34 +279,17 @@ impl Simulation {
         Ok(())
     }
 
-    /// True when every centre is inside the domain and every velocity finite: one
-    /// branch-free pass (a NaN fails the comparisons). Non-finite forces and torques reach
-    /// the velocities in the same step's correction, so they need no pass of their own.
+    /// True when every centre is inside the domain and every velocity and angular velocity
+    /// finite: one pass over the three, without a branch (a NaN fails the comparisons).
+    /// Non-finite forces and torques reach the velocities in the same step's correction, so
+    /// they need no test of their own.
     fn state_is_sound(&self) -> bool {
-        let p = &self.particles;
-        let (lo, hi) = (self.domain.min, self.domain.max);
-        let inside = p
-            .position
-            .par_chunks(CHECK_CHUNK)
-            .with_max_len(1)
-            .all(|block| {
-                block.iter().fold(true, |ok, x| {
-                    ok & (x.x >= lo.x)
-                        & (x.x <= hi.x)
-                        & (x.y >= lo.y)
-                        & (x.y <= hi.y)
-                        & (x.z >= lo.z)
-                        & (x.z <= hi.z)
-                })
-            });
-        let finite = |v: &[Vec3]| {
-            v.par_chunks(CHECK_CHUNK).with_max_len(1).all(|block| {
-                block.iter().fold(true, |ok, w| {
-                    ok & w.x.is_finite() & w.y.is_finite() & w.z.is_finite()
-                })
-            })
-        };
-        inside && finite(&p.velocity) && finite(&p.omega)
+        let (p, domain) = (&self.particles, &self.domain);
+        let blocks = (p.position.par_chunks(CHECK_CHUNK))
+            .zip(p.velocity.par_chunks(CHECK_CHUNK))
+            .zip(p.omega.par_chunks(CHECK_CHUNK))
+            .with_max_len(1);
+        blocks.all(|((x, v), omega)| domain.holds_all(x) & all_finite(v) & all_finite(omega))
     }
 
     /// First particle whose state is not finite or whose centre left the domain.
@@ -328,8 +334,9 @@ impl Simulation {
         Ok(())
     }
 
-    /// Advances one step. On error, `particles` (kinematics), `step` and `time` are those of
-    /// the last good state.
+    /// Advances one step. On error, `particles` (kinematics), `step` and `time` are those the
+    /// failing step started from: the last good state (the one the last step checked), unless
+    /// the caller changed the particles between steps.
     pub fn step(&mut self) -> Result<()> {
         let mut clock = Instant::now();
         self.integrator.predict(&mut self.particles, self.dt);
@@ -346,21 +353,14 @@ impl Simulation {
         match outcome {
             Ok(()) => {
                 self.time = self.step as Real * self.dt;
-                let mut clock = Instant::now();
-                self.last_good.copy_from(&self.particles);
-                self.phase_times.check_s += lap(&mut clock);
                 Ok(())
             }
             Err(e) => {
-                self.restore_last_good();
+                self.integrator.started_from().restore(&mut self.particles);
+                self.step -= 1;
                 Err(e)
             }
         }
-    }
-
-    fn restore_last_good(&mut self) {
-        self.last_good.restore(&mut self.particles);
-        self.step -= 1;
     }
 
     /// Runs `steps` steps, calling `observe` after each.

@@ -204,6 +204,13 @@ fn initial_overlap_and_particles_outside_the_domain_are_rejected() {
 
 #[test]
 fn nan_during_a_run_stops_with_particle_and_step_and_keeps_the_last_good_state() {
+    // Each integrator's predictor keeps the state the step starts from.
+    for name in ["gear5", "verlet"] {
+        nan_during_a_run_keeps_the_last_good_state(name);
+    }
+}
+
+fn nan_during_a_run_keeps_the_last_good_state(name: &str) {
     let mut p = Particles::new();
     for k in 0..4 {
         p.push(
@@ -219,7 +226,7 @@ fn nan_during_a_run_stops_with_particle_and_step_and_keeps_the_last_good_state()
         hooke_law(0.5),
         vec![],
         Vec3::zeros(),
-        integrator("gear5", Default::default()),
+        integrator(name, Default::default()),
         1e-5,
     );
     for _ in 0..10 {
@@ -237,13 +244,13 @@ fn nan_during_a_run_stops_with_particle_and_step_and_keeps_the_last_good_state()
                 ..
             }
         ),
-        "{err}"
+        "{name}: {err}"
     );
     assert!(err.to_string().contains("non-finite"), "{err}");
     assert_eq!(sim.step, 10);
     assert_eq!(
         sim.particles.position, good,
-        "the last good state is restored"
+        "{name}: the last good state is restored"
     );
 }
 

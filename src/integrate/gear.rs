@@ -6,7 +6,7 @@
 //! Delta a = a_cor - a_pr (7-1) corrects the n-th derivative by c_n n!/dt^n dt^2/2 Delta a (7-2).
 
 use super::{CHUNK, Integrator};
-use crate::particles::Particles;
+use crate::particles::{Kinematics, Particles};
 use crate::{Real, Vec3};
 use rayon::prelude::*;
 
@@ -93,6 +93,8 @@ pub struct Gear {
     taylor: [Real; MAX_VALUES],
     /// c_k k! / dt^k dt^2 / 2, for the corrector.
     correction: [Real; MAX_VALUES],
+    /// The kinematics the last predictor started from.
+    kept: Kinematics,
 }
 
 impl Gear {
@@ -110,6 +112,7 @@ impl Gear {
             rotation: Derivatives::default(),
             taylor: [0.0; MAX_VALUES],
             correction: [0.0; MAX_VALUES],
+            kept: Kinematics::default(),
         }
     }
 
@@ -173,6 +176,8 @@ impl Gear {
     fn sweep_carrying<const M: usize, const CORRECT: bool>(&mut self, p: &mut Particles) {
         let (taylor, correction) = (&self.taylor, &self.correction);
         debug_assert_eq!(self.translation.higher.len(), p.len() * M, "start first");
+        // Sized for both phases: the blocks below stop at the shortest of their columns.
+        self.kept.resize(p.len());
         let wide = crate::vector::avx512();
         let chunks = p
             .position
@@ -186,9 +191,18 @@ impl Gear {
             .zip(p.torque.par_chunks(CHUNK))
             .zip(p.mass.par_chunks(CHUNK))
             .zip(p.inertia.par_chunks(CHUNK))
+            .zip(self.kept.blocks_mut(CHUNK))
             .with_max_len(1);
         chunks.for_each(
-            |(((((((((x, v), phi), omega), dx), dphi), force), torque), mass), inertia)| {
+            |((((((((((x, v), phi), omega), dx), dphi), force), torque), mass), inertia), kept)| {
+                if !CORRECT {
+                    // The state the step starts from, copied while the block is at hand.
+                    let (kept_x, kept_v, kept_phi, kept_omega) = kept;
+                    kept_x.copy_from_slice(x);
+                    kept_v.copy_from_slice(v);
+                    kept_phi.copy_from_slice(phi);
+                    kept_omega.copy_from_slice(omega);
+                }
                 let coordinates = [(x, v, dx, force, mass), (phi, omega, dphi, torque, inertia)];
                 for (value, first, higher, cause, resistance) in coordinates {
                     // Every component of every particle follows the same recurrence: the
@@ -350,8 +364,13 @@ impl Integrator for Gear {
         self.sweep(p, true);
     }
 
+    fn started_from(&self) -> &Kinematics {
+        &self.kept
+    }
+
     fn heap_bytes(&self) -> usize {
         (self.translation.higher.capacity() + self.rotation.higher.capacity())
             * std::mem::size_of::<Vec3>()
+            + self.kept.heap_bytes()
     }
 }

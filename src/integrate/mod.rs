@@ -11,7 +11,7 @@ pub mod verlet;
 pub use gear::{CorrectorSet, Gear};
 pub use verlet::VelocityVerlet;
 
-use crate::particles::Particles;
+use crate::particles::{Kinematics, Particles};
 use crate::{Error, Real, Result};
 
 /// Particles per parallel task of the integrators' sweeps (a few microseconds: see
@@ -27,11 +27,18 @@ pub trait Integrator: Send {
     /// coefficients are computed here).
     fn start(&mut self, p: &Particles, dt: Real);
     /// Before the force evaluation: move positions, velocities, rotations and angular
-    /// velocities to the point where the forces of the new step are evaluated.
+    /// velocities to the point where the forces of the new step are evaluated, keeping the
+    /// values it started from ([`started_from`](Self::started_from)) in the same sweep.
     fn predict(&mut self, p: &mut Particles, dt: Real);
     /// After the force evaluation (forces at the predicted state in `p`): finish the step.
     fn correct(&mut self, p: &mut Particles, dt: Real);
-    /// Heap bytes of the integrator's own state (the derivatives it carries).
+    /// The kinematics the last `predict` started from: the state before the step, to undo a
+    /// step that failed. (Kept by the predictor as it reads them: a copy of its own after
+    /// each step read the whole state again, 2.7 of 91 ns a particle-step at 706.) The
+    /// carried higher derivatives are not kept: a run whose step failed stops.
+    fn started_from(&self) -> &Kinematics;
+    /// Heap bytes of the integrator's own state (the derivatives it carries, the kinematics
+    /// it started the step from).
     fn heap_bytes(&self) -> usize;
 }
 
@@ -44,7 +51,7 @@ pub fn by_name(name: &str, corrector: CorrectorSet) -> Result<Box<dyn Integrator
         "gear4" => Box::new(Gear::new(4, corrector)),
         "gear5" => Box::new(Gear::new(5, corrector)),
         "gear6" => Box::new(Gear::new(6, corrector)),
-        "verlet" => Box::new(VelocityVerlet),
+        "verlet" => Box::new(VelocityVerlet::default()),
         _ => {
             return Err(Error::UnknownName {
                 kind: "integrator",

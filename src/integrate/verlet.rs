@@ -4,12 +4,15 @@
 
 use super::{CHUNK, Integrator};
 use crate::Real;
-use crate::particles::Particles;
+use crate::particles::{Kinematics, Particles};
 use rayon::prelude::*;
 
 /// Velocity Verlet for translation and rotation.
-#[derive(Debug, Clone, Copy, Default)]
-pub struct VelocityVerlet;
+#[derive(Debug, Clone, Default)]
+pub struct VelocityVerlet {
+    /// The state the last predictor started from.
+    kept: Kinematics,
+}
 
 impl Integrator for VelocityVerlet {
     fn describe(&self) -> String {
@@ -19,6 +22,7 @@ impl Integrator for VelocityVerlet {
     fn start(&mut self, _p: &Particles, _dt: Real) {}
 
     fn predict(&mut self, p: &mut Particles, dt: Real) {
+        self.kept.resize(p.len());
         let half = 0.5 * dt;
         let chunks = p
             .velocity
@@ -30,9 +34,16 @@ impl Integrator for VelocityVerlet {
             .zip(p.torque.par_chunks(CHUNK))
             .zip(p.mass.par_chunks(CHUNK))
             .zip(p.inertia.par_chunks(CHUNK))
+            .zip(self.kept.blocks_mut(CHUNK))
             .with_max_len(1);
         chunks.for_each(
-            |(((((((v, x), omega), phi), force), torque), mass), inertia)| {
+            |((((((((v, x), omega), phi), force), torque), mass), inertia), kept)| {
+                // The state the step starts from, copied while the block is at hand.
+                let (kept_x, kept_v, kept_phi, kept_omega) = kept;
+                kept_x.copy_from_slice(x);
+                kept_v.copy_from_slice(v);
+                kept_phi.copy_from_slice(phi);
+                kept_omega.copy_from_slice(omega);
                 for i in 0..v.len() {
                     v[i] += half / mass[i] * force[i];
                     x[i] += dt * v[i];
@@ -62,7 +73,11 @@ impl Integrator for VelocityVerlet {
         });
     }
 
+    fn started_from(&self) -> &Kinematics {
+        &self.kept
+    }
+
     fn heap_bytes(&self) -> usize {
-        0
+        self.kept.heap_bytes()
     }
 }
