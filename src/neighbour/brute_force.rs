@@ -71,10 +71,16 @@ impl NeighbourSearch for BruteForce {
     fn candidate_pairs(&self, _positions: &[Vec3], out: &mut Vec<(u32, u32)>) {
         out.clear();
         let n = self.x.len();
+        // The later particles as zipped slices: no bounds check left in the loop, however
+        // the compiler inlines it (indexed, a change elsewhere in the crate once made it keep
+        // them: 446 -> 590 ns a particle-step at 706).
         let scan = |i: usize, found: &mut Vec<(u32, u32)>| {
             let (xi, yi, zi) = (self.x[i], self.y[i], self.z[i]);
-            for j in i + 1..n {
-                if self.within(self.x[j] - xi, self.y[j] - yi, self.z[j] - zi) {
+            let later = (self.x[i + 1..].iter())
+                .zip(&self.y[i + 1..])
+                .zip(&self.z[i + 1..]);
+            for (j, ((x, y), z)) in (i + 1..).zip(later) {
+                if self.within(x - xi, y - yi, z - zi) {
                     found.push((i as u32, j as u32));
                 }
             }
