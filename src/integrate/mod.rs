@@ -33,9 +33,9 @@ pub trait Integrator: Send {
     /// After the force evaluation (forces at the predicted state in `p`): finish the step.
     fn correct(&mut self, p: &mut Particles, dt: Real);
     /// The kinematics the last `predict` started from: the state before the step, to undo a
-    /// step that failed. (Kept by the predictor as it reads them: a copy of its own after
-    /// each step read the whole state again, 2.7 of 91 ns a particle-step at 706.) The
-    /// carried higher derivatives are not kept: a run whose step failed stops.
+    /// step that failed. (Kept by the predictor while each block is at hand: a copy taken
+    /// after the step read the whole state a second time, 5.6 of 81 ns a particle-step at
+    /// 1e6.) The carried higher derivatives are not kept: a run whose step failed stops.
     fn started_from(&self) -> &Kinematics;
     /// Heap bytes of the integrator's own state (the derivatives it carries, the kinematics
     /// it started the step from).
