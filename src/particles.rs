@@ -133,16 +133,6 @@ impl Kinematics {
         }
     }
 
-    /// Number of particles held.
-    pub fn len(&self) -> usize {
-        self.position.len()
-    }
-
-    /// True when no particle is held.
-    pub fn is_empty(&self) -> bool {
-        self.position.is_empty()
-    }
-
     /// The state in blocks of `chunk` particles, for a sweep that writes it as it goes.
     pub fn blocks_mut(
         &mut self,
