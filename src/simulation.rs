@@ -38,7 +38,10 @@ impl Domain {
     }
 
     /// True when every point of `x` lies inside: counted without a branch, so that the
-    /// loop runs in vector lanes (NaN counts as outside).
+    /// loop runs in vector lanes (NaN counts as outside). Written out, not as a count of
+    /// `!contains` over a branch-free `contains`: that rewrite took the check's time, but
+    /// moved the 706 fill's force pass, code it does not touch, from 57.4 to 58.6 ns (how the
+    /// compiler partitioned the crate; two runs each, in turn).
     fn holds_all(&self, x: &[Vec3]) -> bool {
         let (lo, hi) = (self.min, self.max);
         let outside = x.iter().fold(0u32, |n, x| {
