@@ -23,6 +23,18 @@ pub enum Error {
         /// The parser's message, which names the field and the line.
         message: String,
     },
+    /// A case file is malformed or out of bounds: the file, line and field, and why.
+    #[error("{}{}{}{reason}", path.display(), line.map_or(String::new(), |l| format!(":{l}")), if field.is_empty() { ": ".to_string() } else { format!(": `{field}`: ") })]
+    CaseFile {
+        /// The file.
+        path: PathBuf,
+        /// The line (1-based) where the field is, when known.
+        line: Option<usize>,
+        /// The dotted field (`pair.0.friction`); empty for a syntax error.
+        field: String,
+        /// What is wrong, with the bound.
+        reason: String,
+    },
     /// An unknown name on the command line or in a file (integrator, search structure...).
     #[error("unknown {kind} `{name}`; expected one of: {expected}")]
     UnknownName {

@@ -4,18 +4,18 @@
 use crate::contact::lanes::{BATCH, PairBatch, PairSums};
 use crate::contact::law::Motion;
 use crate::contact::store::{PairContacts, WallSprings};
-use crate::contact::{ContactLaw, ContactStore};
+use crate::contact::{ContactStore, LawTable};
 use crate::particles::Particles;
 use crate::walls::Wall;
 use crate::{Real, Vec3};
 use rayon::prelude::*;
 use std::ops::Range;
 
-/// Everything that exerts force: the contact law, the walls, gravity.
+/// Everything that exerts force: the contact laws, the walls, gravity.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ForceField {
-    /// The law of every contact, pair or wall.
-    pub law: ContactLaw,
+    /// The law of every contact, pair or wall, by the materials of its two bodies.
+    pub laws: LawTable,
     /// The walls.
     pub walls: Vec<Wall>,
     /// Gravitational acceleration, m/s^2.
@@ -78,7 +78,7 @@ impl ForceField {
                     torque,
                 };
                 let mut law = BatchLaw {
-                    law: &self.law,
+                    laws: &self.laws,
                     p: state,
                     dt,
                     shear_update,
@@ -98,7 +98,7 @@ impl ForceField {
         shear_update: bool,
     ) {
         let (x, v, omega) = (&p.position, &p.velocity, &p.omega);
-        let (radius, mass) = (&p.radius, &p.mass);
+        let (radius, mass, material) = (&p.radius, &p.mass, &p.material);
         let wall_blocks = walls.blocks(x.len(), PARTICLE_CHUNK);
         let chunks = p
             .force
@@ -136,7 +136,8 @@ impl ForceField {
                             mass_eff: mass[k],
                             radius_eff: radius[k],
                         };
-                        let r = self.law.respond(&g, &motion, spring, dt, shear_update);
+                        let law = self.laws.get(material[k], wall.material);
+                        let r = law.respond(&g, &motion, spring, dt, shear_update);
                         f += r.force_i;
                         t += r.torque_i;
                     }
@@ -217,9 +218,9 @@ impl Part {
     }
 }
 
-/// The contact law over batches of pairs, at one state.
+/// The contact laws over batches of pairs, at one state.
 struct BatchLaw<'a> {
-    law: &'a ContactLaw,
+    laws: &'a LawTable,
     p: &'a Particles,
     dt: Real,
     shear_update: bool,
@@ -228,9 +229,15 @@ struct BatchLaw<'a> {
 
 impl BatchLaw<'_> {
     /// The responses of the pairs `keys` from their springs `springs`.
+    /// One law for all pairs runs in the vector lanes; pairs of several laws, each through
+    /// its own law, scalar (the lanes' bits are the scalar law's, so both give the same).
     fn respond(&mut self, keys: &[(u32, u32)], springs: &[Vec3]) -> &PairBatch {
-        self.batch.gather(self.law, self.p, keys, springs);
-        self.batch.respond(self.law, self.dt, self.shear_update);
+        if let Some(law) = self.laws.uniform() {
+            self.batch.gather(law, self.p, keys, springs);
+            self.batch.respond(law, self.dt, self.shear_update);
+        } else {
+            (self.batch).respond_each(self.laws, self.p, keys, springs, self.dt, self.shear_update);
+        }
         &self.batch
     }
 }

@@ -8,7 +8,7 @@
 #![allow(clippy::needless_range_loop)]
 
 pub mod bench;
-pub mod cases;
+pub mod case;
 pub mod compare;
 pub mod contact;
 pub mod error;

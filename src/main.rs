@@ -20,46 +20,87 @@ struct Cli {
     command: Command,
 }
 
+/// A case file and where its outputs go.
+#[derive(clap::Args)]
+struct CaseArgs {
+    /// A case file, or a shipped case's name (`gbpm case --list`).
+    case: String,
+    /// Output directory [default: out/CASE].
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Set a field of the case file before its sweep, e.g. `--set time.dt=1e-7`.
+    #[arg(long = "set", value_name = "FIELD=VALUE")]
+    set: Vec<String>,
+}
+
+impl CaseArgs {
+    fn load(&self, extra: &[(String, String)]) -> gbpm::Result<(Vec<gbpm::case::Case>, PathBuf)> {
+        let path = gbpm::compare::suite::find(&self.case)?;
+        let mut sets = Vec::new();
+        for s in &self.set {
+            let (k, v) = s
+                .split_once('=')
+                .ok_or_else(|| Error::field("--set", format!("`{s}` is not FIELD=VALUE")))?;
+            sets.push((k.trim().to_string(), v.trim().to_string()));
+        }
+        sets.extend_from_slice(extra);
+        let cases = gbpm::case::load::load_with(&path, &sets)?;
+        let stem = cases.first().map_or("case".to_string(), |c| {
+            c.name.split('/').next().unwrap_or("case").to_string()
+        });
+        let out = self
+            .out
+            .clone()
+            .unwrap_or_else(|| PathBuf::from("out").join(stem));
+        Ok((cases, out))
+    }
+}
+
 #[derive(Subcommand)]
 enum Command {
     /// Spheres fall from a lattice into an open box and settle (the chapter's sand fill).
     Sandfill(SandfillArgs),
-    /// Write a LIGGGHTS deck or YADE script for a validation case.
+    /// Run a case file in gbpm alone: every point of its sweep, with its closed-form checks.
+    Run(CaseArgs),
+    /// Write the LIGGGHTS deck or YADE script of every point of a case file.
     Deck {
+        #[command(flatten)]
+        case: CaseArgs,
         /// liggghts | yade
         #[arg(long)]
         code: String,
-        /// Validation case (two-sphere, two-sphere-oblique, sphere-wall, sphere-wall-oblique,
-        /// cluster, sandfill-706, sandfill-4060, two-sphere-hertz).
-        #[arg(long)]
-        case: String,
-        /// Output directory.
-        #[arg(long)]
-        out: PathBuf,
     },
-    /// Run a validation case in gbpm and in LIGGGHTS or YADE, and compare.
+    /// Run a case file in gbpm and in LIGGGHTS and/or YADE, and compare every observable.
     Compare {
-        /// liggghts | yade
-        #[arg(long)]
+        #[command(flatten)]
+        case: CaseArgs,
+        /// Reference codes, comma-separated: liggghts, yade.
+        #[arg(long, default_value = "liggghts,yade")]
         code: String,
-        /// Validation case.
+        /// gbpm's integrator [default: the case's].
         #[arg(long)]
-        case: String,
-        /// Output directory [default: out/compare-CODE-CASE].
+        integrator: Option<String>,
+        /// gbpm's neighbour search [default: the case's; any structure gives the same bits].
         #[arg(long)]
-        out: Option<PathBuf>,
-        /// gbpm's integrator (velocity Verlet is LIGGGHTS's scheme).
-        #[arg(long, default_value = "verlet")]
-        integrator: String,
-        /// gbpm's neighbour search (any structure gives the same bits).
-        #[arg(long, default_value = "neighbourhood-grid")]
-        search: String,
-        /// Jitter seed of a sand-fill case.
+        search: Option<String>,
+        /// Shorthand for `--set lattice.0.seed=N`: the jitter seed of a fill.
         #[arg(long)]
         seed: Option<u64>,
         /// Run the case with a K times larger time step (K times fewer steps).
         #[arg(long, default_value_t = 1)]
         dt_scale: u64,
+    },
+    /// Case files: the commented example, the shipped cases, or a check of one.
+    Case {
+        /// Print a commented example case file (every field, its unit) that runs.
+        #[arg(long)]
+        example: bool,
+        /// List the shipped cases.
+        #[arg(long)]
+        list: bool,
+        /// Check a case file and print its points.
+        #[arg(long)]
+        check: Option<String>,
     },
     /// The chapter's figures 7.6-7.8: every structure x size, each run in its own process,
     /// optionally against LIGGGHTS and YADE on the same deck.
@@ -278,44 +319,73 @@ fn sandfill(a: SandfillArgs) -> gbpm::Result<()> {
     Ok(())
 }
 
+fn codes(list: &str) -> gbpm::Result<Vec<compare::Code>> {
+    list.split(',')
+        .map(|c| compare::Code::by_name(c.trim()))
+        .collect()
+}
+
+fn report(out: &std::path::Path, rows: &[compare::suite::Row]) -> gbpm::Result<bool> {
+    print!("{}", compare::suite::table(rows));
+    compare::suite::write(out, rows)?;
+    let pass = rows.iter().all(|r| r.metric.pass());
+    println!(
+        "{}: {}",
+        out.join("compare.csv").display(),
+        if pass { "pass" } else { "FAIL" }
+    );
+    Ok(pass)
+}
+
+fn run_case(a: &CaseArgs) -> gbpm::Result<bool> {
+    let (cases, out) = a.load(&[])?;
+    let rows = compare::suite::run(&cases, &[], &out, None, None, &|_, _, _| unreachable!())?;
+    for case in &cases {
+        let dir = out.join(case.folder_name());
+        std::fs::create_dir_all(&dir).map_err(|e| Error::io(&dir, e))?;
+        let mut sim = case.simulation(&case.integrator, &case.search)?;
+        for _ in 0..case.steps {
+            sim.step()?;
+        }
+        gbpm::io::state::write(&dir.join("state.csv"), &sim.particles)?;
+        if let Some(f) = case.dt_fraction_raised {
+            println!(
+                "{}: dt bound raised to {f} of the contact time by time.max_dt_fraction",
+                case.name
+            );
+        }
+    }
+    report(&out, &rows)
+}
+
+#[allow(clippy::too_many_arguments)]
 fn compare(
+    a: &CaseArgs,
     code: &str,
-    case: &str,
-    out: Option<PathBuf>,
-    integrator: &str,
-    search: &str,
+    integrator: Option<&str>,
+    search: Option<&str>,
     seed: Option<u64>,
     dt_scale: u64,
 ) -> gbpm::Result<bool> {
-    let code = compare::Code::by_name(code)?;
-    let mut case = gbpm::cases::by_name(case)?;
-    if let Some(seed) = seed {
-        let Some(n) = case.scenario.as_ref().map(|s| s.particles.count) else {
-            return Err(Error::field(
-                "--seed",
-                "only sand-fill cases have a jitter seed",
-            ));
-        };
-        case = gbpm::cases::sand_fill(n, seed);
-    }
-    let case = case.with_dt_scale(dt_scale);
-    let out = out.unwrap_or_else(|| {
-        PathBuf::from("out").join(format!("compare-{}-{}", code.name(), case.name))
-    });
-    let reference = compare::run_reference(code, &case, &out.join(code.name()))?;
-    let ours = compare::run_gbpm(&case, integrator, search)?;
-    let metrics = compare::compare(&case, code, &ours, &reference)?;
-    print!("{}", compare::table(&metrics));
-    compare::write_csv(&out.join("compare.csv"), &metrics)?;
-    let pass = metrics.iter().all(|m| m.pass());
-    println!(
-        "{}: {} against {} ({})",
-        case.name,
-        if pass { "pass" } else { "FAIL" },
-        code.name(),
-        out.join("compare.csv").display()
-    );
-    Ok(pass)
+    let codes = codes(code)?;
+    let extra: Vec<(String, String)> = seed
+        .map(|s| ("lattice.0.seed".to_string(), s.to_string()))
+        .into_iter()
+        .collect();
+    let (cases, out) = a.load(&extra)?;
+    let cases: Vec<_> = cases
+        .into_iter()
+        .map(|c| c.with_dt_scale(dt_scale))
+        .collect();
+    let rows = compare::suite::run(
+        &cases,
+        &codes,
+        &out,
+        integrator,
+        search,
+        &|code, case, dir| compare::run_reference(code, case, dir),
+    )?;
+    report(&out, &rows)
 }
 
 fn integrators(quick: bool, out: &std::path::Path) -> gbpm::Result<()> {
@@ -344,29 +414,80 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Sandfill(a) => sandfill(a),
-        Command::Deck { code, case, out } => (|| {
-            let code = compare::Code::by_name(&code)?;
-            compare::write_deck(code, &gbpm::cases::by_name(&case)?, &out)?;
-            println!(
-                "wrote the {} deck of {case} into {}",
-                code.name(),
-                out.display()
-            );
-            Ok(())
-        })(),
-        Command::Compare {
-            code,
-            case,
-            out,
-            integrator,
-            search,
-            seed,
-            dt_scale,
-        } => match compare(&code, &case, out, &integrator, &search, seed, dt_scale) {
+        Command::Run(a) => match run_case(&a) {
             Ok(true) => Ok(()),
             Ok(false) => return ExitCode::from(1),
             Err(e) => Err(e),
         },
+        Command::Deck { case, code } => (|| {
+            let code = compare::Code::by_name(&code)?;
+            let (cases, out) = case.load(&[])?;
+            for c in &cases {
+                let dir = if cases.len() == 1 {
+                    out.clone()
+                } else {
+                    out.join(c.folder_name())
+                };
+                compare::write_deck(code, c, &dir)?;
+                println!(
+                    "wrote the {} deck of {} into {}",
+                    code.name(),
+                    c.name,
+                    dir.display()
+                );
+            }
+            Ok(())
+        })(),
+        Command::Compare {
+            case,
+            code,
+            integrator,
+            search,
+            seed,
+            dt_scale,
+        } => match compare(
+            &case,
+            &code,
+            integrator.as_deref(),
+            search.as_deref(),
+            seed,
+            dt_scale,
+        ) {
+            Ok(true) => Ok(()),
+            Ok(false) => return ExitCode::from(1),
+            Err(e) => Err(e),
+        },
+        Command::Case {
+            example,
+            list,
+            check,
+        } => (|| {
+            if example {
+                print!("{}", gbpm::case::EXAMPLE);
+            } else if list {
+                for name in compare::suite::list() {
+                    println!("{name}");
+                }
+            } else if let Some(name) = check {
+                let path = compare::suite::find(&name)?;
+                for c in gbpm::case::load(&path)? {
+                    println!(
+                        "{}: {} spheres, {} walls, {} steps of {:e} s",
+                        c.name,
+                        c.particles.len(),
+                        c.walls.len(),
+                        c.steps,
+                        c.dt
+                    );
+                }
+            } else {
+                return Err(Error::field(
+                    "case",
+                    "nothing to do: pass --example, --list or --check CASE",
+                ));
+            }
+            Ok(())
+        })(),
         Command::Integrators { quick, out } => integrators(quick, &out),
         Command::Bench(a) => bench(a),
         Command::Scenario { print_default } => {

@@ -3,6 +3,7 @@
 //! Stored as structure of arrays, indexed by particle id, so the force pass and the
 //! integrators stream through memory.
 
+use crate::contact::table::Material;
 use crate::{Real, Vec3};
 use rayon::prelude::*;
 
@@ -31,6 +32,8 @@ pub struct Particles {
     pub force: Vec<Vec3>,
     /// Total torque of the last force evaluation, N m.
     pub torque: Vec<Vec3>,
+    /// Material index into the force field's [`crate::contact::LawTable`].
+    pub material: Vec<Material>,
 }
 
 impl Particles {
@@ -49,7 +52,8 @@ impl Particles {
         self.radius.is_empty()
     }
 
-    /// Adds a sphere of radius `radius` (m) and density `density` (kg/m^3); returns its id.
+    /// Adds a sphere of material 0, radius `radius` (m) and density `density` (kg/m^3);
+    /// returns its id.
     pub fn push(
         &mut self,
         radius: Real,
@@ -58,6 +62,20 @@ impl Particles {
         velocity: Vec3,
         omega: Vec3,
     ) -> usize {
+        self.push_material(0, radius, density, position, velocity, omega)
+    }
+
+    /// Adds a sphere of material `material`; see [`Self::push`].
+    pub fn push_material(
+        &mut self,
+        material: Material,
+        radius: Real,
+        density: Real,
+        position: Vec3,
+        velocity: Vec3,
+        omega: Vec3,
+    ) -> usize {
+        self.material.push(material);
         let mass = 4.0 / 3.0 * std::f64::consts::PI * radius.powi(3) * density;
         self.radius.push(radius);
         self.mass.push(mass);

@@ -32,7 +32,7 @@ pub fn build_simulation(s: &Scenario) -> Result<(Simulation, Real)> {
     s.validate()?;
     let fill = sandfill::build(s);
     let forces = ForceField {
-        law: s.contact_law(),
+        laws: s.contact_law().into(),
         walls: fill.walls,
         gravity: Vec3::new(0.0, 0.0, -s.time.gravity),
     };

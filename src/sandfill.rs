@@ -24,40 +24,31 @@ pub struct SandFill {
 
 /// Builds the initial state of `s` (which must be valid).
 ///
-/// Layer k of the n x n lattice has its centres at z = W/2 + S/2 + k S; the last layer is
-/// partly filled in x-fastest order. Each particle draws its three jitters (x, y, z) and then,
-/// if polydisperse, its radius, from one ChaCha8 stream seeded with `fill.seed`.
+/// Each particle draws its three jitters (x, y, z) and then, if polydisperse, its radius,
+/// from one ChaCha8 stream seeded with `fill.seed` (see [`lattice`]).
 pub fn build(s: &Scenario) -> SandFill {
-    let n = s.columns();
     let spacing = s.fill.spacing;
     let width = s.box_width();
-    let mut rng = ChaCha8Rng::seed_from_u64(s.fill.seed);
-    let jitter = s.fill.jitter;
-    let mut particles = Particles::new();
-    for id in 0..s.particles.count {
-        let (ix, iy, layer) = (id % n, (id / n) % n, id / (n * n));
-        let lattice = Vec3::new(
-            spacing / 2.0 + ix as Real * spacing,
-            spacing / 2.0 + iy as Real * spacing,
-            width / 2.0 + spacing / 2.0 + layer as Real * spacing,
-        );
-        let mut draw = || {
-            if jitter > 0.0 {
-                rng.gen_range(-jitter..=jitter)
+    let (largest, p) = (s.particles.radius, s.particles.polydispersity);
+    let spheres = lattice(
+        s.particles.count,
+        spacing,
+        s.fill.jitter,
+        s.fill.seed,
+        |rng| {
+            if p > 0.0 {
+                largest * (1.0 - p * rng.gen_range(0.0..=1.0))
             } else {
-                0.0
+                largest
             }
-        };
-        let offset = Vec3::new(draw(), draw(), draw());
-        let radius = if s.particles.polydispersity > 0.0 {
-            s.particles.radius * (1.0 - s.particles.polydispersity * rng.gen_range(0.0..=1.0))
-        } else {
-            s.particles.radius
-        };
+        },
+    );
+    let mut particles = Particles::new();
+    for (position, radius) in spheres {
         particles.push(
             radius,
             s.particles.density,
-            lattice + offset,
+            position,
             Vec3::zeros(),
             Vec3::zeros(),
         );
@@ -74,4 +65,44 @@ pub fn build(s: &Scenario) -> SandFill {
         },
         width,
     }
+}
+
+/// Columns per side of the lattice of `count` spheres: round((N/2)^(1/3)), at least 1.
+pub fn columns(count: usize) -> usize {
+    ((count as Real / 2.0).cbrt().round() as usize).max(1)
+}
+
+/// The sand fill's jittered lattice: `count` centres on n x n layers (n = [`columns`]), layer
+/// k at z = W/2 + S/2 + k S (W = n S), the last layer partly filled in x-fastest order. Each
+/// sphere draws its three jitters (x, y, z, when `jitter` > 0) and then its radius
+/// (`radius`, which may draw nothing) from one ChaCha8 stream seeded with `seed`.
+pub fn lattice(
+    count: usize,
+    spacing: Real,
+    jitter: Real,
+    seed: u64,
+    mut radius: impl FnMut(&mut ChaCha8Rng) -> Real,
+) -> Vec<(Vec3, Real)> {
+    let n = columns(count);
+    let width = n as Real * spacing;
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    (0..count)
+        .map(|id| {
+            let (ix, iy, layer) = (id % n, (id / n) % n, id / (n * n));
+            let lattice = Vec3::new(
+                spacing / 2.0 + ix as Real * spacing,
+                spacing / 2.0 + iy as Real * spacing,
+                width / 2.0 + spacing / 2.0 + layer as Real * spacing,
+            );
+            let mut draw = || {
+                if jitter > 0.0 {
+                    rng.gen_range(-jitter..=jitter)
+                } else {
+                    0.0
+                }
+            };
+            let offset = Vec3::new(draw(), draw(), draw());
+            (lattice + offset, radius(&mut rng))
+        })
+        .collect()
 }

@@ -359,7 +359,7 @@ impl Scenario {
 
     /// Lattice columns per side n = round((N/2)^(1/3)), at least 1.
     pub fn columns(&self) -> usize {
-        ((self.particles.count as Real / 2.0).cbrt().round() as usize).max(1)
+        crate::sandfill::columns(self.particles.count)
     }
 
     /// Box width W = n S, m.

@@ -2,6 +2,7 @@
 //! the particles (LIGGGHTS `fix wall/gran ... primitive type 1 xplane|yplane|zplane`).
 
 use crate::contact::Geometry;
+use crate::contact::table::Material;
 use crate::{Real, Vec3};
 
 /// An axis-aligned plane `x[axis] = position`, acting on spheres on its `inward` side.
@@ -13,6 +14,8 @@ pub struct Wall {
     pub position: Real,
     /// +1 if the domain lies at larger coordinates than the plane, -1 otherwise.
     pub inward: Real,
+    /// Material index into the force field's [`crate::contact::LawTable`].
+    pub material: Material,
 }
 
 impl Wall {
@@ -61,26 +64,31 @@ pub fn open_box(width: Real) -> Vec<Wall> {
             axis: 2,
             position: 0.0,
             inward: 1.0,
+            material: 0,
         },
         Wall {
             axis: 0,
             position: 0.0,
             inward: 1.0,
+            material: 0,
         },
         Wall {
             axis: 0,
             position: width,
             inward: -1.0,
+            material: 0,
         },
         Wall {
             axis: 1,
             position: 0.0,
             inward: 1.0,
+            material: 0,
         },
         Wall {
             axis: 1,
             position: width,
             inward: -1.0,
+            material: 0,
         },
     ]
 }

@@ -160,7 +160,7 @@ fn initial_overlap_and_particles_outside_the_domain_are_rejected() {
     };
     let build = |p: Particles| {
         let forces = gbpm::forces::ForceField {
-            law: hooke_law(0.5),
+            laws: hooke_law(0.5).into(),
             walls: vec![],
             gravity: Vec3::zeros(),
         };

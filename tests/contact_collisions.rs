@@ -113,6 +113,7 @@ fn floor() -> Wall {
         axis: 2,
         position: 0.0,
         inward: 1.0,
+        material: 0,
     }
 }
 

@@ -14,15 +14,34 @@
 //! outputs under reference/<code>/<case>/ and prints a loud SKIP-LIVE line.
 //! GBPM_REQUIRE_REFERENCE_CODES=1 (as in CI) turns a missing program into a failure.
 
-use gbpm::cases::{self, Case};
-use gbpm::compare::{self, Code, Outputs};
+use gbpm::case::Case;
+use gbpm::compare::{self, Code, Outputs, suite};
 use std::path::PathBuf;
+
+/// The eight validation cases, each a file under cases/.
+const NAMES: [&str; 8] = [
+    "two-sphere",
+    "two-sphere-oblique",
+    "sphere-wall",
+    "sphere-wall-oblique",
+    "cluster",
+    "sandfill-706",
+    "sandfill-4060",
+    "two-sphere-hertz",
+];
+
+/// The one case of a shipped file without a sweep.
+fn case(name: &str) -> Case {
+    let mut cases = gbpm::case::load(&suite::find(name).unwrap()).unwrap();
+    assert_eq!(cases.len(), 1, "{name} has a sweep");
+    cases.remove(0)
+}
 
 fn recorded(code: Code, case: &Case) -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
         .join("reference")
         .join(code.name())
-        .join(&case.name)
+        .join(case.folder_name())
 }
 
 /// The reference code's outputs: live when installed, recorded otherwise.
@@ -49,10 +68,11 @@ fn reference(code: Code, case: &Case, live_allowed: bool) -> Outputs {
 }
 
 fn check(code: Code, name: &str, live_allowed: bool) {
-    let case = cases::by_name(name).unwrap();
+    let case = case(name);
     let ours = compare::run_gbpm(&case, "verlet", "neighbourhood-grid").unwrap();
     let theirs = reference(code, &case, live_allowed);
-    let metrics = compare::compare(&case, code, &ours, &theirs).unwrap();
+    let mut metrics = compare::compare(&case, code, &ours, &theirs).unwrap();
+    metrics.extend(compare::closed_forms(&case, &ours, &[(code, &theirs)]).unwrap());
     println!(
         "{name} against {}:\n{}",
         code.name(),
@@ -100,8 +120,8 @@ cross_code! {
 #[test]
 fn recorded_references_carry_their_provenance() {
     for code in [Code::Liggghts, Code::Yade] {
-        for name in cases::NAMES {
-            let dir = recorded(code, &cases::by_name(name).unwrap());
+        for name in NAMES {
+            let dir = recorded(code, &case(name));
             let provenance = std::fs::read_to_string(dir.join("PROVENANCE"))
                 .unwrap_or_else(|e| panic!("{}: {e}", dir.display()));
             for field in ["program:", "command:", "date:", "gbpm commit:"] {
@@ -126,7 +146,7 @@ fn gear5_minus_liggghts_verlet_shrinks_first_order_in_dt() {
         let mut dts = Vec::new();
         let mut diffs = Vec::new();
         for k in [4, 2, 1] {
-            let case = cases::by_name(name).unwrap().with_dt_scale(k);
+            let case = case(name).with_dt_scale(k);
             let gear = compare::run_gbpm(&case, "gear5", "brute-force").unwrap();
             let verlet = reference(Code::Liggghts, &case, true);
             let (g, v) = (gear.frames.last().unwrap(), verlet.frames.last().unwrap());
@@ -152,5 +172,25 @@ fn gear5_minus_liggghts_verlet_shrinks_first_order_in_dt() {
             (0.85..=1.15).contains(&slope),
             "{name}: gear5 - LIGGGHTS slope {slope:.3}"
         );
+    }
+}
+
+/// The recorded LIGGGHTS references were made from exactly the decks the case files write
+/// today: a case file that drifted from its recording fails here, not silently in the
+/// fallback comparison.
+#[test]
+fn recorded_liggghts_decks_are_the_decks_written_today() {
+    for name in NAMES {
+        let case = case(name);
+        let dir = tempfile::tempdir().unwrap();
+        compare::write_deck(Code::Liggghts, &case, dir.path()).unwrap();
+        for file in ["deck.in", "data.lmp"] {
+            let today = std::fs::read(dir.path().join(file)).unwrap();
+            let then = std::fs::read(recorded(Code::Liggghts, &case).join(file)).unwrap();
+            assert!(
+                today == then,
+                "{name}: {file} differs from the recorded one"
+            );
+        }
     }
 }

@@ -2,7 +2,6 @@
 //! ones (truncated file, missing column, wrong atom count, unfinished run) with an error that
 //! names the file and says what is wrong, never a panic.
 
-use gbpm::cases;
 use gbpm::io::{liggghts, yade};
 use std::path::Path;
 
@@ -94,7 +93,8 @@ fn liggghts_pairs_and_log() {
 
 #[test]
 fn yade_export_errors_name_the_problem() {
-    let case = cases::by_name("two-sphere").unwrap();
+    let path = gbpm::compare::suite::find("two-sphere").unwrap();
+    let case = gbpm::case::load(&path).unwrap().remove(0);
     let dir = tempfile::tempdir().unwrap();
     let frame =
         "frame 0 2\n0 -1e-3 0 0 0.5 0 0 0 0 0 1e-3\n1 1e-3 0 0 -0.5 0 0 0 0 0 1e-3\npairs 0 0\n";

@@ -2,9 +2,10 @@
 //! sand fill (same initial state to the last bit, same steps), one process, one thread.
 
 use super::BenchOptions;
+use crate::case::Case;
 use crate::compare::{self, Code};
 use crate::io::liggghts;
-use crate::{Real, Result, cases};
+use crate::{Real, Result};
 
 /// One reference-code run and its timing.
 #[derive(Debug, Clone)]
@@ -36,7 +37,7 @@ impl ReferenceRun {
 /// Writes the deck of the bench's sand fill of `n` particles and runs `code` on it.
 pub fn run(opts: &BenchOptions, code: Code, n: usize) -> Result<ReferenceRun> {
     let s = super::scenario(n);
-    let mut case = cases::sand_fill(n, s.fill.seed);
+    let mut case = Case::from_scenario(&s);
     case.steps = opts.steps.unwrap_or(case.steps);
     let dir = opts.run_dir(code.name(), n);
     let outputs = compare::run_reference(code, &case, &dir)?;

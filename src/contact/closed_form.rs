@@ -27,3 +27,10 @@ pub fn hertz_elastic_duration(m_eff: Real, y_eff: Real, r_eff: Real, v: Real) ->
     let d_max = (15.0 * m_eff * v * v / (16.0 * y_eff * r_eff.sqrt())).powf(0.4);
     2.943_2 * d_max / v
 }
+
+/// Peak overlap and force of an elastic Hertz contact at impact speed `v`:
+/// d_max = (15 m_eff v^2 / (16 Y* sqrt(R_eff)))^(2/5), F_max = 4/3 Y* sqrt(R_eff) d_max^(3/2).
+pub fn hertz_elastic_peak(m_eff: Real, y_eff: Real, r_eff: Real, v: Real) -> (Real, Real) {
+    let d_max = (15.0 * m_eff * v * v / (16.0 * y_eff * r_eff.sqrt())).powf(0.4);
+    (d_max, 4.0 / 3.0 * y_eff * r_eff.sqrt() * d_max.powf(1.5))
+}

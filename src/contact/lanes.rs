@@ -16,6 +16,7 @@
 
 use super::geometry::overlapping;
 use super::law::{ContactLaw, Motion, NormalModel};
+use super::table::LawTable;
 use crate::particles::Particles;
 use crate::{Real, Vec3};
 
@@ -200,6 +201,42 @@ impl PairBatch {
             } else {
                 (sticking.response, shear)
             };
+            self.next_shear.set(l, &spring);
+            self.force.set(l, &r.force_i);
+            self.torque_i.set(l, &r.torque_i);
+            self.torque_j.set(l, &r.torque_j);
+        }
+    }
+
+    /// Evaluates the contacts `keys` with their springs `shear`, each through the law of its
+    /// pair's materials, with the scalar [`ContactLaw::respond`]: for a table of several laws,
+    /// where lanes of one law do not apply.
+    pub fn respond_each(
+        &mut self,
+        laws: &LawTable,
+        p: &Particles,
+        keys: &[(u32, u32)],
+        shear: &[Vec3],
+        dt: Real,
+        shear_update: bool,
+    ) {
+        debug_assert!(keys.len() <= BATCH && shear.len() == keys.len());
+        self.len = keys.len();
+        for (l, (&(i, j), s)) in keys.iter().zip(shear).enumerate() {
+            let (i, j) = (i as usize, j as usize);
+            let delta = p.position[i] - p.position[j];
+            let g = overlapping(&delta, delta.norm_squared(), p.radius[i], p.radius[j]);
+            let (mi, mj, ri, rj) = (p.mass[i], p.mass[j], p.radius[i], p.radius[j]);
+            let motion = Motion {
+                relative_velocity: p.velocity[i] - p.velocity[j],
+                omega_i: p.omega[i],
+                omega_j: p.omega[j],
+                mass_eff: mi * mj / (mi + mj),
+                radius_eff: ri * rj / (ri + rj),
+            };
+            let mut spring = *s;
+            let law = laws.get(p.material[i], p.material[j]);
+            let r = law.respond(&g, &motion, &mut spring, dt, shear_update);
             self.next_shear.set(l, &spring);
             self.force.set(l, &r.force_i);
             self.torque_i.set(l, &r.torque_i);

@@ -39,9 +39,19 @@ impl NormalModel {
     /// Hertz from one material's Young's modulus E (Pa), Poisson ratio and restitution,
     /// as LIGGGHTS's `fix property/global youngsModulus/poissonsRatio/coefficientRestitution`.
     pub fn hertz(youngs_modulus: Real, poisson_ratio: Real, restitution: Real) -> Self {
-        let nu = poisson_ratio;
-        let y_eff = 1.0 / (2.0 * (1.0 - nu * nu) / youngs_modulus);
-        let g_eff = 1.0 / (2.0 * 2.0 * (2.0 - nu) * (1.0 + nu) / youngs_modulus);
+        let m = (youngs_modulus, poisson_ratio);
+        Self::hertz_pair(m, m, restitution)
+    }
+
+    /// Hertz between two materials, each (E in Pa, Poisson ratio), with the pair's
+    /// restitution: Y* = 1 / sum((1 - nu^2) / E), G* = 1 / sum(2 (2 - nu)(1 + nu) / E), as
+    /// LIGGGHTS's `global_properties.cpp` mixes them. (For one material the sums are twice
+    /// one term, which is exact: the same bits as 2 (1 - nu^2) / E.)
+    pub fn hertz_pair(a: (Real, Real), b: (Real, Real), restitution: Real) -> Self {
+        let y = |(e, nu): (Real, Real)| (1.0 - nu * nu) / e;
+        let g = |(e, nu): (Real, Real)| 2.0 * (2.0 - nu) * (1.0 + nu) / e;
+        let y_eff = 1.0 / (y(a) + y(b));
+        let g_eff = 1.0 / (g(a) + g(b));
         let ln_e = restitution.ln();
         let beta = ln_e / (ln_e * ln_e + std::f64::consts::PI * std::f64::consts::PI).sqrt();
         NormalModel::Hertz { y_eff, g_eff, beta }

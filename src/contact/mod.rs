@@ -12,7 +12,9 @@ pub mod lanes;
 pub mod law;
 pub mod narrow;
 pub mod store;
+pub mod table;
 
 pub use geometry::Geometry;
 pub use law::{ContactLaw, ContactResponse, NormalModel};
 pub use store::ContactStore;
+pub use table::LawTable;

@@ -12,8 +12,8 @@
 //!   rebuild; gbpm forgets it at once (see the README);
 //! - `dump local` prints with `%g` (6 significant digits): good for ids, not for values.
 
-use crate::cases::{Case, skin};
-use crate::scenario::ModelKind;
+use crate::case::Case;
+use crate::case::file::NormalKind;
 use crate::{Error, Real, Result, Vec3};
 use std::fmt::Write as _;
 use std::path::Path;
@@ -49,19 +49,26 @@ fn data_file(case: &Case) -> String {
         "LIGGGHTS data file written by gbpm, case {}\n",
         case.name
     );
-    let _ = writeln!(s, "{} atoms\n1 atom types\n", p.len());
+    let _ = writeln!(
+        s,
+        "{} atoms\n{} atom types\n",
+        p.len(),
+        case.materials.len()
+    );
     for (k, axis) in ["x", "y", "z"].iter().enumerate() {
         let _ = writeln!(s, "{:.17e} {:.17e} {axis}lo {axis}hi", lo[k], hi[k]);
     }
     let _ = writeln!(s, "\nAtoms\n");
     for i in 0..p.len() {
         let x = p.position[i];
+        let m = p.material[i] as usize;
         let _ = writeln!(
             s,
-            "{} 1 {:.17e} {:.17e} {:.17e} {:.17e} {:.17e}",
+            "{} {} {:.17e} {:.17e} {:.17e} {:.17e} {:.17e}",
             i + 1,
+            m + 1,
             2.0 * p.radius[i],
-            case.density,
+            case.materials.list[m].density,
             x.x,
             x.y,
             x.z
@@ -89,43 +96,80 @@ fn on_off(b: bool) -> &'static str {
     if b { "on" } else { "off" }
 }
 
+/// `fix property/global NAME peratomtypepair N v11 v12 ... vNN` of a pair value.
+fn per_pair(
+    case: &Case,
+    fix: &str,
+    name: &str,
+    value: impl Fn(&crate::case::materials::PairValues) -> Real,
+) -> String {
+    let m = &case.materials;
+    let mut s = format!(
+        "fix {fix} all property/global {name} peratomtypepair {}",
+        m.len()
+    );
+    for a in 0..m.len() {
+        for b in 0..m.len() {
+            let _ = write!(s, " {:.17e}", value(m.pair(a, b)));
+        }
+    }
+    s + "\n"
+}
+
+/// `fix property/global NAME peratomtype v1 ... vN` of a material value.
+fn per_type(
+    case: &Case,
+    fix: &str,
+    name: &str,
+    value: impl Fn(&crate::case::materials::Material) -> Real,
+) -> String {
+    let mut s = format!("fix {fix} all property/global {name} peratomtype");
+    for m in &case.materials.list {
+        let _ = write!(s, " {:.17e}", value(m));
+    }
+    s + "\n"
+}
+
 /// The model part of `pair_style gran` and `fix wall/gran`, and its `fix property/global` lines.
 fn model(case: &Case) -> (String, String, String) {
-    let c = &case.contact;
-    match c.model {
-        ModelKind::Hooke => (
+    let c = &case.materials;
+    match c.normal {
+        NormalKind::Hooke => (
             "model hooke/stiffness tangential history".into(),
             format!(
                 "absolute_damping on tangential_damping {} limitForce {}",
                 on_off(c.tangential_damping),
                 on_off(c.limit_force)
             ),
-            format!(
-                "fix m1 all property/global kn peratomtypepair 1 {:.17e}\n\
-                 fix m2 all property/global kt peratomtypepair 1 {:.17e}\n\
-                 fix m3 all property/global gamman_abs peratomtypepair 1 {:.17e}\n\
-                 fix m4 all property/global gammat_abs peratomtypepair 1 {:.17e}\n\
-                 fix m5 all property/global coefficientFriction peratomtypepair 1 {:.17e}\n",
-                c.kn, c.kt, c.gamma_n, c.gamma_t, c.friction
-            ),
+            [
+                per_pair(case, "m1", "kn", |v| v.kn),
+                per_pair(case, "m2", "kt", |v| v.kt),
+                per_pair(case, "m3", "gamman_abs", |v| v.gamma_n),
+                per_pair(case, "m4", "gammat_abs", |v| v.gamma_t),
+                per_pair(case, "m5", "coefficientFriction", |v| v.friction),
+            ]
+            .concat(),
         ),
-        ModelKind::Hertz => (
+        NormalKind::Hertz => (
             "model hertz tangential history".into(),
             format!(
                 "tangential_damping {} limitForce {}",
                 on_off(c.tangential_damping),
                 on_off(c.limit_force)
             ),
-            format!(
-                "fix m1 all property/global youngsModulus peratomtype {:.17e}\n\
-                 fix m2 all property/global poissonsRatio peratomtype {:.17e}\n\
-                 fix m3 all property/global coefficientRestitution peratomtypepair 1 {:.17e}\n\
-                 fix m5 all property/global coefficientFriction peratomtypepair 1 {:.17e}\n",
-                c.youngs_modulus, c.poisson_ratio, c.restitution, c.friction
-            ),
+            [
+                per_type(case, "m1", "youngsModulus", |m| m.youngs_modulus),
+                per_type(case, "m2", "poissonsRatio", |m| m.poisson_ratio),
+                per_pair(case, "m3", "coefficientRestitution", |v| v.restitution),
+                per_pair(case, "m5", "coefficientFriction", |v| v.friction),
+            ]
+            .concat(),
         ),
     }
 }
+
+/// LIGGGHTS 3.8 refuses Young's moduli above this in SI units unless `hard_particles yes`.
+const SOFT_PARTICLES_MAX_E: Real = 1e9;
 
 fn deck(case: &Case) -> String {
     let (model, keywords, properties) = model(case);
@@ -138,22 +182,38 @@ fn deck(case: &Case) -> String {
     s.push_str(
         "atom_style granular\natom_modify map array\ncommunicate single vel yes\nboundary f f f\nnewton off\nunits si\nprocessors 1 1 1\n",
     );
+    if case
+        .materials
+        .list
+        .iter()
+        .any(|m| m.youngs_modulus > SOFT_PARTICLES_MAX_E)
+    {
+        s.push_str("hard_particles yes\n");
+    }
     let _ = writeln!(s, "read_data {DATA}");
-    let _ = writeln!(s, "neighbor {:.17e} bin\nneigh_modify delay 0", skin(case));
+    let _ = writeln!(s, "neighbor {:.17e} bin\nneigh_modify delay 0", case.skin());
     let _ = writeln!(s, "pair_style gran {model} {keywords}\npair_coeff * *");
     s.push_str(&properties);
     let _ = writeln!(s, "timestep {:.17e}", case.dt);
-    if case.gravity != 0.0 {
+    let g = case.gravity;
+    if g.x == 0.0 && g.y == 0.0 && g.z < 0.0 {
+        let _ = writeln!(s, "fix gravi all gravity {:.17e} vector 0.0 0.0 -1.0", -g.z);
+    } else if g != Vec3::zeros() {
+        let u = g / g.norm();
         let _ = writeln!(
             s,
-            "fix gravi all gravity {:.17e} vector 0.0 0.0 -1.0",
-            case.gravity
+            "fix gravi all gravity {:.17e} vector {:.17e} {:.17e} {:.17e}",
+            g.norm(),
+            u.x,
+            u.y,
+            u.z
         );
     }
     for (k, w) in case.walls.iter().enumerate() {
         let _ = writeln!(
             s,
-            "fix wall{k} all wall/gran {model} primitive type 1 {} {:.17e} {keywords}",
+            "fix wall{k} all wall/gran {model} primitive type {} {} {:.17e} {keywords}",
+            w.material + 1,
             w.liggghts_primitive(),
             w.position
         );
@@ -167,11 +227,7 @@ fn deck(case: &Case) -> String {
         "thermo_style custom step atoms c_ket c_rke\nthermo_modify norm no format float %.16e\nthermo {}",
         case.dump_every
     );
-    let every = if matches!(case.kind, crate::cases::CaseKind::SandFill { .. }) {
-        case.steps
-    } else {
-        case.dump_every
-    };
+    let every = case.frame_every();
     let _ = writeln!(
         s,
         "dump d1 all custom {every} {DUMP} id radius x y z vx vy vz omegax omegay omegaz"

@@ -26,10 +26,10 @@
 //! - **Damping.** NewtonIntegrator's default damping is 0.2; the script sets 0.
 //! - Body ids: walls come first in YADE; the export gives gbpm's sphere ids.
 
-use crate::cases::{Case, CaseKind};
-use crate::compare::{Outputs, frame_every};
+use crate::case::Case;
+use crate::case::file::NormalKind;
+use crate::compare::Outputs;
 use crate::io::liggghts::{DumpAtom, Frame, PairFrame, Thermo};
-use crate::scenario::ModelKind;
 use crate::{Error, Real, Result, Vec3};
 use std::fmt::Write as _;
 use std::path::Path;
@@ -45,12 +45,15 @@ pub const THERMO: &str = "thermo.txt";
 /// The stepping loop's wall time.
 pub const TIMING: &str = "timing.txt";
 
-/// Writes the script and its initial state into `dir`.
+/// Writes the script and its initial state into `dir`; a case whose pair values YADE cannot
+/// express (its materials combine per-material values) is an error that says which.
 pub fn write_script(case: &Case, dir: &Path) -> Result<()> {
+    expressible(case)?;
     std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
     let p = &case.particles;
-    let mut init =
-        String::from("# id x y z vx vy vz wx wy wz radius (on-step velocities at t = 0)\n");
+    let mut init = String::from(
+        "# id x y z vx vy vz wx wy wz radius material (on-step velocities at t = 0)\n",
+    );
     for i in 0..p.len() {
         let _ = write!(init, "{i}");
         for v in [&p.position[i], &p.velocity[i], &p.omega[i]] {
@@ -58,7 +61,7 @@ pub fn write_script(case: &Case, dir: &Path) -> Result<()> {
                 let _ = write!(init, " {c:.17e}");
             }
         }
-        let _ = writeln!(init, " {:.17e}", p.radius[i]);
+        let _ = writeln!(init, " {:.17e} {}", p.radius[i], p.material[i]);
     }
     let path = dir.join(INITIAL);
     std::fs::write(&path, init).map_err(|e| Error::io(&path, e))?;
@@ -66,8 +69,67 @@ pub fn write_script(case: &Case, dir: &Path) -> Result<()> {
     std::fs::write(&path, script(case)).map_err(|e| Error::io(&path, e))
 }
 
+/// YADE takes values per material and combines them per contact: stiffnesses in series
+/// (ViscElMat), friction as the smaller angle, one restitution for every Hertz pair
+/// (`betan`). A case's pair values must be what those rules give.
+fn expressible(case: &Case) -> Result<()> {
+    let m = &case.materials;
+    let refuse = |a: usize, b: usize, what: String| Error::Format {
+        path: case.source.clone().unwrap_or_default(),
+        reason: format!(
+            "{}: YADE cannot express the pair ({}, {}): {what}",
+            case.name, m.list[a].name, m.list[b].name
+        ),
+    };
+    for a in 0..m.len() {
+        for b in a + 1..m.len() {
+            let (aa, bb, ab) = (m.pair(a, a), m.pair(b, b), m.pair(a, b));
+            let series = |x: Real, y: Real| (2.0 * x) * (2.0 * y) / (2.0 * x + 2.0 * y);
+            if ab.friction != aa.friction.min(bb.friction) {
+                return Err(refuse(
+                    a,
+                    b,
+                    format!(
+                        "friction {} is not the smaller of {} and {}",
+                        ab.friction, aa.friction, bb.friction
+                    ),
+                ));
+            }
+            match m.normal {
+                NormalKind::Hooke => {
+                    for (name, x, y, z) in [
+                        ("kn", aa.kn, bb.kn, ab.kn),
+                        ("kt", aa.kt, bb.kt, ab.kt),
+                        ("gamma_n", aa.gamma_n, bb.gamma_n, ab.gamma_n),
+                    ] {
+                        let want = series(x, y);
+                        if (z - want).abs() > 1e-12 * want.abs() {
+                            return Err(refuse(
+                                a,
+                                b,
+                                format!(
+                                    "{name} {z} is not the series combination {want} of the two materials' 2 {name}"
+                                ),
+                            ));
+                        }
+                    }
+                }
+                NormalKind::Hertz if ab.restitution != m.pairs[0].restitution => {
+                    return Err(refuse(
+                        a,
+                        b,
+                        "YADE's Hertz takes one restitution for every pair".into(),
+                    ));
+                }
+                NormalKind::Hertz => {}
+            }
+        }
+    }
+    Ok(())
+}
+
 fn script(case: &Case) -> String {
-    let c = &case.contact;
+    let c = &case.materials;
     let mut s = String::new();
     let _ = writeln!(
         s,
@@ -81,35 +143,48 @@ fn script(case: &Case) -> String {
         case.dt,
         case.steps,
         case.dump_every,
-        frame_every(case)
+        case.frame_every()
     );
-    let _ = writeln!(
-        s,
-        "G = Vector3(0.0, 0.0, {:.17e})\nDENSITY = {:.17e}",
-        -case.gravity, case.density
-    );
-    let _ = writeln!(s, "MU = {:.17e}", c.friction);
-    match c.model {
-        ModelKind::Hooke => {
-            let _ = writeln!(
-                s,
-                "# Per-material values are twice the contact values: contacts combine them in series.\n\
-                 mat = O.materials.append(ViscElMat(kn=2*{:.17e}, ks=2*{:.17e}, cn=2*{:.17e}, cs=2*{:.17e}, frictionAngle=math.atan(MU), density=DENSITY))",
-                c.kn,
-                c.kt,
-                c.gamma_n,
-                if c.tangential_damping { c.gamma_t } else { 0.0 }
-            );
+    let g = case.gravity;
+    let _ = writeln!(s, "G = Vector3({:.17e}, {:.17e}, {:.17e})", g.x, g.y, g.z);
+    s.push_str("MATS = []\n");
+    for (k, mat) in c.list.iter().enumerate() {
+        let v = c.pair(k, k);
+        let _ = writeln!(s, "# material {k}: {}", mat.name);
+        match c.normal {
+            NormalKind::Hooke => {
+                let _ = writeln!(
+                    s,
+                    "# Per-material values are twice the contact values: contacts combine them in series.\n\
+                     MATS.append(O.materials.append(ViscElMat(kn=2*{:.17e}, ks=2*{:.17e}, cn=2*{:.17e}, cs=2*{:.17e}, frictionAngle=math.atan({:.17e}), density={:.17e})))",
+                    v.kn,
+                    v.kt,
+                    v.gamma_n,
+                    if c.tangential_damping { v.gamma_t } else { 0.0 },
+                    v.friction,
+                    mat.density
+                );
+            }
+            NormalKind::Hertz => {
+                let _ = writeln!(
+                    s,
+                    "MATS.append(O.materials.append(FrictMat(young={:.17e}, poisson={:.17e}, frictionAngle=math.atan({:.17e}), density={:.17e})))",
+                    mat.youngs_modulus, mat.poisson_ratio, v.friction, mat.density
+                );
+            }
+        }
+    }
+    match c.normal {
+        NormalKind::Hooke => {
             s.push_str("IP2 = Ip2_ViscElMat_ViscElMat_ViscElPhys()\nLAW2 = Law2_ScGeom_ViscElPhys_Basic()\n");
         }
-        ModelKind::Hertz => {
+        NormalKind::Hertz => {
             let _ = writeln!(
                 s,
-                "mat = O.materials.append(FrictMat(young={:.17e}, poisson={:.17e}, frictionAngle=math.atan(MU), density=DENSITY))\n\
-                 LN_E = math.log({:.17e})\n\
+                "LN_E = math.log({:.17e})\n\
                  # LIGGGHTS's damping: 2 sqrt(5/6) |beta| sqrt(S m*), beta = ln e / sqrt(ln^2 e + pi^2).\n\
                  BETA = math.sqrt(5.0/6.0) * (-LN_E) / math.sqrt(LN_E**2 + math.pi**2)",
-                c.youngs_modulus, c.poisson_ratio, c.restitution
+                c.pairs[0].restitution
             );
             let betas = if c.tangential_damping { "BETA" } else { "0.0" };
             let _ = writeln!(
@@ -121,8 +196,8 @@ fn script(case: &Case) -> String {
     for w in &case.walls {
         let _ = writeln!(
             s,
-            "O.bodies.append(utils.wall({:.17e}, axis={}, sense=0, material=mat))",
-            w.position, w.axis
+            "O.bodies.append(utils.wall({:.17e}, axis={}, sense=0, material=MATS[{}]))",
+            w.position, w.axis, w.material
         );
     }
     let _ = writeln!(s, "NW = {}", case.walls.len());
@@ -131,7 +206,7 @@ fn script(case: &Case) -> String {
 for line in open('initial.txt'):
     if line.startswith('#'): continue
     f = [float(v) for v in line.split()]
-    b = O.bodies.append(utils.sphere(Vector3(f[1], f[2], f[3]), f[10], material=mat))
+    b = O.bodies.append(utils.sphere(Vector3(f[1], f[2], f[3]), f[10], material=MATS[int(f[11])]))
     # Leapfrog start: v_{-1/2} = v0 - dt/2 a0, with a0 = g (no contact at t = 0).
     O.bodies[b].state.vel = Vector3(f[4], f[5], f[6]) - 0.5 * DT * G
     O.bodies[b].state.angVel = Vector3(f[7], f[8], f[9])
@@ -316,7 +391,7 @@ pub fn read_outputs(case: &Case, dir: &Path) -> Result<Outputs> {
         path,
         reason: "no wall time: the run did not finish".into(),
     })?;
-    if !matches!(case.kind, CaseKind::SandFill { .. }) && out.frames.is_empty() {
+    if out.frames.is_empty() {
         return Err(Error::Format {
             path: dir.join(FRAMES),
             reason: "no frame".into(),

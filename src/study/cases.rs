@@ -232,11 +232,13 @@ impl HertzSqueeze {
                 axis: 2,
                 position: 0.0,
                 inward: 1.0,
+                material: 0,
             },
             Wall {
                 axis: 2,
                 position: 2.0 * (RADIUS - delta0),
                 inward: -1.0,
+                material: 0,
             },
         ];
         HertzSqueeze {
@@ -270,7 +272,7 @@ impl HertzSqueeze {
             Vec3::zeros(),
         );
         let forces = ForceField {
-            law: self.law,
+            laws: self.law.into(),
             walls: self.walls.clone(),
             gravity: Vec3::zeros(),
         };
@@ -424,7 +426,7 @@ fn small_simulation(
     dt: Real,
 ) -> Option<Simulation> {
     let forces = ForceField {
-        law,
+        laws: law.into(),
         walls,
         gravity: Vec3::zeros(),
     };
@@ -510,6 +512,7 @@ impl FrictionalImpact {
             axis: 2,
             position: 0.0,
             inward: 1.0,
+            material: 0,
         };
         let mut sim = small_simulation(p, hooke(0.0, self.mu, true), vec![floor], v, dt)?;
         crossing_times(
@@ -593,9 +596,10 @@ impl Gas {
             axis: 2,
             position: width,
             inward: -1.0,
+            material: 0,
         });
         let forces = ForceField {
-            law: hooke(0.0, 0.0, false),
+            laws: hooke(0.0, 0.0, false).into(),
             walls,
             gravity: Vec3::zeros(),
         };

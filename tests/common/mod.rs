@@ -98,7 +98,7 @@ pub fn simulation(
     dt: Real,
 ) -> Simulation {
     let forces = ForceField {
-        law,
+        laws: law.into(),
         walls,
         gravity,
     };

@@ -1,0 +1,958 @@
+//! Reading a case file: the sweep's points, the expressions (`"= ..."`) evaluated at each,
+//! and every check, before anything runs. Errors name the file, the line and the field.
+//!
+//! A point is made by editing the file's TOML in place (a swept field set to its value, an
+//! expression replaced by its number) and parsing the result, so that the parser's own line
+//! numbers stay the file's.
+
+use super::Case;
+use super::file::{CaseFile, NormalKind, SweepFile, SweepMode};
+use super::materials::{Material, Materials, PairValues};
+use super::particles::{self, Sphere};
+use crate::compare::observe::Observable;
+use crate::particles::Particles;
+use crate::simulation::Domain;
+use crate::walls::Wall;
+use crate::{Error, Real, Result, Vec3};
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+/// Largest admissible dt as a fraction of the shortest contact time, unless a case sets its
+/// own (see [`crate::scenario::MAX_DT_FRACTION_OF_COLLISION`]).
+pub const DEFAULT_DT_FRACTION: Real = crate::scenario::MAX_DT_FRACTION_OF_COLLISION;
+
+/// Reads `path` and expands its sweep: one case per point, checked.
+pub fn load(path: &Path) -> Result<Vec<Case>> {
+    load_with(path, &[])
+}
+
+/// [`load`] with `overrides`: (dotted field, TOML value) pairs set before the sweep, as
+/// `--set FIELD=VALUE` does on the command line.
+pub fn load_with(path: &Path, overrides: &[(String, String)]) -> Result<Vec<Case>> {
+    let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+    load_str(&text, path, overrides)
+}
+
+/// [`load_with`] on a file's text; `path` names it in errors and locates its data files.
+pub fn load_str(text: &str, path: &Path, overrides: &[(String, String)]) -> Result<Vec<Case>> {
+    let source = Source::new(text, path)?;
+    let mut doc = source.doc.clone();
+    for (field, value) in overrides {
+        let item = parse_value(value).map_err(|reason| {
+            source.error(None, field, format!("--set {field}={value}: {reason}"))
+        })?;
+        set_field(&mut doc, field, item)
+            .map_err(|reason| source.error(None, field, format!("--set: {reason}")))?;
+    }
+    #[derive(serde::Deserialize)]
+    struct Header {
+        #[serde(default)]
+        sweep: SweepFile,
+        #[serde(default)]
+        derive: BTreeMap<String, String>,
+    }
+    let header: Header = toml::from_str(&doc.to_string()).map_err(|e| source.parse_error(&e))?;
+    let points =
+        points(&header.sweep).map_err(|(f, r)| source.error(source.line(f.as_str()), &f, r))?;
+    let mut cases = Vec::new();
+    for point in &points {
+        let mut d = doc.clone();
+        let mut vars = BTreeMap::new();
+        for (name, value) in point {
+            let field = format!("sweep.values.{name}");
+            if name.contains('.') {
+                set_field(&mut d, name, toml_edit::value(*value))
+                    .map_err(|r| source.error(source.line(&field), &field, r))?;
+            } else {
+                vars.insert(name.clone(), *value);
+            }
+        }
+        derive(&header.derive, &mut vars).map_err(|(f, r)| source.error(source.line(&f), &f, r))?;
+        substitute(d.as_table_mut(), "", &vars)
+            .map_err(|(f, r)| source.error(source.line(&f), &f, r))?;
+        let file: CaseFile = toml::from_str(&d.to_string()).map_err(|e| source.parse_error(&e))?;
+        let mut case = resolve(&file, &source)?;
+        case.point = point.clone();
+        if !point.is_empty() {
+            let label: Vec<String> = point.iter().map(|(k, v)| format!("{k}={v}")).collect();
+            case.name = format!("{}/{}", case.name, label.join(","));
+        }
+        cases.push(case);
+    }
+    Ok(cases)
+}
+
+/// The file, its path and its parsed TOML, for line numbers.
+struct Source {
+    path: PathBuf,
+    text: String,
+    doc: toml_edit::DocumentMut,
+    spans: toml_edit::Document<String>,
+}
+
+impl Source {
+    fn new(text: &str, path: &Path) -> Result<Self> {
+        let spans = toml_edit::Document::parse(text.to_string()).map_err(|e| Error::CaseFile {
+            path: path.into(),
+            line: e.span().map(|s| line_at(text, s.start)),
+            field: String::new(),
+            reason: e.message().to_string(),
+        })?;
+        Ok(Source {
+            path: path.into(),
+            text: text.into(),
+            doc: spans.clone().into_mut(),
+            spans,
+        })
+    }
+
+    fn error(&self, line: Option<usize>, field: &str, reason: impl Into<String>) -> Error {
+        Error::CaseFile {
+            path: self.path.clone(),
+            line,
+            field: field.into(),
+            reason: reason.into(),
+        }
+    }
+
+    fn parse_error(&self, e: &toml::de::Error) -> Error {
+        self.error(
+            e.span().map(|s| line_at(&self.text, s.start)),
+            "",
+            e.message().trim().to_string(),
+        )
+    }
+
+    /// The line of a dotted field (`pair.1.friction`), or of its nearest parent that exists.
+    fn line(&self, field: &str) -> Option<usize> {
+        let keys: Vec<&str> = field.split('.').filter(|k| !k.is_empty()).collect();
+        find(self.spans.as_item(), &keys).map(|b| line_at(&self.text, b))
+    }
+}
+
+/// The byte offset of `keys` below `item`, or of the deepest of them that exists.
+fn find(item: &toml_edit::Item, keys: &[&str]) -> Option<usize> {
+    use toml_edit::{Item, Value};
+    let here = item.span().map(|s| s.start);
+    let Some((key, rest)) = keys.split_first() else {
+        return here;
+    };
+    let index = key.parse::<usize>().ok();
+    let (child, key_span) = match item {
+        Item::ArrayOfTables(a) => (
+            index.and_then(|k| a.get(k)).map(|t| Item::Table(t.clone())),
+            None,
+        ),
+        Item::Value(Value::Array(a)) => (
+            index.and_then(|k| a.get(k)).map(|v| Item::Value(v.clone())),
+            None,
+        ),
+        Item::Table(t) => (
+            t.get(key).cloned(),
+            t.key(key).and_then(|k| k.span()).map(|s| s.start),
+        ),
+        Item::Value(Value::InlineTable(t)) => (
+            t.get(key).map(|v| Item::Value(v.clone())),
+            t.key(key).and_then(|k| k.span()).map(|s| s.start),
+        ),
+        _ => (None, None),
+    };
+    match child {
+        Some(c) => find(&c, rest).or(key_span).or(here),
+        None => here,
+    }
+}
+
+fn line_at(text: &str, offset: usize) -> usize {
+    text[..offset.min(text.len())].matches('\n').count() + 1
+}
+
+fn parse_value(s: &str) -> std::result::Result<toml_edit::Item, String> {
+    let doc: toml_edit::DocumentMut = format!("v = {s}")
+        .parse()
+        .or_else(|_| format!("v = {s:?}").parse())
+        .map_err(|e: toml_edit::TomlError| e.to_string())?;
+    Ok(doc["v"].clone())
+}
+
+/// Sets the existing field `dotted` of `doc` to `value`; a field that does not exist is an
+/// error (a sweep or `--set` over a misspelt field would otherwise do nothing).
+fn set_field(
+    doc: &mut toml_edit::DocumentMut,
+    dotted: &str,
+    value: toml_edit::Item,
+) -> std::result::Result<(), String> {
+    let keys: Vec<&str> = dotted.split('.').collect();
+    let value = value
+        .into_value()
+        .map_err(|_| format!("`{dotted}` can only be set to a value"))?;
+    set_in_table(doc.as_table_mut(), &keys, value).map_err(|n| {
+        format!(
+            "the file has no field `{}`",
+            keys[..=n.min(keys.len() - 1)].join(".")
+        )
+    })
+}
+
+/// Sets `keys` below `table`; the error is the index of the first key not found.
+fn set_in_table(
+    table: &mut dyn toml_edit::TableLike,
+    keys: &[&str],
+    value: toml_edit::Value,
+) -> std::result::Result<(), usize> {
+    use toml_edit::Item;
+    let (key, rest) = keys.split_first().ok_or(0usize)?;
+    let deeper = |r: std::result::Result<(), usize>| r.map_err(|n| n + 1);
+    match table.get_mut(key).ok_or(0usize)? {
+        Item::Value(v) => deeper(set_in_value(v, rest, value)),
+        Item::Table(t) => deeper(set_in_table(t, rest, value)),
+        Item::ArrayOfTables(a) => {
+            let (k, rest) = rest.split_first().ok_or(1usize)?;
+            let t = k
+                .parse::<usize>()
+                .ok()
+                .and_then(|k| a.get_mut(k))
+                .ok_or(1usize)?;
+            set_in_table(t, rest, value).map_err(|n| n + 2)
+        }
+        Item::None => Err(0),
+    }
+}
+
+fn set_in_value(
+    slot: &mut toml_edit::Value,
+    keys: &[&str],
+    value: toml_edit::Value,
+) -> std::result::Result<(), usize> {
+    use toml_edit::Value;
+    let Some((key, rest)) = keys.split_first() else {
+        let decor = slot.decor().clone();
+        *slot = value;
+        *slot.decor_mut() = decor;
+        return Ok(());
+    };
+    let deeper = |r: std::result::Result<(), usize>| r.map_err(|n| n + 1);
+    match slot {
+        Value::Array(a) => {
+            let v = key
+                .parse::<usize>()
+                .ok()
+                .and_then(|k| a.get_mut(k))
+                .ok_or(0usize)?;
+            deeper(set_in_value(v, rest, value))
+        }
+        Value::InlineTable(t) => deeper(set_in_value(t.get_mut(key).ok_or(0usize)?, rest, value)),
+        _ => Err(0),
+    }
+}
+
+/// The sweep's points: each a list of (parameter, value).
+/// One point of a sweep: each parameter's value.
+type Point = Vec<(String, Real)>;
+
+fn points(s: &SweepFile) -> std::result::Result<Vec<Point>, (String, String)> {
+    let mut points: Vec<Point> = vec![Vec::new()];
+    if s.values.is_empty() {
+        return Ok(points);
+    }
+    for (name, values) in &s.values {
+        let field = format!("sweep.values.{name}");
+        if values.is_empty() {
+            return Err((field, "lists no value".into()));
+        }
+        if let Some(v) = values.iter().find(|v| !v.is_finite()) {
+            return Err((field, format!("{v} is not finite")));
+        }
+    }
+    match s.mode {
+        SweepMode::Grid => {
+            for (name, values) in &s.values {
+                points = points
+                    .iter()
+                    .flat_map(|p| {
+                        values.iter().map(move |v| {
+                            let mut q = p.clone();
+                            q.push((name.clone(), *v));
+                            q
+                        })
+                    })
+                    .collect();
+            }
+        }
+        SweepMode::Zip => {
+            let len = s.values.values().next().map_or(0, Vec::len);
+            if let Some((name, v)) = s.values.iter().find(|(_, v)| v.len() != len) {
+                return Err((
+                    format!("sweep.values.{name}"),
+                    format!(
+                        "has {} values where the others have {len} (mode = \"zip\")",
+                        v.len()
+                    ),
+                ));
+            }
+            points = (0..len)
+                .map(|k| s.values.iter().map(|(n, v)| (n.clone(), v[k])).collect())
+                .collect();
+        }
+    }
+    Ok(points)
+}
+
+/// Evaluates an expression with the variables `vars` (and the constants of exmex: PI, E).
+fn evaluate(expr: &str, vars: &BTreeMap<String, Real>) -> std::result::Result<Real, String> {
+    use exmex::Express;
+    let e = exmex::parse::<Real>(expr).map_err(|e| format!("`{expr}`: {e}"))?;
+    let mut values = Vec::new();
+    for name in e.var_names() {
+        values.push(*vars.get(name.as_str()).ok_or_else(|| {
+            let known: Vec<&str> = vars.keys().map(String::as_str).collect();
+            format!(
+                "`{expr}`: unknown name `{name}` (known: {})",
+                known.join(", ")
+            )
+        })?);
+    }
+    let v = e.eval(&values).map_err(|e| format!("`{expr}`: {e}"))?;
+    if v.is_finite() {
+        Ok(v)
+    } else {
+        Err(format!("`{expr}` = {v}, not a finite number"))
+    }
+}
+
+/// Adds the derived values to `vars`, each once the names it reads are known.
+fn derive(
+    derive: &BTreeMap<String, String>,
+    vars: &mut BTreeMap<String, Real>,
+) -> std::result::Result<(), (String, String)> {
+    let mut left: Vec<(&String, &String)> = derive.iter().collect();
+    while !left.is_empty() {
+        let before = left.len();
+        let mut error = None;
+        left.retain(|(name, expr)| match evaluate(expr, vars) {
+            Ok(v) => {
+                vars.insert((*name).clone(), v);
+                false
+            }
+            Err(e) => {
+                error = Some((format!("derive.{name}"), e));
+                true
+            }
+        });
+        if left.len() == before {
+            return Err(error.expect("an expression left has its error"));
+        }
+    }
+    Ok(())
+}
+
+/// Replaces every string `"= EXPR"` below `table` (but in `[derive]`) by its value.
+fn substitute(
+    table: &mut dyn toml_edit::TableLike,
+    prefix: &str,
+    vars: &BTreeMap<String, Real>,
+) -> std::result::Result<(), (String, String)> {
+    for (key, item) in table.iter_mut() {
+        let field = if prefix.is_empty() {
+            key.to_string()
+        } else {
+            format!("{prefix}.{key}")
+        };
+        if field == "derive" {
+            continue;
+        }
+        match item {
+            toml_edit::Item::Value(v) => substitute_value(v, &field, vars)?,
+            toml_edit::Item::Table(t) => substitute(t, &field, vars)?,
+            toml_edit::Item::ArrayOfTables(a) => {
+                for (k, t) in a.iter_mut().enumerate() {
+                    substitute(t, &format!("{field}.{k}"), vars)?;
+                }
+            }
+            toml_edit::Item::None => {}
+        }
+    }
+    Ok(())
+}
+
+fn substitute_value(
+    v: &mut toml_edit::Value,
+    field: &str,
+    vars: &BTreeMap<String, Real>,
+) -> std::result::Result<(), (String, String)> {
+    match v {
+        toml_edit::Value::String(s) => {
+            if let Some(expr) = s.value().trim().strip_prefix('=') {
+                let x = evaluate(expr, vars).map_err(|e| (field.to_string(), e))?;
+                let decor = v.decor().clone();
+                // Whole numbers stay integers, so that counts and seeds may be computed too.
+                *v = if x.fract() == 0.0 && x.abs() < 9.0e15 {
+                    toml_edit::Value::from(x as i64)
+                } else {
+                    toml_edit::Value::from(x)
+                };
+                *v.decor_mut() = decor;
+            }
+        }
+        toml_edit::Value::Array(a) => {
+            for (k, v) in a.iter_mut().enumerate() {
+                substitute_value(v, &format!("{field}.{k}"), vars)?;
+            }
+        }
+        toml_edit::Value::InlineTable(t) => substitute(t, field, vars)?,
+        _ => {}
+    }
+    Ok(())
+}
+
+fn vec3(v: [Real; 3]) -> Vec3 {
+    Vec3::new(v[0], v[1], v[2])
+}
+
+/// Checks a parsed point and builds its case.
+fn resolve(f: &CaseFile, src: &Source) -> Result<Case> {
+    let err = |field: &str, reason: String| src.error(src.line(field), field, reason);
+    let finite = |field: &str, v: Real| {
+        if v.is_finite() {
+            Ok(v)
+        } else {
+            Err(err(field, format!("must be a finite number, got {v}")))
+        }
+    };
+    let positive = |field: &str, v: Real| {
+        if finite(field, v)? > 0.0 {
+            Ok(v)
+        } else {
+            Err(err(field, format!("must be > 0, got {v}")))
+        }
+    };
+    let non_negative = |field: &str, v: Real| {
+        if finite(field, v)? >= 0.0 {
+            Ok(v)
+        } else {
+            Err(err(field, format!("must be >= 0, got {v}")))
+        }
+    };
+    if f.name.trim().is_empty() || f.name.contains(['/', '\\']) {
+        return Err(err(
+            "name",
+            format!("`{}` must be a non-empty name without slashes", f.name),
+        ));
+    }
+    let hertz = f.model.normal == NormalKind::Hertz;
+
+    // Materials, in name order.
+    if f.materials.is_empty() {
+        return Err(err("materials", "the case defines no material".into()));
+    }
+    let names: Vec<&String> = f.materials.keys().collect();
+    let mut list = Vec::new();
+    for (name, m) in &f.materials {
+        let field = |k: &str| format!("materials.{name}.{k}");
+        positive(&field("density"), m.density)?;
+        let (e, nu) = match (hertz, m.youngs_modulus, m.poisson_ratio) {
+            (true, Some(e), Some(nu)) => {
+                positive(&field("youngs_modulus"), e)?;
+                if !(0.0..=0.5).contains(&finite(&field("poisson_ratio"), nu)?) {
+                    return Err(err(
+                        &field("poisson_ratio"),
+                        format!("must be in [0, 0.5], got {nu}"),
+                    ));
+                }
+                (e, nu)
+            }
+            (true, None, _) => {
+                return Err(err(
+                    &format!("materials.{name}"),
+                    "hertz needs `youngs_modulus` (Pa)".into(),
+                ));
+            }
+            (true, _, None) => {
+                return Err(err(
+                    &format!("materials.{name}"),
+                    "hertz needs `poisson_ratio`".into(),
+                ));
+            }
+            (false, None, None) => (Real::NAN, Real::NAN),
+            (false, _, _) => {
+                return Err(err(
+                    &format!("materials.{name}"),
+                    "`youngs_modulus` and `poisson_ratio` are read by hertz only; hooke takes kn, kt, gamma_n, gamma_t per [[pair]]".into(),
+                ));
+            }
+        };
+        list.push(Material {
+            name: name.clone(),
+            density: m.density,
+            youngs_modulus: e,
+            poisson_ratio: nu,
+        });
+    }
+    let index = |field: &str, name: &str| {
+        names.iter().position(|n| *n == name).ok_or_else(|| {
+            err(
+                field,
+                format!(
+                    "unknown material `{name}`; the case defines: {}",
+                    names
+                        .iter()
+                        .map(|s| s.as_str())
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                ),
+            )
+        })
+    };
+
+    // Particles: listed spheres, files, lattices, in that order.
+    let mut spheres: Vec<(Sphere, String)> = Vec::new();
+    for (k, s) in f.spheres.iter().enumerate() {
+        spheres.push((
+            Sphere {
+                material: s.material.clone(),
+                radius: s.radius,
+                position: vec3(s.position),
+                velocity: vec3(s.velocity),
+                spin: vec3(s.spin),
+                density: None,
+            },
+            format!("sphere.{k}"),
+        ));
+    }
+    let dir = src.path.parent().unwrap_or(Path::new("."));
+    for (k, pf) in f.particle_files.iter().enumerate() {
+        let table = format!("particles_file.{k}");
+        let read =
+            particles::from_file(pf, dir).map_err(|(f, r)| err(&format!("{table}.{f}"), r))?;
+        spheres.extend(read.into_iter().map(|s| (s, table.clone())));
+    }
+    for (k, l) in f.lattices.iter().enumerate() {
+        let table = format!("lattice.{k}");
+        let made = particles::lattice(l).map_err(|(f, r)| err(&format!("{table}.{f}"), r))?;
+        spheres.extend(made.into_iter().map(|s| (s, table.clone())));
+    }
+    if spheres.is_empty() {
+        return Err(err(
+            "sphere",
+            "the case has no particle: add [[sphere]], [[particles_file]] or [[lattice]]".into(),
+        ));
+    }
+    if spheres.len() > u32::MAX as usize {
+        return Err(err(
+            "sphere",
+            format!("{} particles: at most {}", spheres.len(), u32::MAX),
+        ));
+    }
+    let mut p = Particles::new();
+    for (id, (s, table)) in spheres.iter().enumerate() {
+        let m = index(&format!("{table}.material"), &s.material)?;
+        let what = |k: &str| format!("{table}.{k}");
+        positive(&what("radius"), s.radius).map_err(|e| with_particle(e, id))?;
+        for v in [s.position, s.velocity, s.spin] {
+            for c in v.iter() {
+                finite(&what("position"), *c).map_err(|e| with_particle(e, id))?;
+            }
+        }
+        let density = list[m].density;
+        if let Some(d) = s.density
+            && d != density
+        {
+            return Err(err(
+                &what("path"),
+                format!(
+                    "particle {id}: density {d} differs from material `{}`'s {density}",
+                    s.material
+                ),
+            ));
+        }
+        p.push_material(m as u16, s.radius, density, s.position, s.velocity, s.spin);
+    }
+
+    // Walls.
+    let mut walls = Vec::new();
+    for (k, w) in f.walls.iter().enumerate() {
+        let field = |n: &str| format!("wall.{k}.{n}");
+        if w.inward != 1.0 && w.inward != -1.0 {
+            return Err(err(
+                &field("inward"),
+                format!("must be 1 or -1, got {}", w.inward),
+            ));
+        }
+        walls.push(Wall {
+            axis: w.axis as usize,
+            position: finite(&field("position"), w.position)?,
+            inward: w.inward,
+            material: index(&field("material"), &w.material)? as u16,
+        });
+    }
+
+    // Pairs: every pair that can meet must be given, once.
+    let n = list.len();
+    let mut given: Vec<Option<(PairValues, usize)>> = vec![None; n * n];
+    for (k, pr) in f.pairs.iter().enumerate() {
+        let field = |x: &str| format!("pair.{k}.{x}");
+        let a = index(&field("materials"), &pr.materials[0])?;
+        let b = index(&field("materials"), &pr.materials[1])?;
+        if let Some((_, first)) = given[a * n + b] {
+            return Err(err(
+                &field("materials"),
+                format!(
+                    "the pair ({}, {}) is given twice (first as [[pair]] {first})",
+                    pr.materials[0], pr.materials[1]
+                ),
+            ));
+        }
+        non_negative(&field("friction"), pr.friction)?;
+        let need = |name: &str, v: Option<Real>| {
+            v.ok_or_else(|| {
+                err(
+                    &format!("pair.{k}"),
+                    format!("{} needs `{name}`", if hertz { "hertz" } else { "hooke" }),
+                )
+            })
+        };
+        let refuse = |name: &str, v: Option<Real>| match v {
+            Some(_) => Err(err(
+                &field(name),
+                format!(
+                    "`{name}` is not read by {}",
+                    if hertz {
+                        "hertz (it takes restitution)"
+                    } else {
+                        "hooke (it takes kn, kt, gamma_n, gamma_t)"
+                    }
+                ),
+            )),
+            None => Ok(()),
+        };
+        let values = if hertz {
+            for (name, v) in [
+                ("kn", pr.kn),
+                ("kt", pr.kt),
+                ("gamma_n", pr.gamma_n),
+                ("gamma_t", pr.gamma_t),
+            ] {
+                refuse(name, v)?;
+            }
+            let e = finite(&field("restitution"), need("restitution", pr.restitution)?)?;
+            if !(e > 0.05 && e <= 1.0) {
+                return Err(err(
+                    &field("restitution"),
+                    format!("must be in (0.05, 1] (as LIGGGHTS requires), got {e}"),
+                ));
+            }
+            PairValues {
+                friction: pr.friction,
+                restitution: e,
+                kn: Real::NAN,
+                kt: Real::NAN,
+                gamma_n: Real::NAN,
+                gamma_t: Real::NAN,
+            }
+        } else {
+            refuse("restitution", pr.restitution)?;
+            let gamma_t = match pr.gamma_t {
+                Some(g) => non_negative(&field("gamma_t"), g)?,
+                None if f.model.tangential_damping => {
+                    return Err(err(
+                        &format!("pair.{k}"),
+                        "tangential_damping on needs `gamma_t`".into(),
+                    ));
+                }
+                None => 0.0,
+            };
+            PairValues {
+                friction: pr.friction,
+                restitution: Real::NAN,
+                kn: positive(&field("kn"), need("kn", pr.kn)?)?,
+                kt: non_negative(&field("kt"), need("kt", pr.kt)?)?,
+                gamma_n: non_negative(&field("gamma_n"), need("gamma_n", pr.gamma_n)?)?,
+                gamma_t,
+            }
+        };
+        given[a * n + b] = Some((values, k));
+        given[b * n + a] = Some((values, k));
+    }
+    let count: Vec<usize> = (0..n)
+        .map(|m| p.material.iter().filter(|&&x| x as usize == m).count())
+        .collect();
+    let wall_used: Vec<bool> = (0..n)
+        .map(|m| walls.iter().any(|w| w.material as usize == m))
+        .collect();
+    let spheres_meet = |a: usize, b: usize| {
+        if a == b {
+            count[a] >= 2
+        } else {
+            count[a] > 0 && count[b] > 0
+        }
+    };
+    let meets = |a: usize, b: usize| {
+        spheres_meet(a, b) || (count[a] > 0 && wall_used[b]) || (wall_used[a] && count[b] > 0)
+    };
+    let mut first_given = None;
+    for a in 0..n {
+        for b in a..n {
+            match given[a * n + b] {
+                None if meets(a, b) => {
+                    return Err(err(
+                        "pair",
+                        format!(
+                            "no [[pair]] gives the values of ({}, {}), which meet in this case",
+                            list[a].name, list[b].name
+                        ),
+                    ));
+                }
+                Some((v, _)) if first_given.is_none() => first_given = Some(v),
+                _ => {}
+            }
+        }
+    }
+    let Some(fill) = first_given else {
+        return Err(err("pair", "the case gives no [[pair]]".into()));
+    };
+    // Pairs that never meet (two walls) take the first pair's values: the decks' tables are full.
+    let pairs = given.iter().map(|g| g.map_or(fill, |(v, _)| v)).collect();
+    let materials = Materials {
+        normal: f.model.normal,
+        limit_force: f.model.limit_force,
+        tangential_damping: f.model.tangential_damping,
+        list,
+        pairs,
+    };
+
+    // Domain, overlaps.
+    let domain = Domain {
+        min: vec3(f.domain.min),
+        max: vec3(f.domain.max),
+    };
+    for k in 0..3 {
+        finite("domain.min", domain.min[k])?;
+        finite("domain.max", domain.max[k])?;
+        if domain.max[k] <= domain.min[k] {
+            return Err(err(
+                "domain.max",
+                format!(
+                    "must exceed domain.min on every axis ({} <= {} on axis {k})",
+                    domain.max[k], domain.min[k]
+                ),
+            ));
+        }
+    }
+    for (id, (s, table)) in spheres.iter().enumerate() {
+        let x = s.position;
+        if (0..3).any(|k| x[k] < domain.min[k] || x[k] > domain.max[k]) {
+            return Err(err(
+                &format!("{table}.position"),
+                format!(
+                    "particle {id} at {:?} lies outside the domain",
+                    [x.x, x.y, x.z]
+                ),
+            ));
+        }
+        for (k, w) in walls.iter().enumerate() {
+            let d = w.distance(&x);
+            if d < s.radius {
+                return Err(err(
+                    &format!("wall.{k}"),
+                    format!(
+                        "particle {id} ({table}) overlaps the wall by {:.3e} m at the start (or lies behind it)",
+                        s.radius - d
+                    ),
+                ));
+            }
+        }
+    }
+    if let Some((i, j, overlap)) = first_overlap(&p) {
+        return Err(err(
+            &spheres[j].1,
+            format!(
+                "particles {i} ({}) and {j} ({}) overlap by {overlap:.3e} m at the start",
+                spheres[i].1, spheres[j].1
+            ),
+        ));
+    }
+
+    // Time.
+    let t = &f.time;
+    let dt = positive("time.dt", t.dt)?;
+    let steps = match (t.steps, t.duration) {
+        (Some(s), None) => s,
+        (None, Some(d)) => {
+            let d = positive("time.duration", d)?;
+            let s = (d / dt).round();
+            if s > 1e12 {
+                return Err(err(
+                    "time.duration",
+                    format!("{d} s is {s:e} steps of {dt} s: at most 1e12"),
+                ));
+            }
+            s as u64
+        }
+        _ => {
+            return Err(err(
+                "time",
+                "give exactly one of `steps` and `duration`".into(),
+            ));
+        }
+    };
+    if steps == 0 {
+        return Err(err("time.steps", "must be >= 1".into()));
+    }
+    let gravity = vec3(t.gravity);
+    for c in gravity.iter() {
+        finite("time.gravity", *c)?;
+    }
+    let fraction = match t.max_dt_fraction {
+        Some(x) if !(x > 0.0 && x <= 0.5) => {
+            return Err(err(
+                "time.max_dt_fraction",
+                format!("must be in (0, 0.5] (velocity Verlet is unstable past 0.64), got {x}"),
+            ));
+        }
+        Some(x) => x,
+        None => DEFAULT_DT_FRACTION,
+    };
+    let (tc, how) = shortest_contact_time(&materials, &p, &walls, gravity, &domain);
+    if dt > fraction * tc {
+        return Err(err(
+            "time.dt",
+            format!(
+                "{dt:e} s is above {fraction} of the shortest contact time {tc:.3e} s ({how}) = {:.3e} s; \
+                 lower dt, or set time.max_dt_fraction if the case needs coarser steps",
+                fraction * tc
+            ),
+        ));
+    }
+    if f.output.dump_every == 0 {
+        return Err(err("output.dump_every", "must be >= 1".into()));
+    }
+    crate::integrate::by_name(&f.run.integrator, Default::default())
+        .map_err(|e| err("run.integrator", e.to_string()))?;
+    crate::neighbour::by_name(&f.run.search, 1.0).map_err(|e| err("run.search", e.to_string()))?;
+
+    let mut observables = Vec::new();
+    for (k, o) in f.observables.iter().enumerate() {
+        observables
+            .push(Observable::from_file(o).map_err(|(x, r)| err(&format!("observe.{k}{x}"), r))?);
+    }
+    Ok(Case {
+        name: f.name.clone(),
+        source: Some(src.path.clone()),
+        point: Vec::new(),
+        particles: p,
+        materials,
+        walls,
+        gravity,
+        dt,
+        steps,
+        dump_every: f.output.dump_every,
+        domain,
+        integrator: f.run.integrator.clone(),
+        search: f.run.search.clone(),
+        observables,
+        dt_fraction_raised: (fraction > DEFAULT_DT_FRACTION).then_some(fraction),
+    })
+}
+
+fn with_particle(e: Error, id: usize) -> Error {
+    match e {
+        Error::CaseFile {
+            path,
+            line,
+            field,
+            reason,
+        } => Error::CaseFile {
+            path,
+            line,
+            field,
+            reason: format!("particle {id}: {reason}"),
+        },
+        e => e,
+    }
+}
+
+/// The first overlapping pair (i < j) and its overlap, by a sweep along x.
+fn first_overlap(p: &Particles) -> Option<(usize, usize, Real)> {
+    let mut order: Vec<usize> = (0..p.len()).collect();
+    order.sort_by(|&a, &b| p.position[a].x.total_cmp(&p.position[b].x));
+    let r_max = p.max_radius();
+    let mut found: Option<(usize, usize, Real)> = None;
+    for (k, &i) in order.iter().enumerate() {
+        for &j in &order[k + 1..] {
+            if p.position[j].x - p.position[i].x > p.radius[i] + r_max {
+                break;
+            }
+            let overlap = p.radius[i] + p.radius[j] - (p.position[i] - p.position[j]).norm();
+            if overlap >= 0.0 {
+                let (a, b) = (i.min(j), i.max(j));
+                if found.is_none_or(|(fa, fb, _)| (a, b) < (fa, fb)) {
+                    found = Some((a, b, overlap));
+                }
+            }
+        }
+    }
+    found
+}
+
+/// The shortest contact time among the pairs that meet, s, and how it was estimated: the
+/// lightest and smallest spheres of each material, at the fastest impact the case can give
+/// (its largest initial speed, plus the free fall across the domain).
+fn shortest_contact_time(
+    m: &Materials,
+    p: &Particles,
+    walls: &[Wall],
+    gravity: Vec3,
+    domain: &Domain,
+) -> (Real, String) {
+    let n = m.len();
+    let lightest = |a: usize| {
+        (0..p.len())
+            .filter(|&i| p.material[i] as usize == a)
+            .map(|i| (p.mass[i], p.radius[i]))
+            .fold(None, |acc: Option<(Real, Real)>, (mi, ri)| {
+                Some(acc.map_or((mi, ri), |(m0, r0)| (m0.min(mi), r0.min(ri))))
+            })
+    };
+    let v_max = p
+        .velocity
+        .iter()
+        .zip(&p.omega)
+        .zip(&p.radius)
+        .map(|((v, w), r)| v.norm() + w.norm() * r)
+        .fold(0.0, Real::max);
+    let fall = (2.0 * gravity.norm() * (domain.max - domain.min).norm()).sqrt();
+    let v = (2.0 * (v_max + fall)).max(1e-3);
+    let mut best = (Real::INFINITY, String::new());
+    for a in 0..n {
+        let Some((ma, ra)) = lightest(a) else {
+            continue;
+        };
+        for b in a..n {
+            if let Some((mb, rb)) = lightest(b) {
+                let t = m.contact_time(a, b, ma * mb / (ma + mb), ra * rb / (ra + rb), v);
+                if t < best.0 {
+                    best = (
+                        t,
+                        format!(
+                            "{}-{} spheres at {v:.3} m/s",
+                            m.list[a].name, m.list[b].name
+                        ),
+                    );
+                }
+            }
+        }
+        for w in walls.iter().filter(|w| w.material as usize != usize::MAX) {
+            let t = m.contact_time(a, w.material as usize, ma, ra, v);
+            if t < best.0 {
+                best = (
+                    t,
+                    format!(
+                        "{} sphere on a {} wall at {v:.3} m/s",
+                        m.list[a].name, m.list[w.material as usize].name
+                    ),
+                );
+            }
+        }
+    }
+    best
+}

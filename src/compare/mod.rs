@@ -1,0 +1,385 @@
+//! Cross-code comparison: run a case in gbpm and in a reference code (LIGGGHTS or YADE), and
+//! compare the observables the case names ([`observe`]), each with its bound per code and
+//! against its closed form where one exists.
+
+pub mod observe;
+pub mod suite;
+
+use crate::case::Case;
+use crate::io::liggghts::{self, DumpAtom, Frame, PairFrame, Thermo};
+use crate::particles::Particles;
+use crate::{Error, Real, Result};
+use observe::{Quantity, Target};
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use std::time::Instant;
+
+/// A reference DEM code.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Code {
+    /// LIGGGHTS 3.8 (`liggghts`).
+    Liggghts,
+    /// YADE 2023.02a (`yade`).
+    Yade,
+}
+
+impl Code {
+    /// Parses `liggghts` or `yade`.
+    pub fn by_name(name: &str) -> Result<Code> {
+        match name {
+            "liggghts" => Ok(Code::Liggghts),
+            "yade" => Ok(Code::Yade),
+            _ => Err(Error::UnknownName {
+                kind: "code",
+                name: name.into(),
+                expected: "liggghts, yade".into(),
+            }),
+        }
+    }
+
+    /// Its name and executable.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Code::Liggghts => "liggghts",
+            Code::Yade => "yade",
+        }
+    }
+
+    /// True when the program is on PATH.
+    pub fn installed(&self) -> bool {
+        std::env::var_os("PATH")
+            .map(|paths| std::env::split_paths(&paths).any(|d| d.join(self.name()).is_file()))
+            .unwrap_or(false)
+    }
+}
+
+/// What a code produced for a case: state frames, contact-pair frames, energies, wall time.
+#[derive(Debug, Clone, Default)]
+pub struct Outputs {
+    /// State frames.
+    pub frames: Vec<Frame>,
+    /// Contacting pairs per frame.
+    pub pairs: Vec<PairFrame>,
+    /// Kinetic energies over time.
+    pub thermo: Vec<Thermo>,
+    /// Wall time of the stepping loop, s.
+    pub wall_time_s: Real,
+}
+
+/// Writes the deck of `case` for `code` into `dir`.
+pub fn write_deck(code: Code, case: &Case, dir: &Path) -> Result<()> {
+    match code {
+        Code::Liggghts => liggghts::write_deck(case, dir),
+        Code::Yade => crate::io::yade::write_script(case, dir),
+    }
+}
+
+/// Writes the deck, runs the real program in `dir`, and parses its outputs.
+pub fn run_reference(code: Code, case: &Case, dir: &Path) -> Result<Outputs> {
+    write_deck(code, case, dir)?;
+    if !code.installed() {
+        return Err(Error::Format {
+            path: PathBuf::from(code.name()),
+            reason: format!(
+                "`{}` is not on PATH; install it with `apt-get install -y {}` (as root)",
+                code.name(),
+                code.name()
+            ),
+        });
+    }
+    let mut cmd = match code {
+        Code::Liggghts => {
+            let mut c = Command::new("liggghts");
+            c.args(["-in", liggghts::DECK, "-log", liggghts::LOG]);
+            c
+        }
+        Code::Yade => {
+            let mut c = Command::new("yade");
+            c.args(["-n", "-j1", "-x", crate::io::yade::SCRIPT]);
+            c
+        }
+    };
+    let output = cmd
+        .current_dir(dir)
+        .output()
+        .map_err(|e| Error::io(code.name(), e))?;
+    let log = dir.join("stdout.txt");
+    std::fs::write(&log, [&output.stdout[..], &output.stderr[..]].concat())
+        .map_err(|e| Error::io(&log, e))?;
+    if !output.status.success() {
+        return Err(Error::Format {
+            path: log,
+            reason: format!("{} exited with {}", code.name(), output.status),
+        });
+    }
+    load_reference(code, case, dir)
+}
+
+/// Parses the outputs a reference code left in `dir` (a live run or a recorded reference).
+pub fn load_reference(code: Code, case: &Case, dir: &Path) -> Result<Outputs> {
+    match code {
+        Code::Liggghts => {
+            let frames = liggghts::read_dump(&dir.join(liggghts::DUMP), case.particles.len())?;
+            let pairs = liggghts::read_pairs(&dir.join(liggghts::PAIRS))?;
+            let (thermo, wall_time_s) = liggghts::read_log(&dir.join(liggghts::LOG))?;
+            Ok(Outputs {
+                frames,
+                pairs,
+                thermo,
+                wall_time_s,
+            })
+        }
+        Code::Yade => crate::io::yade::read_outputs(case, dir),
+    }
+}
+
+fn frame(step: u64, p: &Particles) -> Frame {
+    let atoms = (0..p.len())
+        .map(|i| DumpAtom {
+            id: i,
+            radius: p.radius[i],
+            position: p.position[i],
+            velocity: p.velocity[i],
+            omega: p.omega[i],
+        })
+        .collect();
+    Frame { step, atoms }
+}
+
+/// Runs `case` in gbpm, recording the same frames the decks make the reference codes write.
+pub fn run_gbpm(case: &Case, integrator: &str, search: &str) -> Result<Outputs> {
+    let threads = crate::parallel::threads();
+    crate::parallel::run_in_pool(threads, || run_gbpm_in_pool(case, integrator, search))
+}
+
+fn run_gbpm_in_pool(case: &Case, integrator: &str, search: &str) -> Result<Outputs> {
+    let mut sim = case.simulation(integrator, search)?;
+    let every = case.frame_every();
+    let mut out = Outputs::default();
+    let record = |sim: &crate::simulation::Simulation, out: &mut Outputs| {
+        let k = sim.step;
+        if k.is_multiple_of(every) {
+            out.frames.push(frame(k, &sim.particles));
+            let pairs = sim
+                .contacts
+                .pairs()
+                .iter()
+                .map(|&(i, j)| (i as usize, j as usize))
+                .collect();
+            out.pairs.push(PairFrame { step: k, pairs });
+        }
+        if k.is_multiple_of(case.dump_every) {
+            out.thermo.push(Thermo {
+                step: k,
+                kinetic_energy: sim.particles.kinetic_energy(),
+                rotational_energy: sim.particles.rotational_energy(),
+            });
+        }
+    };
+    record(&sim, &mut out);
+    let start = Instant::now();
+    for _ in 0..case.steps {
+        sim.step()?;
+        record(&sim, &mut out);
+    }
+    out.wall_time_s = start.elapsed().as_secs_f64();
+    Ok(out)
+}
+
+/// One row of compare.csv.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Metric {
+    /// What is compared.
+    pub metric: String,
+    /// gbpm's value.
+    pub gbpm: Real,
+    /// The reference's value (the other code, or a closed form, as the name says).
+    pub reference: Real,
+    /// |gbpm - reference|.
+    pub abs_error: Real,
+    /// abs_error over the metric's scale (stated in its name or the README).
+    pub rel_error: Real,
+    /// Largest admissible rel_error; `None` for rows that are reported, not tested.
+    pub tolerance: Option<Real>,
+}
+
+impl Metric {
+    /// A metric whose relative error is |a - b| / scale.
+    pub fn new(
+        metric: impl Into<String>,
+        gbpm: Real,
+        reference: Real,
+        scale: Real,
+        tolerance: Option<Real>,
+    ) -> Self {
+        let abs_error = (gbpm - reference).abs();
+        Metric {
+            metric: metric.into(),
+            gbpm,
+            reference,
+            abs_error,
+            rel_error: abs_error / scale,
+            tolerance,
+        }
+    }
+
+    /// True when reported only, or within tolerance.
+    pub fn pass(&self) -> bool {
+        self.tolerance.is_none_or(|t| self.rel_error <= t)
+    }
+}
+
+/// Time at which the kinetic energy first falls below `fraction` of its peak (after it), s.
+pub fn decay_time(thermo: &[Thermo], dt: Real, fraction: Real) -> Real {
+    let Some((k_peak, peak)) = thermo
+        .iter()
+        .enumerate()
+        .map(|(k, t)| (k, t.kinetic_energy))
+        .max_by(|a, b| a.1.total_cmp(&b.1))
+    else {
+        return Real::NAN;
+    };
+    thermo[k_peak..]
+        .iter()
+        .find(|t| t.kinetic_energy < fraction * peak)
+        .map_or(Real::NAN, |t| t.step as Real * dt)
+}
+
+/// The rows of `case`'s observables for gbpm against `reference` from `code`: one per
+/// observable, tested where the case bounds it for that code, reported otherwise. A value
+/// that cannot be computed from either side's outputs is an error, never a pass.
+pub fn compare(
+    case: &Case,
+    code: Code,
+    gbpm: &Outputs,
+    reference: &Outputs,
+) -> Result<Vec<Metric>> {
+    let target = match code {
+        Code::Liggghts => Target::Liggghts,
+        Code::Yade => Target::Yade,
+    };
+    let fail = |q: Quantity, reason: String| Error::Format {
+        path: PathBuf::from(code.name()),
+        reason: format!("{}: `{}`: {reason}", case.name, q.name()),
+    };
+    let mut rows = Vec::new();
+    for o in &case.observables {
+        let q = o.quantity;
+        let tolerance = o.bound(target, case);
+        let metric = format!("{} vs {}", q.name(), code.name());
+        let row = if q.is_trajectory() {
+            let d = observe::trajectory(q, case, gbpm, reference).map_err(|r| fail(q, r))?;
+            Metric {
+                metric,
+                gbpm: d,
+                reference: 0.0,
+                abs_error: d,
+                rel_error: d,
+                tolerance,
+            }
+        } else {
+            let g = observe::value(q, case, gbpm).map_err(|r| fail(q, format!("gbpm: {r}")))?;
+            let x = observe::value(q, case, reference).map_err(|r| fail(q, r))?;
+            let rel = if q == Quantity::Speed {
+                g / x
+            } else {
+                observe::relative(q, case, g, x)
+            };
+            Metric {
+                metric,
+                gbpm: g,
+                reference: x,
+                abs_error: (g - x).abs(),
+                rel_error: rel,
+                tolerance,
+            }
+        };
+        rows.push(row);
+    }
+    Ok(rows)
+}
+
+/// The closed-form rows of `case`: gbpm against each observable's closed form (tested where
+/// the case bounds it), and each of `others` (a reference code's outputs) against it, reported.
+pub fn closed_forms(
+    case: &Case,
+    gbpm: &Outputs,
+    others: &[(Code, &Outputs)],
+) -> Result<Vec<Metric>> {
+    let mut rows = Vec::new();
+    for o in &case.observables {
+        let q = o.quantity;
+        let Some(tolerance) = o.bound(Target::ClosedForm, case) else {
+            continue;
+        };
+        let fail = |reason: String| Error::Format {
+            path: case.source.clone().unwrap_or_default(),
+            reason: format!("{}: `{}` vs closed form: {reason}", case.name, q.name()),
+        };
+        let exact = observe::closed_form(q, case, gbpm).map_err(fail)?;
+        let row = |who: &str, v: Real, tolerance: Option<Real>| Metric {
+            metric: format!("{} vs closed form ({who})", q.name()),
+            gbpm: v,
+            reference: exact,
+            abs_error: (v - exact).abs(),
+            rel_error: observe::relative(q, case, v, exact),
+            tolerance,
+        };
+        rows.push(row(
+            "gbpm",
+            observe::value(q, case, gbpm).map_err(fail)?,
+            Some(tolerance),
+        ));
+        for (code, out) in others {
+            rows.push(row(
+                code.name(),
+                observe::value(q, case, out).map_err(fail)?,
+                None,
+            ));
+        }
+    }
+    Ok(rows)
+}
+
+/// Writes compare.csv: `metric,gbpm,reference,abs_error,rel_error,tolerance,pass`.
+pub fn write_csv(path: &Path, metrics: &[Metric]) -> Result<()> {
+    let mut s = String::from("metric,gbpm,reference,abs_error,rel_error,tolerance,pass\n");
+    for m in metrics {
+        let tol = m
+            .tolerance
+            .map_or("report".to_string(), |t| format!("{t:e}"));
+        s.push_str(&format!(
+            "\"{}\",{:e},{:e},{:e},{:e},{tol},{}\n",
+            m.metric,
+            m.gbpm,
+            m.reference,
+            m.abs_error,
+            m.rel_error,
+            m.pass()
+        ));
+    }
+    std::fs::write(path, s).map_err(|e| Error::io(path, e))
+}
+
+/// A plain-text table of the metrics.
+pub fn table(metrics: &[Metric]) -> String {
+    let mut s = format!(
+        "{:<58} {:>14} {:>14} {:>10} {:>9} {:>5}\n",
+        "metric", "gbpm", "reference", "rel_error", "tolerance", "pass"
+    );
+    for m in metrics {
+        let tol = m
+            .tolerance
+            .map_or("report".to_string(), |t| format!("{t:.0e}"));
+        s.push_str(&format!(
+            "{:<58} {:>14.7e} {:>14.7e} {:>10.2e} {:>9} {:>5}\n",
+            m.metric,
+            m.gbpm,
+            m.reference,
+            m.rel_error,
+            tol,
+            if m.pass() { "ok" } else { "FAIL" }
+        ));
+    }
+    s
+}

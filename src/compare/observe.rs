@@ -1,0 +1,767 @@
+//! Observables: what a case compares, each computed one way from any code's outputs (gbpm's,
+//! LIGGGHTS's, YADE's), and, where one exists, its closed form.
+//!
+//! Kinds, by what is physically meaningful (SPEC section 5):
+//! - trajectories, frame by frame (few bodies, short times): the largest difference over
+//!   every dump, of position / R, velocity / v0, spin / (v0 / R);
+//! - contact sets per dump, and the chaos horizon (a small cluster);
+//! - per-run quantities of an impact, from the first and last frames or the frames between
+//!   (restitution, rebound angles, spin, contact duration, overlap, force);
+//! - statistics of a fill (bed height, packing, coordination, kinetic energy).
+
+use super::Outputs;
+use crate::case::Case;
+use crate::case::file::{Bound, NormalKind, ObservableFile};
+use crate::contact::{NormalModel, closed_form};
+use crate::io::liggghts::{DumpAtom, Frame};
+use crate::{Real, Vec3};
+
+/// What an observable is compared with.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+pub enum Target {
+    /// LIGGGHTS 3.8.
+    Liggghts,
+    /// YADE 2023.02a.
+    Yade,
+    /// The observable's closed form, for gbpm (and reported for the codes).
+    ClosedForm,
+}
+
+impl Target {
+    /// The key in a case file's `tolerance` table.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Target::Liggghts => "liggghts",
+            Target::Yade => "yade",
+            Target::ClosedForm => "closed-form",
+        }
+    }
+}
+
+/// Every quantity, by its case-file name.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Quantity {
+    /// Largest |x_gbpm - x_ref| / R over every dump and sphere.
+    Position,
+    /// Largest |v_gbpm - v_ref| / v0.
+    Velocity,
+    /// Largest |w_gbpm - w_ref| R / v0.
+    Spin,
+    /// Position along the first wall's normal, / R.
+    WallNormalPosition,
+    /// Velocity along the first wall's normal, / v0.
+    WallNormalVelocity,
+    /// Velocity parallel to the first wall, / v0.
+    WallTangentialVelocity,
+    /// Dumps whose sets of touching pairs differ (must be 0 where the laws are the same).
+    ContactSets,
+    /// First dump step where positions differ by more than 1e-6 R (reported).
+    ChaosHorizon,
+    /// Largest position difference / R over the run (reported).
+    MaxPositionDifference,
+    /// Normal restitution -u_n' / u_n of sphere 0 against its target.
+    Restitution,
+    /// Tangential restitution of the centre, u_t' / u_t along the initial slip direction.
+    TangentialRestitution,
+    /// Rebound angle of the centre, atan(u_t' / u_n'), degrees.
+    ReboundAngle,
+    /// Rebound angle of the contact point, atan(c_t' / u_n'), degrees.
+    ContactPointReboundAngle,
+    /// Final spin of sphere 0 about n x t, rad/s.
+    FinalSpin,
+    /// Time the two bodies overlap, s (crossings interpolated between dumps).
+    ContactDuration,
+    /// Largest overlap over the dumps, m.
+    MaxOverlap,
+    /// Largest normal force over the dumps, N (the case's law at each dump's state).
+    MaxNormalForce,
+    /// Twice the mean centre height, m.
+    BedHeight,
+    /// Packing fraction of the core region.
+    PackingFraction,
+    /// Mean coordination number 2 C / N at the end.
+    Coordination,
+    /// Time for the kinetic energy to fall to 1e-3 of its peak, s.
+    KeDecayTime,
+    /// Peak kinetic energy, J.
+    PeakKineticEnergy,
+    /// Wall nanoseconds per particle-step (reported).
+    Speed,
+}
+
+const QUANTITIES: [(&str, Quantity); 23] = [
+    ("position", Quantity::Position),
+    ("velocity", Quantity::Velocity),
+    ("spin", Quantity::Spin),
+    ("wall-normal-position", Quantity::WallNormalPosition),
+    ("wall-normal-velocity", Quantity::WallNormalVelocity),
+    ("wall-tangential-velocity", Quantity::WallTangentialVelocity),
+    ("contact-sets", Quantity::ContactSets),
+    ("chaos-horizon", Quantity::ChaosHorizon),
+    ("max-position-difference", Quantity::MaxPositionDifference),
+    ("restitution", Quantity::Restitution),
+    ("tangential-restitution", Quantity::TangentialRestitution),
+    ("rebound-angle", Quantity::ReboundAngle),
+    (
+        "contact-point-rebound-angle",
+        Quantity::ContactPointReboundAngle,
+    ),
+    ("final-spin", Quantity::FinalSpin),
+    ("contact-duration", Quantity::ContactDuration),
+    ("max-overlap", Quantity::MaxOverlap),
+    ("max-normal-force", Quantity::MaxNormalForce),
+    ("bed-height", Quantity::BedHeight),
+    ("packing-fraction", Quantity::PackingFraction),
+    ("coordination", Quantity::Coordination),
+    ("ke-decay-time", Quantity::KeDecayTime),
+    ("peak-kinetic-energy", Quantity::PeakKineticEnergy),
+    ("speed", Quantity::Speed),
+];
+
+impl Quantity {
+    /// The quantity called `name`.
+    pub fn by_name(name: &str) -> Option<Quantity> {
+        QUANTITIES.iter().find(|(n, _)| *n == name).map(|(_, q)| *q)
+    }
+
+    /// Its case-file name.
+    pub fn name(&self) -> &'static str {
+        QUANTITIES
+            .iter()
+            .find(|(_, q)| q == self)
+            .map_or("?", |(n, _)| n)
+    }
+
+    /// True when it reads every dump's state (not only the first and last).
+    pub fn every_frame(&self) -> bool {
+        use Quantity::*;
+        !matches!(
+            self,
+            BedHeight | PackingFraction | Coordination | KeDecayTime | PeakKineticEnergy | Speed
+        )
+    }
+
+    /// True when it is compared frame by frame between two codes (no single value per run).
+    pub fn is_trajectory(&self) -> bool {
+        use Quantity::*;
+        matches!(
+            self,
+            Position
+                | Velocity
+                | Spin
+                | WallNormalPosition
+                | WallNormalVelocity
+                | WallTangentialVelocity
+                | ContactSets
+                | ChaosHorizon
+                | MaxPositionDifference
+        )
+    }
+}
+
+/// An observable and its bounds.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Observable {
+    /// What is measured.
+    pub quantity: Quantity,
+    /// Bound per target; a target left out is reported, not tested.
+    pub tolerance: Vec<(Target, Bound)>,
+}
+
+impl Observable {
+    /// Checks a `[[observe]]` table; the error is (the field below it, the reason).
+    pub fn from_file(o: &ObservableFile) -> Result<Observable, (String, String)> {
+        let quantity = Quantity::by_name(&o.quantity).ok_or_else(|| {
+            let names: Vec<&str> = QUANTITIES.iter().map(|(n, _)| *n).collect();
+            (
+                ".quantity".to_string(),
+                format!(
+                    "unknown quantity `{}`; expected one of: {}",
+                    o.quantity,
+                    names.join(", ")
+                ),
+            )
+        })?;
+        let mut tolerance = Vec::new();
+        for (key, bound) in &o.tolerance {
+            let field = format!(".tolerance.{key}");
+            let target = match key.as_str() {
+                "liggghts" => Target::Liggghts,
+                "yade" => Target::Yade,
+                "closed-form" => Target::ClosedForm,
+                _ => {
+                    return Err((
+                        field,
+                        format!("unknown target `{key}`; expected liggghts, yade, closed-form"),
+                    ));
+                }
+            };
+            if target == Target::ClosedForm && quantity.is_trajectory() {
+                return Err((field, format!("`{}` has no closed form", quantity.name())));
+            }
+            match bound {
+                Bound::Value(v) if !(v.is_finite() && *v >= 0.0) => {
+                    return Err((field, format!("must be a number >= 0, got {v}")));
+                }
+                Bound::Named(n) if n != "lever-arm" => {
+                    return Err((
+                        field,
+                        format!("unknown bound `{n}`; a bound is a number or \"lever-arm\""),
+                    ));
+                }
+                _ => {}
+            }
+            tolerance.push((target, bound.clone()));
+        }
+        Ok(Observable {
+            quantity,
+            tolerance,
+        })
+    }
+
+    /// The bound for `target`, resolved on `case`.
+    pub fn bound(&self, target: Target, case: &Case) -> Option<Real> {
+        self.tolerance
+            .iter()
+            .find(|(t, _)| *t == target)
+            .map(|(_, b)| match b {
+                Bound::Value(v) => *v,
+                Bound::Named(_) => lever_arm_bound(case),
+            })
+    }
+}
+
+/// delta_max / 2R of sphere 0 hitting wall 0 under its pair's Hooke law: the relative size of
+/// YADE's lever r - delta against gbpm's and LIGGGHTS's r - delta/2.
+fn lever_arm_bound(case: &Case) -> Real {
+    let p = &case.particles;
+    let (Some(w), true) = (case.walls.first(), !p.is_empty()) else {
+        return Real::NAN;
+    };
+    let law = case
+        .materials
+        .law(p.material[0] as usize, w.material as usize);
+    let NormalModel::HookeStiffness { kn, .. } = law.normal else {
+        return Real::NAN;
+    };
+    let v_n = p.velocity[0].dot(&w.normal()).abs();
+    v_n * (p.mass[0] / kn).sqrt() / (2.0 * p.radius[0])
+}
+
+/// The scales of a case: the largest radius and initial speed (at least 1 mm/s).
+fn scales(case: &Case) -> (Real, Real) {
+    let p = &case.particles;
+    let v = p
+        .velocity
+        .iter()
+        .map(|v| v.norm())
+        .fold(0.0, Real::max)
+        .max(1e-3);
+    (p.max_radius(), v)
+}
+
+/// Frame pairs at the same step. Every frame of either side must have its partner, and there
+/// must be as many as the case dumps: a missing, extra or stale frame is an error, never a
+/// smaller difference.
+pub fn paired<'a>(
+    case: &Case,
+    a: &'a [Frame],
+    b: &'a [Frame],
+) -> Result<Vec<(&'a Frame, &'a Frame)>, String> {
+    let every = case.frame_every();
+    let expected: Vec<u64> = (0..=case.steps).step_by(every as usize).collect();
+    for (side, frames) in [("gbpm", a), ("reference", b)] {
+        let steps: Vec<u64> = frames.iter().map(|f| f.step).collect();
+        if steps != expected {
+            let missing: Vec<&u64> = expected
+                .iter()
+                .filter(|s| !steps.contains(s))
+                .take(3)
+                .collect();
+            let extra: Vec<&u64> = steps
+                .iter()
+                .filter(|s| !expected.contains(s))
+                .take(3)
+                .collect();
+            return Err(format!(
+                "{side} has {} frames where the case dumps {} (every {every} steps to {}); missing {missing:?}, unexpected {extra:?}",
+                steps.len(),
+                expected.len(),
+                case.steps
+            ));
+        }
+        let n = case.particles.len();
+        if let Some(f) = frames.iter().find(|f| f.atoms.len() != n) {
+            return Err(format!(
+                "{side}: step {} holds {} atoms, the case {n}",
+                f.step,
+                f.atoms.len()
+            ));
+        }
+    }
+    Ok(a.iter().zip(b).collect())
+}
+
+/// Largest |q(a) - q(b)| over paired frames and atoms.
+fn max_difference(pairs: &[(&Frame, &Frame)], q: impl Fn(&DumpAtom) -> Vec3) -> Real {
+    let mut worst: Real = 0.0;
+    for (fa, fb) in pairs {
+        for (x, y) in fa.atoms.iter().zip(&fb.atoms) {
+            let d = (q(x) - q(y)).norm();
+            // A NaN in either side is the worst difference, never none.
+            worst = if d.is_nan() {
+                Real::INFINITY
+            } else {
+                worst.max(d)
+            };
+        }
+    }
+    worst
+}
+
+/// A trajectory observable between gbpm and a reference: the value (its relative size).
+pub fn trajectory(
+    q: Quantity,
+    case: &Case,
+    gbpm: &Outputs,
+    reference: &Outputs,
+) -> Result<Real, String> {
+    let (r, v0) = scales(case);
+    let pairs = paired(case, &gbpm.frames, &reference.frames)?;
+    let n = case.walls.first().map(|w| w.normal());
+    let wall = || n.ok_or_else(|| format!("`{}` needs a wall", q.name()));
+    Ok(match q {
+        Quantity::Position => max_difference(&pairs, |a| a.position) / r,
+        Quantity::Velocity => max_difference(&pairs, |a| a.velocity) / v0,
+        Quantity::Spin => max_difference(&pairs, |a| a.omega) * r / v0,
+        Quantity::WallNormalPosition => {
+            let n = wall()?;
+            max_difference(&pairs, |a| n * a.position.dot(&n)) / r
+        }
+        Quantity::WallNormalVelocity => {
+            let n = wall()?;
+            max_difference(&pairs, |a| n * a.velocity.dot(&n)) / v0
+        }
+        Quantity::WallTangentialVelocity => {
+            let n = wall()?;
+            max_difference(&pairs, |a| a.velocity - n * a.velocity.dot(&n)) / v0
+        }
+        Quantity::MaxPositionDifference => max_difference(&pairs, |a| a.position) / r,
+        Quantity::ChaosHorizon => {
+            let threshold = 1e-6 * r;
+            let step = pairs.iter().find(|(fa, fb)| {
+                fa.atoms.iter().zip(&fb.atoms).any(|(x, y)| {
+                    // A NaN difference is never within the threshold.
+                    let d = (x.position - y.position).norm();
+                    d.is_nan() || d > threshold
+                })
+            });
+            step.map_or(case.steps, |(f, _)| f.step) as Real
+        }
+        Quantity::ContactSets => {
+            let every = case.frame_every();
+            let expected = (case.steps / every + 1) as usize;
+            for (side, o) in [("gbpm", gbpm), ("reference", reference)] {
+                let steps: Vec<u64> = o.pairs.iter().map(|f| f.step).collect();
+                let want: Vec<u64> = (0..=case.steps).step_by(every as usize).collect();
+                if steps != want {
+                    return Err(format!(
+                        "{side} has contact pairs at {} dumps where the case has {expected}",
+                        steps.len()
+                    ));
+                }
+            }
+            let differ = gbpm
+                .pairs
+                .iter()
+                .zip(&reference.pairs)
+                .filter(|(a, b)| a.pairs != b.pairs)
+                .count();
+            differ as Real
+        }
+        _ => unreachable!("{} is not a trajectory", q.name()),
+    })
+}
+
+/// The impact geometry of sphere 0 against its target (wall 0 for one sphere with walls,
+/// sphere 1 otherwise), from a frame: contact normal n (target to sphere), relative velocity
+/// u, contact-point relative velocity c, overlap.
+struct Impact {
+    n: Vec3,
+    u: Vec3,
+    c: Vec3,
+    overlap: Real,
+    omega: Vec3,
+}
+
+fn impact(case: &Case, f: &Frame) -> Result<Impact, String> {
+    let a = f.atoms.first().ok_or("an empty frame")?;
+    let (n, u, c, overlap) = if case.particles.len() == 1 {
+        let w = case
+            .walls
+            .first()
+            .ok_or("one sphere and no wall: nothing to hit")?;
+        let n = w.normal();
+        let overlap = a.radius - w.distance(&a.position);
+        (
+            n,
+            a.velocity,
+            a.velocity + a.omega.cross(&(-a.radius * n)),
+            overlap,
+        )
+    } else if case.particles.len() == 2 {
+        let b = &f.atoms[1];
+        let d = a.position - b.position;
+        let n = d.normalize();
+        let u = a.velocity - b.velocity;
+        let c = u + a.omega.cross(&(-a.radius * n)) - b.omega.cross(&(b.radius * n));
+        (n, u, c, a.radius + b.radius - d.norm())
+    } else {
+        return Err("impact quantities need one sphere and a wall, or two spheres".into());
+    };
+    Ok(Impact {
+        n,
+        u,
+        c,
+        overlap,
+        omega: a.omega,
+    })
+}
+
+/// The per-run value of `q` from `o`'s outputs.
+pub fn value(q: Quantity, case: &Case, o: &Outputs) -> Result<Real, String> {
+    use Quantity::*;
+    match q {
+        BedHeight | PackingFraction | Coordination | KeDecayTime | PeakKineticEnergy | Speed => {
+            return statistic(q, case, o);
+        }
+        _ => {}
+    }
+    let (first, last) = match (o.frames.first(), o.frames.last()) {
+        (Some(f), Some(l)) if f.step == 0 && l.step == case.steps => (f, l),
+        _ => {
+            return Err(format!(
+                "`{}` needs the frames of step 0 and step {}",
+                q.name(),
+                case.steps
+            ));
+        }
+    };
+    let (i0, i1) = (impact(case, first)?, impact(case, last)?);
+    let n = i0.n;
+    let un = i0.u.dot(&n);
+    if un >= 0.0 {
+        return Err("sphere 0 does not approach its target at the start".into());
+    }
+    // The slip direction: of the contact point at the start (Chung & Ooi's sliding analysis).
+    let ct = i0.c - n * i0.c.dot(&n);
+    let t = (ct.norm() > 0.0).then(|| ct.normalize());
+    let need_t = || {
+        t.ok_or_else(|| {
+            format!(
+                "`{}` is undefined: the contact point does not slip at the start",
+                q.name()
+            )
+        })
+    };
+    let un1 = i1.u.dot(&n);
+    Ok(match q {
+        Restitution => -un1 / un,
+        TangentialRestitution => {
+            let t = need_t()?;
+            let ut = i0.u.dot(&t);
+            if ut == 0.0 {
+                return Err(
+                    "`tangential-restitution` is undefined: the centre has no tangential velocity"
+                        .into(),
+                );
+            }
+            i1.u.dot(&t) / ut
+        }
+        ReboundAngle => i1.u.dot(&need_t()?).atan2(un1).to_degrees(),
+        ContactPointReboundAngle => i1.c.dot(&need_t()?).atan2(un1).to_degrees(),
+        FinalSpin => i1.omega.dot(&n.cross(&need_t()?)),
+        ContactDuration | MaxOverlap | MaxNormalForce => {
+            let series: Vec<(Real, Impact)> = o
+                .frames
+                .iter()
+                .map(|f| Ok((f.step as Real * case.dt, impact(case, f)?)))
+                .collect::<Result<_, String>>()?;
+            match q {
+                MaxOverlap => series.iter().map(|(_, i)| i.overlap).fold(0.0, Real::max),
+                MaxNormalForce => series
+                    .iter()
+                    .map(|(_, i)| normal_force(case, i))
+                    .fold(0.0, Real::max),
+                _ => duration(&series)?,
+            }
+        }
+        _ => unreachable!(),
+    })
+}
+
+/// The contact's duration: the first and last crossings of zero overlap, each interpolated
+/// linearly between the two dumps around it (the overlap is linear in time where it is zero,
+/// the force being zero there).
+fn duration(series: &[(Real, Impact)]) -> Result<Real, String> {
+    let crossing = |k: usize| {
+        let ((t0, a), (t1, b)) = (&series[k], &series[k + 1]);
+        t0 + (t1 - t0) * (0.0 - a.overlap) / (b.overlap - a.overlap)
+    };
+    let start = (0..series.len() - 1)
+        .find(|&k| series[k].1.overlap <= 0.0 && series[k + 1].1.overlap > 0.0);
+    let end = (0..series.len() - 1)
+        .rev()
+        .find(|&k| series[k].1.overlap > 0.0 && series[k + 1].1.overlap <= 0.0);
+    match (start, end) {
+        (Some(s), Some(e)) if e >= s => Ok(crossing(e) - crossing(s)),
+        _ => Err(
+            "no whole contact between the dumps (it starts before step 0 or lasts past the end)"
+                .into(),
+        ),
+    }
+}
+
+/// The normal force of the case's law at an impact state (0 when apart).
+fn normal_force(case: &Case, i: &Impact) -> Real {
+    if i.overlap <= 0.0 {
+        return 0.0;
+    }
+    let (a, b, m, r) = pair_of(case);
+    let law = case.materials.law(a, b);
+    let (kn, gn, _, _) = law.coefficients(i.overlap, m, r);
+    let f = kn * i.overlap - gn * i.u.dot(&i.n);
+    if law.limit_force { f.max(0.0) } else { f }
+}
+
+/// Materials of sphere 0 and its target, and their effective mass and radius.
+fn pair_of(case: &Case) -> (usize, usize, Real, Real) {
+    let p = &case.particles;
+    if p.len() == 1 {
+        let w = case.walls[0];
+        (
+            p.material[0] as usize,
+            w.material as usize,
+            p.mass[0],
+            p.radius[0],
+        )
+    } else {
+        let (m0, m1, r0, r1) = (p.mass[0], p.mass[1], p.radius[0], p.radius[1]);
+        (
+            p.material[0] as usize,
+            p.material[1] as usize,
+            m0 * m1 / (m0 + m1),
+            r0 * r1 / (r0 + r1),
+        )
+    }
+}
+
+fn statistic(q: Quantity, case: &Case, o: &Outputs) -> Result<Real, String> {
+    let n = case.particles.len();
+    let last = o
+        .frames
+        .last()
+        .filter(|f| f.step == case.steps)
+        .ok_or("no frame at the last step")?;
+    if last.atoms.len() != n {
+        return Err(format!(
+            "the last frame holds {} atoms, the case {n}",
+            last.atoms.len()
+        ));
+    }
+    let mut p = crate::particles::Particles::new();
+    for (a, k) in last.atoms.iter().zip(0..) {
+        let density = case.materials.list[case.particles.material[k] as usize].density;
+        p.push(a.radius, density, a.position, a.velocity, a.omega);
+    }
+    let width = case.domain.max.x - case.domain.min.x;
+    let thermo_ok = || {
+        let want = case.steps / case.dump_every + 1;
+        if o.thermo.len() as u64 != want || o.thermo.iter().any(|t| !t.kinetic_energy.is_finite()) {
+            Err(format!(
+                "{} finite kinetic energies where the case dumps {want}",
+                o.thermo.len()
+            ))
+        } else {
+            Ok(())
+        }
+    };
+    Ok(match q {
+        Quantity::BedHeight => crate::metrics::bed_height(&p),
+        Quantity::PackingFraction => crate::metrics::packing_fraction(&p, width),
+        Quantity::Coordination => {
+            let f = o
+                .pairs
+                .last()
+                .filter(|f| f.step == case.steps)
+                .ok_or("no contact pairs at the last step")?;
+            crate::metrics::mean_coordination(f.pairs.len(), n)
+        }
+        Quantity::KeDecayTime => {
+            thermo_ok()?;
+            super::decay_time(&o.thermo, case.dt, 1e-3)
+        }
+        Quantity::PeakKineticEnergy => {
+            thermo_ok()?;
+            o.thermo
+                .iter()
+                .map(|t| t.kinetic_energy)
+                .fold(0.0, Real::max)
+        }
+        Quantity::Speed => o.wall_time_s * 1e9 / (n as Real * case.steps as Real),
+        _ => unreachable!(),
+    })
+}
+
+/// The relative error of `a` against `b` for quantity `q`: |a - b| / max(|b|, floor), the
+/// floor the quantity's natural small scale (an angle of 1 degree, a spin of 1e-3 v0 / R,...),
+/// so that a value near zero is not divided by round-off.
+pub fn relative(q: Quantity, case: &Case, a: Real, b: Real) -> Real {
+    use Quantity::*;
+    let (r, v0) = scales(case);
+    let floor = match q {
+        ReboundAngle | ContactPointReboundAngle => 1.0,
+        FinalSpin => 1e-3 * v0 / r,
+        _ => 0.0,
+    };
+    let d = (a - b).abs();
+    if d.is_nan() {
+        Real::INFINITY
+    } else {
+        d / b.abs().max(floor)
+    }
+}
+
+/// The closed form of `q` for this case, given gbpm's own outputs where the form reads the
+/// run's normal restitution; `None` where there is none (the reason says why).
+pub fn closed_form(q: Quantity, case: &Case, gbpm: &Outputs) -> Result<Real, String> {
+    use Quantity::*;
+    let (a, b, m_eff, r_eff) = pair_of(case);
+    let law = case.materials.law(a, b);
+    let first = gbpm.frames.first().ok_or("no frame")?;
+    let i0 = impact(case, first)?;
+    let v = -i0.u.dot(&i0.n);
+    let elastic = |what: &str| -> Result<(), String> {
+        let damped = match law.normal {
+            NormalModel::HookeStiffness { gamma_n, .. } => gamma_n != 0.0,
+            NormalModel::Hertz { beta, .. } => beta != 0.0,
+        };
+        if damped {
+            Err(format!(
+                "{what} has a closed form only for an elastic (undamped) contact"
+            ))
+        } else {
+            Ok(())
+        }
+    };
+    match (q, law.normal) {
+        (Restitution, NormalModel::HookeStiffness { kn, gamma_n, .. }) => {
+            Ok(closed_form::spring_dashpot(m_eff, kn, gamma_n, law.limit_force).0)
+        }
+        (ContactDuration, NormalModel::HookeStiffness { kn, gamma_n, .. }) => {
+            Ok(closed_form::spring_dashpot(m_eff, kn, gamma_n, law.limit_force).1)
+        }
+        (Restitution, NormalModel::Hertz { .. }) => Err(
+            "Hertz with Tsuji damping has no closed-form restitution; the input e is reported"
+                .into(),
+        ),
+        (ContactDuration, NormalModel::Hertz { y_eff, .. }) => {
+            elastic("the Hertz contact duration")?;
+            Ok(closed_form::hertz_elastic_duration(m_eff, y_eff, r_eff, v))
+        }
+        (MaxOverlap | MaxNormalForce, model) => {
+            elastic(q.name())?;
+            let (d, f) = match model {
+                NormalModel::HookeStiffness { kn, .. } => {
+                    let d = v * (m_eff / kn).sqrt();
+                    (d, kn * d)
+                }
+                NormalModel::Hertz { y_eff, .. } => {
+                    closed_form::hertz_elastic_peak(m_eff, y_eff, r_eff, v)
+                }
+            };
+            Ok(if q == MaxOverlap { d } else { f })
+        }
+        (TangentialRestitution | ReboundAngle | ContactPointReboundAngle | FinalSpin, _) => {
+            let e = value(Restitution, case, gbpm)?;
+            sliding_limit(q, case, &law, e)
+        }
+        _ => Err(format!("`{}` has no closed form", q.name())),
+    }
+}
+
+/// The rigid-body Coulomb limit of an impact that slides throughout (Chung & Ooi 2011,
+/// after Maw et al.): normal impulse J = m* (1 + e) |u_n|, tangential impulse mu J against
+/// the slip. It holds when the slip outlasts the contact, c_t >= K mu (1 + e) |u_n| with
+/// K = m* (1/m0 + 1/m1 + R0^2/I0 + R1^2/I1) (7/2 for a sphere on a wall); `e` is the run's
+/// own normal restitution, so that the form tests the tangential law alone.
+fn sliding_limit(
+    q: Quantity,
+    case: &Case,
+    law: &crate::contact::ContactLaw,
+    e: Real,
+) -> Result<Real, String> {
+    let p = &case.particles;
+    let first_frame_impact = {
+        let mut f = Frame {
+            step: 0,
+            atoms: Vec::new(),
+        };
+        for i in 0..p.len() {
+            f.atoms.push(DumpAtom {
+                id: i,
+                radius: p.radius[i],
+                position: p.position[i],
+                velocity: p.velocity[i],
+                omega: p.omega[i],
+            });
+        }
+        impact(case, &f)?
+    };
+    let i0 = first_frame_impact;
+    let n = i0.n;
+    let un = -i0.u.dot(&n);
+    let ct_vec = i0.c - n * i0.c.dot(&n);
+    let ct = ct_vec.norm();
+    if ct == 0.0 {
+        return Err("no slip at the start: the sliding limit is undefined".into());
+    }
+    let t = ct_vec / ct;
+    let (_, _, m_eff, _) = pair_of(case);
+    let mu = law.friction;
+    let (m0, r0, i0m) = (p.mass[0], p.radius[0], p.inertia[0]);
+    let k = if p.len() == 1 {
+        m_eff * (1.0 / m0 + r0 * r0 / i0m)
+    } else {
+        let (m1, r1, i1) = (p.mass[1], p.radius[1], p.inertia[1]);
+        m_eff * (1.0 / m0 + 1.0 / m1 + r0 * r0 / i0m + r1 * r1 / i1)
+    };
+    let slip = mu * (1.0 + e) * un;
+    if ct < k * slip {
+        return Err(format!(
+            "the impact does not slide throughout (c_t = {ct:.4e} < K mu (1 + e) u_n = {:.4e} m/s): the rigid-body sliding limit does not apply",
+            k * slip
+        ));
+    }
+    let ut = i0.u.dot(&t);
+    let ut1 = ut - slip;
+    let un1 = e * un;
+    let ct1 = ct - k * slip;
+    Ok(match q {
+        Quantity::TangentialRestitution => {
+            if ut == 0.0 {
+                return Err("the centre has no tangential velocity".into());
+            }
+            ut1 / ut
+        }
+        Quantity::ReboundAngle => ut1.atan2(un1).to_degrees(),
+        Quantity::ContactPointReboundAngle => ct1.atan2(un1).to_degrees(),
+        Quantity::FinalSpin => i0.omega.dot(&n.cross(&t)) + r0 * mu * m_eff * (1.0 + e) * un / i0m,
+        _ => unreachable!(),
+    })
+}
+
+/// True when the case's normal model is Hertz (for reports).
+pub fn is_hertz(case: &Case) -> bool {
+    case.materials.normal == NormalKind::Hertz
+}

@@ -1,0 +1,243 @@
+//! A case file's whole comparison: every point of its sweep in gbpm and in each reference
+//! code, one `compare.csv` row per run and observable, a summary table, and for a sweep of
+//! one parameter a plot of each observable against it, one line per code and the closed form.
+
+use super::{Code, Metric, Outputs};
+use crate::case::Case;
+use crate::plot::{Chart, SeriesLabelPosition, write_chart};
+use crate::{Error, Real, Result};
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+/// The shipped cases' folder.
+pub fn shipped() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("cases")
+}
+
+/// A case file by path, or a shipped case by name (`two-sphere`, `chung-ooi/test4`).
+pub fn find(name: &str) -> Result<PathBuf> {
+    let path = PathBuf::from(name);
+    if path.is_file() {
+        return Ok(path);
+    }
+    let shipped_path = shipped().join(format!("{name}.toml"));
+    if shipped_path.is_file() {
+        return Ok(shipped_path);
+    }
+    Err(Error::UnknownName {
+        kind: "case file or shipped case",
+        name: name.into(),
+        expected: list().join(", "),
+    })
+}
+
+/// The shipped cases' names, sorted.
+pub fn list() -> Vec<String> {
+    fn walk(dir: &Path, prefix: &str, out: &mut Vec<String>) {
+        let Ok(entries) = std::fs::read_dir(dir) else {
+            return;
+        };
+        for e in entries.flatten() {
+            let p = e.path();
+            let name = e.file_name().to_string_lossy().to_string();
+            if p.is_dir() {
+                walk(&p, &format!("{prefix}{name}/"), out);
+            } else if let Some(stem) = name.strip_suffix(".toml") {
+                out.push(format!("{prefix}{stem}"));
+            }
+        }
+    }
+    let mut out = Vec::new();
+    walk(&shipped(), "", &mut out);
+    out.sort();
+    out
+}
+
+/// One row of the suite: the run (case point), and the metric.
+#[derive(Debug, Clone)]
+pub struct Row {
+    /// The case point's name.
+    pub run: String,
+    /// Its swept parameters.
+    pub point: Vec<(String, Real)>,
+    /// The comparison.
+    pub metric: Metric,
+}
+
+/// Where a code's outputs come from: a live run into a folder, or recorded outputs.
+pub type Reference<'a> = dyn Fn(Code, &Case, &Path) -> Result<Outputs> + 'a;
+
+/// Compares every case with every code; `reference` yields each code's outputs.
+pub fn run(
+    cases: &[Case],
+    codes: &[Code],
+    out: &Path,
+    integrator: Option<&str>,
+    search: Option<&str>,
+    reference: &Reference,
+) -> Result<Vec<Row>> {
+    let mut rows = Vec::new();
+    for case in cases {
+        let dir = out.join(case.folder_name());
+        let gbpm = super::run_gbpm(
+            case,
+            integrator.unwrap_or(&case.integrator),
+            search.unwrap_or(&case.search),
+        )?;
+        let mut theirs = Vec::new();
+        for &code in codes {
+            let o = reference(code, case, &dir.join(code.name()))?;
+            for m in super::compare(case, code, &gbpm, &o)? {
+                rows.push(row(case, m));
+            }
+            theirs.push((code, o));
+        }
+        let others: Vec<(Code, &Outputs)> = theirs.iter().map(|(c, o)| (*c, o)).collect();
+        for m in super::closed_forms(case, &gbpm, &others)? {
+            rows.push(row(case, m));
+        }
+    }
+    Ok(rows)
+}
+
+fn row(case: &Case, metric: Metric) -> Row {
+    Row {
+        run: case.name.clone(),
+        point: case.point.clone(),
+        metric,
+    }
+}
+
+/// Writes `compare.csv` (`run,metric,gbpm,reference,abs_error,rel_error,tolerance,pass`) and,
+/// for a sweep of one parameter, a plot per observable (`plot-QUANTITY.png/svg`).
+pub fn write(out: &Path, rows: &[Row]) -> Result<()> {
+    std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
+    let mut s = String::from("run,metric,gbpm,reference,abs_error,rel_error,tolerance,pass\n");
+    for r in rows {
+        let m = &r.metric;
+        let tol = m
+            .tolerance
+            .map_or("report".to_string(), |t| format!("{t:e}"));
+        let _ = writeln!(
+            s,
+            "\"{}\",\"{}\",{:e},{:e},{:e},{:e},{tol},{}",
+            r.run,
+            m.metric,
+            m.gbpm,
+            m.reference,
+            m.abs_error,
+            m.rel_error,
+            m.pass()
+        );
+    }
+    let path = out.join("compare.csv");
+    crate::io::write_atomic(&path, s.as_bytes())?;
+    plots(out, rows)
+}
+
+/// Per observable, its value against the swept parameter: gbpm, each code, the closed form.
+fn plots(out: &Path, rows: &[Row]) -> Result<()> {
+    let Some(first) = rows.first() else {
+        return Ok(());
+    };
+    let [(param, _)] = &first.point[..] else {
+        return Ok(());
+    };
+    let param = param.clone();
+    let mut quantities: Vec<String> = Vec::new();
+    for r in rows {
+        let q = quantity_of(&r.metric.metric);
+        if !quantities.contains(&q) && !r.metric.metric.contains("closed form") {
+            quantities.push(q);
+        }
+    }
+    for q in quantities {
+        let mut series: Vec<(String, Vec<(Real, Real)>)> = Vec::new();
+        let mut add =
+            |name: String, x: Real, y: Real| match series.iter_mut().find(|(n, _)| *n == name) {
+                Some((_, pts)) => pts.push((x, y)),
+                None => series.push((name, vec![(x, y)])),
+            };
+        for r in rows.iter().filter(|r| quantity_of(&r.metric.metric) == q) {
+            let x = r.point[0].1;
+            let m = &r.metric;
+            if let Some(code) = m.metric.strip_prefix(&format!("{q} vs ")) {
+                if let Some(who) = code.strip_prefix("closed form (") {
+                    if who.starts_with("gbpm") {
+                        add("closed form".into(), x, m.reference);
+                    }
+                } else if !is_trajectory_row(m) {
+                    add("gbpm".into(), x, m.gbpm);
+                    add(code.to_string(), x, m.reference);
+                } else {
+                    add(format!("gbpm - {code}"), x, m.gbpm);
+                }
+            }
+        }
+        // gbpm appears once per code: keep its first series.
+        let chart = Chart {
+            title: q.clone(),
+            x_label: param.clone(),
+            y_label: q.clone(),
+            series: dedup(series),
+            markers: true,
+            legend: SeriesLabelPosition::UpperRight,
+        };
+        write_chart(out, &format!("plot-{q}"), &chart)?;
+    }
+    Ok(())
+}
+
+fn is_trajectory_row(m: &Metric) -> bool {
+    m.reference == 0.0 && m.abs_error == m.gbpm
+}
+
+fn dedup(series: Vec<(String, Vec<(Real, Real)>)>) -> Vec<(String, Vec<(Real, Real)>)> {
+    series
+        .into_iter()
+        .map(|(n, mut pts)| {
+            pts.dedup_by(|a, b| a.0 == b.0);
+            (n, pts)
+        })
+        .collect()
+}
+
+fn quantity_of(metric: &str) -> String {
+    metric.split(" vs ").next().unwrap_or(metric).to_string()
+}
+
+/// The summary table: one line per row, and a last line with the counts.
+pub fn table(rows: &[Row]) -> String {
+    let mut s = format!(
+        "{:<44} {:<44} {:>14} {:>14} {:>10} {:>9} {:>5}\n",
+        "run", "metric", "gbpm", "reference", "rel_error", "tolerance", "pass"
+    );
+    for r in rows {
+        let m = &r.metric;
+        let tol = m
+            .tolerance
+            .map_or("report".to_string(), |t| format!("{t:.1e}"));
+        let _ = writeln!(
+            s,
+            "{:<44} {:<44} {:>14.7e} {:>14.7e} {:>10.2e} {:>9} {:>5}",
+            r.run,
+            m.metric,
+            m.gbpm,
+            m.reference,
+            m.rel_error,
+            tol,
+            if m.pass() { "ok" } else { "FAIL" }
+        );
+    }
+    let tested = rows.iter().filter(|r| r.metric.tolerance.is_some()).count();
+    let failed = rows.iter().filter(|r| !r.metric.pass()).count();
+    let _ = writeln!(
+        s,
+        "{} rows: {} tested, {} reported, {} failed",
+        rows.len(),
+        tested,
+        rows.len() - tested,
+        failed
+    );
+    s
+}
