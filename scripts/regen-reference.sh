@@ -23,11 +23,11 @@ for code in $codes; do
   version=$(dpkg-query -W -f '${Package} ${Version}' "$code" 2>/dev/null || echo "$code (version unknown)")
   runs "$code" | while read -r case k name; do
     work=$(mktemp -d)
-    ./target/release/gbpm compare --code "$code" --case "$case" --dt-scale "$k" --out "$work" > "$work/compare.txt" || true
+    ./target/release/gbpm compare "$case" --code "$code" --dt-scale "$k" --out "$work" > "$work/compare.txt" || true
     dest="reference/$code/$name"
     rm -rf "$dest"
     mkdir -p "$dest"
-    cp "$work/$code"/* "$dest/"
+    cp "$work/$name/$code"/* "$dest/"
     cp "$work/compare.txt" "$dest/compare-at-recording.txt"
     case $code in
       liggghts) cmd="liggghts -in deck.in -log log.liggghts" ;;
@@ -35,7 +35,7 @@ for code in $codes; do
     esac
     cat > "$dest/PROVENANCE" <<TXT
 program: $version
-command: $cmd   (run in this directory; the deck is \`gbpm compare --code $code --case $case --dt-scale $k\`'s)
+command: $cmd   (run in this directory; the deck is \`gbpm compare $case --code $code --dt-scale $k\`'s)
 date: $(date -u +%Y-%m-%dT%H:%M:%SZ)
 gbpm commit: $commit$dirty
 machine: $(nproc) cores, $(uname -m), $(. /etc/os-release && echo "$PRETTY_NAME")

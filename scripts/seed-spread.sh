@@ -14,13 +14,14 @@ work=$(mktemp -d)
 echo "code,seed,metric,value" > "$out/values.csv"
 for seed in $(seq 1 "$seeds"); do
   for code in liggghts yade; do
-    ./target/release/gbpm compare --code "$code" --case "sandfill-$n" --seed "$seed" --out "$work/$code-$seed" >/dev/null || true
+    ./target/release/gbpm compare "sandfill-$n" --code "$code" --seed "$seed" --out "$work/$code-$seed" >/dev/null || true
     python3 - "$work/$code-$seed/compare.csv" "$code" "$seed" >> "$out/values.csv" <<'PY'
 import csv, sys
 path, code, seed = sys.argv[1:]
 for row in csv.DictReader(open(path)):
     if "report" in row["tolerance"]:
         continue
+    row["metric"] = row["metric"].split(" vs ")[0]
     if code == "liggghts":
         print(f"gbpm,{seed},\"{row['metric']}\",{row['gbpm']}")
     print(f"{code},{seed},\"{row['metric']}\",{row['reference']}")

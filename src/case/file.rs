@@ -341,6 +341,7 @@ pub enum Bound {
     /// A relative tolerance.
     Value(Real),
     /// `lever-arm`: delta_max / 2R of the first sphere's impact on the first wall, the size of
-    /// YADE's r - delta lever against r - delta/2 (see `io::yade`).
+    /// YADE's r - delta lever against r - delta/2 (see `io::yade`); `report`: compared and
+    /// reported, not tested.
     Named(String),
 }

@@ -309,9 +309,10 @@ pub fn closed_forms(
     let mut rows = Vec::new();
     for o in &case.observables {
         let q = o.quantity;
-        let Some(tolerance) = o.bound(Target::ClosedForm, case) else {
+        if !o.names(Target::ClosedForm) {
             continue;
-        };
+        }
+        let tolerance = o.bound(Target::ClosedForm, case);
         let fail = |reason: String| Error::Format {
             path: case.source.clone().unwrap_or_default(),
             reason: format!("{}: `{}` vs closed form: {reason}", case.name, q.name()),
@@ -328,7 +329,7 @@ pub fn closed_forms(
         rows.push(row(
             "gbpm",
             observe::value(q, case, gbpm).map_err(fail)?,
-            Some(tolerance),
+            tolerance,
         ));
         for (code, out) in others {
             rows.push(row(

@@ -203,7 +203,7 @@ impl Observable {
                 Bound::Value(v) if !(v.is_finite() && *v >= 0.0) => {
                     return Err((field, format!("must be a number >= 0, got {v}")));
                 }
-                Bound::Named(n) if n != "lever-arm" => {
+                Bound::Named(n) if n != "lever-arm" && n != "report" => {
                     return Err((
                         field,
                         format!("unknown bound `{n}`; a bound is a number or \"lever-arm\""),
@@ -219,15 +219,21 @@ impl Observable {
         })
     }
 
-    /// The bound for `target`, resolved on `case`.
+    /// The bound for `target`, resolved on `case`; `None` where it is reported only.
     pub fn bound(&self, target: Target, case: &Case) -> Option<Real> {
         self.tolerance
             .iter()
             .find(|(t, _)| *t == target)
-            .map(|(_, b)| match b {
-                Bound::Value(v) => *v,
-                Bound::Named(_) => lever_arm_bound(case),
+            .and_then(|(_, b)| match b {
+                Bound::Value(v) => Some(*v),
+                Bound::Named(n) if n == "report" => None,
+                Bound::Named(_) => Some(lever_arm_bound(case)),
             })
+    }
+
+    /// True when the case names `target` for this observable (tested or reported).
+    pub fn names(&self, target: Target) -> bool {
+        self.tolerance.iter().any(|(t, _)| *t == target)
     }
 }
 

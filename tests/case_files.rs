@@ -1,0 +1,232 @@
+//! Case files: every shipped case parses and expands, bad input is an error naming file,
+//! line and field before anything runs, and the Chung & Ooi benchmark (Granular Matter 13,
+//! 643-656, 2011) holds its closed forms in gbpm alone.
+
+use gbpm::Error;
+use gbpm::case::load::load_str;
+use gbpm::compare::{self, suite};
+use std::path::Path;
+
+fn example() -> String {
+    gbpm::case::EXAMPLE.to_string()
+}
+
+/// The error of loading `text` as `bad.toml`.
+fn error(text: &str) -> (Option<usize>, String, String) {
+    match load_str(text, Path::new("bad.toml"), &[]) {
+        Err(Error::CaseFile {
+            line,
+            field,
+            reason,
+            ..
+        }) => (line, field, reason),
+        Err(e) => panic!("not a case-file error: {e}"),
+        Ok(_) => panic!("accepted:\n{text}"),
+    }
+}
+
+#[test]
+fn every_shipped_case_parses_expands_and_writes_its_decks() {
+    let names = suite::list();
+    assert!(names.len() >= 24, "{names:?}");
+    for name in names {
+        let cases = gbpm::case::load(&suite::find(&name).unwrap())
+            .unwrap_or_else(|e| panic!("{name}: {e}"));
+        assert!(!cases.is_empty(), "{name}");
+        let dir = tempfile::tempdir().unwrap();
+        compare::write_deck(compare::Code::Liggghts, &cases[0], dir.path()).unwrap();
+        let deck = std::fs::read_to_string(dir.path().join("deck.in")).unwrap();
+        assert!(deck.contains(&format!("run {}", cases[0].steps)), "{name}");
+    }
+}
+
+#[test]
+fn the_example_sweeps_and_evaluates_its_expressions() {
+    let cases = load_str(&example(), Path::new("cases/example.toml"), &[]).unwrap();
+    assert_eq!(cases.len(), 2);
+    assert_eq!(cases[1].name, "example-two-materials/v_side=0.2");
+    assert_eq!(cases[1].particles.velocity[1].x, 0.2);
+    assert_eq!(cases[1].materials.len(), 3);
+    // --set reaches any field, and a field that does not exist is refused.
+    let set = [("time.dt".to_string(), "1e-7".to_string())];
+    let cases = load_str(&example(), Path::new("x.toml"), &set).unwrap();
+    assert_eq!(cases[0].dt, 1e-7);
+    let set = [("time.dtt".to_string(), "1e-7".to_string())];
+    let e = load_str(&example(), Path::new("x.toml"), &set).unwrap_err();
+    assert!(e.to_string().contains("no field `time.dtt`"), "{e}");
+}
+
+#[test]
+fn bad_case_files_name_file_line_field_and_reason() {
+    let ex = example();
+    let line_of = |needle: &str| ex[..ex.find(needle).unwrap()].matches('\n').count() + 1;
+    let cases: Vec<(String, &str, &str, Option<usize>)> = vec![
+        (
+            ex.replace("poisson_ratio = 0.25", "poisson_ratio = 0.25\ncolour = 1"),
+            "",
+            "unknown field `colour`",
+            Some(line_of("poisson_ratio = 0.25") + 1),
+        ),
+        (
+            ex.replace(
+                "material = \"steel\"\nradius",
+                "material = \"stee\"\nradius",
+            ),
+            "sphere.1.material",
+            "unknown material `stee`",
+            Some(line_of("material = \"steel\"\nradius")),
+        ),
+        (
+            ex.replace(
+                "materials = [\"steel\", \"plate\"]",
+                "materials = [\"steel\", \"steel\"]",
+            ),
+            "pair",
+            "no [[pair]] gives the values of (plate, steel)",
+            None,
+        ),
+        (
+            ex.replace(
+                "position = [0.004, 0.0, 0.0021]",
+                "position = [-0.0035, 0.0, 0.0021]",
+            ),
+            "sphere.1",
+            "particles 0 (sphere.0) and 1 (sphere.1) overlap",
+            Some(line_of("[[sphere]]\nmaterial = \"steel\"")),
+        ),
+        (
+            ex.replace(
+                "position = [0.004, 0.0, 0.0021]",
+                "position = [0.004, 0.0, 0.0019]",
+            ),
+            "wall.0",
+            "overlaps the wall",
+            None,
+        ),
+        (
+            ex.replace("dt = 2e-7", "dt = 2e-5"),
+            "time.dt",
+            "above 0.1 of the shortest contact time",
+            Some(line_of("dt = 2e-7")),
+        ),
+        (
+            ex.replace("v_side = [0.0, 0.2]", "\"pair.9.friction\" = [0.1]"),
+            "sweep.values.pair.9.friction",
+            "no field `pair.9`",
+            None,
+        ),
+        (
+            ex.replace("\"= v_side\"", "\"= v_sid\""),
+            "sphere.1.velocity.0",
+            "unknown name `v_sid`",
+            Some(line_of("velocity = [\"= v_side\"")),
+        ),
+        (
+            ex.replace(
+                "restitution = 0.6\n\n[[pair]]\nmaterials = [\"steel\"",
+                "restitution = 1.5\n\n[[pair]]\nmaterials = [\"steel\"",
+            ),
+            "pair.0.restitution",
+            "must be in (0.05, 1]",
+            None,
+        ),
+        (
+            ex.replace("quantity = \"velocity\"", "quantity = \"speeed\""),
+            "observe.1.quantity",
+            "unknown quantity `speeed`",
+            None,
+        ),
+        (
+            ex.replace("steps = 5000", "steps = 5000\nduration = 1.0"),
+            "time",
+            "exactly one of `steps` and `duration`",
+            None,
+        ),
+    ];
+    for (text, field, reason, line) in cases {
+        assert_ne!(text, ex, "the corpus entry for {reason} changed nothing");
+        let (l, f, r) = error(&text);
+        assert!(r.contains(reason), "expected `{reason}`, got `{f}`: {r}");
+        assert_eq!(f, field, "{r}");
+        if let Some(line) = line {
+            assert_eq!(l, Some(line), "{f}: {r}");
+        }
+        assert!(l.is_some(), "no line for {f}: {r}");
+    }
+}
+
+#[test]
+fn a_particle_file_that_does_not_parse_names_its_line() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(
+        dir.path().join("p.csv"),
+        "x,y,z,radius\n0,0,0.003,0.002\n0.01,zero,0.003,0.002\n",
+    )
+    .unwrap();
+    let text = example().replace(
+        "[[wall]]\nshape",
+        "[[particles_file]]\nformat = \"csv\"\npath = \"p.csv\"\nmaterial = \"glass\"\n\n[[wall]]\nshape",
+    );
+    let e = load_str(&text, &dir.path().join("case.toml"), &[])
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("p.csv:3: y: `zero` is not a number"), "{e}");
+}
+
+/// Every Chung & Ooi file's closed-form rows in gbpm: tested where the file bounds them (tests
+/// 1, 2: elastic Hertz peak and duration; 4, 5: the rigid-body sliding limit), reported for
+/// 6-8 (see those files for the measured cause).
+#[test]
+fn chung_ooi_closed_forms_hold_in_gbpm() {
+    let mut tested = 0;
+    for name in suite::list()
+        .into_iter()
+        .filter(|n| n.starts_with("chung-ooi/"))
+    {
+        for case in gbpm::case::load(&suite::find(&name).unwrap()).unwrap() {
+            let out = compare::run_gbpm(&case, &case.integrator, &case.search).unwrap();
+            for m in compare::closed_forms(&case, &out, &[]).unwrap() {
+                assert!(
+                    m.pass(),
+                    "{}: {} = {:e} (bound {:?})",
+                    case.name,
+                    m.metric,
+                    m.rel_error,
+                    m.tolerance
+                );
+                tested += m.tolerance.is_some() as usize;
+            }
+        }
+    }
+    assert!(tested >= 70, "only {tested} closed-form rows were tested");
+}
+
+/// Test 6 with restitution 1: no damping, and the spin impacts meet the rigid-body sliding
+/// limit to the file's a priori bounds: 1e-3 for the rebound angle and the spin (the lever
+/// R - delta/2 against R), 2e-3 for the contact point's angle (measured 1e-15, 4e-4, 2e-3).
+#[test]
+fn elastic_spin_impacts_reach_the_sliding_limit() {
+    let path = suite::find("chung-ooi/test6-sliding").unwrap();
+    let set = [("pair.0.restitution".to_string(), "1.0".to_string())];
+    let cases = gbpm::case::load::load_with(&path, &set).unwrap();
+    let mut rows = 0;
+    for case in &cases {
+        let out = compare::run_gbpm(case, &case.integrator, &case.search).unwrap();
+        for m in compare::closed_forms(case, &out, &[]).unwrap() {
+            let bound = if m.metric.starts_with("contact-point") {
+                2e-3
+            } else {
+                1e-3
+            };
+            assert!(
+                m.rel_error <= bound,
+                "{}: {} = {:e}",
+                case.name,
+                m.metric,
+                m.rel_error
+            );
+            rows += 1;
+        }
+    }
+    assert!(rows >= 18, "{rows} rows");
+}
