@@ -3,17 +3,19 @@
 # the real program's outputs and a PROVENANCE file (program and version, exact command, date,
 # gbpm commit). Needs liggghts and yade on PATH (apt-get install -y liggghts yade).
 # Usage: scripts/regen-reference.sh [CODE...]   (default: liggghts yade)
+#        CASES="chung-ooi/test3 ..." scripts/regen-reference.sh liggghts   (other cases)
+# A case file with a sweep records one folder per point, named as the run (case.folder_name()).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 codes=${*:-liggghts yade}
-cases="two-sphere two-sphere-oblique sphere-wall sphere-wall-oblique cluster two-sphere-hertz sandfill-706 sandfill-4060"
+cases=${CASES:-two-sphere two-sphere-oblique sphere-wall sphere-wall-oblique cluster two-sphere-hertz sandfill-706 sandfill-4060}
 cargo build --release --quiet
 commit=$(git rev-parse HEAD)
 dirty=$(git status --porcelain --untracked-files=no | grep -q . && echo " (with uncommitted changes)" || true)
 # The Gear-versus-Verlet convergence test also needs LIGGGHTS at 2x and 4x the time step.
 runs() {
   for case in $cases; do echo "$case 1 $case"; done
-  if [ "$1" = liggghts ]; then
+  if [ "$1" = liggghts ] && [ -z "${CASES:-}" ]; then
     for case in two-sphere sphere-wall; do
       for k in 2 4; do echo "$case $k $case-dt${k}x"; done
     done
@@ -24,23 +26,26 @@ for code in $codes; do
   runs "$code" | while read -r case k name; do
     work=$(mktemp -d)
     ./target/release/gbpm compare "$case" --code "$code" --dt-scale "$k" --out "$work" > "$work/compare.txt" || true
-    dest="reference/$code/$name"
-    rm -rf "$dest"
-    mkdir -p "$dest"
-    cp "$work/$name/$code"/* "$dest/"
-    cp "$work/compare.txt" "$dest/compare-at-recording.txt"
-    case $code in
-      liggghts) cmd="liggghts -in deck.in -log log.liggghts" ;;
-      yade) cmd="yade -n -j1 -x script.py" ;;
-    esac
-    cat > "$dest/PROVENANCE" <<TXT
+    for run in "$work"/*/"$code"; do
+      name=$(basename "$(dirname "$run")")
+      dest="reference/$code/$name"
+      rm -rf "$dest"
+      mkdir -p "$dest"
+      cp "$run"/* "$dest/"
+      cp "$work/compare.txt" "$dest/compare-at-recording.txt"
+      case $code in
+        liggghts) cmd="liggghts -in deck.in -log log.liggghts" ;;
+        yade) cmd="yade -n -j1 -x script.py" ;;
+      esac
+      cat > "$dest/PROVENANCE" <<TXT
 program: $version
 command: $cmd   (run in this directory; the deck is \`gbpm compare $case --code $code --dt-scale $k\`'s)
 date: $(date -u +%Y-%m-%dT%H:%M:%SZ)
 gbpm commit: $commit$dirty
 machine: $(nproc) cores, $(uname -m), $(. /etc/os-release && echo "$PRETTY_NAME")
 TXT
+      echo "recorded $dest"
+    done
     rm -rf "$work"
-    echo "recorded $dest"
   done
 done

@@ -339,15 +339,12 @@ fn report(out: &std::path::Path, rows: &[compare::suite::Row]) -> gbpm::Result<b
 
 fn run_case(a: &CaseArgs) -> gbpm::Result<bool> {
     let (cases, out) = a.load(&[])?;
-    let rows = compare::suite::run(&cases, &[], &out, None, None, &|_, _, _| unreachable!())?;
+    let mut rows = Vec::new();
     for case in &cases {
-        let dir = out.join(case.folder_name());
-        std::fs::create_dir_all(&dir).map_err(|e| Error::io(&dir, e))?;
-        let mut sim = case.simulation(&case.integrator, &case.search)?;
-        for _ in 0..case.steps {
-            sim.step()?;
-        }
-        gbpm::io::state::write(&dir.join("state.csv"), &sim.particles)?;
+        rows.extend(compare::suite::run_alone(
+            case,
+            &out.join(case.folder_name()),
+        )?);
         if let Some(f) = case.dt_fraction_raised {
             println!(
                 "{}: dt bound raised to {f} of the contact time by time.max_dt_fraction",

@@ -195,30 +195,23 @@ fn recorded_liggghts_decks_are_the_decks_written_today() {
     }
 }
 
-/// Chung & Ooi tests 3, 4 and 6 (every point of their sweeps) against the real LIGGGHTS, whose
+/// Chung & Ooi tests 3, 4 and 6 (every point of their sweeps) against LIGGGHTS, whose
 /// `model hertz tangential history` gbpm follows term by term: every observable the files
-/// bound to 1e-9. These have no recorded outputs yet: without LIGGGHTS they are skipped loudly
-/// (and fail under GBPM_REQUIRE_REFERENCE_CODES=1).
+/// bound to 1e-9; live when installed, recorded (reference/liggghts/chung-ooi-*) otherwise.
 #[test]
 fn chung_ooi_against_liggghts() {
-    let code = Code::Liggghts;
-    if !code.installed() {
-        let required = std::env::var("GBPM_REQUIRE_REFERENCE_CODES").is_ok_and(|v| v == "1");
-        assert!(
-            !required,
-            "liggghts is not installed and GBPM_REQUIRE_REFERENCE_CODES=1"
-        );
-        println!("SKIP-LIVE: liggghts not installed; Chung & Ooi not compared (no recording)");
-        eprintln!("SKIP-LIVE: liggghts not installed; Chung & Ooi not compared (no recording)");
-        return;
-    }
     let mut tested = 0;
     for name in ["chung-ooi/test3", "chung-ooi/test4", "chung-ooi/test6"] {
         let cases = gbpm::case::load(&suite::find(name).unwrap()).unwrap();
         let dir = tempfile::tempdir().unwrap();
-        let rows = suite::run(&cases, &[code], dir.path(), None, None, &|c, case, d| {
-            compare::run_reference(c, case, d)
-        })
+        let rows = suite::run(
+            &cases,
+            &[Code::Liggghts],
+            dir.path(),
+            None,
+            None,
+            &|code, case, _| Ok(reference(code, case, true)),
+        )
         .unwrap();
         for r in &rows {
             assert!(

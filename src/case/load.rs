@@ -826,6 +826,15 @@ fn resolve(f: &CaseFile, src: &Source) -> Result<Case> {
     if f.output.dump_every == 0 {
         return Err(err("output.dump_every", "must be >= 1".into()));
     }
+    if !steps.is_multiple_of(f.output.dump_every) {
+        return Err(err(
+            "output.dump_every",
+            format!(
+                "{steps} steps are not a multiple of {}: the last step would not be dumped",
+                f.output.dump_every
+            ),
+        ));
+    }
     crate::integrate::by_name(&f.run.integrator, Default::default())
         .map_err(|e| err("run.integrator", e.to_string()))?;
     crate::neighbour::by_name(&f.run.search, 1.0).map_err(|e| err("run.search", e.to_string()))?;

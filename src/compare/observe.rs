@@ -132,13 +132,11 @@ impl Quantity {
             .map_or("?", |(n, _)| n)
     }
 
-    /// True when it reads every dump's state (not only the first and last).
+    /// True when it reads every dump's state, not only the first and last (trajectories, and
+    /// what happens during a contact).
     pub fn every_frame(&self) -> bool {
         use Quantity::*;
-        !matches!(
-            self,
-            BedHeight | PackingFraction | Coordination | KeDecayTime | PeakKineticEnergy | Speed
-        )
+        self.is_trajectory() || matches!(self, ContactDuration | MaxOverlap | MaxNormalForce)
     }
 
     /// True when it is compared frame by frame between two codes (no single value per run).

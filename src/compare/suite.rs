@@ -241,3 +241,46 @@ pub fn table(rows: &[Row]) -> String {
     );
     s
 }
+
+/// Runs `case` in gbpm alone into `dir`: `state.csv` (the last state), `summary.json` (the
+/// run, its bounds and its closed-form rows); returns those rows.
+pub fn run_alone(case: &Case, dir: &Path) -> Result<Vec<Row>> {
+    std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
+    let gbpm = super::run_gbpm(case, &case.integrator, &case.search)?;
+    let rows: Vec<Row> = super::closed_forms(case, &gbpm, &[])?
+        .into_iter()
+        .map(|m| row(case, m))
+        .collect();
+    if let Some(last) = gbpm.frames.last() {
+        let mut p = crate::particles::Particles::new();
+        for (a, &m) in last.atoms.iter().zip(&case.particles.material) {
+            let density = case.materials.list[m as usize].density;
+            p.push_material(m, a.radius, density, a.position, a.velocity, a.omega);
+        }
+        crate::io::state::write(&dir.join("state.csv"), &p)?;
+    }
+    let summary = serde_json::json!({
+        "case": case.name,
+        "source": case.source,
+        "point": case.point,
+        "particles": case.particles.len(),
+        "steps": case.steps,
+        "dt_s": case.dt,
+        "integrator": case.integrator,
+        "search": case.search,
+        "wall_time_s": gbpm.wall_time_s,
+        "dt_bound_fraction_of_contact_time": case.dt_fraction_raised.unwrap_or(crate::case::load::DEFAULT_DT_FRACTION),
+        "dt_bound_raised_by_the_case": case.dt_fraction_raised.is_some(),
+        "closed_form": rows.iter().map(|r| serde_json::json!({
+            "metric": r.metric.metric,
+            "gbpm": r.metric.gbpm,
+            "closed_form": r.metric.reference,
+            "rel_error": r.metric.rel_error,
+            "tolerance": r.metric.tolerance,
+            "pass": r.metric.pass(),
+        })).collect::<Vec<_>>(),
+    });
+    let text = serde_json::to_string_pretty(&summary).expect("a summary serialises");
+    crate::io::write_atomic(&dir.join("summary.json"), text.as_bytes())?;
+    Ok(rows)
+}
