@@ -119,9 +119,18 @@ cross_code! {
 
 #[test]
 fn recorded_references_carry_their_provenance() {
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("reference");
+    let mut seen = 0;
     for code in [Code::Liggghts, Code::Yade] {
         for name in NAMES {
-            let dir = recorded(code, &case(name));
+            assert!(
+                recorded(code, &case(name)).is_dir(),
+                "{name} has no {} recording",
+                code.name()
+            );
+        }
+        for dir in std::fs::read_dir(root.join(code.name())).unwrap() {
+            let dir = dir.unwrap().path();
             let provenance = std::fs::read_to_string(dir.join("PROVENANCE"))
                 .unwrap_or_else(|e| panic!("{}: {e}", dir.display()));
             for field in ["program:", "command:", "date:", "gbpm commit:"] {
@@ -131,8 +140,10 @@ fn recorded_references_carry_their_provenance() {
                     dir.display()
                 );
             }
+            seen += 1;
         }
     }
+    assert!(seen >= 16, "{seen} recordings");
 }
 
 #[test]
@@ -225,4 +236,42 @@ fn chung_ooi_against_liggghts() {
         }
     }
     assert!(tested >= 100, "only {tested} rows tested");
+}
+
+/// YADE's Hertz against a wall takes half the sphere's radius: `Ig2_Wall_Sphere_ScGeom` gives
+/// the wall the sphere's radius, and `Ip2_FrictMat_FrictMat_MindlinPhys` combines the two as
+/// R = r r / (r + r) = r / 2, where LIGGGHTS and gbpm use R = r. The Chung & Ooi test 2 runs in
+/// YADE must then meet the elastic Hertz closed form with r / 2 (overlap x 2^(1/5), duration
+/// x 2^(1/5)) to the bound gbpm meets with r, 1e-4: this holds YADE's script to its known
+/// convention, and the YADE rows of sphere-wall Hertz cases are reported, not tested.
+#[test]
+fn yade_hertz_against_a_wall_takes_half_the_radius() {
+    use gbpm::compare::observe::{self, Quantity};
+    use gbpm::contact::{NormalModel, closed_form};
+    for name in ["chung-ooi/test2", "chung-ooi/test2-mg"] {
+        let case = case(name);
+        let yade = reference(Code::Yade, &case, true);
+        let p = &case.particles;
+        let law = case
+            .materials
+            .law(p.material[0] as usize, case.walls[0].material as usize);
+        let NormalModel::Hertz { y_eff, .. } = law.normal else {
+            panic!("{name} is not Hertz")
+        };
+        let (m, r, v) = (p.mass[0], p.radius[0], -p.velocity[0].z);
+        let (overlap, _) = closed_form::hertz_elastic_peak(m, y_eff, r / 2.0, v);
+        let duration = closed_form::hertz_elastic_duration(m, y_eff, r / 2.0, v);
+        for (q, exact) in [
+            (Quantity::MaxOverlap, overlap),
+            (Quantity::ContactDuration, duration),
+        ] {
+            let measured = observe::value(q, &case, &yade).unwrap();
+            let rel = (measured - exact).abs() / exact;
+            assert!(
+                rel <= 1e-4,
+                "{name}: YADE {} {measured:e} vs {exact:e} (R = r/2): {rel:e}",
+                q.name()
+            );
+        }
+    }
 }

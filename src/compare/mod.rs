@@ -300,7 +300,8 @@ pub fn compare(
 }
 
 /// The closed-form rows of `case`: gbpm against each observable's closed form (tested where
-/// the case bounds it), and each of `others` (a reference code's outputs) against it, reported.
+/// the case bounds it, reported where it says `report` and the form applies), and each of
+/// `others` (a reference code's outputs) against it, reported.
 pub fn closed_forms(
     case: &Case,
     gbpm: &Outputs,
@@ -317,7 +318,13 @@ pub fn closed_forms(
             path: case.source.clone().unwrap_or_default(),
             reason: format!("{}: `{}` vs closed form: {reason}", case.name, q.name()),
         };
-        let exact = observe::closed_form(q, case, gbpm).map_err(fail)?;
+        // A reported closed form is shown where it applies (the sliding limit at the points
+        // of a sweep that slide); a tested one must apply.
+        let exact = match observe::closed_form(q, case, gbpm) {
+            Ok(v) => v,
+            Err(_) if tolerance.is_none() => continue,
+            Err(r) => return Err(fail(r)),
+        };
         let row = |who: &str, v: Real, tolerance: Option<Real>| Metric {
             metric: format!("{} vs closed form ({who})", q.name()),
             gbpm: v,

@@ -23,6 +23,14 @@
 //! - **Hertz** (FrictMat + MindlinPhys): kn and the damping of LIGGGHTS's `model hertz` when
 //!   betan = betas = sqrt(5/6) (-ln e) / sqrt(ln^2 e + pi^2); the tangential force is
 //!   incremental with the current ks (LIGGGHTS: ks times the stored displacement).
+//! - **Hertz against a wall** takes R = r/2: `Ig2_Wall_Sphere_ScGeom` gives the wall the
+//!   sphere's radius and `Ip2_FrictMat_FrictMat_MindlinPhys` combines the two as r r/(r + r);
+//!   LIGGGHTS and gbpm take R = r. Overlap and duration grow by 2^(1/5), the force falls by
+//!   2^(-1/5), the restitution is unchanged (tested). A per-interaction MindlinPhys made in a
+//!   PyRunner reproduces LIGGGHTS to 1e-15, but YADE frees Python-made physics without the
+//!   GIL unless each is kept alive from Python; not adopted.
+//! - **Several materials**: friction is the smaller angle, Hooke stiffnesses combine in series,
+//!   Hertz takes one restitution; a case whose pair values break those rules is refused.
 //! - **Damping.** NewtonIntegrator's default damping is 0.2; the script sets 0.
 //! - Body ids: walls come first in YADE; the export gives gbpm's sphere ids.
 
