@@ -60,8 +60,15 @@ impl CaseArgs {
 enum Command {
     /// Spheres fall from a lattice into an open box and settle (the chapter's sand fill).
     Sandfill(SandfillArgs),
-    /// Run a case file in gbpm alone: every point of its sweep, with its closed-form checks.
-    Run(CaseArgs),
+    /// Run a case file in gbpm alone: every point of its sweep, with its closed-form checks;
+    /// trace.csv, state.csv, summary.json (and VTK) per point, as `sandfill` writes them.
+    Run {
+        #[command(flatten)]
+        case: CaseArgs,
+        /// A VTK snapshot every M steps (0: none).
+        #[arg(long, default_value_t = 0)]
+        vtk_every: u64,
+    },
     /// Write the LIGGGHTS deck or YADE script of every point of a case file.
     Deck {
         #[command(flatten)]
@@ -268,7 +275,7 @@ enum Corrector {
 fn sandfill(a: SandfillArgs) -> gbpm::Result<()> {
     let mut s = match &a.config {
         Some(path) => Scenario::from_file(path)?,
-        None => Scenario::default(),
+        None => gbpm::case::sandfill_default()?,
     };
     if let Some(n) = a.particles {
         s.particles.count = n;
@@ -337,14 +344,12 @@ fn report(out: &std::path::Path, rows: &[compare::suite::Row]) -> gbpm::Result<b
     Ok(pass)
 }
 
-fn run_case(a: &CaseArgs) -> gbpm::Result<bool> {
+fn run_case(a: &CaseArgs, vtk_every: u64) -> gbpm::Result<bool> {
     let (cases, out) = a.load(&[])?;
     let mut rows = Vec::new();
     for case in &cases {
-        rows.extend(compare::suite::run_alone(
-            case,
-            &out.join(case.folder_name()),
-        )?);
+        let dir = out.join(case.folder_name());
+        rows.extend(compare::suite::run_alone(case, &dir, vtk_every)?);
         if let Some(f) = case.dt_fraction_raised {
             println!(
                 "{}: dt bound raised to {f} of the contact time by time.max_dt_fraction",
@@ -411,7 +416,7 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Sandfill(a) => sandfill(a),
-        Command::Run(a) => match run_case(&a) {
+        Command::Run { case, vtk_every } => match run_case(&case, vtk_every) {
             Ok(true) => Ok(()),
             Ok(false) => return ExitCode::from(1),
             Err(e) => Err(e),

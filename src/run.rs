@@ -82,14 +82,83 @@ fn sandfill_in_pool(opts: &RunOptions, threads: usize) -> Result<Summary> {
     let s = &opts.scenario;
     let (mut sim, width) = build_simulation(s)?;
     sim.check_search = opts.check_search;
-    let out = &opts.out;
-    std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
-    let steps = opts.steps.unwrap_or_else(|| s.steps());
+    let ran = step_and_write(
+        &mut sim,
+        &Output {
+            dir: opts.out.clone(),
+            steps: opts.steps.unwrap_or_else(|| s.steps()),
+            trace_every: s.output.trace_every,
+            vtk_every: s.output.vtk_every,
+            progress: opts.progress,
+        },
+    )?;
+    let p = &sim.particles;
+    let summary = Summary {
+        gbpm_version: env!("CARGO_PKG_VERSION").into(),
+        status: match &ran.outcome {
+            Ok(()) => "completed".into(),
+            Err(e) => format!("stopped: {e}"),
+        },
+        scenario: s.clone(),
+        integrator: sim.integrator.describe(),
+        search: sim.search.describe(),
+        particles: p.len(),
+        steps: sim.step,
+        simulated_time_s: sim.time,
+        wall_time_s: ran.wall_time_s,
+        ns_per_particle_step: ran.wall_time_s * 1e9 / (p.len() as Real * sim.step.max(1) as Real),
+        phase_times: sim.phase_times,
+        threads,
+        bed_height_m: metrics::bed_height(p),
+        packing_fraction: metrics::packing_fraction(p, width),
+        mean_coordination: metrics::mean_coordination(sim.stats.contacts, p.len()),
+        final_kinetic_energy_j: p.kinetic_energy(),
+        peak_kinetic_energy_j: ran.peak_kinetic_energy_j,
+        search_bytes: sim.search.heap_bytes(),
+        state_bytes: sim.heap_bytes(),
+        peak_rss_bytes: metrics::rss_bytes().1,
+    };
+    summary.write(&opts.out.join("summary.json"))?;
+    ran.outcome.map(|_| summary)
+}
 
+/// Where a run writes and how often.
+#[derive(Debug, Clone)]
+pub struct Output {
+    /// Output directory.
+    pub dir: PathBuf,
+    /// Steps to run.
+    pub steps: u64,
+    /// A trace.csv row every this many steps (and at the last).
+    pub trace_every: u64,
+    /// A VTK snapshot every this many steps; 0 is none.
+    pub vtk_every: u64,
+    /// Show a progress bar (it hides itself anyway when stderr is not a terminal).
+    pub progress: bool,
+}
+
+/// What a run that ended (or stopped) measured.
+#[derive(Debug)]
+pub struct Ran {
+    /// `Ok` when every step was taken; the error that stopped it otherwise (the state written
+    /// is then the last good one).
+    pub outcome: Result<()>,
+    /// Wall time of the stepping loop, s.
+    pub wall_time_s: Real,
+    /// Peak translational kinetic energy over the traced rows, J.
+    pub peak_kinetic_energy_j: Real,
+}
+
+/// Steps `sim` and writes `trace.csv`, VTK snapshots and the final `state.csv` into `o.dir`:
+/// the outputs of `gbpm sandfill`, for any simulation.
+pub fn step_and_write(sim: &mut Simulation, o: &Output) -> Result<Ran> {
+    let out = &o.dir;
+    std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
+    let steps = o.steps;
     let mut trace = TraceWriter::create(&out.join("trace.csv"))?;
     let start = Instant::now();
     let mut peak_ke = sim.particles.kinetic_energy();
-    trace.write(&trace_row(&sim, 0.0, 0.0))?;
+    trace.write(&trace_row(sim, 0.0, 0.0))?;
     let write_vtk = |sim: &Simulation| -> Result<()> {
         io::vtk::write(
             &out.join(format!("state-{:08}.vtk", sim.step)),
@@ -98,11 +167,11 @@ fn sandfill_in_pool(opts: &RunOptions, threads: usize) -> Result<Summary> {
             sim.time,
         )
     };
-    if s.output.vtk_every > 0 {
-        write_vtk(&sim)?;
+    if o.vtk_every > 0 {
+        write_vtk(sim)?;
     }
 
-    let bar = if opts.progress && steps >= 1000 {
+    let bar = if o.progress && steps >= 1000 {
         ProgressBar::new(steps)
     } else {
         ProgressBar::hidden()
@@ -122,10 +191,10 @@ fn sandfill_in_pool(opts: &RunOptions, threads: usize) -> Result<Summary> {
             break;
         }
         let k = sim.step;
-        if k % s.output.trace_every == 0 || k == steps {
+        if k.is_multiple_of(o.trace_every) || k == steps {
             let wall = start.elapsed().as_secs_f64();
             let rate = (k - last_step) as Real / (wall - last_wall).max(1e-12);
-            let row = trace_row(&sim, wall, rate);
+            let row = trace_row(sim, wall, rate);
             peak_ke = peak_ke.max(row.kinetic_energy_j);
             trace.write(&row)?;
             (last_step, last_wall) = (k, wall);
@@ -135,43 +204,19 @@ fn sandfill_in_pool(opts: &RunOptions, threads: usize) -> Result<Summary> {
                 row.kinetic_energy_j, row.contacts
             ));
         }
-        if s.output.vtk_every > 0 && k % s.output.vtk_every == 0 {
-            write_vtk(&sim)?;
+        if o.vtk_every > 0 && k.is_multiple_of(o.vtk_every) {
+            write_vtk(sim)?;
         }
     }
     bar.finish_and_clear();
-    let wall_time = start.elapsed().as_secs_f64();
+    let wall_time_s = start.elapsed().as_secs_f64();
     trace.flush()?;
-
     io::state::write(&out.join("state.csv"), &sim.particles)?;
-    let p = &sim.particles;
-    let summary = Summary {
-        gbpm_version: env!("CARGO_PKG_VERSION").into(),
-        status: match &outcome {
-            Ok(()) => "completed".into(),
-            Err(e) => format!("stopped: {e}"),
-        },
-        scenario: s.clone(),
-        integrator: sim.integrator.describe(),
-        search: sim.search.describe(),
-        particles: p.len(),
-        steps: sim.step,
-        simulated_time_s: sim.time,
-        wall_time_s: wall_time,
-        ns_per_particle_step: wall_time * 1e9 / (p.len() as Real * sim.step.max(1) as Real),
-        phase_times: sim.phase_times,
-        threads,
-        bed_height_m: metrics::bed_height(p),
-        packing_fraction: metrics::packing_fraction(p, width),
-        mean_coordination: metrics::mean_coordination(sim.stats.contacts, p.len()),
-        final_kinetic_energy_j: p.kinetic_energy(),
+    Ok(Ran {
+        outcome,
+        wall_time_s,
         peak_kinetic_energy_j: peak_ke,
-        search_bytes: sim.search.heap_bytes(),
-        state_bytes: sim.heap_bytes(),
-        peak_rss_bytes: metrics::rss_bytes().1,
-    };
-    summary.write(&out.join("summary.json"))?;
-    outcome.map(|_| summary)
+    })
 }
 
 /// Default output directory of a sand fill of `n` particles.

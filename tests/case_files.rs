@@ -230,3 +230,69 @@ fn elastic_spin_impacts_reach_the_sliding_limit() {
     }
     assert!(rows >= 18, "{rows} rows");
 }
+
+/// Every shipped case, at every point, survives a write and a read of its TOML unchanged.
+#[test]
+fn every_shipped_case_round_trips_through_toml() {
+    for name in suite::list() {
+        let path = suite::find(&name).unwrap();
+        let text = std::fs::read_to_string(&path).unwrap();
+        for (point, file) in gbpm::case::load::expand(&text, &path, &[]).unwrap() {
+            let written = toml::to_string(&file).unwrap_or_else(|e| panic!("{name}: {e}"));
+            let read: gbpm::case::file::CaseFile = toml::from_str(&written)
+                .unwrap_or_else(|e| panic!("{name} {point:?}: {e}\n{written}"));
+            assert_eq!(read, file, "{name} at {point:?}");
+        }
+    }
+}
+
+/// `gbpm sandfill`'s default is the shipped 4060 fill, and the scenario it makes is the
+/// library's default scenario; the file's walls and domain are the box `sandfill::build`
+/// makes from it, at 4060 and at other sizes set through `parameters.n`.
+#[test]
+fn the_main_jobs_default_is_the_shipped_fill() {
+    let s = gbpm::case::sandfill_default().unwrap();
+    assert_eq!(s, gbpm::scenario::Scenario::default());
+    let path = suite::find("sandfill-4060").unwrap();
+    for n in [4060usize, 706, 100, 3] {
+        let set = [("parameters.n".to_string(), n.to_string())];
+        let case = gbpm::case::load::load_with(&path, &set).unwrap().remove(0);
+        let mut s = s.clone();
+        s.particles.count = n;
+        let fill = gbpm::sandfill::build(&s);
+        assert_eq!(case.walls, fill.walls, "n = {n}");
+        assert_eq!(
+            (case.domain.min, case.domain.max),
+            (fill.domain.min, fill.domain.max),
+            "n = {n}"
+        );
+        assert_eq!(case.particles.position, fill.particles.position, "n = {n}");
+    }
+}
+
+/// The 706 fill from its case file and from the scenario step to the same bits.
+#[test]
+fn a_fill_from_its_case_file_steps_as_the_scenario() {
+    let path = suite::find("sandfill-706").unwrap();
+    let set = [("time.duration".to_string(), "0.1".to_string())];
+    let case = gbpm::case::load::load_with(&path, &set).unwrap().remove(0);
+    let mut from_file = case.simulation(&case.integrator, &case.search).unwrap();
+    let mut s = gbpm::scenario::Scenario::default();
+    s.particles.count = 706;
+    s.time.duration = 0.1;
+    let (mut from_scenario, _) = gbpm::run::build_simulation(&s).unwrap();
+    assert_eq!(case.steps, s.steps());
+    for _ in 0..case.steps {
+        from_file.step().unwrap();
+        from_scenario.step().unwrap();
+    }
+    assert!(
+        from_file.stats.contacts > 100,
+        "the fill has not settled into contacts"
+    );
+    assert_eq!(
+        from_file.particles.position,
+        from_scenario.particles.position
+    );
+    assert_eq!(from_file.particles.omega, from_scenario.particles.omega);
+}

@@ -43,6 +43,9 @@ pub struct CaseFile {
     pub run: RunFile,
     /// Output cadence.
     pub output: OutputFile,
+    /// Named values that expressions (`"= ..."`) read; `--set parameters.NAME=V` changes one.
+    #[serde(default)]
+    pub parameters: BTreeMap<String, Real>,
     /// Parameters varied over lists: one run per point.
     #[serde(default)]
     pub sweep: SweepFile,

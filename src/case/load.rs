@@ -36,6 +36,33 @@ pub fn load_with(path: &Path, overrides: &[(String, String)]) -> Result<Vec<Case
 /// [`load_with`] on a file's text; `path` names it in errors and locates its data files.
 pub fn load_str(text: &str, path: &Path, overrides: &[(String, String)]) -> Result<Vec<Case>> {
     let source = Source::new(text, path)?;
+    let mut cases = Vec::new();
+    for (point, file) in expand_source(&source, overrides)? {
+        let mut case = resolve(&file, &source)?;
+        if !point.is_empty() {
+            let label: Vec<String> = point.iter().map(|(k, v)| format!("{k}={v}")).collect();
+            case.name = format!("{}/{}", case.name, label.join(","));
+        }
+        case.point = point;
+        cases.push(case);
+    }
+    Ok(cases)
+}
+
+/// The points of a file's sweep, each with the file as it reads there (swept fields set,
+/// expressions evaluated), parsed but not yet checked.
+pub fn expand(
+    text: &str,
+    path: &Path,
+    overrides: &[(String, String)],
+) -> Result<Vec<(Point, CaseFile)>> {
+    expand_source(&Source::new(text, path)?, overrides)
+}
+
+fn expand_source(
+    source: &Source,
+    overrides: &[(String, String)],
+) -> Result<Vec<(Point, CaseFile)>> {
     let mut doc = source.doc.clone();
     for (field, value) in overrides {
         let item = parse_value(value).map_err(|reason| {
@@ -47,6 +74,8 @@ pub fn load_str(text: &str, path: &Path, overrides: &[(String, String)]) -> Resu
     #[derive(serde::Deserialize)]
     struct Header {
         #[serde(default)]
+        parameters: BTreeMap<String, Real>,
+        #[serde(default)]
         sweep: SweepFile,
         #[serde(default)]
         derive: BTreeMap<String, String>,
@@ -54,32 +83,30 @@ pub fn load_str(text: &str, path: &Path, overrides: &[(String, String)]) -> Resu
     let header: Header = toml::from_str(&doc.to_string()).map_err(|e| source.parse_error(&e))?;
     let points =
         points(&header.sweep).map_err(|(f, r)| source.error(source.line(f.as_str()), &f, r))?;
-    let mut cases = Vec::new();
-    for point in &points {
+    let mut files = Vec::new();
+    for point in points {
         let mut d = doc.clone();
-        let mut vars = BTreeMap::new();
-        for (name, value) in point {
+        let mut vars = header.parameters.clone();
+        for (name, value) in &point {
             let field = format!("sweep.values.{name}");
             if name.contains('.') {
                 set_field(&mut d, name, toml_edit::value(*value))
                     .map_err(|r| source.error(source.line(&field), &field, r))?;
-            } else {
-                vars.insert(name.clone(), *value);
+            } else if vars.insert(name.clone(), *value).is_some() {
+                return Err(source.error(
+                    source.line(&field),
+                    &field,
+                    format!("`{name}` is also a [parameters] value: give it in one place"),
+                ));
             }
         }
         derive(&header.derive, &mut vars).map_err(|(f, r)| source.error(source.line(&f), &f, r))?;
         substitute(d.as_table_mut(), "", &vars)
             .map_err(|(f, r)| source.error(source.line(&f), &f, r))?;
         let file: CaseFile = toml::from_str(&d.to_string()).map_err(|e| source.parse_error(&e))?;
-        let mut case = resolve(&file, &source)?;
-        case.point = point.clone();
-        if !point.is_empty() {
-            let label: Vec<String> = point.iter().map(|(k, v)| format!("{k}={v}")).collect();
-            case.name = format!("{}/{}", case.name, label.join(","));
-        }
-        cases.push(case);
+        files.push((point, file));
     }
-    Ok(cases)
+    Ok(files)
 }
 
 /// The file, its path and its parsed TOML, for line numbers.
@@ -248,7 +275,7 @@ fn set_in_value(
 
 /// The sweep's points: each a list of (parameter, value).
 /// One point of a sweep: each parameter's value.
-type Point = Vec<(String, Real)>;
+pub type Point = Vec<(String, Real)>;
 
 fn points(s: &SweepFile) -> std::result::Result<Vec<Point>, (String, String)> {
     let mut points: Vec<Point> = vec![Vec::new()];

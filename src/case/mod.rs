@@ -146,3 +146,106 @@ impl Case {
 
 /// The commented example case file printed by `gbpm case --example` (`cases/example.toml`).
 pub const EXAMPLE: &str = include_str!("../../cases/example.toml");
+
+/// The main job's default: the shipped 4060-sphere fill (`cases/sandfill-4060.toml`).
+pub const SANDFILL: &str = include_str!("../../cases/sandfill-4060.toml");
+
+/// The sand-fill scenario a case file describes, for `gbpm sandfill`: one material, one
+/// `[[lattice]]` of one radius or uniform radii, the pair's law, gravity along -z. The box
+/// comes from the lattice (`sandfill::build`), so the file's walls and domain must be that
+/// box; `tests/case_files.rs` holds the shipped default to it.
+pub fn to_scenario(f: &file::CaseFile) -> std::result::Result<Scenario, String> {
+    use crate::scenario::{
+        ContactSpec, FillSpec, ModelKind, OutputSpec, ParticleSpec, RunSpec, TimeSpec,
+    };
+    let [lattice] = &f.lattices[..] else {
+        return Err("a sand fill has exactly one [[lattice]]".into());
+    };
+    let (Some(material), 1) = (f.materials.get(&lattice.material), f.materials.len()) else {
+        return Err("a sand fill has one material, its lattice's".into());
+    };
+    let [pair] = &f.pairs[..] else {
+        return Err("a sand fill has one [[pair]]".into());
+    };
+    if !f.spheres.is_empty() || !f.particle_files.is_empty() {
+        return Err("a sand fill's spheres are its lattice's only".into());
+    }
+    let (radius, polydispersity) = match lattice.radius {
+        file::RadiusFile::Single(r) => (r, 0.0),
+        file::RadiusFile::Uniform {
+            largest,
+            polydispersity,
+        } => (largest, polydispersity),
+        file::RadiusFile::Discrete { .. } => {
+            return Err("a sand fill's radii are one or uniform".into());
+        }
+    };
+    let [0.0, 0.0, g] = f.time.gravity else {
+        return Err("a sand fill's gravity is along -z".into());
+    };
+    let duration = match (f.time.duration, f.time.steps) {
+        (Some(d), None) => d,
+        (None, Some(s)) => s as Real * f.time.dt,
+        _ => return Err("give exactly one of `steps` and `duration`".into()),
+    };
+    let hertz = f.model.normal == file::NormalKind::Hertz;
+    let default = Scenario::default();
+    Ok(Scenario {
+        particles: ParticleSpec {
+            count: lattice.count,
+            radius,
+            polydispersity,
+            density: material.density,
+        },
+        fill: FillSpec {
+            spacing: lattice.spacing,
+            jitter: lattice.jitter,
+            seed: lattice.seed,
+        },
+        contact: ContactSpec {
+            model: if hertz {
+                ModelKind::Hertz
+            } else {
+                ModelKind::Hooke
+            },
+            kn: pair.kn.unwrap_or(default.contact.kn),
+            kt: pair.kt.unwrap_or(default.contact.kt),
+            gamma_n: pair.gamma_n.unwrap_or(default.contact.gamma_n),
+            gamma_t: pair.gamma_t.unwrap_or(0.0),
+            youngs_modulus: material
+                .youngs_modulus
+                .unwrap_or(default.contact.youngs_modulus),
+            poisson_ratio: material
+                .poisson_ratio
+                .unwrap_or(default.contact.poisson_ratio),
+            restitution: pair.restitution.unwrap_or(default.contact.restitution),
+            friction: pair.friction,
+            limit_force: f.model.limit_force,
+            tangential_damping: f.model.tangential_damping,
+        },
+        time: TimeSpec {
+            dt: f.time.dt,
+            duration,
+            gravity: -g,
+        },
+        run: RunSpec {
+            integrator: f.run.integrator.clone(),
+            corrector: default.run.corrector,
+            search: f.run.search.clone(),
+        },
+        output: OutputSpec {
+            trace_every: f.output.dump_every,
+            vtk_every: 0,
+        },
+    })
+}
+
+/// [`to_scenario`] of the shipped default, [`SANDFILL`].
+pub fn sandfill_default() -> Result<Scenario> {
+    let path = std::path::Path::new("cases/sandfill-4060.toml");
+    let files = load::expand(SANDFILL, path, &[])?;
+    let (_, file) = files
+        .first()
+        .ok_or_else(|| crate::Error::field("cases/sandfill-4060.toml", "no case"))?;
+    to_scenario(file).map_err(|reason| crate::Error::field("cases/sandfill-4060.toml", reason))
+}

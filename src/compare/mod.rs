@@ -349,26 +349,6 @@ pub fn closed_forms(
     Ok(rows)
 }
 
-/// Writes compare.csv: `metric,gbpm,reference,abs_error,rel_error,tolerance,pass`.
-pub fn write_csv(path: &Path, metrics: &[Metric]) -> Result<()> {
-    let mut s = String::from("metric,gbpm,reference,abs_error,rel_error,tolerance,pass\n");
-    for m in metrics {
-        let tol = m
-            .tolerance
-            .map_or("report".to_string(), |t| format!("{t:e}"));
-        s.push_str(&format!(
-            "\"{}\",{:e},{:e},{:e},{:e},{tol},{}\n",
-            m.metric,
-            m.gbpm,
-            m.reference,
-            m.abs_error,
-            m.rel_error,
-            m.pass()
-        ));
-    }
-    std::fs::write(path, s).map_err(|e| Error::io(path, e))
-}
-
 /// A plain-text table of the metrics.
 pub fn table(metrics: &[Metric]) -> String {
     let mut s = format!(

@@ -242,33 +242,51 @@ pub fn table(rows: &[Row]) -> String {
     s
 }
 
-/// Runs `case` in gbpm alone into `dir`: `state.csv` (the last state), `summary.json` (the
-/// run, its bounds and its closed-form rows); returns those rows.
-pub fn run_alone(case: &Case, dir: &Path) -> Result<Vec<Row>> {
-    std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
-    let gbpm = super::run_gbpm(case, &case.integrator, &case.search)?;
-    let rows: Vec<Row> = super::closed_forms(case, &gbpm, &[])?
-        .into_iter()
-        .map(|m| row(case, m))
-        .collect();
-    if let Some(last) = gbpm.frames.last() {
-        let mut p = crate::particles::Particles::new();
-        for (a, &m) in last.atoms.iter().zip(&case.particles.material) {
-            let density = case.materials.list[m as usize].density;
-            p.push_material(m, a.radius, density, a.position, a.velocity, a.omega);
-        }
-        crate::io::state::write(&dir.join("state.csv"), &p)?;
-    }
+/// Runs `case` in gbpm alone into `dir`, with the outputs of `gbpm sandfill` (`trace.csv`
+/// every dump, VTK every `vtk_every` steps, `state.csv`) and a `summary.json` (the run, its
+/// dt bound, its closed-form rows); returns those rows. A run stopped by an error writes its
+/// last good state and a summary saying why, then returns the error.
+pub fn run_alone(case: &Case, dir: &Path, vtk_every: u64) -> Result<Vec<Row>> {
+    use super::observe::Target;
+    let wants_closed_form = case.observables.iter().any(|o| o.names(Target::ClosedForm));
+    let rows: Vec<Row> = if wants_closed_form {
+        let gbpm = super::run_gbpm(case, &case.integrator, &case.search)?;
+        super::closed_forms(case, &gbpm, &[])?
+            .into_iter()
+            .map(|m| row(case, m))
+            .collect()
+    } else {
+        Vec::new()
+    };
+    let mut sim = case.simulation(&case.integrator, &case.search)?;
+    let threads = crate::parallel::threads();
+    let output = crate::run::Output {
+        dir: dir.to_path_buf(),
+        steps: case.steps,
+        trace_every: case.dump_every,
+        vtk_every,
+        progress: true,
+    };
+    let ran =
+        crate::parallel::run_in_pool(threads, || crate::run::step_and_write(&mut sim, &output))?;
+    let p = &sim.particles;
     let summary = serde_json::json!({
+        "gbpm_version": env!("CARGO_PKG_VERSION"),
+        "status": match &ran.outcome { Ok(()) => "completed".to_string(), Err(e) => format!("stopped: {e}") },
         "case": case.name,
         "source": case.source,
         "point": case.point,
-        "particles": case.particles.len(),
-        "steps": case.steps,
+        "particles": p.len(),
+        "steps": sim.step,
         "dt_s": case.dt,
-        "integrator": case.integrator,
-        "search": case.search,
-        "wall_time_s": gbpm.wall_time_s,
+        "simulated_time_s": sim.time,
+        "integrator": sim.integrator.describe(),
+        "search": sim.search.describe(),
+        "threads": threads,
+        "wall_time_s": ran.wall_time_s,
+        "ns_per_particle_step": ran.wall_time_s * 1e9 / (p.len() as Real * sim.step.max(1) as Real),
+        "final_kinetic_energy_j": p.kinetic_energy(),
+        "peak_kinetic_energy_j": ran.peak_kinetic_energy_j,
         "dt_bound_fraction_of_contact_time": case.dt_fraction_raised.unwrap_or(crate::case::load::DEFAULT_DT_FRACTION),
         "dt_bound_raised_by_the_case": case.dt_fraction_raised.is_some(),
         "closed_form": rows.iter().map(|r| serde_json::json!({
@@ -282,5 +300,5 @@ pub fn run_alone(case: &Case, dir: &Path) -> Result<Vec<Row>> {
     });
     let text = serde_json::to_string_pretty(&summary).expect("a summary serialises");
     crate::io::write_atomic(&dir.join("summary.json"), text.as_bytes())?;
-    Ok(rows)
+    ran.outcome.map(|_| rows)
 }
