@@ -108,6 +108,9 @@ cross_code! {
     sphere_wall_oblique_yade: Code::Yade, "sphere-wall-oblique", true;
     two_sphere_hertz_liggghts: Code::Liggghts, "two-sphere-hertz", true;
     two_sphere_hertz_yade: Code::Yade, "two-sphere-hertz", true;
+    // Two materials in one Hertz contact: the moduli's mixing and the scalar path of a
+    // table of laws, against LIGGGHTS (YADE mixes G differently: reported in the file).
+    two_materials_liggghts: Code::Liggghts, "two-materials", true;
     cluster_liggghts: Code::Liggghts, "cluster", true;
     cluster_yade: Code::Yade, "cluster", true;
     sandfill_706_liggghts: Code::Liggghts, "sandfill-706", true;
