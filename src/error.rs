@@ -35,6 +35,14 @@ pub enum Error {
         /// What is wrong, with the bound.
         reason: String,
     },
+    /// A reference code cannot express a case (its conventions cannot give the case's values).
+    #[error("{code} cannot run this case: {reason}")]
+    NotExpressible {
+        /// The code.
+        code: &'static str,
+        /// Why, naming the pair or feature.
+        reason: String,
+    },
     /// An unknown name on the command line or in a file (integrator, search structure...).
     #[error("unknown {kind} `{name}`; expected one of: {expected}")]
     UnknownName {

@@ -56,7 +56,10 @@ fn a_table_of_laws_gives_the_one_laws_bits() {
         assert!(contacts > 500, "hertz {hertz}: only {contacts} contacts");
         for threads in [1, 2] {
             let (table, _) = run(hertz, true, threads);
-            assert!(table == lanes, "hertz {hertz}, {threads} threads: the bits differ");
+            assert!(
+                table == lanes,
+                "hertz {hertz}, {threads} threads: the bits differ"
+            );
         }
     }
 }

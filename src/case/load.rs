@@ -739,7 +739,9 @@ fn resolve(f: &CaseFile, src: &Source) -> Result<Case> {
     };
     // Pairs that never meet (two walls) take the first pair's values: the decks' tables are full.
     let pairs = given.iter().map(|g| g.map_or(fill, |(v, _)| v)).collect();
+    let meets = (0..n * n).map(|k| meets(k / n, k % n)).collect();
     let materials = Materials {
+        meets,
         normal: f.model.normal,
         limit_force: f.model.limit_force,
         tangential_damping: f.model.tangential_damping,
@@ -887,6 +889,7 @@ fn resolve(f: &CaseFile, src: &Source) -> Result<Case> {
         search: f.run.search.clone(),
         observables,
         dt_fraction_raised: (fraction > DEFAULT_DT_FRACTION).then_some(fraction),
+        contact_time: (tc, how),
     })
 }
 

@@ -50,6 +50,9 @@ pub struct Materials {
     pub list: Vec<Material>,
     /// Row-major `list.len()` squared, symmetric.
     pub pairs: Vec<PairValues>,
+    /// Row-major like `pairs`: true where two bodies of these materials can touch (two
+    /// spheres, or a sphere and a wall); the other pairs' values are placeholders.
+    pub meets: Vec<bool>,
 }
 
 impl Materials {
@@ -79,6 +82,7 @@ impl Materials {
                 gamma_n: nan_unless(!hertz, c.gamma_n),
                 gamma_t: if hertz { Real::NAN } else { c.gamma_t },
             }],
+            meets: vec![true],
         }
     }
 
@@ -90,6 +94,11 @@ impl Materials {
     /// True when there is none.
     pub fn is_empty(&self) -> bool {
         self.list.is_empty()
+    }
+
+    /// True when bodies of materials `a` and `b` can touch in this case.
+    pub fn meets(&self, a: usize, b: usize) -> bool {
+        self.meets[a * self.len() + b]
     }
 
     /// The values of the pair (a, b).

@@ -61,6 +61,8 @@ pub struct Case {
     /// Set when the case raised the dt bound above 1/10 of the contact time: the bound used,
     /// as a fraction of the contact time.
     pub dt_fraction_raised: Option<Real>,
+    /// The shortest contact time among the pairs that meet, s, and how it was estimated.
+    pub contact_time: (Real, String),
 }
 
 impl Case {
@@ -83,6 +85,7 @@ impl Case {
             search: s.run.search.clone(),
             observables: Vec::new(),
             dt_fraction_raised: None,
+            contact_time: s.collision_time(),
         }
     }
 

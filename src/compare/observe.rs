@@ -592,7 +592,14 @@ fn statistic(q: Quantity, case: &Case, o: &Outputs) -> Result<Real, String> {
     };
     Ok(match q {
         Quantity::BedHeight => crate::metrics::bed_height(&p),
-        Quantity::PackingFraction => crate::metrics::packing_fraction(&p, width),
+        Quantity::PackingFraction => {
+            if crate::metrics::core_region(&p, width).is_none() {
+                return Err(format!(
+                    "the core region (two diameters from the side walls and floor, one below the surface; the box width is the domain's x extent, {width:e} m) is too small: the bed is too small for a packing fraction"
+                ));
+            }
+            crate::metrics::packing_fraction(&p, width)
+        }
         Quantity::Coordination => {
             let f = o
                 .pairs

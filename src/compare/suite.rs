@@ -86,7 +86,14 @@ pub fn run(
         )?;
         let mut theirs = Vec::new();
         for &code in codes {
-            let o = reference(code, case, &dir.join(code.name()))?;
+            let o = match reference(code, case, &dir.join(code.name())) {
+                Err(Error::NotExpressible { code: _, reason }) => {
+                    // Shown in the table, counted as skipped: never a pass of that code.
+                    rows.push(row(case, skipped(code, reason)));
+                    continue;
+                }
+                o => o?,
+            };
             for m in super::compare(case, code, &gbpm, &o)? {
                 rows.push(row(case, m));
             }
@@ -98,6 +105,18 @@ pub fn run(
         }
     }
     Ok(rows)
+}
+
+/// The row of a code that cannot run a case.
+fn skipped(code: Code, reason: String) -> Metric {
+    Metric {
+        metric: format!("skipped: {} ({reason})", code.name()),
+        gbpm: Real::NAN,
+        reference: Real::NAN,
+        abs_error: Real::NAN,
+        rel_error: Real::NAN,
+        tolerance: None,
+    }
 }
 
 fn row(case: &Case, metric: Metric) -> Row {
@@ -231,13 +250,18 @@ pub fn table(rows: &[Row]) -> String {
     }
     let tested = rows.iter().filter(|r| r.metric.tolerance.is_some()).count();
     let failed = rows.iter().filter(|r| !r.metric.pass()).count();
+    let skipped = rows
+        .iter()
+        .filter(|r| r.metric.metric.starts_with("skipped:"))
+        .count();
     let _ = writeln!(
         s,
-        "{} rows: {} tested, {} reported, {} failed",
+        "{} rows: {} tested, {} reported, {} failed, {} code runs skipped",
         rows.len(),
         tested,
-        rows.len() - tested,
-        failed
+        rows.len() - tested - skipped,
+        failed,
+        skipped
     );
     s
 }
@@ -287,6 +311,9 @@ pub fn run_alone(case: &Case, dir: &Path, vtk_every: u64) -> Result<Vec<Row>> {
         "ns_per_particle_step": ran.wall_time_s * 1e9 / (p.len() as Real * sim.step.max(1) as Real),
         "final_kinetic_energy_j": p.kinetic_energy(),
         "peak_kinetic_energy_j": ran.peak_kinetic_energy_j,
+        "shortest_contact_time_s": case.contact_time.0,
+        "shortest_contact_time_estimate": case.contact_time.1,
+        "dt_bound_s": case.dt_fraction_raised.unwrap_or(crate::case::load::DEFAULT_DT_FRACTION) * case.contact_time.0,
         "dt_bound_fraction_of_contact_time": case.dt_fraction_raised.unwrap_or(crate::case::load::DEFAULT_DT_FRACTION),
         "dt_bound_raised_by_the_case": case.dt_fraction_raised.is_some(),
         "closed_form": rows.iter().map(|r| serde_json::json!({

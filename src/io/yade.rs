@@ -56,7 +56,7 @@ pub const TIMING: &str = "timing.txt";
 /// Writes the script and its initial state into `dir`; a case whose pair values YADE cannot
 /// express (its materials combine per-material values) is an error that says which.
 pub fn write_script(case: &Case, dir: &Path) -> Result<()> {
-    expressible(case)?;
+    let materials = yade_materials(case)?;
     std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
     let p = &case.particles;
     let mut init = String::from(
@@ -74,69 +74,135 @@ pub fn write_script(case: &Case, dir: &Path) -> Result<()> {
     let path = dir.join(INITIAL);
     std::fs::write(&path, init).map_err(|e| Error::io(&path, e))?;
     let path = dir.join(SCRIPT);
-    std::fs::write(&path, script(case)).map_err(|e| Error::io(&path, e))
+    std::fs::write(&path, script(case, &materials)).map_err(|e| Error::io(&path, e))
 }
 
-/// YADE takes values per material and combines them per contact: stiffnesses in series
-/// (ViscElMat), friction as the smaller angle, one restitution for every Hertz pair
-/// (`betan`). A case's pair values must be what those rules give.
-fn expressible(case: &Case) -> Result<()> {
+/// What YADE is given per material: the friction coefficient (YADE takes the smaller angle
+/// of a contact's two materials) and, for Hooke, the stiffnesses and dampings that contacts
+/// combine in series, 1 / (1/x_a + 1/x_b).
+struct YadeMaterial {
+    friction: Real,
+    /// kn, ks, cn, cs.
+    springs: [Real; 4],
+}
+
+/// YADE's per-material values of `case`: from each material's pair with itself where two of
+/// its spheres meet (twice the contact values), else from its pair with the first material
+/// already set that it meets (the series solved for it); then every pair that meets must be
+/// what YADE's rules give. Pairs that never meet (two walls) are free.
+fn yade_materials(case: &Case) -> Result<Vec<YadeMaterial>> {
     let m = &case.materials;
-    let refuse = |a: usize, b: usize, what: String| Error::Format {
-        path: case.source.clone().unwrap_or_default(),
+    let n = m.len();
+    let refuse = |a: usize, b: usize, what: String| Error::NotExpressible {
+        code: "yade",
         reason: format!(
-            "{}: YADE cannot express the pair ({}, {}): {what}",
+            "{}: the pair ({}, {}): {what}",
             case.name, m.list[a].name, m.list[b].name
         ),
     };
-    for a in 0..m.len() {
-        for b in a + 1..m.len() {
-            let (aa, bb, ab) = (m.pair(a, a), m.pair(b, b), m.pair(a, b));
-            let series = |x: Real, y: Real| (2.0 * x) * (2.0 * y) / (2.0 * x + 2.0 * y);
-            if ab.friction != aa.friction.min(bb.friction) {
+    let springs = |v: &crate::case::materials::PairValues| {
+        let gt = if m.tangential_damping { v.gamma_t } else { 0.0 };
+        [v.kn, v.kt, v.gamma_n, gt]
+    };
+    let mut set: Vec<Option<YadeMaterial>> = (0..n)
+        .map(|a| {
+            m.meets(a, a).then(|| YadeMaterial {
+                friction: m.pair(a, a).friction,
+                springs: springs(m.pair(a, a)).map(|x| 2.0 * x),
+            })
+        })
+        .collect();
+    for a in 0..n {
+        if set[a].is_some() {
+            continue;
+        }
+        let partner = (0..n).find(|&b| m.meets(a, b) && set[b].is_some());
+        let value = match partner {
+            Some(b) => {
+                let kb = &set[b].as_ref().expect("a set partner").springs;
+                let kab = springs(m.pair(a, b));
+                // 1/k_ab = 1/k_a + 1/k_b, so k_a = 1 / (1/k_ab - 1/k_b); 0 stays 0.
+                let mut k = [0.0; 4];
+                for i in 0..4 {
+                    k[i] = if kab[i] == 0.0 {
+                        0.0
+                    } else {
+                        1.0 / (1.0 / kab[i] - 1.0 / kb[i])
+                    };
+                }
+                YadeMaterial {
+                    friction: m.pair(a, b).friction,
+                    springs: k,
+                }
+            }
+            None => YadeMaterial {
+                friction: m.pair(a, a).friction,
+                springs: springs(m.pair(a, a)).map(|x| 2.0 * x),
+            },
+        };
+        set[a] = Some(value);
+    }
+    let set: Vec<YadeMaterial> = set
+        .into_iter()
+        .map(|v| v.expect("every material set"))
+        .collect();
+    let first_restitution = (0..n * n)
+        .find(|&k| m.meets(k / n, k % n))
+        .map(|k| m.pairs[k].restitution);
+    for a in 0..n {
+        for b in a..n {
+            if !m.meets(a, b) {
+                continue;
+            }
+            let ab = m.pair(a, b);
+            let (fa, fb) = (set[a].friction, set[b].friction);
+            if ab.friction != fa.min(fb) {
                 return Err(refuse(
                     a,
                     b,
                     format!(
-                        "friction {} is not the smaller of {} and {}",
-                        ab.friction, aa.friction, bb.friction
+                        "YADE takes the smaller of the two materials' frictions, and the pairs give {} a friction of {fa} and {} one of {fb}, where this pair has {}",
+                        m.list[a].name, m.list[b].name, ab.friction
                     ),
                 ));
             }
             match m.normal {
                 NormalKind::Hooke => {
-                    for (name, x, y, z) in [
-                        ("kn", aa.kn, bb.kn, ab.kn),
-                        ("kt", aa.kt, bb.kt, ab.kt),
-                        ("gamma_n", aa.gamma_n, bb.gamma_n, ab.gamma_n),
-                    ] {
-                        let want = series(x, y);
-                        if (z - want).abs() > 1e-12 * want.abs() {
+                    let names = ["kn", "kt", "gamma_n", "gamma_t"];
+                    for (i, want) in springs(ab).into_iter().enumerate() {
+                        let (x, y) = (set[a].springs[i], set[b].springs[i]);
+                        let got = if x == 0.0 || y == 0.0 {
+                            0.0
+                        } else {
+                            x * y / (x + y)
+                        };
+                        if !(x >= 0.0 && y >= 0.0) || (got - want).abs() > 1e-12 * want.abs() {
                             return Err(refuse(
                                 a,
                                 b,
                                 format!(
-                                    "{name} {z} is not the series combination {want} of the two materials' 2 {name}"
+                                    "YADE combines per-material {0} in series, and the other pairs fix them so that this pair's {0} would be {got}, not {want}",
+                                    names[i]
                                 ),
                             ));
                         }
                     }
                 }
-                NormalKind::Hertz if ab.restitution != m.pairs[0].restitution => {
+                NormalKind::Hertz if Some(ab.restitution) != first_restitution => {
                     return Err(refuse(
                         a,
                         b,
-                        "YADE's Hertz takes one restitution for every pair".into(),
+                        "YADE's Hertz takes one restitution for every pair that meets".into(),
                     ));
                 }
                 NormalKind::Hertz => {}
             }
         }
     }
-    Ok(())
+    Ok(set)
 }
 
-fn script(case: &Case) -> String {
+fn script(case: &Case, yade: &[YadeMaterial]) -> String {
     let c = &case.materials;
     let mut s = String::new();
     let _ = writeln!(
@@ -156,28 +222,23 @@ fn script(case: &Case) -> String {
     let g = case.gravity;
     let _ = writeln!(s, "G = Vector3({:.17e}, {:.17e}, {:.17e})", g.x, g.y, g.z);
     s.push_str("MATS = []\n");
-    for (k, mat) in c.list.iter().enumerate() {
-        let v = c.pair(k, k);
+    for (k, (mat, y)) in c.list.iter().zip(yade).enumerate() {
         let _ = writeln!(s, "# material {k}: {}", mat.name);
         match c.normal {
             NormalKind::Hooke => {
+                let [kn, ks, cn, cs] = y.springs;
                 let _ = writeln!(
                     s,
-                    "# Per-material values are twice the contact values: contacts combine them in series.\n\
-                     MATS.append(O.materials.append(ViscElMat(kn=2*{:.17e}, ks=2*{:.17e}, cn=2*{:.17e}, cs=2*{:.17e}, frictionAngle=math.atan({:.17e}), density={:.17e})))",
-                    v.kn,
-                    v.kt,
-                    v.gamma_n,
-                    if c.tangential_damping { v.gamma_t } else { 0.0 },
-                    v.friction,
-                    mat.density
+                    "# Per-material values: contacts combine them in series (twice the contact values for one material).\n\
+                     MATS.append(O.materials.append(ViscElMat(kn={kn:.17e}, ks={ks:.17e}, cn={cn:.17e}, cs={cs:.17e}, frictionAngle=math.atan({:.17e}), density={:.17e})))",
+                    y.friction, mat.density
                 );
             }
             NormalKind::Hertz => {
                 let _ = writeln!(
                     s,
                     "MATS.append(O.materials.append(FrictMat(young={:.17e}, poisson={:.17e}, frictionAngle=math.atan({:.17e}), density={:.17e})))",
-                    mat.youngs_modulus, mat.poisson_ratio, v.friction, mat.density
+                    mat.youngs_modulus, mat.poisson_ratio, y.friction, mat.density
                 );
             }
         }
@@ -192,7 +253,9 @@ fn script(case: &Case) -> String {
                 "LN_E = math.log({:.17e})\n\
                  # LIGGGHTS's damping: 2 sqrt(5/6) |beta| sqrt(S m*), beta = ln e / sqrt(ln^2 e + pi^2).\n\
                  BETA = math.sqrt(5.0/6.0) * (-LN_E) / math.sqrt(LN_E**2 + math.pi**2)",
-                c.pairs[0].restitution
+                (0..c.len() * c.len())
+                    .find(|&k| c.meets(k / c.len(), k % c.len()))
+                    .map_or(c.pairs[0].restitution, |k| c.pairs[k].restitution)
             );
             let betas = if c.tangential_damping { "BETA" } else { "0.0" };
             let _ = writeln!(
