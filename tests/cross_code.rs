@@ -209,13 +209,18 @@ fn recorded_liggghts_decks_are_the_decks_written_today() {
     }
 }
 
-/// Chung & Ooi tests 3, 4 and 6 (every point of their sweeps) against LIGGGHTS, whose
-/// `model hertz tangential history` gbpm follows term by term: every observable the files
-/// bound to 1e-9; live when installed, recorded (reference/liggghts/chung-ooi-*) otherwise.
+/// Every Chung & Ooi file (every point of its sweep) against LIGGGHTS, whose `model hertz
+/// tangential history` gbpm follows term by term: every observable the files bound to 1e-9;
+/// live when installed, recorded (reference/liggghts/chung-ooi-*) otherwise.
 #[test]
 fn chung_ooi_against_liggghts() {
     let mut tested = 0;
-    for name in ["chung-ooi/test3", "chung-ooi/test4", "chung-ooi/test6"] {
+    let names: Vec<String> = suite::list()
+        .into_iter()
+        .filter(|n| n.starts_with("chung-ooi/"))
+        .collect();
+    assert_eq!(names.len(), 15, "{names:?}");
+    for name in &names {
         let cases = gbpm::case::load(&suite::find(name).unwrap()).unwrap();
         let dir = tempfile::tempdir().unwrap();
         let rows = suite::run(
@@ -238,7 +243,7 @@ fn chung_ooi_against_liggghts() {
             tested += r.metric.tolerance.is_some() as usize;
         }
     }
-    assert!(tested >= 100, "only {tested} rows tested");
+    assert!(tested >= 650, "only {tested} rows tested");
 }
 
 /// YADE's Hertz against a wall takes half the sphere's radius: `Ig2_Wall_Sphere_ScGeom` gives
