@@ -209,18 +209,11 @@ fn recorded_liggghts_decks_are_the_decks_written_today() {
     }
 }
 
-/// Every Chung & Ooi file (every point of its sweep) against LIGGGHTS, whose `model hertz
-/// tangential history` gbpm follows term by term: every observable the files bound to 1e-9;
-/// live when installed, recorded (reference/liggghts/chung-ooi-*) otherwise.
-#[test]
-fn chung_ooi_against_liggghts() {
+/// Every point of each case file `names` against LIGGGHTS (live, or recorded): every row
+/// the files bound must pass; returns the number of tested rows.
+fn against_liggghts(names: &[String]) -> usize {
     let mut tested = 0;
-    let names: Vec<String> = suite::list()
-        .into_iter()
-        .filter(|n| n.starts_with("chung-ooi/"))
-        .collect();
-    assert_eq!(names.len(), 15, "{names:?}");
-    for name in &names {
+    for name in names {
         let cases = gbpm::case::load(&suite::find(name).unwrap()).unwrap();
         let dir = tempfile::tempdir().unwrap();
         let rows = suite::run(
@@ -243,7 +236,37 @@ fn chung_ooi_against_liggghts() {
             tested += r.metric.tolerance.is_some() as usize;
         }
     }
+    tested
+}
+
+/// Every Chung & Ooi file (every point of its sweep) against LIGGGHTS, whose `model hertz
+/// tangential history` gbpm follows term by term: every observable the files bound to 1e-9;
+/// live when installed, recorded (reference/liggghts/chung-ooi-*) otherwise.
+#[test]
+fn chung_ooi_against_liggghts() {
+    let names: Vec<String> = suite::list()
+        .into_iter()
+        .filter(|n| n.starts_with("chung-ooi/"))
+        .collect();
+    assert_eq!(names.len(), 15, "{names:?}");
+    let tested = against_liggghts(&names);
     assert!(tested >= 650, "only {tested} rows tested");
+}
+
+/// Every branch of the tangential law against LIGGGHTS: Hooke with tangential damping
+/// (gamma_t > 0), Hertz with tangential damping on and off, each over impacts that stick and
+/// that slide; trajectories to 1e-9 (measured <= 6e-17). A sign flip of the tangential damping
+/// or a wrong Hertz kt fails here.
+#[test]
+fn tangential_law_branches_against_liggghts() {
+    let names = [
+        "hooke-damped-oblique",
+        "hertz-oblique",
+        "hertz-oblique-damped",
+    ]
+    .map(String::from);
+    let tested = against_liggghts(&names);
+    assert!(tested >= 48, "only {tested} rows tested");
 }
 
 /// YADE's Hertz against a wall takes half the sphere's radius: `Ig2_Wall_Sphere_ScGeom` gives
