@@ -136,13 +136,30 @@ fn recorded_references_carry_their_provenance() {
             let dir = dir.unwrap().path();
             let provenance = std::fs::read_to_string(dir.join("PROVENANCE"))
                 .unwrap_or_else(|e| panic!("{}: {e}", dir.display()));
-            for field in ["program:", "command:", "date:", "gbpm commit:"] {
-                assert!(
-                    provenance.contains(field),
-                    "{}: PROVENANCE lacks {field}",
-                    dir.display()
-                );
-            }
+            let field = |name: &str| {
+                provenance
+                    .lines()
+                    .find_map(|l| l.strip_prefix(name))
+                    .map(str::trim)
+                    .unwrap_or_else(|| panic!("{}: PROVENANCE lacks {name}", dir.display()))
+            };
+            assert!(
+                field("program:").starts_with(code.name()),
+                "{}: program",
+                dir.display()
+            );
+            assert!(
+                field("command:").contains(code.name()),
+                "{}: command",
+                dir.display()
+            );
+            assert!(field("date:").starts_with("20"), "{}: date", dir.display());
+            let commit = field("gbpm commit:");
+            assert!(
+                commit.len() >= 40 && commit[..40].chars().all(|c| c.is_ascii_hexdigit()),
+                "{}: gbpm commit `{commit}` is not a commit",
+                dir.display()
+            );
             seen += 1;
         }
     }
@@ -189,24 +206,60 @@ fn gear5_minus_liggghts_verlet_shrinks_first_order_in_dt() {
     }
 }
 
-/// The recorded LIGGGHTS references were made from exactly the decks the case files write
-/// today: a case file that drifted from its recording fails here, not silently in the
-/// fallback comparison.
+/// Every recorded reference was made from exactly the deck gbpm writes today for its case
+/// (and every recording belongs to a shipped case): a case file or a deck writer that drifted
+/// from its recording fails here, not silently in the fallback comparison.
 #[test]
-fn recorded_liggghts_decks_are_the_decks_written_today() {
-    for name in NAMES {
-        let case = case(name);
-        let dir = tempfile::tempdir().unwrap();
-        compare::write_deck(Code::Liggghts, &case, dir.path()).unwrap();
-        for file in ["deck.in", "data.lmp"] {
-            let today = std::fs::read(dir.path().join(file)).unwrap();
-            let then = std::fs::read(recorded(Code::Liggghts, &case).join(file)).unwrap();
+fn recorded_decks_are_the_decks_written_today() {
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("reference");
+    let mut checked = 0;
+    for code in [Code::Liggghts, Code::Yade] {
+        let files: &[&str] = match code {
+            Code::Liggghts => &["deck.in", "data.lmp"],
+            Code::Yade => &["script.py", "initial.txt"],
+        };
+        let mut cases = Vec::new();
+        for name in suite::list() {
+            cases.extend(gbpm::case::load(&suite::find(&name).unwrap()).unwrap());
+        }
+        if code == Code::Liggghts {
+            // The convergence test's coarser steps (see gear5_minus_liggghts_verlet_...).
+            for k in [2, 4] {
+                cases.push(case("two-sphere").with_dt_scale(k));
+                cases.push(case("sphere-wall").with_dt_scale(k));
+            }
+        }
+        let folders: Vec<String> = cases.iter().map(|c| c.folder_name()).collect();
+        for dir in std::fs::read_dir(root.join(code.name())).unwrap() {
+            let name = dir.unwrap().file_name().to_string_lossy().to_string();
             assert!(
-                today == then,
-                "{name}: {file} differs from the recorded one"
+                folders.contains(&name),
+                "reference/{}/{name} belongs to no shipped case",
+                code.name()
             );
         }
+        for case in &cases {
+            let recorded = recorded(code, case);
+            if !recorded.is_dir() {
+                continue;
+            }
+            let dir = tempfile::tempdir().unwrap();
+            compare::write_deck(code, case, dir.path()).unwrap();
+            for file in files {
+                let today = std::fs::read(dir.path().join(file)).unwrap();
+                let then = std::fs::read(recorded.join(file)).unwrap();
+                assert!(
+                    today == then,
+                    "{}: {file} differs from reference/{}/{}: re-record with scripts/regen-reference.sh",
+                    case.name,
+                    code.name(),
+                    case.folder_name()
+                );
+            }
+            checked += 1;
+        }
     }
+    assert!(checked >= 100, "{checked} recordings checked");
 }
 
 /// Every point of each case file `names` against LIGGGHTS (live, or recorded): every row

@@ -575,9 +575,13 @@ fn resolve(f: &CaseFile, src: &Source) -> Result<Case> {
         let m = index(&format!("{table}.material"), &s.material)?;
         let what = |k: &str| format!("{table}.{k}");
         positive(&what("radius"), s.radius).map_err(|e| with_particle(e, id))?;
-        for v in [s.position, s.velocity, s.spin] {
+        for (name, v) in [
+            ("position", s.position),
+            ("velocity", s.velocity),
+            ("spin", s.spin),
+        ] {
             for c in v.iter() {
-                finite(&what("position"), *c).map_err(|e| with_particle(e, id))?;
+                finite(&what(name), *c).map_err(|e| with_particle(e, id))?;
             }
         }
         let density = list[m].density;
@@ -980,7 +984,7 @@ fn shortest_contact_time(
                 }
             }
         }
-        for w in walls.iter().filter(|w| w.material as usize != usize::MAX) {
+        for w in walls {
             let t = m.contact_time(a, w.material as usize, ma, ra, v);
             if t < best.0 {
                 best = (
