@@ -7,20 +7,20 @@ DT = 9.99999999999999955e-8
 STEPS = 4000
 DUMP = 100
 FRAME = 100
-G = Vector3(0.0, 0.0, -9.81000000000000050e0)
-DENSITY = 2.50000000000000000e3
-MU = 5.00000000000000000e-1
-# Per-material values are twice the contact values: contacts combine them in series.
-mat = O.materials.append(ViscElMat(kn=2*2.00000000000000000e3, ks=2*5.00000000000000000e2, cn=2*4.39999999999999974e-2, cs=2*0.00000000000000000e0, frictionAngle=math.atan(MU), density=DENSITY))
+G = Vector3(0.00000000000000000e0, 0.00000000000000000e0, -9.81000000000000050e0)
+MATS = []
+# material 0: grain
+# Per-material values: contacts combine them in series (twice the contact values for one material).
+MATS.append(O.materials.append(ViscElMat(kn=4.00000000000000000e3, ks=1.00000000000000000e3, cn=8.79999999999999949e-2, cs=0.00000000000000000e0, frictionAngle=math.atan(5.00000000000000000e-1), density=2.50000000000000000e3)))
 IP2 = Ip2_ViscElMat_ViscElMat_ViscElPhys()
 LAW2 = Law2_ScGeom_ViscElPhys_Basic()
-O.bodies.append(utils.wall(0.00000000000000000e0, axis=2, sense=0, material=mat))
+O.bodies.append(utils.wall(0.00000000000000000e0, axis=2, sense=0, material=MATS[0]))
 NW = 1
 ids = []
 for line in open('initial.txt'):
     if line.startswith('#'): continue
     f = [float(v) for v in line.split()]
-    b = O.bodies.append(utils.sphere(Vector3(f[1], f[2], f[3]), f[10], material=mat))
+    b = O.bodies.append(utils.sphere(Vector3(f[1], f[2], f[3]), f[10], material=MATS[int(f[11])]))
     # Leapfrog start: v_{-1/2} = v0 - dt/2 a0, with a0 = g (no contact at t = 0).
     O.bodies[b].state.vel = Vector3(f[4], f[5], f[6]) - 0.5 * DT * G
     O.bodies[b].state.angVel = Vector3(f[7], f[8], f[9])

@@ -7,10 +7,10 @@ DT = 9.99999999999999955e-8
 STEPS = 4000
 DUMP = 100
 FRAME = 100
-G = Vector3(0.0, 0.0, -0.00000000000000000e0)
-DENSITY = 2.50000000000000000e3
-MU = 5.00000000000000000e-1
-mat = O.materials.append(FrictMat(young=1.00000000000000000e9, poisson=2.99999999999999989e-1, frictionAngle=math.atan(MU), density=DENSITY))
+G = Vector3(0.00000000000000000e0, 0.00000000000000000e0, 0.00000000000000000e0)
+MATS = []
+# material 0: grain
+MATS.append(O.materials.append(FrictMat(young=1.00000000000000000e9, poisson=2.99999999999999989e-1, frictionAngle=math.atan(5.00000000000000000e-1), density=2.50000000000000000e3)))
 LN_E = math.log(5.00000000000000000e-1)
 # LIGGGHTS's damping: 2 sqrt(5/6) |beta| sqrt(S m*), beta = ln e / sqrt(ln^2 e + pi^2).
 BETA = math.sqrt(5.0/6.0) * (-LN_E) / math.sqrt(LN_E**2 + math.pi**2)
@@ -21,7 +21,7 @@ ids = []
 for line in open('initial.txt'):
     if line.startswith('#'): continue
     f = [float(v) for v in line.split()]
-    b = O.bodies.append(utils.sphere(Vector3(f[1], f[2], f[3]), f[10], material=mat))
+    b = O.bodies.append(utils.sphere(Vector3(f[1], f[2], f[3]), f[10], material=MATS[int(f[11])]))
     # Leapfrog start: v_{-1/2} = v0 - dt/2 a0, with a0 = g (no contact at t = 0).
     O.bodies[b].state.vel = Vector3(f[4], f[5], f[6]) - 0.5 * DT * G
     O.bodies[b].state.angVel = Vector3(f[7], f[8], f[9])
