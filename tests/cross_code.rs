@@ -73,11 +73,14 @@ fn check(code: Code, name: &str, live_allowed: bool) {
     let theirs = reference(code, &case, live_allowed);
     let mut metrics = compare::compare(&case, code, &ours, &theirs).unwrap();
     metrics.extend(compare::closed_forms(&case, &ours, &[(code, &theirs)]).unwrap());
-    println!(
-        "{name} against {}:\n{}",
-        code.name(),
-        compare::table(&metrics)
-    );
+    let rows: Vec<suite::Row> = (metrics.iter().cloned())
+        .map(|metric| suite::Row {
+            run: case.name.clone(),
+            point: Vec::new(),
+            metric,
+        })
+        .collect();
+    println!("{name} against {}:\n{}", code.name(), suite::table(&rows));
     assert!(!metrics.is_empty());
     for m in &metrics {
         assert!(

@@ -348,26 +348,3 @@ pub fn closed_forms(
     }
     Ok(rows)
 }
-
-/// A plain-text table of the metrics.
-pub fn table(metrics: &[Metric]) -> String {
-    let mut s = format!(
-        "{:<58} {:>14} {:>14} {:>10} {:>9} {:>5}\n",
-        "metric", "gbpm", "reference", "rel_error", "tolerance", "pass"
-    );
-    for m in metrics {
-        let tol = m
-            .tolerance
-            .map_or("report".to_string(), |t| format!("{t:.0e}"));
-        s.push_str(&format!(
-            "{:<58} {:>14.7e} {:>14.7e} {:>10.2e} {:>9} {:>5}\n",
-            m.metric,
-            m.gbpm,
-            m.reference,
-            m.rel_error,
-            tol,
-            if m.pass() { "ok" } else { "FAIL" }
-        ));
-    }
-    s
-}
