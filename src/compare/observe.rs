@@ -11,7 +11,7 @@
 
 use super::Outputs;
 use crate::case::Case;
-use crate::case::file::{Bound, NormalKind, ObservableFile};
+use crate::case::file::{Bound, ObservableFile};
 use crate::contact::{NormalModel, closed_form};
 use crate::io::liggghts::{DumpAtom, Frame};
 use crate::{Real, Vec3};
@@ -770,9 +770,4 @@ fn sliding_limit(
         Quantity::FinalSpin => i0.omega.dot(&n.cross(&t)) + r0 * mu * m_eff * (1.0 + e) * un / i0m,
         _ => unreachable!(),
     })
-}
-
-/// True when the case's normal model is Hertz (for reports).
-pub fn is_hertz(case: &Case) -> bool {
-    case.materials.normal == NormalKind::Hertz
 }
