@@ -97,15 +97,24 @@ fn sand_fill_constants_give_restitution_one_half() {
     // SPEC section 4 states restitution ~0.5 and dt ~ t_c / 16 for the default constants.
     // That is the unclamped spring-dashpot (e = exp(-pi beta / omega) = 0.501); limitForce
     // ends the contact when the force reaches zero, before the overlap closes, so less energy
-    // is damped: e = 0.551 with the clamp (measured here from the closed form).
-    let (e_free, tc) = spring_dashpot(mass() / 2.0, 2000.0, 0.044, false);
-    let (e_clamped, _) = spring_dashpot(mass() / 2.0, 2000.0, 0.044, true);
+    // is damped: e = 0.551 with the clamp (measured here from the closed form). The constants
+    // are the default scenario's, which a test holds to cases/sandfill-4060.toml.
+    let s = gbpm::scenario::Scenario::default();
+    let p = &s.particles;
+    let m = 4.0 / 3.0 * PI * p.radius.powi(3) * p.density;
+    let (kn, gamma_n) = (s.contact.kn, s.contact.gamma_n);
+    let (e_free, tc) = spring_dashpot(m / 2.0, kn, gamma_n, false);
+    let (e_clamped, _) = spring_dashpot(m / 2.0, kn, gamma_n, true);
     assert!((e_free - 0.5).abs() < 0.01, "e = {e_free}");
     assert!(
         e_clamped > e_free + 0.04 && e_clamped < e_free + 0.06,
         "clamped e = {e_clamped}"
     );
-    assert!((tc / 1e-5 - 16.0).abs() < 1.0, "t_c / dt = {}", tc / 1e-5);
+    assert!(
+        (tc / s.time.dt - 16.0).abs() < 1.0,
+        "t_c / dt = {}",
+        tc / s.time.dt
+    );
 }
 
 fn floor() -> Wall {
