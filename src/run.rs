@@ -91,6 +91,7 @@ fn sandfill_in_pool(opts: &RunOptions, threads: usize) -> Result<Summary> {
             vtk_every: s.output.vtk_every,
             progress: opts.progress,
         },
+        &mut |_| {},
     )?;
     let p = &sim.particles;
     let summary = Summary {
@@ -150,8 +151,13 @@ pub struct Ran {
 }
 
 /// Steps `sim` and writes `trace.csv`, VTK snapshots and the final `state.csv` into `o.dir`:
-/// the outputs of `gbpm sandfill`, for any simulation.
-pub fn step_and_write(sim: &mut Simulation, o: &Output) -> Result<Ran> {
+/// the outputs of `gbpm sandfill`, for any simulation. `observe` sees the state at step 0 and
+/// after every step (the harness records its frames there, in the same run).
+pub fn step_and_write(
+    sim: &mut Simulation,
+    o: &Output,
+    observe: &mut dyn FnMut(&Simulation),
+) -> Result<Ran> {
     let out = &o.dir;
     std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
     let steps = o.steps;
@@ -159,6 +165,7 @@ pub fn step_and_write(sim: &mut Simulation, o: &Output) -> Result<Ran> {
     let start = Instant::now();
     let mut peak_ke = sim.particles.kinetic_energy();
     trace.write(&trace_row(sim, 0.0, 0.0))?;
+    observe(sim);
     let write_vtk = |sim: &Simulation| -> Result<()> {
         io::vtk::write(
             &out.join(format!("state-{:08}.vtk", sim.step)),
@@ -190,6 +197,7 @@ pub fn step_and_write(sim: &mut Simulation, o: &Output) -> Result<Ran> {
             outcome = Err(e);
             break;
         }
+        observe(sim);
         let k = sim.step;
         if k.is_multiple_of(o.trace_every) || k == steps {
             let wall = start.elapsed().as_secs_f64();

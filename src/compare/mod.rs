@@ -154,36 +154,38 @@ pub fn run_gbpm(case: &Case, integrator: &str, search: &str) -> Result<Outputs> 
 
 fn run_gbpm_in_pool(case: &Case, integrator: &str, search: &str) -> Result<Outputs> {
     let mut sim = case.simulation(integrator, search)?;
-    let every = case.frame_every();
     let mut out = Outputs::default();
-    let record = |sim: &crate::simulation::Simulation, out: &mut Outputs| {
-        let k = sim.step;
-        if k.is_multiple_of(every) {
-            out.frames.push(frame(k, &sim.particles));
-            let pairs = sim
-                .contacts
-                .pairs()
-                .iter()
-                .map(|&(i, j)| (i as usize, j as usize))
-                .collect();
-            out.pairs.push(PairFrame { step: k, pairs });
-        }
-        if k.is_multiple_of(case.dump_every) {
-            out.thermo.push(Thermo {
-                step: k,
-                kinetic_energy: sim.particles.kinetic_energy(),
-                rotational_energy: sim.particles.rotational_energy(),
-            });
-        }
-    };
-    record(&sim, &mut out);
+    record(case, &sim, &mut out);
     let start = Instant::now();
     for _ in 0..case.steps {
         sim.step()?;
-        record(&sim, &mut out);
+        record(case, &sim, &mut out);
     }
     out.wall_time_s = start.elapsed().as_secs_f64();
     Ok(out)
+}
+
+/// Adds to `out` what the decks make the reference codes write at `sim`'s step: the state and
+/// touching pairs every [`Case::frame_every`] steps, the energies every dump.
+pub fn record(case: &Case, sim: &crate::simulation::Simulation, out: &mut Outputs) {
+    let k = sim.step;
+    if k.is_multiple_of(case.frame_every()) {
+        out.frames.push(frame(k, &sim.particles));
+        let pairs = sim
+            .contacts
+            .pairs()
+            .iter()
+            .map(|&(i, j)| (i as usize, j as usize))
+            .collect();
+        out.pairs.push(PairFrame { step: k, pairs });
+    }
+    if k.is_multiple_of(case.dump_every) {
+        out.thermo.push(Thermo {
+            step: k,
+            kinetic_energy: sim.particles.kinetic_energy(),
+            rotational_energy: sim.particles.rotational_energy(),
+        });
+    }
 }
 
 /// One row of compare.csv.

@@ -2,6 +2,7 @@
 //! code, one `compare.csv` row per run and observable, a summary table, and for a sweep of
 //! one parameter a plot of each observable against it, one line per code and the closed form.
 
+use super::observe::Quantity;
 use super::{Code, Metric, Outputs};
 use crate::case::Case;
 use crate::plot::{Chart, SeriesLabelPosition, write_chart};
@@ -185,7 +186,7 @@ fn plots(out: &Path, rows: &[Row]) -> Result<()> {
                     if who.starts_with("gbpm") {
                         add("closed form".into(), x, m.reference);
                     }
-                } else if !is_trajectory_row(m) {
+                } else if !Quantity::by_name(&q).is_some_and(|q| q.is_trajectory()) {
                     add("gbpm".into(), x, m.gbpm);
                     add(code.to_string(), x, m.reference);
                 } else {
@@ -205,10 +206,6 @@ fn plots(out: &Path, rows: &[Row]) -> Result<()> {
         write_chart(out, &format!("plot-{q}"), &chart)?;
     }
     Ok(())
-}
-
-fn is_trajectory_row(m: &Metric) -> bool {
-    m.reference == 0.0 && m.abs_error == m.gbpm
 }
 
 fn dedup(series: Vec<(String, Vec<(Real, Real)>)>) -> Vec<(String, Vec<(Real, Real)>)> {
@@ -273,15 +270,6 @@ pub fn table(rows: &[Row]) -> String {
 pub fn run_alone(case: &Case, dir: &Path, vtk_every: u64) -> Result<Vec<Row>> {
     use super::observe::Target;
     let wants_closed_form = case.observables.iter().any(|o| o.names(Target::ClosedForm));
-    let rows: Vec<Row> = if wants_closed_form {
-        let gbpm = super::run_gbpm(case, &case.integrator, &case.search)?;
-        super::closed_forms(case, &gbpm, &[])?
-            .into_iter()
-            .map(|m| row(case, m))
-            .collect()
-    } else {
-        Vec::new()
-    };
     let mut sim = case.simulation(&case.integrator, &case.search)?;
     let threads = crate::parallel::threads();
     let output = crate::run::Output {
@@ -291,8 +279,25 @@ pub fn run_alone(case: &Case, dir: &Path, vtk_every: u64) -> Result<Vec<Row>> {
         vtk_every,
         progress: true,
     };
-    let ran =
-        crate::parallel::run_in_pool(threads, || crate::run::step_and_write(&mut sim, &output))?;
+    // The closed forms read the frames the comparison would: recorded in the same run.
+    let mut frames = Outputs::default();
+    let mut observe = |sim: &crate::simulation::Simulation| {
+        if wants_closed_form {
+            super::record(case, sim, &mut frames);
+        }
+    };
+    let ran = crate::parallel::run_in_pool(threads, || {
+        crate::run::step_and_write(&mut sim, &output, &mut observe)
+    })?;
+    frames.wall_time_s = ran.wall_time_s;
+    let rows: Vec<Row> = if wants_closed_form && ran.outcome.is_ok() {
+        super::closed_forms(case, &frames, &[])?
+            .into_iter()
+            .map(|m| row(case, m))
+            .collect()
+    } else {
+        Vec::new()
+    };
     let p = &sim.particles;
     let summary = serde_json::json!({
         "gbpm_version": env!("CARGO_PKG_VERSION"),
