@@ -121,6 +121,18 @@ impl Error {
         }
     }
 
+    /// The process exit code of this error: 1 for a run that left physics behind (the inputs
+    /// were sound), 74 (sysexits' EX_IOERR) for a file that could not be read or written (a
+    /// full disk, a permission), 2 for everything a user wrote wrong (a file, a field, an
+    /// option, a path that does not exist).
+    pub fn exit_code(&self) -> u8 {
+        match self {
+            Error::Run { .. } | Error::MissedNeighbour { .. } => 1,
+            Error::Io { source, .. } if source.kind() != std::io::ErrorKind::NotFound => 74,
+            _ => 2,
+        }
+    }
+
     /// An I/O error on `path`.
     pub fn io(path: impl Into<PathBuf>, source: std::io::Error) -> Self {
         Error::Io {

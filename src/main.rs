@@ -508,10 +508,7 @@ fn main() -> ExitCode {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("error: {e}");
-            match e {
-                Error::Run { .. } | Error::MissedNeighbour { .. } => ExitCode::from(1),
-                _ => ExitCode::from(2),
-            }
+            ExitCode::from(e.exit_code())
         }
     }
 }
