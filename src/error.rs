@@ -91,6 +91,15 @@ pub enum Error {
         /// The search radius.
         radius: Real,
     },
+    /// A run was stopped by a signal after finishing its step; its state, a checkpoint and
+    /// its summary are written.
+    #[error("interrupted by {} at step {step}", signal_name(*signal))]
+    Interrupted {
+        /// The signal's number (SIGINT 2, SIGTERM 15).
+        signal: i32,
+        /// The last step done.
+        step: u64,
+    },
     /// Reading or writing a file failed.
     #[error("{path}: {source}")]
     Io {
@@ -107,6 +116,15 @@ pub enum Error {
         /// What is wrong and where.
         reason: String,
     },
+}
+
+/// The name of a signal gbpm handles.
+fn signal_name(signal: i32) -> String {
+    match signal {
+        2 => "SIGINT".into(),
+        15 => "SIGTERM".into(),
+        n => format!("signal {n}"),
+    }
 }
 
 /// gbpm's result type.
@@ -129,6 +147,8 @@ impl Error {
         match self {
             Error::Run { .. } | Error::MissedNeighbour { .. } => 1,
             Error::Io { source, .. } if source.kind() != std::io::ErrorKind::NotFound => 74,
+            // The shell's convention for a process ended by a signal.
+            Error::Interrupted { signal, .. } => 128 + *signal as u8,
             _ => 2,
         }
     }

@@ -23,7 +23,7 @@ pub struct ForceField {
 }
 
 /// Particles per parallel task of the per-particle sums.
-const PARTICLE_CHUNK: usize = 256;
+pub(crate) const PARTICLE_CHUNK: usize = 256;
 
 impl ForceField {
     /// Overwrites `p.force` and `p.torque` with the forces at the current state. `touching`

@@ -24,6 +24,7 @@ pub mod run;
 pub mod sandfill;
 pub mod scenario;
 pub mod simulation;
+pub mod snapshot;
 pub mod study;
 pub mod vector;
 pub mod walls;

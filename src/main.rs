@@ -68,6 +68,21 @@ enum Command {
         /// A VTK snapshot every M steps (0: none).
         #[arg(long, default_value_t = 0)]
         vtk_every: u64,
+        /// Replace an earlier run's outputs (exactly the files its manifests list).
+        #[arg(long)]
+        replace: bool,
+    },
+    /// Continue a stopped or finished sand fill from the checkpoint in its directory, into the
+    /// same directory, with the same bits as a run that had not stopped.
+    Resume {
+        /// The run's output directory (holding checkpoint.gbpm).
+        dir: PathBuf,
+        /// The step to reach [default: the stopped run's].
+        #[arg(long)]
+        steps: Option<u64>,
+        /// Write a checkpoint every K steps and at the end.
+        #[arg(long, value_name = "K", default_value_t = 0)]
+        checkpoint_every: u64,
     },
     /// Write the LIGGGHTS deck or YADE script of every point of a case file.
     Deck {
@@ -165,6 +180,17 @@ struct SandfillArgs {
     /// Check at every step, against brute force, that the search misses no neighbour.
     #[arg(long)]
     check_search: bool,
+    /// Write a checkpoint (checkpoint.gbpm) every K steps and at the end; one is written
+    /// anyway when SIGINT or SIGTERM stops the run.
+    #[arg(long, value_name = "K", default_value_t = 0)]
+    checkpoint_every: u64,
+    /// Continue from this checkpoint (the same scenario; --steps is the step to reach).
+    #[arg(long, value_name = "FILE")]
+    restart: Option<PathBuf>,
+    /// Replace an earlier run's outputs in the output directory (exactly the files its
+    /// manifest.json lists).
+    #[arg(long)]
+    replace: bool,
 }
 
 #[derive(clap::Args)]
@@ -304,23 +330,85 @@ fn sandfill(a: SandfillArgs) -> gbpm::Result<()> {
     s.validate()?;
     let out = a.out.unwrap_or_else(|| run::default_out(s.particles.count));
     let opts = RunOptions {
-        scenario: s,
         steps: a.steps,
-        out: out.clone(),
         check_search: a.check_search,
         progress: true,
+        checkpoint_every: a.checkpoint_every,
+        replace: a.replace,
+        stop: Some(stop_on_signals()?),
+        ..RunOptions::new(s, &out)
     };
-    let summary = run::sandfill(&opts)?;
+    let summary = match &a.restart {
+        Some(c) => run::restart(&opts, c),
+        None => run::sandfill(&opts),
+    };
+    finish(summary, &out)
+}
+
+/// Resumes the sand fill in `dir` from its checkpoint.
+fn resume(dir: PathBuf, steps: Option<u64>, checkpoint_every: u64) -> gbpm::Result<()> {
+    let checkpoint = dir.join(gbpm::io::checkpoint::FILE);
+    let c = gbpm::io::checkpoint::read(&checkpoint)?;
+    let opts = RunOptions {
+        steps,
+        progress: true,
+        checkpoint_every,
+        stop: Some(stop_on_signals()?),
+        ..RunOptions::new(c.scenario, &dir)
+    };
+    finish(run::restart(&opts, &checkpoint), &dir)
+}
+
+/// SIGINT and SIGTERM set the returned flag to their number: the run stops after its step
+/// and writes its state, a checkpoint and its summary. A second SIGINT or SIGTERM while it
+/// does so ends the process at once (exit 130 or 143).
+fn stop_on_signals() -> gbpm::Result<std::sync::Arc<std::sync::atomic::AtomicUsize>> {
+    use signal_hook::consts::{SIGINT, SIGTERM};
+    let flag = std::sync::Arc::new(std::sync::atomic::AtomicUsize::new(0));
+    for signal in [SIGINT, SIGTERM] {
+        let registered = signal_hook::flag::register_conditional_shutdown(
+            signal,
+            128 + signal,
+            std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false)),
+        )
+        .and_then(|_| signal_hook::flag::register_usize(signal, flag.clone(), signal as usize));
+        registered.map_err(|e| Error::io("signal handler", e))?;
+    }
+    Ok(flag)
+}
+
+/// Prints the one-line report of a sand fill, or says how to resume an interrupted one.
+fn finish(
+    summary: gbpm::Result<gbpm::io::summary::Summary>,
+    out: &std::path::Path,
+) -> gbpm::Result<()> {
+    if let Err(e @ Error::Interrupted { .. }) = &summary {
+        eprintln!(
+            "{e}: state.csv, {} and summary.json written; continue with `gbpm resume {}`",
+            gbpm::io::checkpoint::FILE,
+            out.display()
+        );
+    }
+    let summary = summary?;
+    let speed = summary
+        .ns_per_particle_step
+        .map_or("no step taken".to_string(), |ns| {
+            format!("{ns:.1} ns/particle-step")
+        });
     println!(
-        "{} particles, {} steps, {}, {}: {:.1} ns/particle-step; bed {:.4} m, packing {:.3}, coordination {:.2}; wrote {}",
+        "{} particles, {} steps, {}, {}: {speed}; bed {:.4} m, packing {:.3}, coordination {:.2}{}; wrote {}",
         summary.particles,
         summary.steps,
         summary.integrator,
         summary.search,
-        summary.ns_per_particle_step,
         summary.bed_height_m,
         summary.packing_fraction,
         summary.mean_coordination,
+        if summary.settled {
+            ""
+        } else {
+            " (not settled)"
+        },
         out.display()
     );
     Ok(())
@@ -344,12 +432,12 @@ fn report(out: &std::path::Path, rows: &[compare::suite::Row]) -> gbpm::Result<b
     Ok(pass)
 }
 
-fn run_case(a: &CaseArgs, vtk_every: u64) -> gbpm::Result<bool> {
+fn run_case(a: &CaseArgs, vtk_every: u64, replace: bool) -> gbpm::Result<bool> {
     let (cases, out) = a.load(&[])?;
     let mut rows = Vec::new();
     for case in &cases {
         let dir = out.join(case.folder_name());
-        rows.extend(compare::suite::run_alone(case, &dir, vtk_every)?);
+        rows.extend(compare::suite::run_alone(case, &dir, vtk_every, replace)?);
         if let Some(f) = case.dt_fraction_raised {
             println!(
                 "{}: dt bound raised to {f} of the contact time by time.max_dt_fraction",
@@ -416,7 +504,16 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Sandfill(a) => sandfill(a),
-        Command::Run { case, vtk_every } => match run_case(&case, vtk_every) {
+        Command::Resume {
+            dir,
+            steps,
+            checkpoint_every,
+        } => resume(dir, steps, checkpoint_every),
+        Command::Run {
+            case,
+            vtk_every,
+            replace,
+        } => match run_case(&case, vtk_every, replace) {
             Ok(true) => Ok(()),
             Ok(false) => return ExitCode::from(1),
             Err(e) => Err(e),
@@ -507,7 +604,9 @@ fn main() -> ExitCode {
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("error: {e}");
+            if !matches!(e, Error::Interrupted { .. }) {
+                eprintln!("error: {e}");
+            }
             ExitCode::from(e.exit_code())
         }
     }

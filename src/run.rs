@@ -3,6 +3,8 @@
 //! saying why it stopped.
 
 use crate::forces::ForceField;
+use crate::io::checkpoint::Checkpoint;
+use crate::io::out_dir::OutDir;
 use crate::io::summary::Summary;
 use crate::io::trace::{TraceRow, TraceWriter};
 use crate::scenario::Scenario;
@@ -10,6 +12,8 @@ use crate::simulation::Simulation;
 use crate::{Error, Real, Result, Vec3, integrate, io, metrics, neighbour, sandfill};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Instant;
 
 /// How to run a sand fill.
@@ -17,7 +21,7 @@ use std::time::Instant;
 pub struct RunOptions {
     /// The resolved scenario.
     pub scenario: Scenario,
-    /// Steps to run (the scenario's duration when `None`).
+    /// The step to reach (the scenario's duration when `None`).
     pub steps: Option<u64>,
     /// Output directory.
     pub out: PathBuf,
@@ -25,6 +29,31 @@ pub struct RunOptions {
     pub check_search: bool,
     /// Show a progress bar (it hides itself anyway when stderr is not a terminal).
     pub progress: bool,
+    /// Write a checkpoint every this many steps and at the end (0: only when interrupted).
+    pub checkpoint_every: u64,
+    /// Replace an earlier run's outputs in `out` (only the files its manifest lists).
+    pub replace: bool,
+    /// Set to a signal's number (by the caller's handler) to stop after the current step.
+    pub stop: Option<Arc<AtomicUsize>>,
+    /// Threads of the run's pool [default: [`crate::parallel::threads`]].
+    pub threads: Option<usize>,
+}
+
+impl RunOptions {
+    /// Options to run `scenario` into `out`, everything else at its default.
+    pub fn new(scenario: Scenario, out: impl Into<PathBuf>) -> Self {
+        RunOptions {
+            scenario,
+            steps: None,
+            out: out.into(),
+            check_search: false,
+            progress: false,
+            checkpoint_every: 0,
+            replace: false,
+            stop: None,
+            threads: None,
+        }
+    }
 }
 
 /// Builds the simulation of a sand-fill scenario.
@@ -71,64 +100,219 @@ fn trace_row(sim: &Simulation, wall_s: Real, steps_per_s: Real) -> TraceRow {
     }
 }
 
-/// Runs a sand fill and writes its outputs into `opts.out`. Returns the summary; a run stopped
-/// by an error returns that error after writing the last good state.
+/// Runs a sand fill and writes its outputs into `opts.out`, a directory the run claims (see
+/// [`OutDir::claim`]). Returns the summary; a run stopped by an error or a signal returns that
+/// error after writing its last good state and its summary (and, when interrupted, a
+/// checkpoint).
 pub fn sandfill(opts: &RunOptions) -> Result<Summary> {
-    let threads = crate::parallel::threads();
-    crate::parallel::run_in_pool(threads, || sandfill_in_pool(opts, threads))
+    opts.scenario.validate()?;
+    let out = OutDir::claim(&opts.out, opts.replace)?;
+    let steps = opts.steps.unwrap_or_else(|| opts.scenario.steps());
+    in_pool(opts, || fill(opts, &opts.scenario, None, out, steps))
 }
 
-fn sandfill_in_pool(opts: &RunOptions, threads: usize) -> Result<Summary> {
-    let s = &opts.scenario;
+/// Continues the run whose checkpoint is `checkpoint` into `opts.out`, the checkpoint's own
+/// directory (`gbpm resume DIR`) or a new one. The scenario of `opts` must be the
+/// checkpoint's in everything that changes a result (see [`differing_field`]); `opts.steps`
+/// (the step to reach) defaults to the stopped run's.
+pub fn restart(opts: &RunOptions, checkpoint: &Path) -> Result<Summary> {
+    let c = io::checkpoint::read(checkpoint)?;
+    if let Some((field, theirs, ours)) = differing_field(&c.scenario, &opts.scenario) {
+        return Err(Error::Field {
+            field,
+            reason: format!(
+                "the checkpoint {} was written by a run with {theirs}, this command line has \
+                 {ours}: a restart continues the same scenario",
+                checkpoint.display()
+            ),
+        });
+    }
+    let steps = opts.steps.unwrap_or(c.steps);
+    if steps < c.snapshot.step {
+        return Err(Error::field(
+            "--steps",
+            format!(
+                "{steps} is before the checkpoint's step {}: a restart goes forward",
+                c.snapshot.step
+            ),
+        ));
+    }
+    let same_dir = checkpoint.parent().is_some_and(|d| same_path(d, &opts.out));
+    let out = if same_dir {
+        OutDir::reopen(&opts.out)?
+    } else {
+        OutDir::claim(&opts.out, opts.replace)?
+    };
+    in_pool(opts, || {
+        fill(opts, &opts.scenario, Some((&c, checkpoint)), out, steps)
+    })
+}
+
+/// The first field of `b` that differs from `a` and changes a result, with both values: the
+/// output cadence, the duration and the search structure (every one gives the same bits) may
+/// differ.
+pub fn differing_field(a: &Scenario, b: &Scenario) -> Option<(String, String, String)> {
+    let free = |s: &Scenario| {
+        let mut s = s.clone();
+        s.output = Scenario::default().output;
+        s.time.duration = 0.0;
+        s.run.search = String::new();
+        serde_json::to_value(s).expect("a scenario serialises")
+    };
+    fn first(
+        path: &str,
+        a: &serde_json::Value,
+        b: &serde_json::Value,
+    ) -> Option<(String, String, String)> {
+        match (a, b) {
+            (serde_json::Value::Object(x), serde_json::Value::Object(y)) => {
+                x.iter().find_map(|(k, v)| {
+                    let path = if path.is_empty() {
+                        k.clone()
+                    } else {
+                        format!("{path}.{k}")
+                    };
+                    first(&path, v, y.get(k).unwrap_or(&serde_json::Value::Null))
+                })
+            }
+            _ if a != b => Some((
+                path.to_string(),
+                format!("{path} = {a}"),
+                format!("{path} = {b}"),
+            )),
+            _ => None,
+        }
+    }
+    first("", &free(a), &free(b))
+}
+
+fn same_path(a: &Path, b: &Path) -> bool {
+    let canon = |p: &Path| std::fs::canonicalize(p).ok();
+    let a = if a.as_os_str().is_empty() {
+        Path::new(".")
+    } else {
+        a
+    };
+    canon(a).is_some() && canon(a) == canon(b)
+}
+
+fn in_pool<R: Send>(opts: &RunOptions, work: impl FnOnce() -> R + Send) -> R {
+    let threads = opts.threads.unwrap_or_else(crate::parallel::threads);
+    crate::parallel::run_in_pool(threads, work)
+}
+
+/// Builds the fill of `s` (at the checkpoint's state, when given), steps it to `steps` and
+/// writes its outputs and summary into `out`.
+fn fill(
+    opts: &RunOptions,
+    s: &Scenario,
+    from: Option<(&Checkpoint, &Path)>,
+    mut out: OutDir,
+    steps: u64,
+) -> Result<Summary> {
+    let threads = rayon::current_num_threads();
     let (mut sim, width) = build_simulation(s)?;
     sim.check_search = opts.check_search;
+    let mut peak = None;
+    if let Some((c, path)) = from {
+        sim.restore(&c.snapshot).map_err(|reason| Error::Format {
+            path: path.into(),
+            reason: format!("does not fit its own scenario: {reason}"),
+        })?;
+        peak = Some(c.peak_kinetic_energy_j);
+    }
+    let resumed_from_step = from.map(|(c, _)| c.snapshot.step);
+    let (integrator, search) = (sim.integrator.describe(), sim.search.name().to_string());
+    if let Some((c, path)) = from
+        && c.integrator != integrator
+    {
+        return Err(Error::Format {
+            path: path.into(),
+            reason: format!(
+                "written by a {} run; this one is {integrator}",
+                c.integrator
+            ),
+        });
+    }
+    let mut checkpoint = |sim: &Simulation, out: &mut OutDir, peak: Real| -> Result<()> {
+        let c = Checkpoint {
+            scenario: s.clone(),
+            steps,
+            integrator: integrator.clone(),
+            search: search.clone(),
+            peak_kinetic_energy_j: peak,
+            snapshot: sim.snapshot(),
+        };
+        out.write(io::checkpoint::FILE, |w| io::checkpoint::write_to(w, &c))
+    };
+    let output = Output {
+        steps,
+        trace_every: s.output.trace_every,
+        vtk_every: s.output.vtk_every,
+        progress: opts.progress,
+        checkpoint_every: opts.checkpoint_every,
+        stop: opts.stop.clone(),
+    };
     let ran = step_and_write(
         &mut sim,
-        &Output {
-            dir: opts.out.clone(),
-            steps: opts.steps.unwrap_or_else(|| s.steps()),
-            trace_every: s.output.trace_every,
-            vtk_every: s.output.vtk_every,
-            progress: opts.progress,
-        },
+        &mut out,
+        &output,
+        peak,
         &mut |_| {},
+        Some(&mut checkpoint),
     )?;
     let p = &sim.particles;
+    let stepped = sim.step - resumed_from_step.unwrap_or(0);
+    let final_ke = p.kinetic_energy();
+    let settled = final_ke <= SETTLED_FRACTION_OF_PEAK * ran.peak_kinetic_energy_j;
     let summary = Summary {
         gbpm_version: env!("CARGO_PKG_VERSION").into(),
-        status: match &ran.outcome {
-            Ok(()) => "completed".into(),
-            Err(e) => format!("stopped: {e}"),
-        },
+        status: status(&ran.outcome),
         scenario: s.clone(),
         integrator: sim.integrator.describe(),
         search: sim.search.describe(),
         particles: p.len(),
         steps: sim.step,
+        resumed_from_step,
         simulated_time_s: sim.time,
         wall_time_s: ran.wall_time_s,
-        ns_per_particle_step: ran.wall_time_s * 1e9 / (p.len() as Real * sim.step.max(1) as Real),
+        ns_per_particle_step: (stepped > 0 && !p.is_empty())
+            .then(|| ran.wall_time_s * 1e9 / (p.len() as Real * stepped as Real)),
         phase_times: sim.phase_times,
         threads,
+        settled,
         bed_height_m: metrics::bed_height(p),
         packing_fraction: metrics::packing_fraction(p, width),
         mean_coordination: metrics::mean_coordination(sim.stats.contacts, p.len()),
-        final_kinetic_energy_j: p.kinetic_energy(),
+        final_kinetic_energy_j: final_ke,
         peak_kinetic_energy_j: ran.peak_kinetic_energy_j,
         search_bytes: sim.search.heap_bytes(),
         state_bytes: sim.heap_bytes(),
         peak_rss_bytes: metrics::rss_bytes().1,
     };
-    summary.write(&opts.out.join("summary.json"))?;
-    ran.outcome.map(|_| summary)
+    let text = serde_json::to_string_pretty(&summary).expect("a summary always serialises");
+    let written = out.write("summary.json", |w| writeln!(w, "{text}"));
+    ran.outcome.and(written).map(|_| summary)
 }
 
-/// Where a run writes and how often.
-#[derive(Debug, Clone)]
+/// A bed is settled when its translational kinetic energy has fallen to this fraction of its
+/// peak: below it, the bed's statistics (height, packing, coordination) are those of a bed at
+/// rest; above it, the summary says `"settled": false`.
+pub const SETTLED_FRACTION_OF_PEAK: Real = 1e-4;
+
+/// The summary's status of a run that ended with `outcome`.
+pub fn status(outcome: &Result<()>) -> String {
+    match outcome {
+        Ok(()) => "completed".into(),
+        Err(Error::Interrupted { .. }) => "interrupted".into(),
+        Err(e) => format!("stopped: {e}"),
+    }
+}
+
+/// How far a run goes and what it writes how often.
+#[derive(Debug, Clone, Default)]
 pub struct Output {
-    /// Output directory.
-    pub dir: PathBuf,
-    /// Steps to run.
+    /// The step to reach.
     pub steps: u64,
     /// A trace.csv row every this many steps (and at the last).
     pub trace_every: u64,
@@ -136,13 +320,17 @@ pub struct Output {
     pub vtk_every: u64,
     /// Show a progress bar (it hides itself anyway when stderr is not a terminal).
     pub progress: bool,
+    /// A checkpoint every this many steps and at the end; 0 is only when interrupted.
+    pub checkpoint_every: u64,
+    /// Holds a signal's number once the run is to stop after the current step.
+    pub stop: Option<Arc<AtomicUsize>>,
 }
 
 /// What a run that ended (or stopped) measured.
 #[derive(Debug)]
 pub struct Ran {
     /// `Ok` when every step was taken; the error that stopped it otherwise (the state written
-    /// is then the last good one).
+    /// is then the last good one), [`Error::Interrupted`] for a signal.
     pub outcome: Result<()>,
     /// Wall time of the stepping loop, s.
     pub wall_time_s: Real,
@@ -150,32 +338,56 @@ pub struct Ran {
     pub peak_kinetic_energy_j: Real,
 }
 
-/// Steps `sim` and writes `trace.csv`, VTK snapshots and the final `state.csv` into `o.dir`:
-/// the outputs of `gbpm sandfill`, for any simulation. `observe` sees the state at step 0 and
-/// after every step (the harness records its frames there, in the same run).
+/// Writes a checkpoint of a simulation, given the run's peak kinetic energy so far.
+pub type WriteCheckpoint<'a> = dyn FnMut(&Simulation, &mut OutDir, Real) -> Result<()> + 'a;
+
+/// Steps `sim` to step `o.steps` and writes `trace.csv`, VTK snapshots and the final
+/// `state.csv` into `out`: the outputs of `gbpm sandfill`, for any simulation. A simulation
+/// past step 0 (restored from a checkpoint) continues the trace `out` holds, cut to its step;
+/// `peak` is then the peak kinetic energy before it. `observe` sees the state at the start
+/// and after every step (the harness records its frames there, in the same run).
+/// `checkpoint`, when given, is called every `o.checkpoint_every` steps, at the end when that
+/// is not 0, and when a signal stops the run. An I/O error stops the run as a failed step
+/// does: the last good state is still written, if it can be.
 pub fn step_and_write(
     sim: &mut Simulation,
+    out: &mut OutDir,
     o: &Output,
+    peak: Option<Real>,
     observe: &mut dyn FnMut(&Simulation),
+    mut checkpoint: Option<&mut WriteCheckpoint>,
 ) -> Result<Ran> {
-    let out = &o.dir;
-    std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
+    const TRACE: &str = "trace.csv";
     let steps = o.steps;
-    let mut trace = TraceWriter::create(&out.join("trace.csv"))?;
-    let start = Instant::now();
-    let mut peak_ke = sim.particles.kinetic_energy();
-    trace.write(&trace_row(sim, 0.0, 0.0))?;
-    observe(sim);
-    let write_vtk = |sim: &Simulation| -> Result<()> {
-        io::vtk::write(
-            &out.join(format!("state-{:08}.vtk", sim.step)),
-            &sim.particles,
-            sim.step,
-            sim.time,
-        )
+    let kept = match out.owns(TRACE) {
+        true => {
+            let path = out.file(TRACE);
+            let text = std::fs::read_to_string(&path).map_err(|e| Error::io(&path, e))?;
+            io::trace::up_to_step(&text, sim.step)
+        }
+        false => String::new(),
     };
-    if o.vtk_every > 0 {
-        write_vtk(sim)?;
+    let fresh = kept.is_empty();
+    out.write(TRACE, |w| w.write_all(kept.as_bytes()))?;
+    for name in stale_snapshots(out, sim.step) {
+        out.remove(&name)?;
+    }
+    let trace_path = out.file(TRACE);
+    let mut trace = TraceWriter::new(&trace_path, out.append(TRACE)?, fresh)?;
+    let start = Instant::now();
+    let mut peak_ke = peak.unwrap_or_else(|| sim.particles.kinetic_energy());
+    if fresh {
+        trace.write(&trace_row(sim, 0.0, 0.0))?;
+    }
+    observe(sim);
+    let write_vtk = |sim: &Simulation, out: &mut OutDir| -> Result<()> {
+        let name = format!("state-{:08}.vtk", sim.step);
+        out.write(&name, |w| {
+            io::vtk::write_to(w, &sim.particles, sim.step, sim.time)
+        })
+    };
+    if o.vtk_every > 0 && fresh {
+        write_vtk(sim, out)?;
     }
 
     let bar = if o.progress && steps >= 1000 {
@@ -190,21 +402,24 @@ pub fn step_and_write(
         .expect("valid template")
         .progress_chars("=> "),
     );
-    let (mut last_step, mut last_wall) = (0u64, 0.0);
+    bar.set_position(sim.step);
+    let (mut last_step, mut last_wall) = (sim.step, 0.0);
     let mut outcome = Ok(());
-    for _ in 0..steps {
+    while sim.step < steps {
         if let Err(e) = sim.step() {
             outcome = Err(e);
             break;
         }
         observe(sim);
         let k = sim.step;
-        if k.is_multiple_of(o.trace_every) || k == steps {
+        let signal = o.stop.as_ref().map_or(0, |s| s.load(Ordering::SeqCst));
+        let mut written = Ok(());
+        if k.is_multiple_of(o.trace_every) || k == steps || signal != 0 {
             let wall = start.elapsed().as_secs_f64();
             let rate = (k - last_step) as Real / (wall - last_wall).max(1e-12);
             let row = trace_row(sim, wall, rate);
             peak_ke = peak_ke.max(row.kinetic_energy_j);
-            trace.write(&row)?;
+            written = trace.write(&row);
             (last_step, last_wall) = (k, wall);
             bar.set_position(k);
             bar.set_message(format!(
@@ -212,19 +427,61 @@ pub fn step_and_write(
                 row.kinetic_energy_j, row.contacts
             ));
         }
-        if o.vtk_every > 0 && k.is_multiple_of(o.vtk_every) {
-            write_vtk(sim)?;
+        if written.is_ok() && o.vtk_every > 0 && k.is_multiple_of(o.vtk_every) {
+            written = write_vtk(sim, out);
+        }
+        let periodic = o.checkpoint_every > 0 && k.is_multiple_of(o.checkpoint_every);
+        if let (Ok(()), true, Some(c)) = (&written, periodic && k < steps, checkpoint.as_mut()) {
+            written = c(sim, out, peak_ke);
+        }
+        if written.is_err() {
+            outcome = written;
+            break;
+        }
+        if signal != 0 {
+            outcome = Err(Error::Interrupted {
+                signal: signal as i32,
+                step: k,
+            });
+            break;
         }
     }
     bar.finish_and_clear();
     let wall_time_s = start.elapsed().as_secs_f64();
-    trace.flush()?;
-    io::state::write(&out.join("state.csv"), &sim.particles)?;
+    // The last good state, whatever stopped the run. The first error is the one reported,
+    // unless the run was interrupted: then a file it could not write is the news.
+    let keep = |outcome: &mut Result<()>, r: Result<()>| {
+        if r.is_err() && matches!(outcome, Ok(()) | Err(Error::Interrupted { .. })) {
+            *outcome = r;
+        }
+    };
+    keep(&mut outcome, trace.flush());
+    let state = out.write("state.csv", |w| io::state::write_to(w, &sim.particles));
+    keep(&mut outcome, state);
+    let interrupted = matches!(outcome, Err(Error::Interrupted { .. }));
+    let at_end = o.checkpoint_every > 0 && outcome.is_ok();
+    if let (true, Some(c)) = (interrupted || at_end, checkpoint) {
+        keep(&mut outcome, c(sim, out, peak_ke));
+    }
     Ok(Ran {
         outcome,
         wall_time_s,
         peak_kinetic_energy_j: peak_ke,
     })
+}
+
+/// The VTK snapshots `out` holds from past `step` (a stopped run's, which the resumed run
+/// writes again).
+fn stale_snapshots(out: &OutDir, step: u64) -> Vec<String> {
+    out.listed()
+        .filter(|name| {
+            name.strip_prefix("state-")
+                .and_then(|n| n.strip_suffix(".vtk"))
+                .and_then(|n| n.parse::<u64>().ok())
+                .is_some_and(|k| k > step)
+        })
+        .map(String::from)
+        .collect()
 }
 
 /// Default output directory of a sand fill of `n` particles.

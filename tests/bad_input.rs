@@ -262,11 +262,8 @@ fn a_particle_leaving_the_domain_stops_the_run_and_the_last_good_state_is_writte
     s.particles.count = 30;
     s.time.gravity = -9.81;
     let opts = RunOptions {
-        scenario: s,
         steps: Some(40_000),
-        out: dir.path().into(),
-        check_search: false,
-        progress: false,
+        ..RunOptions::new(s, dir.path())
     };
     let err = run::sandfill(&opts).err().unwrap();
     let Error::Run {

@@ -87,7 +87,11 @@ fn sandfill_writes_every_output_file() {
     assert_eq!((summary.particles, summary.steps), (120, 3000));
     assert!(summary.integrator.starts_with("gear6"));
     assert_eq!(summary.search, "brute-force");
-    assert!(summary.ns_per_particle_step > 0.0 && summary.bed_height_m > 0.0);
+    assert!(summary.ns_per_particle_step.is_some_and(|ns| ns > 0.0) && summary.bed_height_m > 0.0);
+    assert!(
+        !summary.settled,
+        "a falling column is flagged as not settled"
+    );
     assert_eq!(summary.scenario.particles.count, 120);
 
     for step in [0, 1500, 3000] {

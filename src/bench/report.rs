@@ -67,7 +67,7 @@ pub fn summary_rows(b: &Bench) -> Vec<SummaryRow> {
     let mut rows = Vec::new();
     for &n in &b.options.sizes {
         for g in b.gbpm.iter().filter(|g| g.particles == n) {
-            let ns = g.summary.ns_per_particle_step;
+            let ns = g.summary.ns_per_particle_step.unwrap_or(Real::NAN);
             rows.push(SummaryRow {
                 code: "gbpm".into(),
                 particles: n,

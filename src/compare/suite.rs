@@ -267,17 +267,19 @@ pub fn table(rows: &[Row]) -> String {
 /// every dump, VTK every `vtk_every` steps, `state.csv`) and a `summary.json` (the run, its
 /// dt bound, its closed-form rows); returns those rows. A run stopped by an error writes its
 /// last good state and a summary saying why, then returns the error.
-pub fn run_alone(case: &Case, dir: &Path, vtk_every: u64) -> Result<Vec<Row>> {
+/// `dir` is claimed as [`crate::io::out_dir::OutDir::claim`] does (`replace` as there).
+pub fn run_alone(case: &Case, dir: &Path, vtk_every: u64, replace: bool) -> Result<Vec<Row>> {
     use super::observe::Target;
     let wants_closed_form = case.observables.iter().any(|o| o.names(Target::ClosedForm));
     let mut sim = case.simulation(&case.integrator, &case.search)?;
     let threads = crate::parallel::threads();
+    let mut out = crate::io::out_dir::OutDir::claim(dir, replace)?;
     let output = crate::run::Output {
-        dir: dir.to_path_buf(),
         steps: case.steps,
         trace_every: case.dump_every,
         vtk_every,
         progress: true,
+        ..Default::default()
     };
     // The closed forms read the frames the comparison would: recorded in the same run.
     let mut frames = Outputs::default();
@@ -287,7 +289,7 @@ pub fn run_alone(case: &Case, dir: &Path, vtk_every: u64) -> Result<Vec<Row>> {
         }
     };
     let ran = crate::parallel::run_in_pool(threads, || {
-        crate::run::step_and_write(&mut sim, &output, &mut observe)
+        crate::run::step_and_write(&mut sim, &mut out, &output, None, &mut observe, None)
     })?;
     frames.wall_time_s = ran.wall_time_s;
     let rows: Vec<Row> = if wants_closed_form && ran.outcome.is_ok() {
@@ -301,7 +303,7 @@ pub fn run_alone(case: &Case, dir: &Path, vtk_every: u64) -> Result<Vec<Row>> {
     let p = &sim.particles;
     let summary = serde_json::json!({
         "gbpm_version": env!("CARGO_PKG_VERSION"),
-        "status": match &ran.outcome { Ok(()) => "completed".to_string(), Err(e) => format!("stopped: {e}") },
+        "status": crate::run::status(&ran.outcome),
         "case": case.name,
         "source": case.source,
         "point": case.point,
@@ -313,7 +315,7 @@ pub fn run_alone(case: &Case, dir: &Path, vtk_every: u64) -> Result<Vec<Row>> {
         "search": sim.search.describe(),
         "threads": threads,
         "wall_time_s": ran.wall_time_s,
-        "ns_per_particle_step": ran.wall_time_s * 1e9 / (p.len() as Real * sim.step.max(1) as Real),
+        "ns_per_particle_step": (sim.step > 0 && !p.is_empty()).then(|| ran.wall_time_s * 1e9 / (p.len() as Real * sim.step as Real)),
         "final_kinetic_energy_j": p.kinetic_energy(),
         "peak_kinetic_energy_j": ran.peak_kinetic_energy_j,
         "shortest_contact_time_s": case.contact_time.0,
@@ -331,6 +333,6 @@ pub fn run_alone(case: &Case, dir: &Path, vtk_every: u64) -> Result<Vec<Row>> {
         })).collect::<Vec<_>>(),
     });
     let text = serde_json::to_string_pretty(&summary).expect("a summary serialises");
-    crate::io::write_atomic(&dir.join("summary.json"), text.as_bytes())?;
+    out.write("summary.json", |w| writeln!(w, "{text}"))?;
     ran.outcome.map(|_| rows)
 }

@@ -7,7 +7,7 @@
 //! the search, and of the number of threads (every parallel loop writes disjoint slots, and
 //! every sum runs in the canonical order).
 
-use crate::Vec3;
+use crate::{Real, Vec3};
 use rayon::prelude::*;
 
 /// Pairs per parallel task of the spring join (a few microseconds: see [`crate::parallel`]).
@@ -94,6 +94,22 @@ impl PairContacts {
             .par_extend(touching.par_iter().copied().with_max_len(COPY_CHUNK));
     }
 
+    /// The touching pairs of the last pass and their springs, for a snapshot.
+    pub(crate) fn springs(&self) -> Vec<((u32, u32), [Real; 3])> {
+        let shear = &self.shear[..self.keys.len()];
+        self.keys
+            .iter()
+            .zip(shear)
+            .map(|(k, s)| (*k, (*s).into()))
+            .collect()
+    }
+
+    /// Sets the history to `springs` (sorted pairs and their springs), as after a pass.
+    pub(crate) fn restore(&mut self, springs: &[((u32, u32), [Real; 3])]) {
+        self.keys = springs.iter().map(|(k, _)| *k).collect();
+        self.shear = springs.iter().map(|(_, s)| Vec3::from(*s)).collect();
+    }
+
     fn heap_bytes(&self) -> usize {
         let v3 = std::mem::size_of::<Vec3>();
         self.keys.capacity() * 8 + (self.shear.capacity() + self.found.capacity()) * v3
@@ -119,6 +135,34 @@ impl WallSprings {
             self.blocks = vec![WallBlock::default(); count];
         }
         &mut self.blocks
+    }
+
+    /// The (particle, wall) contacts of the last pass and their springs, sorted, for a
+    /// snapshot.
+    pub(crate) fn springs(&self) -> Vec<((u32, u32), [Real; 3])> {
+        let all = self.blocks.iter().flat_map(|b| &b.last);
+        all.map(|s| ((s.particle, s.wall), s.shear.into()))
+            .collect()
+    }
+
+    /// Sets the history to `springs` (sorted by particle, then wall) for `particles`
+    /// particles in blocks of `block`, as after a pass.
+    pub(crate) fn restore(
+        &mut self,
+        springs: &[((u32, u32), [Real; 3])],
+        particles: usize,
+        block: usize,
+    ) {
+        self.blocks = vec![WallBlock::default(); particles.div_ceil(block)];
+        for &((particle, wall), shear) in springs {
+            self.blocks[particle as usize / block]
+                .last
+                .push(WallSpring {
+                    particle,
+                    wall,
+                    shear: shear.into(),
+                });
+        }
     }
 
     fn heap_bytes(&self) -> usize {

@@ -368,6 +368,26 @@ impl Integrator for Gear {
         &self.kept
     }
 
+    fn carried(&self) -> Vec<&[Vec3]> {
+        vec![&self.translation.higher, &self.rotation.higher]
+    }
+
+    fn restore_carried(&mut self, carried: &[Vec<Vec3>]) -> Result<(), String> {
+        let len = self.translation.higher.len();
+        match carried {
+            [t, r] if t.len() == len && r.len() == len => {
+                self.translation.higher.clone_from(t);
+                self.rotation.higher.clone_from(r);
+                Ok(())
+            }
+            _ => Err(format!(
+                "its carried derivatives do not fit a {}-value Gear scheme of {} particles",
+                self.values,
+                self.particles()
+            )),
+        }
+    }
+
     fn heap_bytes(&self) -> usize {
         (self.translation.higher.capacity() + self.rotation.higher.capacity())
             * std::mem::size_of::<Vec3>()

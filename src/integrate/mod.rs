@@ -12,7 +12,7 @@ pub use gear::{CorrectorSet, Gear};
 pub use verlet::VelocityVerlet;
 
 use crate::particles::{Kinematics, Particles};
-use crate::{Error, Real, Result};
+use crate::{Error, Real, Result, Vec3};
 
 /// Particles per parallel task of the integrators' sweeps (a few microseconds: see
 /// [`crate::parallel`]).
@@ -37,6 +37,13 @@ pub trait Integrator: Send {
     /// after the step read the whole state a second time, 5.6 of 81 ns a particle-step at
     /// 1e6.) The carried higher derivatives are not kept: a run whose step failed stops.
     fn started_from(&self) -> &Kinematics;
+    /// The state the integrator carries from one step to the next besides the particles'
+    /// (Gear: the higher derivatives of position and rotation, in its own layout), for a
+    /// checkpoint.
+    fn carried(&self) -> Vec<&[Vec3]>;
+    /// Puts back what [`carried`](Self::carried) gave, into an integrator started on the same
+    /// particles and time step; an error (and nothing changed) when the shapes differ.
+    fn restore_carried(&mut self, carried: &[Vec<Vec3>]) -> std::result::Result<(), String>;
     /// Heap bytes of the integrator's own state (the derivatives it carries, the kinematics
     /// it started the step from).
     fn heap_bytes(&self) -> usize;

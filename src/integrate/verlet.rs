@@ -3,8 +3,8 @@
 //! with velocities stored at half steps.
 
 use super::{CHUNK, Integrator};
-use crate::Real;
 use crate::particles::{Kinematics, Particles};
+use crate::{Real, Vec3};
 use rayon::prelude::*;
 
 /// Velocity Verlet for translation and rotation.
@@ -75,6 +75,19 @@ impl Integrator for VelocityVerlet {
 
     fn started_from(&self) -> &Kinematics {
         &self.kept
+    }
+
+    fn carried(&self) -> Vec<&[Vec3]> {
+        Vec::new()
+    }
+
+    fn restore_carried(&mut self, carried: &[Vec<Vec3>]) -> Result<(), String> {
+        match carried.len() {
+            0 => Ok(()),
+            k => Err(format!(
+                "it carries {k} derivative arrays, velocity Verlet none"
+            )),
+        }
     }
 
     fn heap_bytes(&self) -> usize {

@@ -1,6 +1,8 @@
 //! gbpm's own output files: the trace, the final state, the summary and VTK snapshots.
 
+pub mod checkpoint;
 pub mod liggghts;
+pub mod out_dir;
 pub mod state;
 pub mod summary;
 pub mod trace;
@@ -12,31 +14,40 @@ use std::fs::File;
 use std::io::BufWriter;
 use std::path::Path;
 
-/// Creates `path` for buffered writing, with the path in the error.
-pub fn create(path: &Path) -> Result<BufWriter<File>> {
-    File::create(path)
-        .map(BufWriter::new)
-        .map_err(|e| Error::io(path, e))
-}
-
-/// Writes `bytes` to `path` through a temporary file beside it, renamed into place once
-/// written and synced: a reader never sees half a file, and an interrupted write leaves the
-/// old file (or none), not a truncated one.
-pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
+/// Writes `path` whole through `write`, into a temporary file beside it that is synced and
+/// renamed into place: a reader never sees half a file, and an interrupted or failed write
+/// (a full disk, a kill) leaves the old file (or none), not a truncated one. The temporary
+/// file is created anew (a name planted there, symlink or not, is removed, never followed),
+/// and the rename replaces a symlink at `path` rather than writing through it.
+pub fn write_with(
+    path: &Path,
+    write: impl FnOnce(&mut dyn std::io::Write) -> std::io::Result<()>,
+) -> Result<()> {
     use std::io::Write as _;
     let name = path
         .file_name()
         .map(|n| n.to_string_lossy().to_string())
         .unwrap_or_default();
     let tmp = path.with_file_name(format!(".{name}.partial"));
-    let write = || -> std::io::Result<()> {
-        let mut f = File::create(&tmp)?;
-        f.write_all(bytes)?;
-        f.sync_all()?;
+    let attempt = || -> std::io::Result<()> {
+        match std::fs::remove_file(&tmp) {
+            Err(e) if e.kind() != std::io::ErrorKind::NotFound => return Err(e),
+            _ => {}
+        }
+        let file = File::options().write(true).create_new(true).open(&tmp)?;
+        let mut w = BufWriter::new(file);
+        write(&mut w)?;
+        w.flush()?;
+        w.get_ref().sync_all()?;
         std::fs::rename(&tmp, path)
     };
-    write().map_err(|e| {
+    attempt().map_err(|e| {
         let _ = std::fs::remove_file(&tmp);
         Error::io(path, e)
     })
+}
+
+/// Writes `bytes` to `path` as [`write_with`] does.
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
+    write_with(path, |w| w.write_all(bytes))
 }

@@ -11,15 +11,13 @@ pub const HEADER: &str = "id,x,y,z,vx,vy,vz,wx,wy,wz,radius";
 
 /// Writes the state of `p` to `path`.
 pub fn write(path: &Path, p: &Particles) -> Result<()> {
-    let mut w = super::create(path)?;
     // Streamed, not built as one string: a million spheres are 260 MB of text, which would
     // raise the run's peak memory by a third.
-    rows(&mut w, p)
-        .and_then(|_| w.flush())
-        .map_err(|e| Error::io(path, e))
+    super::write_with(path, |w| write_to(w, p))
 }
 
-fn rows(w: &mut impl Write, p: &Particles) -> std::io::Result<()> {
+/// Writes the state of `p` to `w`.
+pub fn write_to(w: &mut dyn Write, p: &Particles) -> std::io::Result<()> {
     writeln!(w, "{HEADER}")?;
     for i in 0..p.len() {
         write!(w, "{i}")?;

@@ -11,7 +11,8 @@ use std::path::Path;
 pub struct Summary {
     /// gbpm version.
     pub gbpm_version: String,
-    /// `completed`, or the error that stopped the run.
+    /// `completed`, `interrupted` (by SIGINT or SIGTERM after step `steps`; a checkpoint was
+    /// written), or `stopped: ` and the error that stopped the run.
     pub status: String,
     /// The scenario, as resolved (file, defaults and command line).
     pub scenario: Scenario,
@@ -21,19 +22,26 @@ pub struct Summary {
     pub search: String,
     /// Number of particles.
     pub particles: usize,
-    /// Steps done.
+    /// Steps done (the step reached).
     pub steps: u64,
+    /// The step of the checkpoint the run was resumed from, if it was.
+    #[serde(default)]
+    pub resumed_from_step: Option<u64>,
     /// Simulated time reached, s.
     pub simulated_time_s: Real,
     /// Wall time of the stepping loop, s.
     pub wall_time_s: Real,
-    /// Wall nanoseconds per particle and step.
-    pub ns_per_particle_step: Real,
+    /// Wall nanoseconds per particle and step of this process's steps (none when it took
+    /// none).
+    pub ns_per_particle_step: Option<Real>,
     /// Threads of the run's pool.
     pub threads: usize,
     /// Wall time per phase of the step, s (their sum is the loop's time less tracing and
     /// output).
     pub phase_times: PhaseTimes,
+    /// True when the final kinetic energy is at most [`crate::run::SETTLED_FRACTION_OF_PEAK`]
+    /// of the peak: only then are the bed statistics below those of a bed at rest.
+    pub settled: bool,
     /// Bed height (twice the mean centre height), m.
     pub bed_height_m: Real,
     /// Packing fraction in the core region.
@@ -56,7 +64,7 @@ impl Summary {
     /// Writes the summary as pretty JSON.
     pub fn write(&self, path: &Path) -> Result<()> {
         let text = serde_json::to_string_pretty(self).expect("a summary always serialises");
-        std::fs::write(path, text + "\n").map_err(|e| Error::io(path, e))
+        super::write_atomic(path, (text + "\n").as_bytes())
     }
 
     /// Reads a summary.

@@ -3,7 +3,7 @@
 use crate::{Error, Real, Result};
 use serde::{Deserialize, Serialize};
 use std::fs::File;
-use std::io::BufWriter;
+use std::io::Write;
 use std::path::{Path, PathBuf};
 
 /// One trace row.
@@ -35,33 +35,71 @@ pub struct TraceRow {
     pub rss_bytes: u64,
 }
 
-/// Writes trace rows as they come.
+/// Appends trace rows as they come, each row in one write of a file opened for appending:
+/// a killed run leaves whole rows, and a failed write (a full disk) is cut back to the last
+/// whole row before the error is returned.
 pub struct TraceWriter {
     path: PathBuf,
-    writer: csv::Writer<BufWriter<File>>,
+    file: File,
+    header: bool,
+    len: u64,
 }
 
 impl TraceWriter {
-    /// Creates the file (the header comes with the first row).
-    pub fn create(path: &Path) -> Result<Self> {
+    /// Appends to `file` (at `path`); the header comes with the first row when `header`.
+    pub fn new(path: &Path, file: File, header: bool) -> Result<Self> {
+        let len = file.metadata().map_err(|e| Error::io(path, e))?.len();
         Ok(TraceWriter {
             path: path.into(),
-            writer: csv::Writer::from_writer(super::create(path)?),
+            file,
+            header,
+            len,
         })
     }
 
     /// Appends a row.
     pub fn write(&mut self, row: &TraceRow) -> Result<()> {
-        self.writer.serialize(row).map_err(|e| Error::Format {
+        let mut w = csv::WriterBuilder::new()
+            .has_headers(self.header)
+            .from_writer(Vec::new());
+        w.serialize(row).map_err(|e| Error::Format {
             path: self.path.clone(),
             reason: e.to_string(),
-        })
+        })?;
+        let bytes = w.into_inner().expect("writing to memory cannot fail");
+        if let Err(e) = self.file.write_all(&bytes) {
+            let _ = self.file.set_len(self.len);
+            return Err(Error::io(&self.path, e));
+        }
+        self.len += bytes.len() as u64;
+        self.header = false;
+        Ok(())
     }
 
-    /// Flushes to disk.
+    /// Syncs the rows written to disk.
     pub fn flush(&mut self) -> Result<()> {
-        self.writer.flush().map_err(|e| Error::io(&self.path, e))
+        self.file.sync_data().map_err(|e| Error::io(&self.path, e))
     }
+}
+
+/// The header and the whole rows of trace text `text` whose step is at most `step`: what a
+/// run resumed at `step` keeps of the trace the stopped run wrote.
+pub fn up_to_step(text: &str, step: u64) -> String {
+    let mut kept = String::new();
+    for (k, line) in text.split_inclusive('\n').enumerate() {
+        if !line.ends_with('\n') {
+            break;
+        }
+        let first = line.split(',').next().unwrap_or("");
+        let keep = match first.trim().parse::<u64>() {
+            Ok(s) => s <= step,
+            Err(_) => k == 0,
+        };
+        if keep {
+            kept.push_str(line);
+        }
+    }
+    kept
 }
 
 /// Reads a trace file.

@@ -2,20 +2,18 @@
 //! radius (for a Glyph filter scaled by radius), velocity and angular velocity.
 
 use crate::particles::Particles;
-use crate::{Error, Real, Result};
+use crate::{Real, Result};
 use std::io::Write;
 use std::path::Path;
 
 /// Writes a snapshot of `p` at `step` and `time` (s).
 pub fn write(path: &Path, p: &Particles, step: u64, time: Real) -> Result<()> {
-    let mut w = super::create(path)?;
     // Streamed, not built as one string (a large snapshot would raise the peak memory).
-    snapshot(&mut w, p, step, time)
-        .and_then(|_| w.flush())
-        .map_err(|e| Error::io(path, e))
+    super::write_with(path, |w| write_to(w, p, step, time))
 }
 
-fn snapshot(s: &mut impl Write, p: &Particles, step: u64, time: Real) -> std::io::Result<()> {
+/// Writes the snapshot to `s`.
+pub fn write_to(s: &mut dyn Write, p: &Particles, step: u64, time: Real) -> std::io::Result<()> {
     let n = p.len();
     writeln!(
         s,

@@ -1,0 +1,156 @@
+//! `checkpoint.gbpm`: a run's state between two steps and what it needs to go on, so that a
+//! stopped run resumes with the same bits as if it had not stopped.
+//!
+//! Layout: the magic line `gbpm checkpoint\n`, the format number (u32) and the writing gbpm's
+//! version (u32 length + UTF-8), the payload ([`Checkpoint`] in postcard's encoding, every
+//! double as its 8 bytes), then a trailer: the payload's length (u64), a CRC-32 of everything
+//! before it (u32) and `gbpm end`. All integers little-endian. A checkpoint is read only by
+//! the gbpm version that wrote it (the integrator's layout may change between versions); a
+//! truncated or altered file is refused by the trailer and the checksum.
+
+use crate::Real;
+use crate::scenario::Scenario;
+use crate::snapshot::Snapshot;
+use crate::{Error, Result};
+use serde::{Deserialize, Serialize};
+use std::io::Write;
+use std::path::Path;
+
+/// The file name in a run's directory.
+pub const FILE: &str = "checkpoint.gbpm";
+
+const MAGIC: &[u8] = b"gbpm checkpoint\n";
+const END: &[u8] = b"gbpm end";
+/// The layout described above; a change of it changes this number.
+const FORMAT: u32 = 1;
+/// Trailer: length, CRC-32, end mark.
+const TRAILER: usize = 8 + 4 + 8;
+
+/// A run as it stood after a step: what built it, how far it goes, and its state.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Checkpoint<'a> {
+    /// The resolved scenario the simulation was built from.
+    pub scenario: Scenario,
+    /// The step the run was to reach.
+    pub steps: u64,
+    /// The integrator, described (as in the summary).
+    pub integrator: String,
+    /// The neighbour search's name (any other gives the same bits).
+    pub search: String,
+    /// Peak translational kinetic energy of the traced rows so far, J.
+    pub peak_kinetic_energy_j: Real,
+    /// The simulation's state.
+    pub snapshot: Snapshot<'a>,
+}
+
+/// A writer that hashes and counts what passes through it.
+struct Hashing<W> {
+    inner: W,
+    hasher: crc32fast::Hasher,
+    bytes: u64,
+}
+
+impl<W: Write> Write for Hashing<W> {
+    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+        let n = self.inner.write(buf)?;
+        self.hasher.update(&buf[..n]);
+        self.bytes += n as u64;
+        Ok(n)
+    }
+
+    fn flush(&mut self) -> std::io::Result<()> {
+        self.inner.flush()
+    }
+}
+
+/// Writes `c` to `path` whole (temporary file, synced, renamed), streamed: the state is not
+/// copied in memory.
+pub fn write(path: &Path, c: &Checkpoint) -> Result<()> {
+    super::write_with(path, |w| write_to(w, c))
+}
+
+/// Writes `c` in the layout above.
+pub fn write_to(w: &mut dyn Write, c: &Checkpoint) -> std::io::Result<()> {
+    let mut h = Hashing {
+        inner: w,
+        hasher: crc32fast::Hasher::new(),
+        bytes: 0,
+    };
+    let version = env!("CARGO_PKG_VERSION").as_bytes();
+    h.write_all(MAGIC)?;
+    h.write_all(&FORMAT.to_le_bytes())?;
+    h.write_all(&(version.len() as u32).to_le_bytes())?;
+    h.write_all(version)?;
+    let header = h.bytes;
+    postcard::to_io(c, &mut h).map_err(std::io::Error::other)?;
+    let payload = h.bytes - header;
+    h.write_all(&payload.to_le_bytes())?;
+    let crc = h.hasher.clone().finalize();
+    let w = h.inner;
+    w.write_all(&crc.to_le_bytes())?;
+    w.write_all(END)
+}
+
+/// Reads a checkpoint written by this gbpm version; any other file is an error saying why.
+pub fn read(path: &Path) -> Result<Checkpoint<'static>> {
+    let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
+    decode(&bytes).map_err(|reason| Error::Format {
+        path: path.into(),
+        reason,
+    })
+}
+
+/// Decodes a checkpoint from its bytes; see [`read`].
+pub fn decode(bytes: &[u8]) -> std::result::Result<Checkpoint<'static>, String> {
+    let rest = bytes
+        .strip_prefix(MAGIC)
+        .ok_or("not a gbpm checkpoint (it does not start with `gbpm checkpoint`)")?;
+    let u32_at = |b: &[u8], at: usize| -> Option<u32> {
+        Some(u32::from_le_bytes(b.get(at..at + 4)?.try_into().ok()?))
+    };
+    let truncated = || {
+        format!(
+            "truncated: {} bytes, less than a whole checkpoint",
+            bytes.len()
+        )
+    };
+    let format = u32_at(rest, 0).ok_or_else(truncated)?;
+    if format != FORMAT {
+        return Err(format!(
+            "checkpoint format {format}; this gbpm ({}) reads format {FORMAT}",
+            env!("CARGO_PKG_VERSION")
+        ));
+    }
+    let len = u32_at(rest, 4).ok_or_else(truncated)? as usize;
+    let version = rest.get(8..8 + len).ok_or_else(truncated)?;
+    let version = String::from_utf8_lossy(version);
+    if version != env!("CARGO_PKG_VERSION") {
+        return Err(format!(
+            "written by gbpm {version}; this is gbpm {}: resume it with gbpm {version}",
+            env!("CARGO_PKG_VERSION")
+        ));
+    }
+    let header = MAGIC.len() + 8 + len;
+    if bytes.len() < header + TRAILER || !bytes.ends_with(END) {
+        return Err(truncated());
+    }
+    let trailer = bytes.len() - TRAILER;
+    let payload = u64::from_le_bytes(bytes[trailer..trailer + 8].try_into().expect("8 bytes"));
+    if payload != (trailer - header) as u64 {
+        return Err(format!(
+            "truncated or padded: the payload is {} bytes, its trailer says {payload}",
+            trailer - header
+        ));
+    }
+    let crc = u32::from_le_bytes(
+        bytes[trailer + 8..trailer + 12]
+            .try_into()
+            .expect("4 bytes"),
+    );
+    if crc32fast::hash(&bytes[..trailer + 8]) != crc {
+        return Err(
+            "corrupt: the checksum does not match (the file changed after it was written)".into(),
+        );
+    }
+    postcard::from_bytes(&bytes[header..trailer]).map_err(|e| format!("corrupt payload: {e}"))
+}

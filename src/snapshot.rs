@@ -1,0 +1,163 @@
+//! Everything the next step of a [`Simulation`] reads, as plain data: the particles' state and
+//! last forces, the integrator's carried derivatives, the tangential springs of pairs and
+//! walls, the step and time. A simulation built from the same set-up and given a snapshot back
+//! continues with the same bits as the one the snapshot was taken from (`tests/restart.rs`);
+//! the search structure is not part of it, since no result depends on which candidates it
+//! returns (the guarantee of [`crate::neighbour`]).
+
+use crate::simulation::Simulation;
+use crate::{Real, Vec3};
+use serde::{Deserialize, Serialize};
+use std::borrow::Cow;
+
+/// Vectors as the doubles they hold: the serialised form of a `[Vec3]`, borrowed when written
+/// and owned when read.
+pub type Vectors<'a> = Cow<'a, [[Real; 3]]>;
+
+/// A simulation's state between two steps; see the module documentation.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Snapshot<'a> {
+    /// Steps done.
+    pub step: u64,
+    /// Simulated time, s.
+    pub time: Real,
+    /// Time step, s.
+    pub dt: Real,
+    /// Radius, mass, inertia and material of every particle: constants of the set-up, kept
+    /// to check that the simulation given the snapshot back is the same one.
+    pub radius: Cow<'a, [Real]>,
+    /// Mass, kg.
+    pub mass: Cow<'a, [Real]>,
+    /// Moment of inertia, kg m^2.
+    pub inertia: Cow<'a, [Real]>,
+    /// Material index.
+    pub material: Cow<'a, [u16]>,
+    /// Positions, m.
+    pub position: Vectors<'a>,
+    /// Velocities, m/s.
+    pub velocity: Vectors<'a>,
+    /// Rotation vectors, rad.
+    pub rotation: Vectors<'a>,
+    /// Angular velocities, rad/s.
+    pub omega: Vectors<'a>,
+    /// Forces of the last evaluation (velocity Verlet's next half kick reads them), N.
+    pub force: Vectors<'a>,
+    /// Torques of the last evaluation, N m.
+    pub torque: Vectors<'a>,
+    /// The integrator's carried state, in its own layout (Gear: the higher derivatives of
+    /// position and rotation; Verlet: none).
+    pub carried: Vec<Vectors<'a>>,
+    /// Touching pairs (i < j, sorted) and their tangential springs, m.
+    pub pair_springs: Vec<((u32, u32), [Real; 3])>,
+    /// Touching (particle, wall) contacts, sorted, and their springs, m.
+    pub wall_springs: Vec<((u32, u32), [Real; 3])>,
+}
+
+fn vectors(v: &[Vec3]) -> Vectors<'_> {
+    Cow::Borrowed(bytemuck::cast_slice(v))
+}
+
+fn owned(v: &[[Real; 3]]) -> Vec<Vec3> {
+    v.iter().map(|c| Vec3::from(*c)).collect()
+}
+
+impl Simulation {
+    /// The state the next step reads, borrowed from the simulation.
+    pub fn snapshot(&self) -> Snapshot<'_> {
+        let p = &self.particles;
+        Snapshot {
+            step: self.step,
+            time: self.time,
+            dt: self.dt,
+            radius: Cow::Borrowed(&p.radius),
+            mass: Cow::Borrowed(&p.mass),
+            inertia: Cow::Borrowed(&p.inertia),
+            material: Cow::Borrowed(&p.material),
+            position: vectors(&p.position),
+            velocity: vectors(&p.velocity),
+            rotation: vectors(&p.rotation),
+            omega: vectors(&p.omega),
+            force: vectors(&p.force),
+            torque: vectors(&p.torque),
+            carried: self.integrator.carried().into_iter().map(vectors).collect(),
+            pair_springs: self.contacts.pairs.springs(),
+            wall_springs: self.contacts.walls.springs(),
+        }
+    }
+
+    /// Puts `s` back: from here the simulation steps as the one `s` was taken from. The
+    /// simulation must be built from the same set-up (same particles and constants, the same
+    /// integrator and time step); otherwise an error says what differs and nothing is changed.
+    pub fn restore(&mut self, s: &Snapshot) -> Result<(), String> {
+        let p = &self.particles;
+        let n = p.len();
+        if s.radius.len() != n {
+            return Err(format!(
+                "it holds {} particles, this set-up {n}",
+                s.radius.len()
+            ));
+        }
+        if s.dt.to_bits() != self.dt.to_bits() {
+            return Err(format!(
+                "its time step is {:e} s, this set-up's {:e} s",
+                s.dt, self.dt
+            ));
+        }
+        let same =
+            |a: &[Real], b: &[Real]| a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits());
+        for (what, theirs, ours) in [
+            ("radius", &s.radius[..], &p.radius[..]),
+            ("mass", &s.mass[..], &p.mass[..]),
+            ("inertia", &s.inertia[..], &p.inertia[..]),
+        ] {
+            if !same(theirs, ours) {
+                let i = (0..n).find(|&i| theirs[i].to_bits() != ours[i].to_bits());
+                return Err(format!(
+                    "particle {}'s {what} differs from this set-up's",
+                    i.unwrap_or(0)
+                ));
+            }
+        }
+        if s.material[..] != p.material[..] {
+            return Err("the particles' materials differ from this set-up's".into());
+        }
+        let columns = [
+            &s.position,
+            &s.velocity,
+            &s.rotation,
+            &s.omega,
+            &s.force,
+            &s.torque,
+        ];
+        if columns.iter().any(|c| c.len() != n) {
+            return Err("a state column does not have one row per particle".into());
+        }
+        let within = |&((i, j), _): &((u32, u32), [Real; 3])| (i as usize) < n && (j as usize) < n;
+        let walls = self.forces.walls.len();
+        let wall_within =
+            |&((i, w), _): &((u32, u32), [Real; 3])| (i as usize) < n && (w as usize) < walls;
+        let sorted = |v: &[((u32, u32), [Real; 3])]| v.windows(2).all(|w| w[0].0 < w[1].0);
+        let pairs_sound = s.pair_springs.iter().all(within)
+            && s.pair_springs.iter().all(|((i, j), _)| i < j)
+            && sorted(&s.pair_springs);
+        if !pairs_sound || !s.wall_springs.iter().all(wall_within) || !sorted(&s.wall_springs) {
+            return Err("its contact springs name particles or walls this set-up lacks".into());
+        }
+        let carried: Vec<Vec<Vec3>> = s.carried.iter().map(|c| owned(c)).collect();
+        self.integrator.restore_carried(&carried)?;
+        let p = &mut self.particles;
+        p.position = owned(&s.position);
+        p.velocity = owned(&s.velocity);
+        p.rotation = owned(&s.rotation);
+        p.omega = owned(&s.omega);
+        p.force = owned(&s.force);
+        p.torque = owned(&s.torque);
+        self.contacts.pairs.restore(&s.pair_springs);
+        self.contacts
+            .walls
+            .restore(&s.wall_springs, n, crate::forces::PARTICLE_CHUNK);
+        self.step = s.step;
+        self.time = s.time;
+        Ok(())
+    }
+}

@@ -1,0 +1,175 @@
+//! Checkpoint and restart: a fill stopped at a checkpoint and resumed ends with the same bits
+//! as the fill that ran through, for every integrator, every search structure and one or two
+//! threads; a checkpoint that is not this run's (another version, altered, truncated, another
+//! scenario) is refused with the reason.
+//!
+//! The fill is 706 spheres under 20 g for 3000 steps, stopped at step 2000: by then the
+//! column has hit the floor and piles up (hundreds of contacts with tangential springs, wall
+//! springs, Gear derivatives far from their start-up values), so every part of the carried
+//! state matters. Tolerance: none (files compared byte for byte, the checkpoint included).
+
+use gbpm::Error;
+use gbpm::io::checkpoint;
+use gbpm::run::{self, RunOptions};
+use gbpm::scenario::Scenario;
+use std::path::Path;
+
+const STEPS: u64 = 3000;
+const STOP: u64 = 2000;
+
+fn scenario(integrator: &str, search: &str) -> Scenario {
+    let mut s = Scenario::default();
+    s.particles.count = 706;
+    s.time.gravity *= 20.0;
+    s.run.integrator = integrator.into();
+    s.run.search = search.into();
+    s.output.trace_every = 500;
+    s
+}
+
+fn options(s: Scenario, out: &Path, steps: u64, threads: usize) -> RunOptions {
+    RunOptions {
+        steps: Some(steps),
+        checkpoint_every: STEPS,
+        threads: Some(threads),
+        ..RunOptions::new(s, out)
+    }
+}
+
+fn read(path: &Path) -> Vec<u8> {
+    std::fs::read(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+}
+
+#[test]
+fn a_resumed_fill_ends_bitwise_as_one_that_ran_through() {
+    let root = tempfile::tempdir().unwrap();
+    for integrator in gbpm::integrate::NAMES {
+        let through = root.path().join(format!("{integrator}-through"));
+        let s = scenario(integrator, "verlet-list-cells");
+        let summary = run::sandfill(&options(s, &through, STEPS, 1)).unwrap();
+        assert!(
+            summary.mean_coordination > 1.0,
+            "{integrator}: coordination {}: the fill did not pile up",
+            summary.mean_coordination
+        );
+        for search in gbpm::neighbour::NAMES {
+            for threads in [1, 2] {
+                let what = format!("{integrator}/{search}/{threads} threads");
+                let dir = root.path().join(format!("{integrator}-{search}-{threads}"));
+                // Stopped at STOP (a checkpoint at the end of the shorter run), then resumed in
+                // its own directory, as `gbpm resume DIR --steps 3000` does.
+                let opts = options(scenario(integrator, search), &dir, STOP, threads);
+                run::sandfill(&opts).unwrap();
+                let c = checkpoint::read(&dir.join(checkpoint::FILE)).unwrap();
+                assert_eq!(c.snapshot.step, STOP, "{what}");
+                assert!(
+                    c.snapshot.pair_springs.len() > 100 && !c.snapshot.wall_springs.is_empty(),
+                    "{what}: {} pair and {} wall springs at the stop",
+                    c.snapshot.pair_springs.len(),
+                    c.snapshot.wall_springs.len()
+                );
+                let resumed = options(c.scenario.clone(), &dir, STEPS, threads);
+                let summary = run::restart(&resumed, &dir.join(checkpoint::FILE)).unwrap();
+                assert_eq!(summary.resumed_from_step, Some(STOP), "{what}");
+                assert!(
+                    read(&dir.join("state.csv")) == read(&through.join("state.csv")),
+                    "{what}: state.csv differs from the run that went through"
+                );
+                // Everything the next step would read, in its exact decimal form (Debug of a
+                // double round-trips its bits): the checkpoints of the two at step 3000.
+                let state = |dir: &Path| {
+                    let c = checkpoint::read(&dir.join(checkpoint::FILE)).unwrap();
+                    format!("{:?} {:?}", c.peak_kinetic_energy_j, c.snapshot)
+                };
+                assert!(
+                    state(&dir) == state(&through),
+                    "{what}: the state at step {STEPS} differs from the run that went through"
+                );
+                std::fs::remove_dir_all(&dir).unwrap();
+            }
+        }
+    }
+}
+
+/// Restarts `checkpoint` with `opts` and returns the error's text (asserting exit code 2).
+fn refused(opts: &RunOptions, checkpoint: &Path) -> String {
+    let e = run::restart(opts, checkpoint).expect_err("a bad checkpoint was accepted");
+    assert_eq!(e.exit_code(), 2, "{e}");
+    e.to_string()
+}
+
+#[test]
+fn a_checkpoint_that_is_not_this_runs_is_refused_with_the_reason() {
+    let root = tempfile::tempdir().unwrap();
+    let dir = root.path().join("run");
+    let mut s = scenario("gear5", "verlet-list-cells");
+    s.particles.count = 100;
+    run::sandfill(&options(s.clone(), &dir, 50, 1)).unwrap();
+    let good = read(&dir.join(checkpoint::FILE));
+    let bad = root.path().join("bad.gbpm");
+    let resume = options(s.clone(), &root.path().join("resumed"), 100, 1);
+    let with = |bytes: &[u8]| {
+        std::fs::write(&bad, bytes).unwrap();
+        refused(&resume, &bad)
+    };
+
+    // Another gbpm version: the version string in the header differs.
+    let version = env!("CARGO_PKG_VERSION");
+    let at = good
+        .windows(version.len())
+        .position(|w| w == version.as_bytes())
+        .unwrap();
+    let mut other = good.clone();
+    other[at] = if other[at] == b'9' { b'8' } else { b'9' };
+    let e = with(&other);
+    assert!(
+        e.contains("written by gbpm") && e.contains("resume it with"),
+        "{e}"
+    );
+    // Altered: one byte of the payload flipped.
+    let mut altered = good.clone();
+    let middle = altered.len() / 2;
+    altered[middle] ^= 0x10;
+    assert!(with(&altered).contains("checksum"));
+    // Truncated, at several places.
+    for cut in [0, 10, 40, good.len() / 2, good.len() - 1] {
+        let e = with(&good[..cut]);
+        assert!(
+            e.contains("truncated") || e.contains("not a gbpm checkpoint"),
+            "{cut}: {e}"
+        );
+    }
+    // Not a checkpoint at all.
+    assert!(with(b"id,x,y,z\n").contains("not a gbpm checkpoint"));
+
+    // The command line's scenario differs in a field that changes the result: named.
+    let checkpoint = dir.join(checkpoint::FILE);
+    for (edit, field) in [
+        (
+            (|s: &mut Scenario| s.contact.restitution = 0.3) as fn(&mut Scenario),
+            "contact.restitution",
+        ),
+        (|s| s.particles.count = 101, "particles.count"),
+        (|s| s.run.integrator = "verlet".into(), "run.integrator"),
+        (|s| s.time.dt *= 0.5, "time.dt"),
+    ] {
+        let mut other = s.clone();
+        edit(&mut other);
+        let e = refused(&options(other, &root.path().join("x"), 100, 1), &checkpoint);
+        assert!(e.contains(&format!("`{field}`")), "{field}: {e}");
+    }
+    // What gives the same bits may change: the search, the output cadence, the duration.
+    let mut free = s.clone();
+    free.run.search = "linked-cells".into();
+    free.output.trace_every = 7;
+    free.time.duration = 1.0;
+    let summary = run::restart(&options(free, &root.path().join("y"), 100, 1), &checkpoint);
+    assert_eq!(summary.unwrap().steps, 100);
+    // Going back is refused.
+    let e = refused(&options(s, &root.path().join("z"), 10, 1), &checkpoint);
+    assert!(e.contains("--steps"), "{e}");
+    assert!(matches!(
+        run::restart(&resume, &root.path().join("missing.gbpm")),
+        Err(Error::Io { .. })
+    ));
+}
