@@ -183,6 +183,8 @@ pub fn run_gbpm(opts: &BenchOptions, n: usize, search: &str) -> Result<GbpmRun> 
         .args(["--integrator", &opts.integrator])
         .args(["--steps", &opts.steps_for(n, search).to_string()])
         .args(["--trace-every", &opts.trace_every.to_string()])
+        // The bench owns its run directories: a second bench into them replaces its runs.
+        .arg("--replace")
         .arg("--out")
         .arg(&dir)
         .env("RAYON_NUM_THREADS", opts.threads.to_string())
