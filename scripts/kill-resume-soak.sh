@@ -51,7 +51,7 @@ while :; do
     sleep "$(awk -v t="$through" -v r="$RANDOM" 'BEGIN { printf "%.3f", t * r / 32767 }')"
     kill -KILL "$pid" 2>/dev/null && kills=$((kills + 1))
   fi
-  if wait "$pid"; then break; fi
+  if { wait "$pid"; } 2>/dev/null; then break; fi
   [ -d "$WORK/killed" ] && [ -f "$WORK/killed/trace.csv" ] && check_whole "$WORK/killed"
 done
 
