@@ -63,13 +63,16 @@ fn liggghts_dump_errors_name_the_problem() {
 fn liggghts_pairs_and_log() {
     let dir = tempfile::tempdir().unwrap();
     let local = "ITEM: TIMESTEP\n5\nITEM: NUMBER OF ENTRIES\n2\nITEM: BOX BOUNDS ff ff ff\n0 1\n0 1\n0 1\nITEM: ENTRIES c_pgl[1] c_pgl[2] \n3 1 \n1 2 \n";
-    let frames = liggghts::read_pairs(&write(dir.path(), "p", local)).unwrap();
+    let frames = liggghts::read_pairs(&write(dir.path(), "p", local), 3).unwrap();
     assert_eq!(frames[0].pairs, vec![(0, 1), (0, 2)]);
-    let e = error_of(liggghts::read_pairs(&write(
-        dir.path(),
-        "q",
-        &local.replace("\n2\nITEM: BOX", "\n3\nITEM: BOX"),
-    )));
+    let e = error_of(liggghts::read_pairs(
+        &write(
+            dir.path(),
+            "q",
+            &local.replace("\n2\nITEM: BOX", "\n3\nITEM: BOX"),
+        ),
+        3,
+    ));
     assert!(e.contains("3 rows announced"), "{e}");
     let log = "    Step    Atoms            ket            rke \n       0      2 1.0e-05 0.0e+00 \n     100      2 5.0e-06 1.0e-07 \nLoop time of 0.25 on 1 procs for 100 steps with 2 atoms\n";
     let (thermo, t) = liggghts::read_log(&write(dir.path(), "l", log)).unwrap();

@@ -120,7 +120,7 @@ pub fn load_reference(code: Code, case: &Case, dir: &Path) -> Result<Outputs> {
     match code {
         Code::Liggghts => {
             let frames = liggghts::read_dump(&dir.join(liggghts::DUMP), case.particles.len())?;
-            let pairs = liggghts::read_pairs(&dir.join(liggghts::PAIRS))?;
+            let pairs = liggghts::read_pairs(&dir.join(liggghts::PAIRS), case.particles.len())?;
             let (thermo, wall_time_s) = liggghts::read_log(&dir.join(liggghts::LOG))?;
             Ok(Outputs {
                 frames,

@@ -275,22 +275,86 @@ pub struct PairFrame {
     pub pairs: Vec<(usize, usize)>,
 }
 
-/// One block of a LAMMPS-style dump: step, row count, column names, data lines.
-type DumpBlock<'a> = (u64, usize, Vec<&'a str>, Vec<&'a str>);
+/// One block of a LAMMPS-style dump: its step, where it starts, its column names and its data
+/// rows, each with its 1-based line.
+struct DumpBlock<'a> {
+    step: u64,
+    /// Line of the count (`ITEM: NUMBER OF ...`'s value).
+    count_line: usize,
+    columns: Vec<&'a str>,
+    rows: Vec<(usize, &'a str)>,
+}
 
-/// Splits a LAMMPS-style dump into its blocks.
+/// A format error at `line` (1-based) of `path`.
+pub(crate) fn at(path: &Path, line: usize, reason: impl std::fmt::Display) -> Error {
+    Error::Format {
+        path: path.into(),
+        reason: format!("line {line}: {reason}"),
+    }
+}
+
+/// The text of an output file that must hold something and end with a newline: the codes
+/// end every line they write, so a last line without one is a file cut short.
+pub(crate) fn read_output(path: &Path, what: &str) -> Result<String> {
+    let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+    if text.trim().is_empty() {
+        return Err(Error::Format {
+            path: path.into(),
+            reason: format!("empty file: the program wrote no {what}"),
+        });
+    }
+    Ok(text)
+}
+
+/// The error of a file whose last line has no newline, checked after the content parsed (a
+/// truncation the content does not show, such as one inside the last number).
+pub(crate) fn ends_with_newline(path: &Path, text: &str) -> Result<()> {
+    if text.ends_with('\n') {
+        Ok(())
+    } else {
+        Err(at(
+            path,
+            text.lines().count(),
+            "the last line has no newline: the file is truncated",
+        ))
+    }
+}
+
+/// A finite number, or the error naming the line and column.
+pub(crate) fn finite(path: &Path, line: usize, column: &str, field: &str) -> Result<Real> {
+    match field.parse::<Real>() {
+        Ok(v) if v.is_finite() => Ok(v),
+        Ok(_) => Err(at(
+            path,
+            line,
+            format!("{column} `{field}` is not a finite number"),
+        )),
+        Err(_) => Err(at(
+            path,
+            line,
+            format!("{column} `{field}` is not a number"),
+        )),
+    }
+}
+
+/// A whole-number id, or the error naming the line.
+pub(crate) fn integer(path: &Path, line: usize, what: &str, field: &str) -> Result<usize> {
+    field
+        .parse::<usize>()
+        .map_err(|_| at(path, line, format!("{what} `{field}` is not an integer")))
+}
+
+/// Splits a LAMMPS-style dump into its blocks; the steps must increase strictly (a frame
+/// written twice is an error, not a second chance to match).
 fn dump_blocks<'a>(
     path: &Path,
     text: &'a str,
     count_item: &str,
     data_item: &str,
 ) -> Result<Vec<DumpBlock<'a>>> {
-    let bad = |line: usize, reason: String| Error::Format {
-        path: path.into(),
-        reason: format!("line {line}: {reason}"),
-    };
+    let bad = |line: usize, reason: String| at(path, line, reason);
     let lines: Vec<&str> = text.lines().collect();
-    let mut blocks = Vec::new();
+    let mut blocks: Vec<DumpBlock> = Vec::new();
     let mut k = 0;
     while k < lines.len() {
         if lines[k].trim().is_empty() {
@@ -315,6 +379,16 @@ fn dump_blocks<'a>(
         };
         expect(k, "ITEM: TIMESTEP")?;
         let step = number(k + 1)?;
+        if let Some(prev) = blocks.last().map(|b| b.step)
+            && step <= prev
+        {
+            return Err(bad(
+                k + 2,
+                format!(
+                    "step {step} after step {prev}: steps must increase (a frame written twice or out of order)"
+                ),
+            ));
+        }
         expect(k + 2, count_item)?;
         let count = number(k + 3)? as usize;
         expect(k + 4, "ITEM: BOX BOUNDS")?;
@@ -324,8 +398,13 @@ fn dump_blocks<'a>(
             .split_whitespace()
             .collect();
         let start = header + 1;
-        let rows: Vec<&str> = lines[start..].iter().take(count).copied().collect();
-        if rows.len() < count || rows.iter().any(|r| r.starts_with("ITEM:")) {
+        let rows: Vec<(usize, &str)> = lines[start..]
+            .iter()
+            .take(count)
+            .enumerate()
+            .map(|(j, r)| (start + j + 1, *r))
+            .collect();
+        if rows.len() < count || rows.iter().any(|(_, r)| r.starts_with("ITEM:")) {
             return Err(bad(
                 start + 1,
                 format!(
@@ -333,7 +412,12 @@ fn dump_blocks<'a>(
                 ),
             ));
         }
-        blocks.push((step, count, columns, rows));
+        blocks.push(DumpBlock {
+            step,
+            count_line: k + 4,
+            columns,
+            rows,
+        });
         k = start + count;
     }
     Ok(blocks)
@@ -344,58 +428,78 @@ fn read_text(path: &Path) -> Result<String> {
 }
 
 /// Parses a `dump custom` file with columns id radius x y z vx vy vz omegax omegay omegaz;
-/// `atoms` is the expected atom count of every frame.
+/// `atoms` is the expected atom count of every frame. Every frame must hold ids 1..=atoms once
+/// each, every value a finite number (a positive radius), every row as many fields as the
+/// header names: anything else is an error naming the line, so that a corrupt dump never
+/// reaches a comparison.
 pub fn read_dump(path: &Path, atoms: usize) -> Result<Vec<Frame>> {
-    let text = read_text(path)?;
-    let bad = |reason: String| Error::Format {
-        path: path.into(),
-        reason,
-    };
+    let text = read_output(path, "frame")?;
+    let want = [
+        "id", "radius", "x", "y", "z", "vx", "vy", "vz", "omegax", "omegay", "omegaz",
+    ];
     let mut frames = Vec::new();
-    for (step, count, columns, rows) in
-        dump_blocks(path, &text, "ITEM: NUMBER OF ATOMS", "ITEM: ATOMS")?
-    {
-        if count != atoms {
-            return Err(bad(format!("step {step}: {count} atoms, expected {atoms}")));
+    for b in dump_blocks(path, &text, "ITEM: NUMBER OF ATOMS", "ITEM: ATOMS")? {
+        let step = b.step;
+        if b.rows.len() != atoms {
+            return Err(at(
+                path,
+                b.count_line,
+                format!("step {step}: {} atoms, expected {atoms}", b.rows.len()),
+            ));
         }
-        let want = [
-            "id", "radius", "x", "y", "z", "vx", "vy", "vz", "omegax", "omegay", "omegaz",
-        ];
         let index: Vec<usize> = want
             .iter()
             .map(|w| {
-                columns
-                    .iter()
-                    .position(|c| c == w)
-                    .ok_or_else(|| bad(format!("step {step}: missing column `{w}`")))
+                b.columns.iter().position(|c| c == w).ok_or_else(|| {
+                    at(
+                        path,
+                        b.count_line + 5,
+                        format!("step {step}: missing column `{w}`"),
+                    )
+                })
             })
             .collect::<Result<_>>()?;
-        let mut list = Vec::with_capacity(count);
-        for row in rows {
+        let mut seen: Vec<Option<usize>> = vec![None; atoms];
+        let mut list = Vec::with_capacity(atoms);
+        for (line, row) in b.rows {
             let fields: Vec<&str> = row.split_whitespace().collect();
-            let value = |k: usize| -> Result<Real> {
-                fields
-                    .get(index[k])
-                    .and_then(|f| f.parse().ok())
-                    .ok_or_else(|| {
-                        bad(format!(
-                            "step {step}: row `{row}`: column `{}` missing or not a number",
-                            want[k]
-                        ))
-                    })
-            };
+            if fields.len() != b.columns.len() {
+                return Err(at(
+                    path,
+                    line,
+                    format!(
+                        "step {step}: {} fields where the header names {} columns (a truncated or joined row)",
+                        fields.len(),
+                        b.columns.len()
+                    ),
+                ));
+            }
+            let value = |k: usize| finite(path, line, want[k], fields[index[k]]);
             let v3 = |k: usize| -> Result<Vec3> {
                 Ok(Vec3::new(value(k)?, value(k + 1)?, value(k + 2)?))
             };
-            let id = value(0)? as usize;
-            if id == 0 {
-                return Err(bad(format!(
-                    "step {step}: atom id 0 (LIGGGHTS ids start at 1)"
-                )));
+            let id = integer(path, line, "id", fields[index[0]])?;
+            if id == 0 || id > atoms {
+                return Err(at(
+                    path,
+                    line,
+                    format!("step {step}: id {id} is not one of the case's atoms 1 to {atoms}"),
+                ));
+            }
+            if let Some(first) = seen[id - 1].replace(line) {
+                return Err(at(
+                    path,
+                    line,
+                    format!("step {step}: id {id} appears twice (first at line {first})"),
+                ));
+            }
+            let radius = value(1)?;
+            if radius <= 0.0 {
+                return Err(at(path, line, format!("radius `{radius}` is not positive")));
             }
             list.push(DumpAtom {
                 id: id - 1,
-                radius: value(1)?,
+                radius,
                 position: v3(2)?,
                 velocity: v3(5)?,
                 omega: v3(8)?,
@@ -404,41 +508,78 @@ pub fn read_dump(path: &Path, atoms: usize) -> Result<Vec<Frame>> {
         list.sort_by_key(|a| a.id);
         frames.push(Frame { step, atoms: list });
     }
+    ends_with_newline(path, &text)?;
     Ok(frames)
 }
 
-/// Parses the `dump local` of `compute pair/gran/local id` (first two columns: the ids).
-pub fn read_pairs(path: &Path) -> Result<Vec<PairFrame>> {
-    let text = read_text(path)?;
-    let bad = |reason: String| Error::Format {
-        path: path.into(),
-        reason,
-    };
+/// Parses the `dump local` of `compute pair/gran/local id` (first two columns: the ids) of a
+/// run of `atoms` atoms: each row two integer ids of different atoms in 1..=atoms, each pair
+/// once per frame, as many fields as the header names; anything else is an error naming the
+/// line.
+pub fn read_pairs(path: &Path, atoms: usize) -> Result<Vec<PairFrame>> {
+    let text = read_output(path, "frame of contact pairs")?;
     let mut frames = Vec::new();
-    for (step, _, columns, rows) in
-        dump_blocks(path, &text, "ITEM: NUMBER OF ENTRIES", "ITEM: ENTRIES")?
-    {
-        if columns.len() < 2 {
-            return Err(bad(format!(
-                "step {step}: expected two id columns, found {columns:?}"
-            )));
+    for b in dump_blocks(path, &text, "ITEM: NUMBER OF ENTRIES", "ITEM: ENTRIES")? {
+        let step = b.step;
+        if b.columns.len() < 2 {
+            return Err(at(
+                path,
+                b.count_line + 5,
+                format!(
+                    "step {step}: expected two id columns, found {:?}",
+                    b.columns
+                ),
+            ));
         }
-        let mut pairs = Vec::with_capacity(rows.len());
-        for row in rows {
-            let ids: Vec<Real> = row
-                .split_whitespace()
-                .take(2)
-                .filter_map(|f| f.parse().ok())
-                .collect();
-            let [a, b] = ids[..] else {
-                return Err(bad(format!("step {step}: row `{row}` lacks two ids")));
-            };
-            let (a, b) = (a as usize - 1, b as usize - 1);
-            pairs.push((a.min(b), a.max(b)));
+        let mut pairs = Vec::with_capacity(b.rows.len());
+        let mut seen = std::collections::HashMap::new();
+        for (line, row) in b.rows {
+            let fields: Vec<&str> = row.split_whitespace().collect();
+            if fields.len() != b.columns.len() {
+                return Err(at(
+                    path,
+                    line,
+                    format!(
+                        "step {step}: {} fields where the header names {} columns (a truncated or joined row)",
+                        fields.len(),
+                        b.columns.len()
+                    ),
+                ));
+            }
+            let a = integer(path, line, "id", fields[0])?;
+            let c = integer(path, line, "id", fields[1])?;
+            for id in [a, c] {
+                if id == 0 || id > atoms {
+                    return Err(at(
+                        path,
+                        line,
+                        format!("step {step}: id {id} is not one of the case's atoms 1 to {atoms}"),
+                    ));
+                }
+            }
+            if a == c {
+                return Err(at(
+                    path,
+                    line,
+                    format!("step {step}: atom {a} paired with itself"),
+                ));
+            }
+            let pair = (a.min(c) - 1, a.max(c) - 1);
+            if let Some(first) = seen.insert(pair, line) {
+                return Err(at(
+                    path,
+                    line,
+                    format!(
+                        "step {step}: the pair ({a}, {c}) appears twice (first at line {first})"
+                    ),
+                ));
+            }
+            pairs.push(pair);
         }
         pairs.sort_unstable();
         frames.push(PairFrame { step, pairs });
     }
+    ends_with_newline(path, &text)?;
     Ok(frames)
 }
 
@@ -454,43 +595,71 @@ pub struct Thermo {
 }
 
 /// The thermo table (`step atoms c_ket c_rke`, headed `Step Atoms ket rke`) and the loop time
-/// (s) from a LIGGGHTS log.
+/// (s) from a LIGGGHTS log. Inside the table, a line that starts with a step must be a whole
+/// row of finite values, the steps increasing; other lines (LIGGGHTS's warnings) are skipped.
+/// An `ERROR` line, no `Loop time of` line, or a bad one is an error naming the line.
 pub fn read_log(path: &Path) -> Result<(Vec<Thermo>, Real)> {
-    let text = read_text(path)?;
-    let bad = |reason: String| Error::Format {
-        path: path.into(),
-        reason,
-    };
-    let mut rows = Vec::new();
+    let text = read_output(path, "log")?;
+    if let Some((n, l)) = text
+        .lines()
+        .enumerate()
+        .find(|(_, l)| l.starts_with("ERROR"))
+    {
+        return Err(at(path, n + 1, format!("LIGGGHTS stopped with `{l}`")));
+    }
+    let mut rows: Vec<Thermo> = Vec::new();
     let mut in_table = false;
     let mut loop_time = None;
-    for line in text.lines() {
+    for (n, line) in text.lines().enumerate() {
+        let n = n + 1;
         let fields: Vec<&str> = line.split_whitespace().collect();
         if fields.first() == Some(&"Step") && (fields.contains(&"c_ket") || fields.contains(&"ket"))
         {
             in_table = true;
         } else if let Some(rest) = line.strip_prefix("Loop time of ") {
             in_table = false;
-            loop_time = rest.split_whitespace().next().and_then(|t| t.parse().ok());
-        } else if in_table && fields.len() == 4 {
-            let (Ok(step), Ok(ke), Ok(rke)) =
-                (fields[0].parse(), fields[2].parse(), fields[3].parse())
-            else {
-                continue;
+            let t = rest.split_whitespace().next().unwrap_or("");
+            let t = finite(path, n, "loop time", t)?;
+            if t < 0.0 || loop_time.replace(t).is_some() {
+                return Err(at(
+                    path,
+                    n,
+                    "a negative or second loop time: one run per log expected",
+                ));
+            }
+        } else if in_table && let Some(step) = fields.first().and_then(|f| f.parse::<u64>().ok()) {
+            let [_, atoms, ke, rke] = fields[..] else {
+                return Err(at(
+                    path,
+                    n,
+                    format!(
+                        "thermo row of {} fields, expected 4 (step atoms ket rke): truncated?",
+                        fields.len()
+                    ),
+                ));
             };
+            integer(path, n, "atom count", atoms)?;
+            if let Some(prev) = rows.last().map(|t| t.step)
+                && step <= prev
+            {
+                return Err(at(
+                    path,
+                    n,
+                    format!("step {step} after step {prev}: thermo steps must increase"),
+                ));
+            }
             rows.push(Thermo {
                 step,
-                kinetic_energy: ke,
-                rotational_energy: rke,
+                kinetic_energy: finite(path, n, "ket", ke)?,
+                rotational_energy: finite(path, n, "rke", rke)?,
             });
         }
     }
-    if let Some(l) = text.lines().find(|l| l.starts_with("ERROR")) {
-        return Err(bad(format!("LIGGGHTS stopped with `{l}`")));
-    }
-    let loop_time = loop_time.ok_or_else(|| {
-        bad("no `Loop time of` line: the run did not finish (truncated log?)".into())
+    let loop_time = loop_time.ok_or_else(|| Error::Format {
+        path: path.into(),
+        reason: "no `Loop time of` line: the run did not finish (truncated log?)".into(),
     })?;
+    ends_with_newline(path, &text)?;
     Ok((rows, loop_time))
 }
 

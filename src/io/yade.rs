@@ -37,7 +37,9 @@
 use crate::case::Case;
 use crate::case::file::NormalKind;
 use crate::compare::Outputs;
-use crate::io::liggghts::{DumpAtom, Frame, PairFrame, Thermo};
+use crate::io::liggghts::{
+    DumpAtom, Frame, PairFrame, Thermo, at, ends_with_newline, finite, integer, read_output,
+};
 use crate::{Error, Real, Result, Vec3};
 use std::fmt::Write as _;
 use std::path::Path;
@@ -330,18 +332,15 @@ open('timing.txt', 'w').write('%r\n' % elapsed)
     s
 }
 
-/// Parses the export of a YADE run in `dir`.
+/// Parses the export of a YADE run in `dir`: `frames.txt` (each frame's spheres, ids 0..n once
+/// each, finite values, then its contact pairs, two different ids each, each pair once),
+/// `thermo.txt` (`step ke rke`, finite) and `timing.txt`. Steps increase in each file; an
+/// empty or truncated file, or any malformed line, is an error naming the file and the line.
 pub fn read_outputs(case: &Case, dir: &Path) -> Result<Outputs> {
-    let read = |name: &str| -> Result<(std::path::PathBuf, String)> {
-        let path = dir.join(name);
-        let text = std::fs::read_to_string(&path).map_err(|e| Error::io(&path, e))?;
-        Ok((path, text))
-    };
-    let (path, text) = read(FRAMES)?;
-    let bad = |line: usize, reason: String| Error::Format {
-        path: path.clone(),
-        reason: format!("line {line}: {reason}"),
-    };
+    let n = case.particles.len();
+    let path = dir.join(FRAMES);
+    let text = read_output(&path, "frame")?;
+    let bad = |line: usize, reason: String| at(&path, line, reason);
     let lines: Vec<&str> = text.lines().collect();
     let mut out = Outputs::default();
     let mut k = 0;
@@ -369,104 +368,174 @@ pub fn read_outputs(case: &Case, dir: &Path) -> Result<Outputs> {
     };
     while k < lines.len() {
         let (step, count) = header(k, "frame")?;
-        if count != case.particles.len() {
+        if let Some(prev) = out.frames.last().map(|f| f.step)
+            && step <= prev
+        {
             return Err(bad(
                 k + 1,
                 format!(
-                    "step {step}: {count} spheres, expected {}",
-                    case.particles.len()
+                    "step {step} after step {prev}: steps must increase (a frame written twice or out of order)"
                 ),
             ));
         }
+        if count != n {
+            return Err(bad(
+                k + 1,
+                format!("step {step}: {count} spheres, expected {n}"),
+            ));
+        }
         let mut atoms = Vec::with_capacity(count);
+        let mut seen: Vec<Option<usize>> = vec![None; n];
         for j in 0..count {
-            let line = k + 1 + j;
-            let f: Vec<Real> = lines
-                .get(line)
+            let line = k + 2 + j;
+            let f: Vec<&str> = lines
+                .get(line - 1)
                 .ok_or_else(|| {
                     bad(
-                        line + 1,
+                        line,
                         format!("step {step}: file ends after {j} of {count} spheres"),
                     )
                 })?
                 .split_whitespace()
-                .map(|v| {
-                    v.parse()
-                        .map_err(|_| bad(line + 1, format!("`{v}` is not a number")))
-                })
-                .collect::<Result<_>>()?;
+                .collect();
             if f.len() != 11 {
                 return Err(bad(
-                    line + 1,
+                    line,
                     format!(
                         "expected 11 columns (id x y z vx vy vz wx wy wz radius), found {}",
                         f.len()
                     ),
                 ));
             }
-            let v = |a: usize| Vec3::new(f[a], f[a + 1], f[a + 2]);
+            let id = integer(&path, line, "id", f[0])?;
+            if id >= n {
+                return Err(bad(
+                    line,
+                    format!(
+                        "step {step}: id {id} is out of range: the case has {n} spheres, ids from 0"
+                    ),
+                ));
+            }
+            if let Some(first) = seen[id].replace(line) {
+                return Err(bad(
+                    line,
+                    format!("step {step}: id {id} appears twice (first at line {first})"),
+                ));
+            }
+            const NAMES: [&str; 11] = [
+                "id", "x", "y", "z", "vx", "vy", "vz", "wx", "wy", "wz", "radius",
+            ];
+            let value = |a: usize| finite(&path, line, NAMES[a], f[a]);
+            let v = |a: usize| -> Result<Vec3> {
+                Ok(Vec3::new(value(a)?, value(a + 1)?, value(a + 2)?))
+            };
+            let radius = value(10)?;
+            if radius <= 0.0 {
+                return Err(bad(line, format!("radius `{radius}` is not positive")));
+            }
             atoms.push(DumpAtom {
-                id: f[0] as usize,
-                radius: f[10],
-                position: v(1),
-                velocity: v(4),
-                omega: v(7),
+                id,
+                radius,
+                position: v(1)?,
+                velocity: v(4)?,
+                omega: v(7)?,
             });
         }
+        atoms.sort_by_key(|a| a.id);
         k += 1 + count;
         let (pstep, pcount) = header(k, "pairs")?;
-        let mut pairs = Vec::with_capacity(pcount);
+        if pstep != step {
+            return Err(bad(
+                k + 1,
+                format!("the pairs of step {pstep} follow the frame of step {step}"),
+            ));
+        }
+        // The count is the file's word: never allocate more than its lines can hold.
+        let mut pairs = Vec::with_capacity(pcount.min(lines.len()));
+        let mut seen = std::collections::HashMap::new();
         for j in 0..pcount {
-            let line = k + 1 + j;
-            let ids: Vec<usize> = lines
-                .get(line)
+            let line = k + 2 + j;
+            let f: Vec<&str> = lines
+                .get(line - 1)
                 .ok_or_else(|| {
                     bad(
-                        line + 1,
+                        line,
                         format!("step {pstep}: file ends after {j} of {pcount} pairs"),
                     )
                 })?
                 .split_whitespace()
-                .filter_map(|v| v.parse().ok())
                 .collect();
-            let [a, b] = ids[..] else {
-                return Err(bad(line + 1, "expected two sphere ids".into()));
+            let [a, b] = f[..] else {
+                return Err(bad(
+                    line,
+                    format!("expected two sphere ids, found {} fields", f.len()),
+                ));
             };
-            pairs.push((a, b));
+            let (a, b) = (
+                integer(&path, line, "id", a)?,
+                integer(&path, line, "id", b)?,
+            );
+            if a >= n || b >= n || a == b {
+                return Err(bad(
+                    line,
+                    format!(
+                        "step {step}: the pair ({a}, {b}) is not two different spheres of the case's {n}, ids from 0"
+                    ),
+                ));
+            }
+            let pair = (a.min(b), a.max(b));
+            if let Some(first) = seen.insert(pair, line) {
+                return Err(bad(
+                    line,
+                    format!(
+                        "step {step}: the pair ({a}, {b}) appears twice (first at line {first})"
+                    ),
+                ));
+            }
+            pairs.push(pair);
         }
+        pairs.sort_unstable();
         k += 1 + pcount;
         out.frames.push(Frame { step, atoms });
         out.pairs.push(PairFrame { step: pstep, pairs });
     }
-    let (path, text) = read(THERMO)?;
-    for (n, line) in text.lines().enumerate() {
-        let f: Vec<&str> = line.split_whitespace().collect();
-        let parsed = match f[..] {
-            [s, ke, rke] => s.parse().ok().zip(ke.parse().ok()).zip(rke.parse().ok()),
-            _ => None,
+    ends_with_newline(&path, &text)?;
+    let path = dir.join(THERMO);
+    let text = read_output(&path, "kinetic energy")?;
+    for (line, row) in text.lines().enumerate() {
+        let line = line + 1;
+        let [s, ke, rke] = row.split_whitespace().collect::<Vec<_>>()[..] else {
+            return Err(at(&path, line, "expected `step ke rke`"));
         };
-        let Some(((step, kinetic_energy), rotational_energy)) = parsed else {
-            return Err(Error::Format {
-                path,
-                reason: format!("line {}: expected `step ke rke`", n + 1),
-            });
-        };
+        let step = integer(&path, line, "step", s)? as u64;
+        if let Some(prev) = out.thermo.last().map(|t| t.step)
+            && step <= prev
+        {
+            return Err(at(
+                &path,
+                line,
+                format!("step {step} after step {prev}: steps must increase"),
+            ));
+        }
         out.thermo.push(Thermo {
             step,
-            kinetic_energy,
-            rotational_energy,
+            kinetic_energy: finite(&path, line, "ke", ke)?,
+            rotational_energy: finite(&path, line, "rke", rke)?,
         });
     }
-    let (path, text) = read(TIMING)?;
-    out.wall_time_s = text.trim().parse().map_err(|_| Error::Format {
-        path,
-        reason: "no wall time: the run did not finish".into(),
-    })?;
-    if out.frames.is_empty() {
+    ends_with_newline(&path, &text)?;
+    let path = dir.join(TIMING);
+    let text = std::fs::read_to_string(&path).map_err(|e| Error::io(&path, e))?;
+    if text.trim().is_empty() {
         return Err(Error::Format {
-            path: dir.join(FRAMES),
-            reason: "no frame".into(),
+            path,
+            reason: "no wall time: the run did not finish".into(),
         });
     }
+    out.wall_time_s = finite(&path, 1, "wall time", text.trim())?;
+    if out.wall_time_s < 0.0 {
+        return Err(at(&path, 1, "a negative wall time"));
+    }
+    ends_with_newline(&path, &text)?;
     Ok(out)
 }
