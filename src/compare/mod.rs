@@ -115,22 +115,105 @@ pub fn run_reference(code: Code, case: &Case, dir: &Path) -> Result<Outputs> {
     load_reference(code, case, dir)
 }
 
-/// Parses the outputs a reference code left in `dir` (a live run or a recorded reference).
+/// Parses the outputs a reference code left in `dir` (a live run or a recorded reference),
+/// and checks them against `case`: frames and contact pairs exactly at the case's dumps,
+/// energies at its thermo steps. A missing, extra or duplicated frame, a run of another
+/// length, a bad value or id is an error naming the file (and the line where there is one),
+/// never a comparison that may pass.
 pub fn load_reference(code: Code, case: &Case, dir: &Path) -> Result<Outputs> {
-    match code {
+    let n = case.particles.len();
+    let (out, files) = match code {
         Code::Liggghts => {
-            let frames = liggghts::read_dump(&dir.join(liggghts::DUMP), case.particles.len())?;
-            let pairs = liggghts::read_pairs(&dir.join(liggghts::PAIRS), case.particles.len())?;
+            let frames = liggghts::read_dump(&dir.join(liggghts::DUMP), n)?;
+            let pairs = liggghts::read_pairs(&dir.join(liggghts::PAIRS), n)?;
             let (thermo, wall_time_s) = liggghts::read_log(&dir.join(liggghts::LOG))?;
-            Ok(Outputs {
+            let out = Outputs {
                 frames,
                 pairs,
                 thermo,
                 wall_time_s,
-            })
+            };
+            (out, [liggghts::DUMP, liggghts::PAIRS, liggghts::LOG])
         }
-        Code::Yade => crate::io::yade::read_outputs(case, dir),
+        Code::Yade => {
+            use crate::io::yade::{FRAMES, THERMO, read_outputs};
+            (read_outputs(case, dir)?, [FRAMES, FRAMES, THERMO])
+        }
+    };
+    let every = case.frame_every();
+    let dumps: Vec<u64> = (0..=case.steps).step_by(every as usize).collect();
+    let mut thermo: Vec<u64> = (0..=case.steps).step_by(case.dump_every as usize).collect();
+    // LIGGGHTS prints thermo at the last step of a run too; YADE's PyRunner and gbpm do not.
+    if code == Code::Liggghts && thermo.last() != Some(&case.steps) {
+        thermo.push(case.steps);
     }
+    let check = |file: &str, what: &str, got: Vec<u64>, want: &[u64], every: u64| {
+        steps_are(case, &dir.join(file), what, &got, want, every)
+    };
+    check(
+        files[0],
+        "frame",
+        out.frames.iter().map(|f| f.step).collect(),
+        &dumps,
+        every,
+    )?;
+    check(
+        files[1],
+        "frame of contact pairs",
+        out.pairs.iter().map(|f| f.step).collect(),
+        &dumps,
+        every,
+    )?;
+    check(
+        files[2],
+        "thermo row",
+        out.thermo.iter().map(|t| t.step).collect(),
+        &thermo,
+        case.dump_every,
+    )?;
+    Ok(out)
+}
+
+/// The error of a file whose steps (increasing, as the parsers ensure) are not `want`, the
+/// case's: the first step missing or extra, and what that means.
+fn steps_are(
+    case: &Case,
+    path: &Path,
+    what: &str,
+    got: &[u64],
+    want: &[u64],
+    every: u64,
+) -> Result<()> {
+    if got == want {
+        return Ok(());
+    }
+    let span = match (got.first(), got.last()) {
+        (Some(a), Some(b)) => format!("{} from step {a} to {b}", got.len()),
+        _ => "none".to_string(),
+    };
+    let problem = match (
+        want.iter().find(|s| !got.contains(s)),
+        got.iter().find(|s| !want.contains(s)),
+    ) {
+        (_, Some(s)) if *s > case.steps => format!(
+            "a {what} at step {s}, past the case's {} steps: the reference ran longer",
+            case.steps
+        ),
+        (Some(s), _) if got.last().is_some_and(|l| l < s) => {
+            format!("no {what} at step {s}: the reference stopped early or ran fewer steps")
+        }
+        (Some(s), _) => format!("no {what} at step {s} (a {what} is missing)"),
+        (None, Some(s)) => format!("a {what} at step {s}, which the case does not write"),
+        (None, None) => format!("{what}s out of order"),
+    };
+    Err(Error::Format {
+        path: path.into(),
+        reason: format!(
+            "{problem}; the case writes one every {every} steps from 0 to {} ({}), the file holds {span}",
+            case.steps,
+            want.len()
+        ),
+    })
 }
 
 fn frame(step: u64, p: &Particles) -> Frame {
