@@ -12,7 +12,7 @@ use crate::{Error, Real, Result};
 use observe::{Quantity, Target};
 use std::path::{Path, PathBuf};
 use std::process::Command;
-use std::time::Instant;
+use std::time::{Instant, SystemTime};
 
 /// A reference DEM code.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -74,10 +74,94 @@ pub fn write_deck(code: Code, case: &Case, dir: &Path) -> Result<()> {
     }
 }
 
+/// The files a run of `code` writes in its folder (besides the deck gbpm writes): what
+/// [`run_reference`] removes before it runs the program and checks afterwards.
+pub fn outputs(code: Code) -> &'static [&'static str] {
+    match code {
+        Code::Liggghts => &[liggghts::DUMP, liggghts::PAIRS, liggghts::LOG],
+        Code::Yade => &[
+            crate::io::yade::FRAMES,
+            crate::io::yade::THERMO,
+            crate::io::yade::TIMING,
+        ],
+    }
+}
+
+/// The program's console output, which [`run_reference`] saves beside its outputs.
+pub const STDOUT: &str = "stdout.txt";
+
+/// Removes from `dir` what an earlier run of `code` left there ([`outputs`] and
+/// [`STDOUT`]), and nothing else: a file the program does not write this time must not stand
+/// in for one it did.
+pub fn remove_outputs(code: Code, dir: &Path) -> Result<()> {
+    for name in outputs(code).iter().chain([&STDOUT]) {
+        let path = dir.join(name);
+        match std::fs::remove_file(&path) {
+            Err(e) if e.kind() != std::io::ErrorKind::NotFound => return Err(Error::io(path, e)),
+            _ => {}
+        }
+    }
+    Ok(())
+}
+
+/// Checks that `code` wrote each of its [`outputs`] in `dir` during the run that started at
+/// `since` (in the file system's clock: the deck's modification time): a missing file, or
+/// one last modified before, is an error saying the program did not write it.
+pub fn check_written(code: Code, dir: &Path, since: SystemTime) -> Result<()> {
+    for name in outputs(code) {
+        let path = dir.join(name);
+        let modified = match std::fs::metadata(&path).and_then(|m| m.modified()) {
+            Ok(t) => t,
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
+                return Err(Error::Format {
+                    path,
+                    reason: format!(
+                        "{} did not write it (its console output is in {STDOUT})",
+                        code.name()
+                    ),
+                });
+            }
+            Err(e) => return Err(Error::io(path, e)),
+        };
+        if modified < since {
+            let age = since.duration_since(modified).unwrap_or_default();
+            return Err(Error::Format {
+                path,
+                reason: format!(
+                    "last modified {:.3} s before this run started: {} did not write it (a stale output)",
+                    age.as_secs_f64(),
+                    code.name()
+                ),
+            });
+        }
+    }
+    Ok(())
+}
+
 /// Writes the deck, runs the real program in `dir`, and parses its outputs.
 pub fn run_reference(code: Code, case: &Case, dir: &Path) -> Result<Outputs> {
+    run_reference_with(code, std::ffi::OsStr::new(code.name()), case, dir)
+}
+
+/// [`run_reference`] with `program` run in place of the code's own executable (same
+/// arguments; tests give a stand-in). The outputs an earlier run left in `dir` are removed
+/// first, and each output must have been written by this run ([`check_written`]).
+pub fn run_reference_with(
+    code: Code,
+    program: &std::ffi::OsStr,
+    case: &Case,
+    dir: &Path,
+) -> Result<Outputs> {
     write_deck(code, case, dir)?;
-    if !code.installed() {
+    remove_outputs(code, dir)?;
+    let deck = dir.join(match code {
+        Code::Liggghts => liggghts::DECK,
+        Code::Yade => crate::io::yade::SCRIPT,
+    });
+    let since = std::fs::metadata(&deck)
+        .and_then(|m| m.modified())
+        .map_err(|e| Error::io(&deck, e))?;
+    if program == code.name() && !code.installed() {
         return Err(Error::Format {
             path: PathBuf::from(code.name()),
             reason: format!(
@@ -87,23 +171,16 @@ pub fn run_reference(code: Code, case: &Case, dir: &Path) -> Result<Outputs> {
             ),
         });
     }
-    let mut cmd = match code {
-        Code::Liggghts => {
-            let mut c = Command::new("liggghts");
-            c.args(["-in", liggghts::DECK, "-log", liggghts::LOG]);
-            c
-        }
-        Code::Yade => {
-            let mut c = Command::new("yade");
-            c.args(["-n", "-j1", "-x", crate::io::yade::SCRIPT]);
-            c
-        }
+    let mut cmd = Command::new(program);
+    match code {
+        Code::Liggghts => cmd.args(["-in", liggghts::DECK, "-log", liggghts::LOG]),
+        Code::Yade => cmd.args(["-n", "-j1", "-x", crate::io::yade::SCRIPT]),
     };
     let output = cmd
         .current_dir(dir)
         .output()
         .map_err(|e| Error::io(code.name(), e))?;
-    let log = dir.join("stdout.txt");
+    let log = dir.join(STDOUT);
     std::fs::write(&log, [&output.stdout[..], &output.stderr[..]].concat())
         .map_err(|e| Error::io(&log, e))?;
     if !output.status.success() {
@@ -112,6 +189,7 @@ pub fn run_reference(code: Code, case: &Case, dir: &Path) -> Result<Outputs> {
             reason: format!("{} exited with {}", code.name(), output.status),
         });
     }
+    check_written(code, dir, since)?;
     load_reference(code, case, dir)
 }
 
