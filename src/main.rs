@@ -96,6 +96,10 @@ enum Command {
         /// Run the case with a K times larger time step (K times fewer steps).
         #[arg(long, default_value_t = 1)]
         dt_scale: u64,
+        /// Read each code's outputs recorded under DIR/CODE/RUN (as in `reference/`) instead
+        /// of running the program; every check but the freshness of a live run applies.
+        #[arg(long, value_name = "DIR")]
+        reference: Option<std::path::PathBuf>,
     },
     /// Case files: the commented example, the shipped cases, or a check of one.
     Case {
@@ -368,6 +372,7 @@ fn compare(
     search: Option<&str>,
     seed: Option<u64>,
     dt_scale: u64,
+    reference: Option<&std::path::Path>,
 ) -> gbpm::Result<bool> {
     let codes = codes(code)?;
     let extra: Vec<(String, String)> = seed
@@ -385,7 +390,10 @@ fn compare(
         &out,
         integrator,
         search,
-        &|code, case, dir| compare::run_reference(code, case, dir),
+        &|code, case, dir| match reference {
+            Some(root) => compare::recorded_reference(code, case, root, dir),
+            None => compare::run_reference(code, case, dir),
+        },
     )?;
     report(&out, &rows)
 }
@@ -447,6 +455,7 @@ fn main() -> ExitCode {
             search,
             seed,
             dt_scale,
+            reference,
         } => match compare(
             &case,
             &code,
@@ -454,6 +463,7 @@ fn main() -> ExitCode {
             search.as_deref(),
             seed,
             dt_scale,
+            reference.as_deref(),
         ) {
             Ok(true) => Ok(()),
             Ok(false) => return ExitCode::from(1),

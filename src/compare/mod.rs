@@ -193,6 +193,32 @@ pub fn run_reference_with(
     load_reference(code, case, dir)
 }
 
+/// The folder of `code`'s recorded outputs for `case` under `root`, laid out as the
+/// repository's `reference/`: `root/CODE/RUN`.
+pub fn recorded_dir(root: &Path, code: Code, case: &Case) -> PathBuf {
+    root.join(code.name()).join(case.folder_name())
+}
+
+/// The outputs `code` recorded for `case` under `root` ([`recorded_dir`]), nothing run: the
+/// deck is written into `dir` as for a live run (so that a case the code cannot express is
+/// skipped alike), and every check of [`load_reference`] applies; the freshness check of a
+/// live run does not.
+pub fn recorded_reference(code: Code, case: &Case, root: &Path, dir: &Path) -> Result<Outputs> {
+    write_deck(code, case, dir)?;
+    let recorded = recorded_dir(root, code, case);
+    if !recorded.is_dir() {
+        return Err(Error::Format {
+            path: recorded,
+            reason: format!(
+                "no recorded {} outputs of {}: not a folder",
+                code.name(),
+                case.name
+            ),
+        });
+    }
+    load_reference(code, case, &recorded)
+}
+
 /// Parses the outputs a reference code left in `dir` (a live run or a recorded reference),
 /// and checks them against `case`: frames and contact pairs exactly at the case's dumps,
 /// energies at its thermo steps. A missing, extra or duplicated frame, a run of another
