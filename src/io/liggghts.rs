@@ -296,7 +296,7 @@ pub(crate) fn at(path: &Path, line: usize, reason: impl std::fmt::Display) -> Er
 /// The text of an output file that must hold something and end with a newline: the codes
 /// end every line they write, so a last line without one is a file cut short.
 pub(crate) fn read_output(path: &Path, what: &str) -> Result<String> {
-    let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+    let text = read_utf8(path)?;
     if text.trim().is_empty() {
         return Err(Error::Format {
             path: path.into(),
@@ -304,6 +304,25 @@ pub(crate) fn read_output(path: &Path, what: &str) -> Result<String> {
         });
     }
     Ok(text)
+}
+
+/// A file's text; bytes that are not UTF-8 are bad input (exit code 2) at their line, not a
+/// failure to read.
+pub(crate) fn read_utf8(path: &Path) -> Result<String> {
+    let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
+    String::from_utf8(bytes).map_err(|e| {
+        let good = e.utf8_error().valid_up_to();
+        let bytes = e.as_bytes();
+        let line = bytes[..good].iter().filter(|&&b| b == b'\n').count() + 1;
+        at(
+            path,
+            line,
+            format!(
+                "byte {} is not UTF-8 text: not an output of the program",
+                good + 1
+            ),
+        )
+    })
 }
 
 /// The error of a file whose last line has no newline, checked after the content parsed (a

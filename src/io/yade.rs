@@ -39,6 +39,7 @@ use crate::case::file::NormalKind;
 use crate::compare::Outputs;
 use crate::io::liggghts::{
     DumpAtom, Frame, PairFrame, Thermo, at, ends_with_newline, finite, integer, read_output,
+    read_utf8,
 };
 use crate::{Error, Real, Result, Vec3};
 use std::fmt::Write as _;
@@ -525,7 +526,7 @@ pub fn read_outputs(case: &Case, dir: &Path) -> Result<Outputs> {
     }
     ends_with_newline(&path, &text)?;
     let path = dir.join(TIMING);
-    let text = std::fs::read_to_string(&path).map_err(|e| Error::io(&path, e))?;
+    let text = read_utf8(&path)?;
     if text.trim().is_empty() {
         return Err(Error::Format {
             path,
