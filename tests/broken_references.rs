@@ -386,7 +386,7 @@ fn liggghts() -> Vec<Corruption> {
             "pairs cut mid-line",
             p,
             cut_last_line(),
-            &[&*leak(p_end), "expected two id columns, found [\"c_\"]"],
+            &[leak(p_end), "expected two id columns, found [\"c_\"]"],
         ),
         c(
             "pairs cut inside a row",
@@ -397,13 +397,13 @@ fn liggghts() -> Vec<Corruption> {
                     .trim_end_matches(char::is_numeric)
                     .to_string()
             }),
-            &[&*leak(p200_row), "1 fields where the header names 2"],
+            &[leak(p200_row), "1 fields where the header names 2"],
         ),
         c(
             "pairs cut mid-frame",
             p,
             head(p200 + 3),
-            &[&*leak(p200 + 4), "file ends where `ITEM: BOX BOUNDS`"],
+            &[leak(p200 + 4), "file ends where `ITEM: BOX BOUNDS`"],
         ),
         c(
             "pairs frame removed",
@@ -421,7 +421,7 @@ fn liggghts() -> Vec<Corruption> {
             "pairs frame written twice",
             p,
             duplicate(p200, p300 - 1),
-            &[&*leak(p300 + 1), "step 200 after step 200"],
+            &[leak(p300 + 1), "step 200 after step 200"],
         ),
         c(
             "pairs extra frame",
@@ -436,46 +436,43 @@ fn liggghts() -> Vec<Corruption> {
             "pairs NaN id",
             p,
             set_field(p200_row, 0, "nan"),
-            &[&*leak(p200_row), "id `nan` is not an integer"],
+            &[leak(p200_row), "id `nan` is not an integer"],
         ),
         c(
             "pairs inf id",
             p,
             set_field(p200_row, 1, "inf"),
-            &[&*leak(p200_row), "id `inf` is not an integer"],
+            &[leak(p200_row), "id `inf` is not an integer"],
         ),
         c(
             "pairs id 0",
             p,
             set_field(p200_row, 0, "0"),
-            &[
-                &*leak(p200_row),
-                "id 0 is not one of the case's atoms 1 to 2",
-            ],
+            &[leak(p200_row), "id 0 is not one of the case's atoms 1 to 2"],
         ),
         c(
             "pairs id out of range",
             p,
             set_field(p200_row, 1, "3"),
-            &[&*leak(p200_row), "id 3 is not one of the case's atoms"],
+            &[leak(p200_row), "id 3 is not one of the case's atoms"],
         ),
         c(
             "pairs id 1.5",
             p,
             set_field(p200_row, 0, "1.5"),
-            &[&*leak(p200_row), "id `1.5` is not an integer"],
+            &[leak(p200_row), "id `1.5` is not an integer"],
         ),
         c(
             "pairs id x",
             p,
             set_field(p200_row, 1, "x"),
-            &[&*leak(p200_row), "id `x` is not an integer"],
+            &[leak(p200_row), "id `x` is not an integer"],
         ),
         c(
             "pairs self pair",
             p,
             set_line(p200_row, "2 2"),
-            &[&*leak(p200_row), "atom 2 paired with itself"],
+            &[leak(p200_row), "atom 2 paired with itself"],
         ),
         c(
             "pairs pair twice",
@@ -486,56 +483,56 @@ fn liggghts() -> Vec<Corruption> {
                 l.insert(p200_row, "2 1".into());
                 join(&l)
             }),
-            &[&*leak(p200_row + 1), "the pair (2, 1) appears twice"],
+            &[leak(p200_row + 1), "the pair (2, 1) appears twice"],
         ),
         c(
             "pairs count above its rows",
             p,
             set_line(p200 + 3, "2"),
-            &[&*leak(p200_row), "2 rows announced, fewer present"],
+            &[leak(p200_row), "2 rows announced, fewer present"],
         ),
         c(
             "pairs count below its rows",
             p,
             set_line(p200 + 3, "0"),
-            &[&*leak(p200_row), "expected `ITEM: TIMESTEP`, found `1 2"],
+            &[leak(p200_row), "expected `ITEM: TIMESTEP`, found `1 2"],
         ),
         c(
             "pairs row with one field",
             p,
             set_line(p200_row, "1"),
-            &[&*leak(p200_row), "1 fields where the header names 2"],
+            &[leak(p200_row), "1 fields where the header names 2"],
         ),
         c("empty log", l, empty(), &["empty file"]),
         c(
             "log NaN kinetic energy",
             l,
             set_field(t200, 2, "nan"),
-            &[&*leak(t200), "ket `nan` is not a finite number"],
+            &[leak(t200), "ket `nan` is not a finite number"],
         ),
         c(
             "log inf kinetic energy",
             l,
             set_field(t200, 2, "inf"),
-            &[&*leak(t200), "ket `inf` is not a finite number"],
+            &[leak(t200), "ket `inf` is not a finite number"],
         ),
         c(
             "log NaN rotational energy",
             l,
             set_field(t4000, 3, "NaN"),
-            &[&*leak(t4000), "rke `NaN` is not a finite number"],
+            &[leak(t4000), "rke `NaN` is not a finite number"],
         ),
         c(
             "log -inf rotational energy",
             l,
             set_field(t200, 3, "-inf"),
-            &[&*leak(t200), "rke `-inf` is not a finite number"],
+            &[leak(t200), "rke `-inf` is not a finite number"],
         ),
         c(
             "log thermo row cut",
             l,
             set_line(t200, "     200        2 1.6943653623175856e-06"),
-            &[&*leak(t200), "thermo row of 3 fields, expected 4"],
+            &[leak(t200), "thermo row of 3 fields, expected 4"],
         ),
         c(
             "log thermo row removed",
@@ -547,13 +544,13 @@ fn liggghts() -> Vec<Corruption> {
             "log thermo row written twice",
             l,
             duplicate(t200, t200),
-            &[&*leak(t200 + 1), "step 200 after step 200"],
+            &[leak(t200 + 1), "step 200 after step 200"],
         ),
         c(
             "log thermo atoms not an integer",
             l,
             set_field(t200, 1, "2.5"),
-            &[&*leak(t200), "atom count `2.5` is not an integer"],
+            &[leak(t200), "atom count `2.5` is not an integer"],
         ),
         c(
             "log cut before the loop time",
@@ -575,7 +572,7 @@ fn liggghts() -> Vec<Corruption> {
                 x[loop_line - 1] = x[loop_line - 1].replacen("0.00220887", "nan", 1);
                 join(&x)
             }),
-            &[&*leak(loop_line), "loop time `nan` is not a finite number"],
+            &[leak(loop_line), "loop time `nan` is not a finite number"],
         ),
         c(
             "log with an ERROR",
@@ -612,19 +609,19 @@ fn yade() -> Vec<Corruption> {
             "frames cut mid-line",
             f,
             cut_last_line(),
-            &[&*leak(f_end), "expected `pairs STEP COUNT`"],
+            &[leak(f_end), "expected `pairs STEP COUNT`"],
         ),
         c(
             "frames cut inside its last number",
             f,
             cut(1),
-            &[&*leak(f_end), "no newline"],
+            &[leak(f_end), "no newline"],
         ),
         c(
             "frames cut mid-frame",
             f,
             head(f4000 + 1),
-            &[&*leak(f4000 + 2), "file ends after 1 of 2 spheres"],
+            &[leak(f4000 + 2), "file ends after 1 of 2 spheres"],
         ),
         c(
             "frames frame removed",
@@ -642,7 +639,7 @@ fn yade() -> Vec<Corruption> {
             "frames frame written twice",
             f,
             duplicate(f200, f300 - 1),
-            &[&*leak(f300), "step 200 after step 200"],
+            &[leak(f300), "step 200 after step 200"],
         ),
         c(
             "frames extra frame",
@@ -654,68 +651,68 @@ fn yade() -> Vec<Corruption> {
             "frames NaN position",
             f,
             set_field(f200 + 1, 1, "nan"),
-            &[&*leak(f200 + 1), "x `nan` is not a finite number"],
+            &[leak(f200 + 1), "x `nan` is not a finite number"],
         ),
         c(
             "frames inf position",
             f,
             set_field(f200 + 2, 3, "inf"),
-            &[&*leak(f200 + 2), "z `inf` is not a finite number"],
+            &[leak(f200 + 2), "z `inf` is not a finite number"],
         ),
         c(
             "frames NaN velocity",
             f,
             set_field(f200 + 1, 4, "nan"),
-            &[&*leak(f200 + 1), "vx `nan` is not a finite number"],
+            &[leak(f200 + 1), "vx `nan` is not a finite number"],
         ),
         c(
             "frames -inf velocity",
             f,
             set_field(f200 + 2, 6, "-inf"),
-            &[&*leak(f200 + 2), "vz `-inf` is not a finite number"],
+            &[leak(f200 + 2), "vz `-inf` is not a finite number"],
         ),
         c(
             "frames NaN omega",
             f,
             set_field(f200 + 1, 7, "nan"),
-            &[&*leak(f200 + 1), "wx `nan` is not a finite number"],
+            &[leak(f200 + 1), "wx `nan` is not a finite number"],
         ),
         c(
             "frames inf omega",
             f,
             set_field(f200 + 2, 9, "inf"),
-            &[&*leak(f200 + 2), "wz `inf` is not a finite number"],
+            &[leak(f200 + 2), "wz `inf` is not a finite number"],
         ),
         c(
             "frames NaN radius",
             f,
             set_field(f200 + 1, 10, "nan"),
-            &[&*leak(f200 + 1), "radius `nan` is not a finite number"],
+            &[leak(f200 + 1), "radius `nan` is not a finite number"],
         ),
         c(
             "frames inf radius",
             f,
             set_field(f200 + 2, 10, "inf"),
-            &[&*leak(f200 + 2), "radius `inf` is not a finite number"],
+            &[leak(f200 + 2), "radius `inf` is not a finite number"],
         ),
         c(
             "frames zero radius",
             f,
             set_field(f200 + 2, 10, "0"),
-            &[&*leak(f200 + 2), "radius `0` is not positive"],
+            &[leak(f200 + 2), "radius `0` is not positive"],
         ),
         c(
             "frames duplicate id",
             f,
             set_field(f200 + 2, 0, "0"),
-            &[&*leak(f200 + 2), "step 200: id 0 appears twice"],
+            &[leak(f200 + 2), "step 200: id 0 appears twice"],
         ),
         c(
             "frames missing id",
             f,
             set_field(f200 + 2, 0, "2"),
             &[
-                &*leak(f200 + 2),
+                leak(f200 + 2),
                 "id 2 is out of range: the case has 2 spheres",
             ],
         ),
@@ -723,13 +720,13 @@ fn yade() -> Vec<Corruption> {
             "frames id 1.5",
             f,
             set_field(f200 + 1, 0, "1.5"),
-            &[&*leak(f200 + 1), "id `1.5` is not an integer"],
+            &[leak(f200 + 1), "id `1.5` is not an integer"],
         ),
         c(
             "frames id x",
             f,
             set_field(f200 + 1, 0, "x"),
-            &[&*leak(f200 + 1), "id `x` is not an integer"],
+            &[leak(f200 + 1), "id `x` is not an integer"],
         ),
         c(
             "frames row with an extra field",
@@ -739,38 +736,38 @@ fn yade() -> Vec<Corruption> {
                 l[f200] += " 0.0";
                 join(&l)
             }),
-            &[&*leak(f200 + 1), "expected 11 columns", "found 12"],
+            &[leak(f200 + 1), "expected 11 columns", "found 12"],
         ),
         c(
             "frames count above its rows",
             f,
             set_line(f200, "frame 200 3"),
-            &[&*leak(f200), "3 spheres, expected 2"],
+            &[leak(f200), "3 spheres, expected 2"],
         ),
         c(
             "frames count below its rows",
             f,
             set_line(f200, "frame 200 1"),
-            &[&*leak(f200), "1 spheres, expected 2"],
+            &[leak(f200), "1 spheres, expected 2"],
         ),
         c(
             "frames pairs count above its rows",
             f,
             set_line(p200, "pairs 200 2"),
-            &[&*leak(f300), "expected two sphere ids, found 3 fields"],
+            &[leak(f300), "expected two sphere ids, found 3 fields"],
         ),
         c(
             "frames pairs count below its rows",
             f,
             set_line(p200, "pairs 200 0"),
-            &[&*leak(p200_row), "expected `frame STEP COUNT`, found `0 1`"],
+            &[leak(p200_row), "expected `frame STEP COUNT`, found `0 1`"],
         ),
         c(
             "frames pairs of another step",
             f,
             set_line(p200, "pairs 300 1"),
             &[
-                &*leak(p200),
+                leak(p200),
                 "the pairs of step 300 follow the frame of step 200",
             ],
         ),
@@ -778,20 +775,20 @@ fn yade() -> Vec<Corruption> {
             "frames pair NaN id",
             f,
             set_line(p200_row, "nan 1"),
-            &[&*leak(p200_row), "id `nan` is not an integer"],
+            &[leak(p200_row), "id `nan` is not an integer"],
         ),
         c(
             "frames pair id 1.5",
             f,
             set_line(p200_row, "0 1.5"),
-            &[&*leak(p200_row), "id `1.5` is not an integer"],
+            &[leak(p200_row), "id `1.5` is not an integer"],
         ),
         c(
             "frames pair out of range",
             f,
             set_line(p200_row, "0 2"),
             &[
-                &*leak(p200_row),
+                leak(p200_row),
                 "the pair (0, 2) is not two different spheres",
             ],
         ),
@@ -800,7 +797,7 @@ fn yade() -> Vec<Corruption> {
             f,
             set_line(p200_row, "1 1"),
             &[
-                &*leak(p200_row),
+                leak(p200_row),
                 "the pair (1, 1) is not two different spheres",
             ],
         ),
@@ -813,13 +810,13 @@ fn yade() -> Vec<Corruption> {
                 l.insert(p200_row, "1 0".into());
                 join(&l)
             }),
-            &[&*leak(p200_row + 1), "the pair (1, 0) appears twice"],
+            &[leak(p200_row + 1), "the pair (1, 0) appears twice"],
         ),
         c(
             "frames pair with three ids",
             f,
             set_line(p200_row, "0 1 1"),
-            &[&*leak(p200_row), "expected two sphere ids, found 3 fields"],
+            &[leak(p200_row), "expected two sphere ids, found 3 fields"],
         ),
         c("empty thermo", t, empty(), &["empty file"]),
         c(
@@ -979,8 +976,7 @@ fn a_reference_of_another_run_length_is_an_error() {
         let text = std::fs::read_to_string(&path).unwrap();
         let last = text
             .lines()
-            .filter(|l| l.split_whitespace().next() == Some("4000"))
-            .last()
+            .rfind(|l| l.split_whitespace().next() == Some("4000"))
             .unwrap()
             .to_string();
         let extra = last.replacen("4000", "4100", 1);

@@ -138,7 +138,8 @@ pub fn check_written(code: Code, dir: &Path, since: SystemTime) -> Result<()> {
     Ok(())
 }
 
-/// Writes the deck, runs the real program in `dir`, and parses its outputs.
+/// Writes the deck, runs the real program in `dir`, and parses its outputs, which the program
+/// must have written itself ([`run_reference_with`]).
 pub fn run_reference(code: Code, case: &Case, dir: &Path) -> Result<Outputs> {
     run_reference_with(code, std::ffi::OsStr::new(code.name()), case, dir)
 }
