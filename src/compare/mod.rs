@@ -246,7 +246,13 @@ pub fn load_reference(code: Code, case: &Case, dir: &Path) -> Result<Outputs> {
         }
     };
     let every = case.frame_every();
-    let dumps: Vec<u64> = (0..=case.steps).step_by(every as usize).collect();
+    // What each program writes for its deck: YADE's export runs every dump_every steps and
+    // writes a frame where the step is a multiple of frame_every too (the same steps for a
+    // case file, whose steps are a multiple of dump_every; not for a bench's `--steps`).
+    let dumps: Vec<u64> = (0..=case.steps)
+        .step_by(every as usize)
+        .filter(|s| code == Code::Liggghts || s.is_multiple_of(case.dump_every))
+        .collect();
     let mut thermo: Vec<u64> = (0..=case.steps).step_by(case.dump_every as usize).collect();
     // LIGGGHTS prints thermo at the last step of a run too; YADE's PyRunner and gbpm do not.
     if code == Code::Liggghts && thermo.last() != Some(&case.steps) {
