@@ -12,7 +12,7 @@ use crate::{Error, Real, Result};
 use observe::{Quantity, Target};
 use std::path::{Path, PathBuf};
 use std::process::Command;
-use std::time::Instant;
+use std::time::{Instant, SystemTime};
 
 /// A reference DEM code.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -74,10 +74,95 @@ pub fn write_deck(code: Code, case: &Case, dir: &Path) -> Result<()> {
     }
 }
 
-/// Writes the deck, runs the real program in `dir`, and parses its outputs.
+/// The files a run of `code` writes in its folder (besides the deck gbpm writes): what
+/// [`run_reference`] removes before it runs the program and checks afterwards.
+pub fn outputs(code: Code) -> &'static [&'static str] {
+    match code {
+        Code::Liggghts => &[liggghts::DUMP, liggghts::PAIRS, liggghts::LOG],
+        Code::Yade => &[
+            crate::io::yade::FRAMES,
+            crate::io::yade::THERMO,
+            crate::io::yade::TIMING,
+        ],
+    }
+}
+
+/// The program's console output, which [`run_reference`] saves beside its outputs.
+pub const STDOUT: &str = "stdout.txt";
+
+/// Removes from `dir` what an earlier run of `code` left there ([`outputs`] and
+/// [`STDOUT`]), and nothing else: a file the program does not write this time must not stand
+/// in for one it did.
+pub fn remove_outputs(code: Code, dir: &Path) -> Result<()> {
+    for name in outputs(code).iter().chain([&STDOUT]) {
+        let path = dir.join(name);
+        match std::fs::remove_file(&path) {
+            Err(e) if e.kind() != std::io::ErrorKind::NotFound => return Err(Error::io(path, e)),
+            _ => {}
+        }
+    }
+    Ok(())
+}
+
+/// Checks that `code` wrote each of its [`outputs`] in `dir` during the run that started at
+/// `since` (in the file system's clock: the deck's modification time): a missing file, or
+/// one last modified before, is an error saying the program did not write it.
+pub fn check_written(code: Code, dir: &Path, since: SystemTime) -> Result<()> {
+    for name in outputs(code) {
+        let path = dir.join(name);
+        let modified = match std::fs::metadata(&path).and_then(|m| m.modified()) {
+            Ok(t) => t,
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
+                return Err(Error::Format {
+                    path,
+                    reason: format!(
+                        "{} did not write it (its console output is in {STDOUT})",
+                        code.name()
+                    ),
+                });
+            }
+            Err(e) => return Err(Error::io(path, e)),
+        };
+        if modified < since {
+            let age = since.duration_since(modified).unwrap_or_default();
+            return Err(Error::Format {
+                path,
+                reason: format!(
+                    "last modified {:.3} s before this run started: {} did not write it (a stale output)",
+                    age.as_secs_f64(),
+                    code.name()
+                ),
+            });
+        }
+    }
+    Ok(())
+}
+
+/// Writes the deck, runs the real program in `dir`, and parses its outputs, which the program
+/// must have written itself ([`run_reference_with`]).
 pub fn run_reference(code: Code, case: &Case, dir: &Path) -> Result<Outputs> {
+    run_reference_with(code, std::ffi::OsStr::new(code.name()), case, dir)
+}
+
+/// [`run_reference`] with `program` run in place of the code's own executable (same
+/// arguments; tests give a stand-in). The outputs an earlier run left in `dir` are removed
+/// first, and each output must have been written by this run ([`check_written`]).
+pub fn run_reference_with(
+    code: Code,
+    program: &std::ffi::OsStr,
+    case: &Case,
+    dir: &Path,
+) -> Result<Outputs> {
     write_deck(code, case, dir)?;
-    if !code.installed() {
+    remove_outputs(code, dir)?;
+    let deck = dir.join(match code {
+        Code::Liggghts => liggghts::DECK,
+        Code::Yade => crate::io::yade::SCRIPT,
+    });
+    let since = std::fs::metadata(&deck)
+        .and_then(|m| m.modified())
+        .map_err(|e| Error::io(&deck, e))?;
+    if program == code.name() && !code.installed() {
         return Err(Error::Format {
             path: PathBuf::from(code.name()),
             reason: format!(
@@ -87,23 +172,16 @@ pub fn run_reference(code: Code, case: &Case, dir: &Path) -> Result<Outputs> {
             ),
         });
     }
-    let mut cmd = match code {
-        Code::Liggghts => {
-            let mut c = Command::new("liggghts");
-            c.args(["-in", liggghts::DECK, "-log", liggghts::LOG]);
-            c
-        }
-        Code::Yade => {
-            let mut c = Command::new("yade");
-            c.args(["-n", "-j1", "-x", crate::io::yade::SCRIPT]);
-            c
-        }
+    let mut cmd = Command::new(program);
+    match code {
+        Code::Liggghts => cmd.args(["-in", liggghts::DECK, "-log", liggghts::LOG]),
+        Code::Yade => cmd.args(["-n", "-j1", "-x", crate::io::yade::SCRIPT]),
     };
     let output = cmd
         .current_dir(dir)
         .output()
         .map_err(|e| Error::io(code.name(), e))?;
-    let log = dir.join("stdout.txt");
+    let log = dir.join(STDOUT);
     std::fs::write(&log, [&output.stdout[..], &output.stderr[..]].concat())
         .map_err(|e| Error::io(&log, e))?;
     if !output.status.success() {
@@ -112,25 +190,141 @@ pub fn run_reference(code: Code, case: &Case, dir: &Path) -> Result<Outputs> {
             reason: format!("{} exited with {}", code.name(), output.status),
         });
     }
+    check_written(code, dir, since)?;
     load_reference(code, case, dir)
 }
 
-/// Parses the outputs a reference code left in `dir` (a live run or a recorded reference).
+/// The folder of `code`'s recorded outputs for `case` under `root`, laid out as the
+/// repository's `reference/`: `root/CODE/RUN`.
+pub fn recorded_dir(root: &Path, code: Code, case: &Case) -> PathBuf {
+    root.join(code.name()).join(case.folder_name())
+}
+
+/// The outputs `code` recorded for `case` under `root` ([`recorded_dir`]), nothing run: the
+/// deck is written into `dir` as for a live run (so that a case the code cannot express is
+/// skipped alike), and every check of [`load_reference`] applies; the freshness check of a
+/// live run does not.
+pub fn recorded_reference(code: Code, case: &Case, root: &Path, dir: &Path) -> Result<Outputs> {
+    write_deck(code, case, dir)?;
+    let recorded = recorded_dir(root, code, case);
+    if !recorded.is_dir() {
+        return Err(Error::Format {
+            path: recorded,
+            reason: format!(
+                "no recorded {} outputs of {}: not a folder",
+                code.name(),
+                case.name
+            ),
+        });
+    }
+    load_reference(code, case, &recorded)
+}
+
+/// Parses the outputs a reference code left in `dir` (a live run or a recorded reference),
+/// and checks them against `case`: frames and contact pairs exactly at the case's dumps,
+/// energies at its thermo steps. A missing, extra or duplicated frame, a run of another
+/// length, a bad value or id is an error naming the file (and the line where there is one),
+/// never a comparison that may pass.
 pub fn load_reference(code: Code, case: &Case, dir: &Path) -> Result<Outputs> {
-    match code {
+    let n = case.particles.len();
+    let (out, files) = match code {
         Code::Liggghts => {
-            let frames = liggghts::read_dump(&dir.join(liggghts::DUMP), case.particles.len())?;
-            let pairs = liggghts::read_pairs(&dir.join(liggghts::PAIRS))?;
+            let frames = liggghts::read_dump(&dir.join(liggghts::DUMP), n)?;
+            let pairs = liggghts::read_pairs(&dir.join(liggghts::PAIRS), n)?;
             let (thermo, wall_time_s) = liggghts::read_log(&dir.join(liggghts::LOG))?;
-            Ok(Outputs {
+            let out = Outputs {
                 frames,
                 pairs,
                 thermo,
                 wall_time_s,
-            })
+            };
+            (out, [liggghts::DUMP, liggghts::PAIRS, liggghts::LOG])
         }
-        Code::Yade => crate::io::yade::read_outputs(case, dir),
+        Code::Yade => {
+            use crate::io::yade::{FRAMES, THERMO, read_outputs};
+            (read_outputs(case, dir)?, [FRAMES, FRAMES, THERMO])
+        }
+    };
+    let every = case.frame_every();
+    // What each program writes for its deck: YADE's export runs every dump_every steps and
+    // writes a frame where the step is a multiple of frame_every too (the same steps for a
+    // case file, whose steps are a multiple of dump_every; not for a bench's `--steps`).
+    let dumps: Vec<u64> = (0..=case.steps)
+        .step_by(every as usize)
+        .filter(|s| code == Code::Liggghts || s.is_multiple_of(case.dump_every))
+        .collect();
+    let mut thermo: Vec<u64> = (0..=case.steps).step_by(case.dump_every as usize).collect();
+    // LIGGGHTS prints thermo at the last step of a run too; YADE's PyRunner and gbpm do not.
+    if code == Code::Liggghts && thermo.last() != Some(&case.steps) {
+        thermo.push(case.steps);
     }
+    let check = |file: &str, what: &str, got: Vec<u64>, want: &[u64], every: u64| {
+        steps_are(case, &dir.join(file), what, &got, want, every)
+    };
+    check(
+        files[0],
+        "frame",
+        out.frames.iter().map(|f| f.step).collect(),
+        &dumps,
+        every,
+    )?;
+    check(
+        files[1],
+        "frame of contact pairs",
+        out.pairs.iter().map(|f| f.step).collect(),
+        &dumps,
+        every,
+    )?;
+    check(
+        files[2],
+        "thermo row",
+        out.thermo.iter().map(|t| t.step).collect(),
+        &thermo,
+        case.dump_every,
+    )?;
+    Ok(out)
+}
+
+/// The error of a file whose steps (increasing, as the parsers ensure) are not `want`, the
+/// case's: the first step missing or extra, and what that means.
+fn steps_are(
+    case: &Case,
+    path: &Path,
+    what: &str,
+    got: &[u64],
+    want: &[u64],
+    every: u64,
+) -> Result<()> {
+    if got == want {
+        return Ok(());
+    }
+    let span = match (got.first(), got.last()) {
+        (Some(a), Some(b)) => format!("{} from step {a} to {b}", got.len()),
+        _ => "none".to_string(),
+    };
+    let problem = match (
+        want.iter().find(|s| !got.contains(s)),
+        got.iter().find(|s| !want.contains(s)),
+    ) {
+        (_, Some(s)) if *s > case.steps => format!(
+            "a {what} at step {s}, past the case's {} steps: the reference ran longer",
+            case.steps
+        ),
+        (Some(s), _) if got.last().is_some_and(|l| l < s) => {
+            format!("no {what} at step {s}: the reference stopped early or ran fewer steps")
+        }
+        (Some(s), _) => format!("no {what} at step {s} (a {what} is missing)"),
+        (None, Some(s)) => format!("a {what} at step {s}, which the case does not write"),
+        (None, None) => format!("{what}s out of order"),
+    };
+    Err(Error::Format {
+        path: path.into(),
+        reason: format!(
+            "{problem}; the case writes one every {every} steps from 0 to {} ({}), the file holds {span}",
+            case.steps,
+            want.len()
+        ),
+    })
 }
 
 fn frame(step: u64, p: &Particles) -> Frame {
