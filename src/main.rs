@@ -71,6 +71,14 @@ enum Command {
         /// Replace an earlier run's outputs (exactly the files its manifests list).
         #[arg(long)]
         replace: bool,
+        /// Write a checkpoint of each point every K steps and at its end (one is written
+        /// anyway when SIGINT or SIGTERM stops the run).
+        #[arg(long, value_name = "K", default_value_t = 0)]
+        checkpoint_every: u64,
+        /// Continue an earlier run of the same case into the same --out: completed points
+        /// are kept, a point with a checkpoint goes on from it, the others run.
+        #[arg(long, conflicts_with = "replace")]
+        resume: bool,
     },
     /// Continue a stopped or finished sand fill from the checkpoint in its directory, into the
     /// same directory, with the same bits as a run that had not stopped.
@@ -352,13 +360,23 @@ fn sandfill(a: SandfillArgs) -> gbpm::Result<()> {
 /// Resumes the sand fill in `dir` from its checkpoint.
 fn resume(dir: PathBuf, steps: Option<u64>, checkpoint_every: u64) -> gbpm::Result<()> {
     let checkpoint = dir.join(gbpm::io::checkpoint::FILE);
-    let c = gbpm::io::checkpoint::read(&checkpoint)?;
+    if gbpm::io::checkpoint::kind(&checkpoint)? == gbpm::io::checkpoint::CASE {
+        return Err(Error::field(
+            "resume",
+            format!(
+                "{} holds a point of a case run: continue it with `gbpm run CASE --out DIR --resume`, \
+                 DIR the case's output directory",
+                dir.display()
+            ),
+        ));
+    }
+    let c = run::read_checkpoint(&checkpoint)?;
     let opts = RunOptions {
         steps,
         progress: true,
         checkpoint_every,
         stop: Some(stop_on_signals()?),
-        ..RunOptions::new(c.scenario, &dir)
+        ..RunOptions::new(c.origin, &dir)
     };
     finish(run::restart(&opts, &checkpoint), &dir)
 }
@@ -436,12 +454,27 @@ fn report(out: &std::path::Path, rows: &[compare::suite::Row]) -> gbpm::Result<b
     Ok(pass)
 }
 
-fn run_case(a: &CaseArgs, vtk_every: u64, replace: bool) -> gbpm::Result<bool> {
+fn run_case(a: &CaseArgs, mut alone: compare::suite::Alone) -> gbpm::Result<bool> {
     let (cases, out) = a.load(&[])?;
+    let path = compare::suite::find(&a.case)?;
+    let text = std::fs::read_to_string(&path).map_err(|e| Error::io(&path, e))?;
+    alone.identity = format!("{text}\n{:?}", a.set);
+    alone.stop = Some(stop_on_signals()?);
     let mut rows = Vec::new();
     for case in &cases {
         let dir = out.join(case.folder_name());
-        rows.extend(compare::suite::run_alone(case, &dir, vtk_every, replace)?);
+        match compare::suite::run_alone(case, &dir, &alone) {
+            Err(e @ Error::Interrupted { .. }) => {
+                eprintln!(
+                    "{e}: {} holds its state and checkpoint; continue with `gbpm run {} --out {} --resume`",
+                    dir.display(),
+                    a.case,
+                    out.display()
+                );
+                return Err(e);
+            }
+            r => rows.extend(r?),
+        }
         if let Some(f) = case.dt_fraction_raised {
             println!(
                 "{}: dt bound raised to {f} of the contact time by time.max_dt_fraction",
@@ -521,7 +554,18 @@ fn main() -> ExitCode {
             case,
             vtk_every,
             replace,
-        } => match run_case(&case, vtk_every, replace) {
+            checkpoint_every,
+            resume,
+        } => match run_case(
+            &case,
+            compare::suite::Alone {
+                vtk_every,
+                replace,
+                checkpoint_every,
+                resume,
+                ..Default::default()
+            },
+        ) {
             Ok(true) => Ok(()),
             Ok(false) => return ExitCode::from(1),
             Err(e) => Err(e),

@@ -116,8 +116,8 @@ pub fn sandfill(opts: &RunOptions) -> Result<Summary> {
 /// checkpoint's in everything that changes a result (see [`differing_field`]); `opts.steps`
 /// (the step to reach) defaults to the stopped run's.
 pub fn restart(opts: &RunOptions, checkpoint: &Path) -> Result<Summary> {
-    let c = io::checkpoint::read(checkpoint)?;
-    if let Some((field, theirs, ours)) = differing_field(&c.scenario, &opts.scenario) {
+    let c = read_checkpoint(checkpoint)?;
+    if let Some((field, theirs, ours)) = differing_field(&c.origin, &opts.scenario) {
         return Err(Error::Field {
             field,
             reason: format!(
@@ -146,6 +146,14 @@ pub fn restart(opts: &RunOptions, checkpoint: &Path) -> Result<Summary> {
     in_pool(opts, || {
         fill(opts, &opts.scenario, Some((&c, checkpoint)), out, steps)
     })
+}
+
+/// The checkpoint of a sand fill.
+pub type FillCheckpoint = Checkpoint<'static, Scenario>;
+
+/// Reads the checkpoint of a sand fill (see [`io::checkpoint::read`]).
+pub fn read_checkpoint(path: &Path) -> Result<FillCheckpoint> {
+    io::checkpoint::read(path, io::checkpoint::SANDFILL)
 }
 
 /// The first field of `b` that differs from `a` and changes a result, with both values: the
@@ -206,7 +214,7 @@ fn in_pool<R: Send>(opts: &RunOptions, work: impl FnOnce() -> R + Send) -> R {
 fn fill(
     opts: &RunOptions,
     s: &Scenario,
-    from: Option<(&Checkpoint, &Path)>,
+    from: Option<(&FillCheckpoint, &Path)>,
     mut out: OutDir,
     steps: u64,
 ) -> Result<Summary> {
@@ -236,7 +244,8 @@ fn fill(
     }
     let mut checkpoint = |sim: &Simulation, out: &mut OutDir, peak: Real| -> Result<()> {
         let c = Checkpoint {
-            scenario: s.clone(),
+            kind: io::checkpoint::SANDFILL.into(),
+            origin: s.clone(),
             steps,
             integrator: integrator.clone(),
             search: search.clone(),

@@ -5,6 +5,7 @@
 
 use gbpm::io::checkpoint;
 use gbpm::io::summary::Summary;
+use gbpm::run;
 use gbpm::scenario::Scenario;
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Output};
@@ -85,7 +86,7 @@ fn assert_complete(dir: &Path) {
             "state.csv",
             (|p| gbpm::io::state::read(p).map(drop)) as fn(&Path) -> _,
         ),
-        (checkpoint::FILE, |p| checkpoint::read(p).map(drop)),
+        (checkpoint::FILE, |p| run::read_checkpoint(p).map(drop)),
         ("summary.json", |p| Summary::read(p).map(drop)),
     ] {
         let path = dir.join(name);
@@ -109,7 +110,7 @@ fn sigint_and_sigterm_stop_after_the_step_and_the_run_resumes_to_the_same_bits()
         let summary = Summary::read(&dir.join("summary.json")).unwrap();
         assert_eq!(summary.status, "interrupted", "SIG{name}");
         let step = summary.steps;
-        let c = checkpoint::read(&dir.join(checkpoint::FILE)).unwrap();
+        let c = run::read_checkpoint(&dir.join(checkpoint::FILE)).unwrap();
         assert_eq!(
             c.snapshot.step, step,
             "the checkpoint is at the step the summary gives"
@@ -152,7 +153,7 @@ fn sigkill_at_random_moments_then_resume_ends_with_the_same_bits() {
     loop {
         let mut c = if dir.join(checkpoint::FILE).exists() {
             resumed_from.push(
-                checkpoint::read(&dir.join(checkpoint::FILE))
+                run::read_checkpoint(&dir.join(checkpoint::FILE))
                     .unwrap()
                     .snapshot
                     .step,
@@ -276,7 +277,7 @@ fn a_full_disk_exits_74_and_leaves_the_last_complete_files() {
         std::fs::read(dir.join("state.csv")).unwrap() == before,
         "the complete state.csv of the earlier run was overwritten"
     );
-    let c = checkpoint::read(&dir.join(checkpoint::FILE)).unwrap();
+    let c = run::read_checkpoint(&dir.join(checkpoint::FILE)).unwrap();
     assert_eq!(
         c.snapshot.step, 1000,
         "the last complete checkpoint is kept"

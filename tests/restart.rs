@@ -60,7 +60,7 @@ fn a_resumed_fill_ends_bitwise_as_one_that_ran_through() {
                 // its own directory, as `gbpm resume DIR --steps 3000` does.
                 let opts = options(scenario(integrator, search), &dir, STOP, threads);
                 run::sandfill(&opts).unwrap();
-                let c = checkpoint::read(&dir.join(checkpoint::FILE)).unwrap();
+                let c = run::read_checkpoint(&dir.join(checkpoint::FILE)).unwrap();
                 assert_eq!(c.snapshot.step, STOP, "{what}");
                 assert!(
                     c.snapshot.pair_springs.len() > 100 && !c.snapshot.wall_springs.is_empty(),
@@ -68,7 +68,7 @@ fn a_resumed_fill_ends_bitwise_as_one_that_ran_through() {
                     c.snapshot.pair_springs.len(),
                     c.snapshot.wall_springs.len()
                 );
-                let resumed = options(c.scenario.clone(), &dir, STEPS, threads);
+                let resumed = options(c.origin.clone(), &dir, STEPS, threads);
                 let summary = run::restart(&resumed, &dir.join(checkpoint::FILE)).unwrap();
                 assert_eq!(summary.resumed_from_step, Some(STOP), "{what}");
                 assert!(
@@ -78,7 +78,7 @@ fn a_resumed_fill_ends_bitwise_as_one_that_ran_through() {
                 // Everything the next step would read, in its exact decimal form (Debug of a
                 // double round-trips its bits): the checkpoints of the two at step 3000.
                 let state = |dir: &Path| {
-                    let c = checkpoint::read(&dir.join(checkpoint::FILE)).unwrap();
+                    let c = run::read_checkpoint(&dir.join(checkpoint::FILE)).unwrap();
                     format!("{:?} {:?}", c.peak_kinetic_energy_j, c.snapshot)
                 };
                 assert!(
@@ -172,4 +172,105 @@ fn a_checkpoint_that_is_not_this_runs_is_refused_with_the_reason() {
         run::restart(&resume, &root.path().join("missing.gbpm")),
         Err(Error::Io { .. })
     ));
+}
+
+/// The rows and final states of every point of a case file run by `gbpm run` into `out`.
+fn run_case(
+    cases: &[gbpm::case::Case],
+    out: &Path,
+    alone: &gbpm::compare::suite::Alone,
+) -> gbpm::Result<(String, Vec<Vec<u8>>)> {
+    let mut rows = Vec::new();
+    for case in cases {
+        rows.extend(gbpm::compare::suite::run_alone(
+            case,
+            &out.join(case.folder_name()),
+            alone,
+        )?);
+    }
+    // The final state, and the frames the closed forms read (in the end checkpoint).
+    let states = cases
+        .iter()
+        .map(|c| {
+            let dir = out.join(c.folder_name());
+            let mut state = read(&dir.join("state.csv"));
+            let file = dir.join(gbpm::io::checkpoint::FILE);
+            let end: gbpm::io::checkpoint::Checkpoint<gbpm::compare::suite::CaseOrigin> =
+                gbpm::io::checkpoint::read(&file, gbpm::io::checkpoint::CASE).unwrap();
+            let f = &end.origin.frames;
+            state.extend(format!("{:?} {:?} {:?}", f.frames, f.pairs, f.thermo).bytes());
+            state
+        })
+        .collect();
+    Ok((format!("{rows:?}"), states))
+}
+
+#[test]
+fn a_case_stopped_and_resumed_gives_the_same_rows_and_states() {
+    use gbpm::compare::suite::Alone;
+    use std::sync::Arc;
+    use std::sync::atomic::AtomicUsize;
+    let root = tempfile::tempdir().unwrap();
+    let path = gbpm::compare::suite::find("chung-ooi/test4").unwrap();
+    let cases = gbpm::case::load(&path).unwrap();
+    assert!(cases.len() > 1, "a sweep");
+    // A checkpoint at the end of every point, whose frames are compared too.
+    let alone = |a: Alone| Alone {
+        identity: "test4".into(),
+        checkpoint_every: 1_000_000,
+        ..a
+    };
+    let straight = root.path().join("straight");
+    let (rows, states) = run_case(&cases, &straight, &alone(Alone::default())).unwrap();
+    assert!(rows.contains("closed form"), "{rows}");
+
+    // SIGTERM already raised: the first point stops after its first step, with a checkpoint
+    // that carries the frames its closed forms read.
+    let stopped = root.path().join("stopped");
+    let stop = Some(Arc::new(AtomicUsize::new(15)));
+    let e = run_case(
+        &cases,
+        &stopped,
+        &alone(Alone {
+            stop,
+            ..Default::default()
+        }),
+    );
+    assert!(
+        matches!(e, Err(gbpm::Error::Interrupted { step: 1, .. })),
+        "{e:?}"
+    );
+    let resume = alone(Alone {
+        resume: true,
+        ..Default::default()
+    });
+    assert!(read(&stopped.join(cases[0].folder_name()).join("summary.json")).len() > 10);
+    let resumed = run_case(&cases, &stopped, &resume).unwrap();
+    assert!(
+        resumed == (rows.clone(), states.clone()),
+        "the resumed case differs"
+    );
+    // A completed run resumed: every point is kept, its rows read back from its summary.
+    let again = run_case(&cases, &straight, &resume).unwrap();
+    assert_eq!(again.0, rows, "the rows read back differ");
+    assert!(again.1 == states);
+    // A checkpoint of another case file (or other --set) is refused.
+    let stop = Some(Arc::new(AtomicUsize::new(15)));
+    let other = root.path().join("other");
+    let _ = run_case(
+        &cases,
+        &other,
+        &alone(Alone {
+            stop,
+            ..Default::default()
+        }),
+    );
+    let changed = Alone {
+        identity: "edited".into(),
+        resume: true,
+        checkpoint_every: 1_000_000,
+        ..Default::default()
+    };
+    let e = run_case(&cases, &other, &changed).unwrap_err().to_string();
+    assert!(e.contains("another case file"), "{e}");
 }

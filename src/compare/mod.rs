@@ -54,7 +54,7 @@ impl Code {
 }
 
 /// What a code produced for a case: state frames, contact-pair frames, energies, wall time.
-#[derive(Debug, Clone, Default)]
+#[derive(Debug, Clone, Default, serde::Serialize, serde::Deserialize)]
 pub struct Outputs {
     /// State frames.
     pub frames: Vec<Frame>,

@@ -7,8 +7,11 @@ use super::{Code, Metric, Outputs};
 use crate::case::Case;
 use crate::plot::{Chart, SeriesLabelPosition, write_chart};
 use crate::{Error, Real, Result};
+use serde::{Deserialize, Serialize};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use std::sync::atomic::AtomicUsize;
 
 /// The shipped cases' folder.
 pub fn shipped() -> PathBuf {
@@ -263,34 +266,127 @@ pub fn table(rows: &[Row]) -> String {
     s
 }
 
+/// How `gbpm run` runs each point: its outputs, checkpoints and resumption.
+#[derive(Debug, Clone, Default)]
+pub struct Alone {
+    /// A VTK snapshot every this many steps (0: none).
+    pub vtk_every: u64,
+    /// Replace an earlier run's outputs in the point's directory.
+    pub replace: bool,
+    /// A checkpoint every this many steps and at the end (0: only when interrupted).
+    pub checkpoint_every: u64,
+    /// Holds a signal's number once the run is to stop after the current step.
+    pub stop: Option<Arc<AtomicUsize>>,
+    /// Continue an earlier run of the same case: a completed point is kept (its rows read
+    /// back), a point with a checkpoint goes on from it, any other is run afresh.
+    pub resume: bool,
+    /// What the cases were loaded from (the file's text, the `--set` overrides): a resumed
+    /// point must come from the same.
+    pub identity: String,
+}
+
+/// What a case point's checkpoint holds besides the simulation's state.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct CaseOrigin {
+    /// The point's name.
+    pub name: String,
+    /// CRC-32 of [`Alone::identity`].
+    pub identity: u32,
+    /// The frames recorded so far for the closed forms.
+    pub frames: Outputs,
+}
+
 /// Runs `case` in gbpm alone into `dir`, with the outputs of `gbpm sandfill` (`trace.csv`
-/// every dump, VTK every `vtk_every` steps, `state.csv`) and a `summary.json` (the run, its
-/// dt bound, its closed-form rows); returns those rows. A run stopped by an error writes its
-/// last good state and a summary saying why, then returns the error.
-/// `dir` is claimed as [`crate::io::out_dir::OutDir::claim`] does (`replace` as there).
-pub fn run_alone(case: &Case, dir: &Path, vtk_every: u64, replace: bool) -> Result<Vec<Row>> {
+/// every dump, VTK every `vtk_every` steps, `state.csv`, checkpoints) and a `summary.json`
+/// (the run, its dt bound, its closed-form rows); returns those rows. A run stopped by an
+/// error or a signal writes its last good state and a summary saying why, then returns the
+/// error. `dir` is claimed as [`crate::io::out_dir::OutDir::claim`] does.
+pub fn run_alone(case: &Case, dir: &Path, a: &Alone) -> Result<Vec<Row>> {
     use super::observe::Target;
+    use crate::io::checkpoint::{self, Checkpoint};
+    let identity = crc32fast::hash(a.identity.as_bytes());
     let wants_closed_form = case.observables.iter().any(|o| o.names(Target::ClosedForm));
     let mut sim = case.simulation(&case.integrator, &case.search)?;
     let threads = crate::parallel::threads();
-    let mut out = crate::io::out_dir::OutDir::claim(dir, replace)?;
+    let path = dir.join(checkpoint::FILE);
+    let summary_path = dir.join("summary.json");
+    if a.resume
+        && let Some(rows) = completed_rows(case, &summary_path, identity)
+    {
+        return Ok(rows);
+    }
+    let (mut out, frames, peak) = if a.resume && path.exists() {
+        let c: Checkpoint<CaseOrigin> = checkpoint::read(&path, checkpoint::CASE)?;
+        if c.origin.name != case.name || c.origin.identity != identity {
+            return Err(Error::Format {
+                path,
+                reason: format!(
+                    "the checkpoint of `{}` from another case file or --set: run without \
+                     --resume (and with --replace) to start afresh",
+                    c.origin.name
+                ),
+            });
+        }
+        sim.restore(&c.snapshot).map_err(|reason| Error::Format {
+            path: path.clone(),
+            reason: format!("does not fit the case: {reason}"),
+        })?;
+        let out = crate::io::out_dir::OutDir::reopen(dir)?;
+        (out, c.origin.frames, Some(c.peak_kinetic_energy_j))
+    } else {
+        let out = crate::io::out_dir::OutDir::claim(dir, a.replace || a.resume)?;
+        (out, Outputs::default(), None)
+    };
     let output = crate::run::Output {
         steps: case.steps,
         trace_every: case.dump_every,
-        vtk_every,
+        vtk_every: a.vtk_every,
         progress: true,
-        ..Default::default()
+        checkpoint_every: a.checkpoint_every,
+        stop: a.stop.clone(),
     };
-    // The closed forms read the frames the comparison would: recorded in the same run.
-    let mut frames = Outputs::default();
+    // The closed forms read the frames the comparison would: recorded in the same run (and
+    // carried by its checkpoints).
+    let recorded = std::sync::Mutex::new(frames);
+    let start = sim.step;
     let mut observe = |sim: &crate::simulation::Simulation| {
-        if wants_closed_form {
-            super::record(case, sim, &mut frames);
+        // A resumed run's first state is its checkpoint's, whose frames are recorded already.
+        let resumed_at = peak.is_some() && sim.step == start;
+        if wants_closed_form && !resumed_at {
+            super::record(case, sim, &mut recorded.lock().expect("not poisoned"));
         }
     };
+    let (integrator, search) = (sim.integrator.describe(), sim.search.name().to_string());
+    let mut write_checkpoint = |sim: &crate::simulation::Simulation,
+                                out: &mut crate::io::out_dir::OutDir,
+                                peak: Real|
+     -> Result<()> {
+        let c = Checkpoint {
+            kind: checkpoint::CASE.into(),
+            origin: CaseOrigin {
+                name: case.name.clone(),
+                identity,
+                frames: recorded.lock().expect("not poisoned").clone(),
+            },
+            steps: case.steps,
+            integrator: integrator.clone(),
+            search: search.clone(),
+            peak_kinetic_energy_j: peak,
+            snapshot: sim.snapshot(),
+        };
+        out.write(checkpoint::FILE, |w| checkpoint::write_to(w, &c))
+    };
     let ran = crate::parallel::run_in_pool(threads, || {
-        crate::run::step_and_write(&mut sim, &mut out, &output, None, &mut observe, None)
+        crate::run::step_and_write(
+            &mut sim,
+            &mut out,
+            &output,
+            peak,
+            &mut observe,
+            Some(&mut write_checkpoint),
+        )
     })?;
+    let mut frames = recorded.into_inner().expect("not poisoned");
     frames.wall_time_s = ran.wall_time_s;
     let rows: Vec<Row> = if wants_closed_form && ran.outcome.is_ok() {
         super::closed_forms(case, &frames, &[])?
@@ -306,6 +402,7 @@ pub fn run_alone(case: &Case, dir: &Path, vtk_every: u64, replace: bool) -> Resu
         "status": crate::run::status(&ran.outcome),
         "case": case.name,
         "source": case.source,
+        "case_identity_crc32": identity,
         "point": case.point,
         "particles": p.len(),
         "steps": sim.step,
@@ -315,7 +412,8 @@ pub fn run_alone(case: &Case, dir: &Path, vtk_every: u64, replace: bool) -> Resu
         "search": sim.search.describe(),
         "threads": threads,
         "wall_time_s": ran.wall_time_s,
-        "ns_per_particle_step": (sim.step > 0 && !p.is_empty()).then(|| ran.wall_time_s * 1e9 / (p.len() as Real * sim.step as Real)),
+        "resumed_from_step": peak.map(|_| start),
+        "ns_per_particle_step": (sim.step > start && !p.is_empty()).then(|| ran.wall_time_s * 1e9 / (p.len() as Real * (sim.step - start) as Real)),
         "final_kinetic_energy_j": p.kinetic_energy(),
         "peak_kinetic_energy_j": ran.peak_kinetic_energy_j,
         "shortest_contact_time_s": case.contact_time.0,
@@ -335,4 +433,33 @@ pub fn run_alone(case: &Case, dir: &Path, vtk_every: u64, replace: bool) -> Resu
     let text = serde_json::to_string_pretty(&summary).expect("a summary serialises");
     out.write("summary.json", |w| writeln!(w, "{text}"))?;
     ran.outcome.map(|_| rows)
+}
+
+/// The closed-form rows of a point that an earlier run of the same case completed, read back
+/// from its summary; `None` when it did not complete (or came from another case file).
+fn completed_rows(case: &Case, summary: &Path, identity: u32) -> Option<Vec<Row>> {
+    let text = std::fs::read_to_string(summary).ok()?;
+    let s: serde_json::Value = serde_json::from_str(&text).ok()?;
+    let same = s["status"] == "completed"
+        && s["case"] == case.name.as_str()
+        && s["case_identity_crc32"] == identity;
+    if !same {
+        return None;
+    }
+    let number = |v: &serde_json::Value| v.as_f64().unwrap_or(Real::NAN);
+    let rows = s["closed_form"].as_array()?.iter().map(|r| {
+        let (gbpm, reference) = (number(&r["gbpm"]), number(&r["closed_form"]));
+        row(
+            case,
+            Metric {
+                metric: r["metric"].as_str().unwrap_or_default().to_string(),
+                gbpm,
+                reference,
+                abs_error: (gbpm - reference).abs(),
+                rel_error: number(&r["rel_error"]),
+                tolerance: r["tolerance"].as_f64(),
+            },
+        )
+    });
+    Some(rows.collect())
 }

@@ -9,9 +9,9 @@
 //! truncated or altered file is refused by the trailer and the checksum.
 
 use crate::Real;
-use crate::scenario::Scenario;
 use crate::snapshot::Snapshot;
 use crate::{Error, Result};
+use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
 use std::io::Write;
 use std::path::Path;
@@ -26,11 +26,21 @@ const FORMAT: u32 = 1;
 /// Trailer: length, CRC-32, end mark.
 const TRAILER: usize = 8 + 4 + 8;
 
+/// The kind of a `gbpm sandfill` run, whose origin is its resolved
+/// [`crate::scenario::Scenario`].
+pub const SANDFILL: &str = "sandfill";
+/// The kind of one point of a `gbpm run CASE`, whose origin is
+/// [`crate::compare::suite::CaseOrigin`].
+pub const CASE: &str = "case";
+
 /// A run as it stood after a step: what built it, how far it goes, and its state.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct Checkpoint<'a> {
-    /// The resolved scenario the simulation was built from.
-    pub scenario: Scenario,
+pub struct Checkpoint<'a, O> {
+    /// What kind of run wrote it ([`SANDFILL`], [`CASE`]): the first field, read alone by
+    /// [`kind`] to know the type of `origin`.
+    pub kind: String,
+    /// What the simulation was built from (a scenario, a case file's point).
+    pub origin: O,
     /// The step the run was to reach.
     pub steps: u64,
     /// The integrator, described (as in the summary).
@@ -65,12 +75,12 @@ impl<W: Write> Write for Hashing<W> {
 
 /// Writes `c` to `path` whole (temporary file, synced, renamed), streamed: the state is not
 /// copied in memory.
-pub fn write(path: &Path, c: &Checkpoint) -> Result<()> {
+pub fn write<O: Serialize>(path: &Path, c: &Checkpoint<O>) -> Result<()> {
     super::write_with(path, |w| write_to(w, c))
 }
 
 /// Writes `c` in the layout above.
-pub fn write_to(w: &mut dyn Write, c: &Checkpoint) -> std::io::Result<()> {
+pub fn write_to<O: Serialize>(w: &mut dyn Write, c: &Checkpoint<O>) -> std::io::Result<()> {
     let mut h = Hashing {
         inner: w,
         hasher: crc32fast::Hasher::new(),
@@ -91,17 +101,43 @@ pub fn write_to(w: &mut dyn Write, c: &Checkpoint) -> std::io::Result<()> {
     w.write_all(END)
 }
 
-/// Reads a checkpoint written by this gbpm version; any other file is an error saying why.
-pub fn read(path: &Path) -> Result<Checkpoint<'static>> {
+/// Reads a checkpoint of a `kind` run written by this gbpm version; any other file is an
+/// error saying why.
+pub fn read<O: DeserializeOwned>(path: &Path, kind: &str) -> Result<Checkpoint<'static, O>> {
     let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
-    decode(&bytes).map_err(|reason| Error::Format {
+    let bad = |reason| Error::Format {
         path: path.into(),
         reason,
-    })
+    };
+    let payload = payload(&bytes).map_err(bad)?;
+    let found = kind_of(payload).map_err(bad)?;
+    if found != kind {
+        return Err(bad(format!(
+            "the checkpoint of a {found} run, not of a {kind} run"
+        )));
+    }
+    postcard::from_bytes(payload).map_err(|e| bad(format!("corrupt payload: {e}")))
 }
 
-/// Decodes a checkpoint from its bytes; see [`read`].
-pub fn decode(bytes: &[u8]) -> std::result::Result<Checkpoint<'static>, String> {
+/// The kind of run a checkpoint is of ([`SANDFILL`], [`CASE`]), after the checks of [`read`].
+pub fn kind(path: &Path) -> Result<String> {
+    let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
+    payload(&bytes)
+        .and_then(kind_of)
+        .map_err(|reason| Error::Format {
+            path: path.into(),
+            reason,
+        })
+}
+
+fn kind_of(payload: &[u8]) -> std::result::Result<String, String> {
+    postcard::take_from_bytes::<String>(payload)
+        .map(|(kind, _)| kind)
+        .map_err(|e| format!("corrupt payload: {e}"))
+}
+
+/// The payload of a checkpoint's bytes, once its header, version, length and checksum hold.
+fn payload(bytes: &[u8]) -> std::result::Result<&[u8], String> {
     let rest = bytes
         .strip_prefix(MAGIC)
         .ok_or("not a gbpm checkpoint (it does not start with `gbpm checkpoint`)")?;
@@ -152,5 +188,5 @@ pub fn decode(bytes: &[u8]) -> std::result::Result<Checkpoint<'static>, String> 
             "corrupt: the checksum does not match (the file changed after it was written)".into(),
         );
     }
-    postcard::from_bytes(&bytes[header..trailer]).map_err(|e| format!("corrupt payload: {e}"))
+    Ok(&bytes[header..trailer])
 }

@@ -243,7 +243,7 @@ fn deck(case: &Case) -> String {
 }
 
 /// One atom of a dump frame (gbpm's 0-based id).
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct DumpAtom {
     /// gbpm id (LIGGGHTS id - 1).
     pub id: usize,
@@ -258,7 +258,7 @@ pub struct DumpAtom {
 }
 
 /// A dump frame: the step and its atoms sorted by id.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Frame {
     /// Step.
     pub step: u64,
@@ -267,7 +267,7 @@ pub struct Frame {
 }
 
 /// A frame of contacting pairs (gbpm ids, lower first, sorted).
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct PairFrame {
     /// Step.
     pub step: u64,
@@ -603,7 +603,7 @@ pub fn read_pairs(path: &Path, atoms: usize) -> Result<Vec<PairFrame>> {
 }
 
 /// One row of the thermo table: step, translational and rotational kinetic energy (J).
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Thermo {
     /// Step.
     pub step: u64,
