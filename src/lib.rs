@@ -15,6 +15,7 @@ pub mod error;
 pub mod forces;
 pub mod integrate;
 pub mod io;
+pub mod limits;
 pub mod metrics;
 pub mod neighbour;
 pub mod parallel;

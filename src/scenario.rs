@@ -418,9 +418,7 @@ impl Scenario {
                 let NormalModel::Hertz { y_eff, .. } = self.contact_law().normal else {
                     unreachable!()
                 };
-                let v = (2.0 * self.time.gravity.abs() * self.column_top())
-                    .sqrt()
-                    .max(1e-3);
+                let v = self.impact_speed();
                 let r_eff = r_min / 2.0;
                 let t = 2.87 * (m_eff * m_eff / (r_eff * y_eff * y_eff * v)).powf(0.2);
                 (
@@ -431,18 +429,52 @@ impl Scenario {
         }
     }
 
+    /// The fastest impact of the fill, m/s: free fall from the top of the column (at least
+    /// 1 mm/s).
+    fn impact_speed(&self) -> Real {
+        (2.0 * self.time.gravity.abs() * self.column_top())
+            .sqrt()
+            .max(1e-3)
+    }
+
+    /// The damped contact's own stability at dt (see [`crate::contact::stability`]), for the
+    /// lightest pair and the lightest sphere on a wall; the error names the damping field
+    /// (`contact.gamma_n` or `contact.restitution`) with the bound and the fixes.
+    fn check_damped_stability(&self) -> Result<()> {
+        let r_min = self.particles.radius * (1.0 - self.particles.polydispersity);
+        let m_min = 4.0 / 3.0 * PI * r_min.powi(3) * self.particles.density;
+        let law = self.contact_law();
+        let field = match self.contact.model {
+            ModelKind::Hooke => "contact.gamma_n",
+            ModelKind::Hertz => "contact.restitution",
+        };
+        for (m_eff, r_eff, what) in [
+            (m_min / 2.0, r_min / 2.0, "lightest grain-grain"),
+            (m_min, r_min, "lightest grain-wall"),
+        ] {
+            crate::contact::stability::check_contact(
+                &law.normal,
+                m_eff,
+                r_eff,
+                self.impact_speed(),
+                &self.run.integrator,
+                self.run.corrector,
+                self.time.dt,
+                what,
+            )
+            .map_err(|reason| Error::field(field, reason))?;
+        }
+        Ok(())
+    }
+
     /// Checks every field; the error names the first bad field and its bound.
     pub fn validate(&self) -> Result<()> {
         let p = &self.particles;
         if p.count == 0 {
             return Err(Error::field("particles.count", "must be >= 1, got 0"));
         }
-        if p.count > u32::MAX as usize {
-            return Err(Error::field(
-                "particles.count",
-                format!("must be <= {}", u32::MAX),
-            ));
-        }
+        crate::limits::check_particles(p.count, crate::limits::available_bytes())
+            .map_err(|reason| Error::field("particles.count", reason))?;
         positive("particles.radius", p.radius)?;
         positive("particles.density", p.density)?;
         non_negative("particles.polydispersity", p.polydispersity)?;
@@ -495,6 +527,12 @@ impl Scenario {
         let t = &self.time;
         positive("time.dt", t.dt)?;
         positive("time.duration", t.duration)?;
+        crate::limits::check_steps(t.duration / t.dt).map_err(|reason| {
+            Error::field(
+                "time.duration",
+                format!("{} s at dt = {:e} s is {reason}", t.duration, t.dt),
+            )
+        })?;
         finite("time.gravity", t.gravity)?;
         let (tc, how) = self.collision_time();
         let limit = MAX_DT_FRACTION_OF_COLLISION * tc;
@@ -508,6 +546,7 @@ impl Scenario {
                 ),
             ));
         }
+        self.check_damped_stability()?;
         crate::integrate::by_name(&self.run.integrator, self.run.corrector)
             .map_err(|e| Error::field("run.integrator", e.to_string()))?;
         crate::neighbour::by_name(&self.run.search, 1.0)

@@ -553,6 +553,22 @@ fn resolve(f: &CaseFile, src: &Source) -> Result<Case> {
             particles::from_file(pf, dir).map_err(|(f, r)| err(&format!("{table}.{f}"), r))?;
         spheres.extend(read.into_iter().map(|s| (s, table.clone())));
     }
+    // The count (ids are u32) and the memory a run needs, before a lattice allocates.
+    let generated = f
+        .lattices
+        .iter()
+        .fold(0usize, |n, l| n.saturating_add(l.count));
+    let largest = (0..f.lattices.len()).max_by_key(|&k| f.lattices[k].count);
+    crate::limits::check_particles(
+        spheres.len().saturating_add(generated),
+        crate::limits::available_bytes(),
+    )
+    .map_err(|reason| {
+        err(
+            &largest.map_or("sphere".into(), |k| format!("lattice.{k}.count")),
+            reason,
+        )
+    })?;
     for (k, l) in f.lattices.iter().enumerate() {
         let table = format!("lattice.{k}");
         let made = particles::lattice(l).map_err(|(f, r)| err(&format!("{table}.{f}"), r))?;
@@ -809,16 +825,15 @@ fn resolve(f: &CaseFile, src: &Source) -> Result<Case> {
     let t = &f.time;
     let dt = positive("time.dt", t.dt)?;
     let steps = match (t.steps, t.duration) {
-        (Some(s), None) => s,
+        (Some(s), None) => {
+            crate::limits::check_steps(s as Real).map_err(|r| err("time.steps", r))?;
+            s
+        }
         (None, Some(d)) => {
             let d = positive("time.duration", d)?;
             let s = (d / dt).round();
-            if s > 1e12 {
-                return Err(err(
-                    "time.duration",
-                    format!("{d} s is {s:e} steps of {dt} s: at most 1e12"),
-                ));
-            }
+            crate::limits::check_steps(s)
+                .map_err(|r| err("time.duration", format!("{d} s of {dt} s steps is {r}")))?;
             s as u64
         }
         _ => {
@@ -855,6 +870,28 @@ fn resolve(f: &CaseFile, src: &Source) -> Result<Case> {
                 fraction * tc
             ),
         ));
+    }
+    // The damped contact's own stability (contact::stability), for every contact that can
+    // occur; the error names the pair's damping field.
+    let v = impact_speed(&p, gravity, &domain);
+    let damping = if hertz { "restitution" } else { "gamma_n" };
+    for c in meeting(&materials, &p, &walls) {
+        if !c.wall && !spheres_meet(c.a, c.b) {
+            continue;
+        }
+        let field =
+            given[c.a * n + c.b].map_or("pair".into(), |(_, k)| format!("pair.{k}.{damping}"));
+        crate::contact::stability::check_contact(
+            &materials.law(c.a, c.b).normal,
+            c.m_eff,
+            c.r_eff,
+            v,
+            &f.run.integrator,
+            Default::default(),
+            dt,
+            &c.what,
+        )
+        .map_err(|r| err(&field, r))?;
     }
     if f.output.dump_every == 0 {
         return Err(err("output.dump_every", "must be >= 1".into()));
@@ -937,6 +974,75 @@ fn first_overlap(p: &Particles) -> Option<(usize, usize, Real)> {
     found
 }
 
+/// The fastest impact a case can give, m/s: twice its largest initial speed (translation
+/// plus spin at the surface) plus the free fall across the domain, at least 1 mm/s.
+fn impact_speed(p: &Particles, gravity: Vec3, domain: &Domain) -> Real {
+    let v_max = p
+        .velocity
+        .iter()
+        .zip(&p.omega)
+        .zip(&p.radius)
+        .map(|((v, w), r)| v.norm() + w.norm() * r)
+        .fold(0.0, Real::max);
+    let fall = (2.0 * gravity.norm() * (domain.max - domain.min).norm()).sqrt();
+    (2.0 * (v_max + fall)).max(1e-3)
+}
+
+/// One kind of contact a case may have: materials `a` and `b` (of the wall when `wall`), with
+/// the lightest and smallest spheres of each.
+struct Meeting {
+    a: usize,
+    b: usize,
+    wall: bool,
+    m_eff: Real,
+    r_eff: Real,
+    what: String,
+}
+
+/// Every pair of materials with spheres (`a` <= `b`, also `a` with itself) and every sphere
+/// material on every wall, in that order.
+fn meeting(m: &Materials, p: &Particles, walls: &[Wall]) -> Vec<Meeting> {
+    let n = m.len();
+    let lightest = |a: usize| {
+        (0..p.len())
+            .filter(|&i| p.material[i] as usize == a)
+            .map(|i| (p.mass[i], p.radius[i]))
+            .fold(None, |acc: Option<(Real, Real)>, (mi, ri)| {
+                Some(acc.map_or((mi, ri), |(m0, r0)| (m0.min(mi), r0.min(ri))))
+            })
+    };
+    let mut out = Vec::new();
+    for a in 0..n {
+        let Some((ma, ra)) = lightest(a) else {
+            continue;
+        };
+        for b in a..n {
+            if let Some((mb, rb)) = lightest(b) {
+                out.push(Meeting {
+                    a,
+                    b,
+                    wall: false,
+                    m_eff: ma * mb / (ma + mb),
+                    r_eff: ra * rb / (ra + rb),
+                    what: format!("{}-{} spheres", m.list[a].name, m.list[b].name),
+                });
+            }
+        }
+        for w in walls {
+            let b = w.material as usize;
+            out.push(Meeting {
+                a,
+                b,
+                wall: true,
+                m_eff: ma,
+                r_eff: ra,
+                what: format!("{} sphere on a {} wall", m.list[a].name, m.list[b].name),
+            });
+        }
+    }
+    out
+}
+
 /// The shortest contact time among the pairs that meet, s, and how it was estimated: the
 /// lightest and smallest spheres of each material, at the fastest impact the case can give
 /// (its largest initial speed, plus the free fall across the domain).
@@ -947,54 +1053,12 @@ fn shortest_contact_time(
     gravity: Vec3,
     domain: &Domain,
 ) -> (Real, String) {
-    let n = m.len();
-    let lightest = |a: usize| {
-        (0..p.len())
-            .filter(|&i| p.material[i] as usize == a)
-            .map(|i| (p.mass[i], p.radius[i]))
-            .fold(None, |acc: Option<(Real, Real)>, (mi, ri)| {
-                Some(acc.map_or((mi, ri), |(m0, r0)| (m0.min(mi), r0.min(ri))))
-            })
-    };
-    let v_max = p
-        .velocity
-        .iter()
-        .zip(&p.omega)
-        .zip(&p.radius)
-        .map(|((v, w), r)| v.norm() + w.norm() * r)
-        .fold(0.0, Real::max);
-    let fall = (2.0 * gravity.norm() * (domain.max - domain.min).norm()).sqrt();
-    let v = (2.0 * (v_max + fall)).max(1e-3);
+    let v = impact_speed(p, gravity, domain);
     let mut best = (Real::INFINITY, String::new());
-    for a in 0..n {
-        let Some((ma, ra)) = lightest(a) else {
-            continue;
-        };
-        for b in a..n {
-            if let Some((mb, rb)) = lightest(b) {
-                let t = m.contact_time(a, b, ma * mb / (ma + mb), ra * rb / (ra + rb), v);
-                if t < best.0 {
-                    best = (
-                        t,
-                        format!(
-                            "{}-{} spheres at {v:.3} m/s",
-                            m.list[a].name, m.list[b].name
-                        ),
-                    );
-                }
-            }
-        }
-        for w in walls {
-            let t = m.contact_time(a, w.material as usize, ma, ra, v);
-            if t < best.0 {
-                best = (
-                    t,
-                    format!(
-                        "{} sphere on a {} wall at {v:.3} m/s",
-                        m.list[a].name, m.list[w.material as usize].name
-                    ),
-                );
-            }
+    for c in meeting(m, p, walls) {
+        let t = m.contact_time(c.a, c.b, c.m_eff, c.r_eff, v);
+        if t < best.0 {
+            best = (t, format!("{} at {v:.3} m/s", c.what));
         }
     }
     best

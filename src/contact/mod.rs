@@ -11,6 +11,7 @@ pub mod geometry;
 pub mod lanes;
 pub mod law;
 pub mod narrow;
+pub mod stability;
 pub mod store;
 pub mod table;
 

@@ -1,0 +1,287 @@
+//! The time-step bound of a damped contact: the largest dt at which the explicit scheme stays
+//! stable on the contact's linearised normal motion m d'' = -k d - gamma d' (natural frequency
+//! w0 = sqrt(k / m), damping ratio zeta = gamma / (2 sqrt(k m))).
+//!
+//! Velocity Verlet evaluates the dashpot with the half-step velocity (LIGGGHTS's order), the
+//! central difference with a lagged velocity: stable for w0 dt < 2 (sqrt(1 + zeta^2) - zeta),
+//! which tends to 4 m / (2 gamma) = 2 m / gamma for a strong dashpot (explicit Euler on
+//! v' = -gamma v / m). Gear evaluates it with the predicted velocity; its bound has no closed
+//! form and is found from the spectral radius of its step (a fraction of Verlet's: 0.15 for
+//! gear5 under strong damping). Measurements in `docs/limits.md`.
+
+use super::NormalModel;
+use crate::integrate::{CorrectorSet, Gear, Integrator, VelocityVerlet};
+use crate::particles::Particles;
+use crate::{Real, Vec3};
+
+/// Growth per step above which a Gear step counts as unstable. For zeta >= 0.05 the bound
+/// does not move (4 digits) for any tolerance from 1e-12 to 1e-4: a parasitic root leaves the
+/// unit circle steeply. Near zeta = 0 Gear's physical root grows slowly (its known energy
+/// drift, 5e-5 a step for gear5 at 10 steps a contact); that drift is not what this bound
+/// guards, and 1e-3 (an e-fold in no fewer than 1000 steps) keeps it out.
+pub const GEAR_GROWTH_TOLERANCE: Real = 1e-3;
+
+/// A time-stepping scheme, as far as its stability is concerned.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Scheme {
+    /// Velocity Verlet (`verlet`).
+    Verlet,
+    /// Gear with `values` values (4..=6) and its corrector set.
+    Gear(usize, CorrectorSet),
+}
+
+impl Scheme {
+    /// The scheme of an integrator name (`gear4`, `gear5`, `gear6`, `verlet`); `None` for an
+    /// unknown name (reported by the integrator's own check).
+    pub fn by_name(name: &str, set: CorrectorSet) -> Option<Self> {
+        match name {
+            "verlet" => Some(Scheme::Verlet),
+            "gear4" => Some(Scheme::Gear(4, set)),
+            "gear5" => Some(Scheme::Gear(5, set)),
+            "gear6" => Some(Scheme::Gear(6, set)),
+            _ => None,
+        }
+    }
+
+    /// Spectral radius of one step on d'' = -d - 2 zeta d' (w0 = 1) at w0 dt = `omega_dt`,
+    /// from the integrator's own code: the step is linear in its carried state (Verlet: d, d'
+    /// and the force carried to the next half kick; Gear: d and its derivatives), so it is a
+    /// matrix, built column by column by stepping unit states.
+    pub fn amplification(self, omega_dt: Real, zeta: Real) -> Real {
+        let dt = omega_dt;
+        let q = match self {
+            Scheme::Verlet => 3,
+            Scheme::Gear(q, _) => q,
+        };
+        let force = |p: &Particles| -p.position[0] - 2.0 * zeta * p.velocity[0];
+        let mut m = nalgebra::DMatrix::<Real>::zeros(q, q);
+        for j in 0..q {
+            let mut e = vec![0.0; q];
+            e[j] = 1.0;
+            let mut p = Particles::new();
+            let x = |v: Real| Vec3::new(v, 0.0, 0.0);
+            p.push(1.0, 1.0, x(e[0]), x(e[1]), Vec3::zeros());
+            p.mass[0] = 1.0;
+            p.inertia[0] = 1.0;
+            match self {
+                Scheme::Verlet => {
+                    p.force[0] = x(e[2]);
+                    let mut v = VelocityVerlet::default();
+                    v.start(&p, dt);
+                    v.predict(&mut p, dt);
+                    p.force[0] = force(&p);
+                    v.correct(&mut p, dt);
+                    m[(2, j)] = p.force[0].x;
+                }
+                Scheme::Gear(q, set) => {
+                    let mut g = Gear::new(q, set);
+                    g.start(&p, dt);
+                    let d: Vec<Vec3> = (2..q).map(|k| x(e[k])).collect();
+                    g.set_translation_derivatives(0, &d);
+                    g.predict(&mut p, dt);
+                    p.force[0] = force(&p);
+                    g.correct(&mut p, dt);
+                    for k in 2..q {
+                        m[(k, j)] = g.translation_derivative(k, 0).x;
+                    }
+                }
+            }
+            m[(0, j)] = p.position[0].x;
+            m[(1, j)] = p.velocity[0].x;
+        }
+        m.complex_eigenvalues()
+            .iter()
+            .map(|c| c.norm())
+            .fold(0.0, Real::max)
+    }
+
+    /// The largest w0 dt below which the scheme is stable on the damped contact of ratio
+    /// `zeta` (>= 0): Verlet's closed form 2 (sqrt(1 + zeta^2) - zeta); for Gear the first
+    /// w0 dt where [`Self::amplification`] exceeds 1 + [`GEAR_GROWTH_TOLERANCE`], scanned
+    /// from 0 up to Verlet's bound (Gear's lies below it at every zeta measured) and bisected.
+    pub fn omega_dt_limit(self, zeta: Real) -> Real {
+        let verlet = 2.0 * ((1.0 + zeta * zeta).sqrt() - zeta);
+        if self == Scheme::Verlet {
+            return verlet;
+        }
+        let unstable = |x: Real| self.amplification(x, zeta) > 1.0 + GEAR_GROWTH_TOLERANCE;
+        const SCAN: usize = 200;
+        let mut lo = 0.0;
+        for k in 1..=SCAN {
+            let hi = verlet * k as Real / SCAN as Real;
+            if unstable(hi) {
+                let mut hi = hi;
+                for _ in 0..40 {
+                    let mid = 0.5 * (lo + hi);
+                    if unstable(mid) {
+                        hi = mid;
+                    } else {
+                        lo = mid;
+                    }
+                }
+                return lo;
+            }
+            lo = hi;
+        }
+        verlet
+    }
+}
+
+/// A contact's normal motion linearised at its stiffest: natural frequency w0 (rad/s) and
+/// damping ratio zeta, for effective mass `m_eff`, effective radius `r_eff` and impact speed
+/// `v`. Hooke: w0 = sqrt(kn / m), zeta = gamma_n / (2 sqrt(kn m)). Hertz: the tangent
+/// stiffness dF/dd = 2 Y* sqrt(R d) at the elastic peak overlap d_max (the largest a damped
+/// impact at `v` reaches), and zeta = -sqrt(5/6) beta, which LIGGGHTS's damping makes
+/// independent of the overlap.
+pub fn linearised(normal: &NormalModel, m_eff: Real, r_eff: Real, v: Real) -> (Real, Real) {
+    match *normal {
+        NormalModel::HookeStiffness { kn, gamma_n, .. } => {
+            ((kn / m_eff).sqrt(), gamma_n / (2.0 * (kn * m_eff).sqrt()))
+        }
+        NormalModel::Hertz { y_eff, beta, .. } => {
+            let (d_max, _) = super::closed_form::hertz_elastic_peak(m_eff, y_eff, r_eff, v);
+            let k = 2.0 * y_eff * (r_eff * d_max).sqrt();
+            ((k / m_eff).sqrt(), -(5.0 as Real / 6.0).sqrt() * beta)
+        }
+    }
+}
+
+/// Why a damped contact is unstable at the time step, and how to fix it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Unstable {
+    /// The largest stable dt, s.
+    pub dt_limit: Real,
+    /// The damping ratio.
+    pub zeta: Real,
+    /// The largest damping ratio stable at the time step, if any (none when even an undamped
+    /// contact is unstable there).
+    pub zeta_limit: Option<Real>,
+}
+
+/// Checks `dt` against the damped contact (w0 `omega`, ratio `zeta`) under `scheme`.
+pub fn check(scheme: Scheme, omega: Real, zeta: Real, dt: Real) -> Result<(), Unstable> {
+    let dt_limit = scheme.omega_dt_limit(zeta) / omega;
+    if dt < dt_limit {
+        return Ok(());
+    }
+    // The largest stable ratio at this dt, by bisection on zeta (lo always stable).
+    let stable = |z: Real| dt < scheme.omega_dt_limit(z) / omega;
+    let zeta_limit = stable(0.0).then(|| {
+        let (mut lo, mut hi) = (0.0, zeta);
+        for _ in 0..40 {
+            let mid = 0.5 * (lo + hi);
+            if stable(mid) {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        lo
+    });
+    Err(Unstable {
+        dt_limit,
+        zeta,
+        zeta_limit,
+    })
+}
+
+/// Checks the normal motion of one kind of contact (`what`: "grain-grain", "grain on a
+/// wall") of effective mass `m_eff`, radius `r_eff`, impact speed `v` at time step `dt` under
+/// the integrator `name`. The reason gives the bound and both fixes: a smaller dt, or less
+/// damping (Hooke's gamma_n, Hertz's restitution, whichever `normal` takes).
+#[allow(clippy::too_many_arguments)]
+pub fn check_contact(
+    normal: &NormalModel,
+    m_eff: Real,
+    r_eff: Real,
+    v: Real,
+    integrator: &str,
+    set: CorrectorSet,
+    dt: Real,
+    what: &str,
+) -> Result<(), String> {
+    let Some(scheme) = Scheme::by_name(integrator, set) else {
+        return Ok(());
+    };
+    let (omega, zeta) = linearised(normal, m_eff, r_eff, v);
+    let Err(u) = check(scheme, omega, zeta, dt) else {
+        return Ok(());
+    };
+    let how = match scheme {
+        Scheme::Verlet => "2/w0 (sqrt(1 + zeta^2) - zeta)".to_string(),
+        Scheme::Gear(..) => format!("{integrator}'s damped bound, docs/limits.md"),
+    };
+    let (damping, fix) = match *normal {
+        NormalModel::HookeStiffness { kn, gamma_n, .. } => (
+            format!("gamma_n = {gamma_n} N s/m"),
+            u.zeta_limit.map(|z| {
+                format!(
+                    "gamma_n below {:e} N s/m",
+                    round_down(z * 2.0 * (kn * m_eff).sqrt())
+                )
+            }),
+        ),
+        NormalModel::Hertz { .. } => (
+            format!("restitution {:.4}", hertz_restitution(zeta)),
+            u.zeta_limit
+                .map(|z| format!("restitution above {}", round_up(hertz_restitution(z)))),
+        ),
+    };
+    Err(format!(
+        "{damping} makes the {what} contact (w0 = {omega:.4e} rad/s, damping ratio {zeta:.4}) \
+         unstable under {integrator} at dt = {dt:e} s: the damped contact is stable only for \
+         dt < {:.4e} s ({how}); lower time.dt below that{}",
+        u.dt_limit,
+        fix.map_or(String::new(), |f| format!(", or {f}"))
+    ))
+}
+
+/// `x` > 0 rounded down to 3 significant digits: a suggested value inside its bound.
+fn round_down(x: Real) -> Real {
+    let unit = (10.0 as Real).powf(x.log10().floor() - 2.0);
+    (x / unit).floor() * unit
+}
+
+/// `x` > 0 rounded up to 3 significant digits.
+fn round_up(x: Real) -> Real {
+    let unit = (10.0 as Real).powf(x.log10().floor() - 2.0);
+    (x / unit).ceil() * unit
+}
+
+/// The restitution of a Hertz contact whose damping ratio is `zeta` (inverse of
+/// zeta = -sqrt(5/6) beta, beta = ln e / sqrt(ln^2 e + pi^2)).
+pub fn hertz_restitution(zeta: Real) -> Real {
+    let beta = -zeta / (5.0 as Real / 6.0).sqrt();
+    if beta <= -1.0 {
+        return 0.0;
+    }
+    (beta * std::f64::consts::PI / (1.0 - beta * beta).sqrt()).exp()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The closed form used for Verlet is the threshold of Verlet's own step.
+    #[test]
+    fn verlet_closed_form_is_its_step_threshold() {
+        for zeta in [0.0, 0.1, 0.215, 1.0, 5.0, 488.0] {
+            let x = Scheme::Verlet.omega_dt_limit(zeta);
+            let inside = Scheme::Verlet.amplification(x * 0.999, zeta);
+            let outside = Scheme::Verlet.amplification(x * 1.001, zeta);
+            assert!(inside <= 1.0 + 1e-9, "zeta {zeta}: {inside}");
+            assert!(outside > 1.0 + 1e-6, "zeta {zeta}: {outside}");
+        }
+    }
+
+    #[test]
+    fn hertz_restitution_inverts_its_damping_ratio() {
+        for e in [0.06, 0.3, 0.5, 0.9, 1.0] {
+            let NormalModel::Hertz { beta, .. } = NormalModel::hertz(5e6, 0.3, e) else {
+                unreachable!()
+            };
+            let zeta = -(5.0 as Real / 6.0).sqrt() * beta;
+            assert!((hertz_restitution(zeta) - e).abs() < 1e-12, "{e}");
+        }
+    }
+}

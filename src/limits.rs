@@ -1,0 +1,87 @@
+//! Limits checked before a run allocates or steps: the particle count (ids are `u32`), the
+//! memory the run will need against the memory available, and the step count. Each returns
+//! the reason with the bound; the caller names the field (scenario or case file).
+
+use crate::Real;
+
+/// Most particles a run may have: ids (contact pairs, neighbour lists) are `u32`.
+pub const MAX_PARTICLES: usize = u32::MAX as usize;
+
+/// Most steps a run may take: 1e11. Step counts stay exact in the f64 time step * dt (below
+/// 2^53), and a run can end: the fastest case (two spheres) steps at ~1e7 steps/s, so 1e11
+/// steps is hours; a fill of 4060 at 1e11 steps would be years, a typo, not a plan.
+pub const MAX_STEPS: u64 = 100_000_000_000;
+
+/// Bytes a run needs per particle, an upper bound measured on sand fills (`docs/limits.md`):
+/// the particles, the integrator's carried state, the search, the contacts of a settled bed,
+/// and a case file's spheres while they are read.
+pub const BYTES_PER_PARTICLE: u64 = 2048;
+
+/// Bytes a run needs besides its particles (the binary, the thread pool, buffers).
+pub const BYTES_FIXED: u64 = 64 << 20;
+
+/// Set to `1` to run past the memory check.
+pub const ALLOW_MEMORY_ENV: &str = "GBPM_ALLOW_MEMORY";
+
+/// Bytes a run of `particles` particles is estimated to need.
+pub fn estimated_bytes(particles: usize) -> u64 {
+    BYTES_FIXED.saturating_add((particles as u64).saturating_mul(BYTES_PER_PARTICLE))
+}
+
+/// The machine's available memory (`MemAvailable` of `/proc/meminfo`), bytes; `None` where it
+/// cannot be read (another OS), and then the memory check is skipped.
+pub fn available_bytes() -> Option<u64> {
+    let text = std::fs::read_to_string("/proc/meminfo").ok()?;
+    let kib: u64 = text
+        .lines()
+        .find_map(|l| l.strip_prefix("MemAvailable:"))?
+        .split_whitespace()
+        .next()?
+        .parse()
+        .ok()?;
+    Some(kib.saturating_mul(1024))
+}
+
+/// Checks a particle count before anything is allocated: at most [`MAX_PARTICLES`], and an
+/// estimated need ([`estimated_bytes`]) within `available` bytes (skipped when `None`, or
+/// when [`ALLOW_MEMORY_ENV`] is `1`). The reason gives the estimate, the memory available
+/// and the override.
+pub fn check_particles(particles: usize, available: Option<u64>) -> Result<(), String> {
+    if particles > MAX_PARTICLES {
+        return Err(format!(
+            "{particles} particles: at most {MAX_PARTICLES} (particle ids are 32-bit)"
+        ));
+    }
+    let need = estimated_bytes(particles);
+    match available {
+        Some(free) if need > free && !memory_check_overridden() => Err(format!(
+            "{particles} particles need an estimated {} ({BYTES_PER_PARTICLE} bytes a particle), \
+             above the {} this machine has available (MemAvailable); use fewer particles, or set \
+             {ALLOW_MEMORY_ENV}=1 to run anyway",
+            gib(need),
+            gib(free)
+        )),
+        _ => Ok(()),
+    }
+}
+
+fn memory_check_overridden() -> bool {
+    std::env::var(ALLOW_MEMORY_ENV).is_ok_and(|v| v == "1")
+}
+
+fn gib(bytes: u64) -> String {
+    format!("{:.2} GiB", bytes as Real / (1u64 << 30) as Real)
+}
+
+/// Checks a step count, given as a real (`duration / dt` before rounding, or `steps`):
+/// finite, and at most [`MAX_STEPS`].
+pub fn check_steps(steps: Real) -> Result<(), String> {
+    if steps.is_finite() && steps <= MAX_STEPS as Real {
+        Ok(())
+    } else {
+        Err(format!(
+            "{steps:e} steps: at most {:e} (so that a run ends, and step * dt stays exact)",
+            MAX_STEPS as Real
+        ))
+    }
+}

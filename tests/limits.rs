@@ -1,0 +1,388 @@
+//! Limits checked before a run: the damped contact's time-step bound is real (a contact just
+//! inside it settles, just outside it blows up), the sand fill's `gamma_n = 100` is refused
+//! before step 1 (and does blow up when the check is bypassed), particle counts and memory
+//! are refused before anything is allocated, and step counts are bounded.
+
+mod common;
+
+use common::*;
+use gbpm::contact::stability::{self, Scheme};
+use gbpm::contact::{ContactLaw, NormalModel};
+use gbpm::particles::Particles;
+use gbpm::scenario::Scenario;
+use gbpm::walls::Wall;
+use gbpm::{Error, Real, Vec3};
+use std::f64::consts::PI;
+use std::process::Command;
+
+const RADIUS: Real = 1e-3;
+const DENSITY: Real = 2500.0;
+const KN: Real = 2000.0;
+const G: Real = 9.81;
+
+fn mass() -> Real {
+    4.0 / 3.0 * PI * RADIUS.powi(3) * DENSITY
+}
+
+/// A sphere settling on the floor under gravity (Hooke, kn 2000 N/m, `gamma_n`, no clamp):
+/// it starts touching the floor at v0 = d_eq w0 downwards (d_eq = m g / kn, the resting
+/// overlap: the speed of its fall into it). Returns the largest |v_z| / v0 over `steps`
+/// steps and over their last tenth (infinite if the run stopped).
+fn settling_sphere(name: &str, gamma_n: Real, dt: Real, steps: u64) -> (Real, Real) {
+    let m = mass();
+    let overlap = m * G / KN;
+    let v0 = overlap * (KN / m).sqrt();
+    let mut p = Particles::new();
+    p.push(
+        RADIUS,
+        DENSITY,
+        Vec3::new(0.0, 0.0, RADIUS),
+        Vec3::new(0.0, 0.0, -v0),
+        Vec3::zeros(),
+    );
+    let law = ContactLaw {
+        normal: NormalModel::HookeStiffness {
+            kn: KN,
+            kt: 500.0,
+            gamma_n,
+            gamma_t: 0.0,
+        },
+        friction: 0.5,
+        limit_force: false,
+        tangential_damping: false,
+    };
+    let floor = Wall {
+        axis: 2,
+        position: 0.0,
+        inward: 1.0,
+        material: 0,
+    };
+    let mut sim = simulation(
+        p,
+        law,
+        vec![floor],
+        Vec3::new(0.0, 0.0, -G),
+        integrator(name_ok(name), Default::default()),
+        dt,
+    );
+    let (mut peak, mut tail): (Real, Real) = (0.0, 0.0);
+    for k in 0..steps {
+        if sim.step().is_err() {
+            return (Real::INFINITY, Real::INFINITY);
+        }
+        let v = sim.particles.velocity[0].z.abs() / v0;
+        if !v.is_finite() {
+            return (Real::INFINITY, Real::INFINITY);
+        }
+        peak = peak.max(v);
+        if k >= steps - steps / 10 {
+            tail = tail.max(v);
+        }
+    }
+    (peak, tail)
+}
+
+fn name_ok(name: &str) -> &str {
+    assert!(gbpm::integrate::NAMES.contains(&name), "{name}");
+    name
+}
+
+/// The bound of the settling sphere's contact (effective mass m: a wall) under `name`, s.
+fn bound(name: &str, gamma_n: Real) -> Real {
+    let m = mass();
+    let (omega, zeta) = ((KN / m).sqrt(), gamma_n / (2.0 * (KN * m).sqrt()));
+    let scheme = Scheme::by_name(name, Default::default()).unwrap();
+    scheme.omega_dt_limit(zeta) / omega
+}
+
+const STEPS: u64 = 5000;
+
+/// At rest at the end: over the last tenth of the run the speed stays below a hundredth of
+/// the fall-in speed (stable runs end 1e-10 below it, or creep into the overlap at 1.4e-3
+/// when overdamped; unstable ones keep bouncing at 0.1 to 100 of it).
+fn settles(name: &str, gamma_n: Real, dt: Real) -> bool {
+    settling_sphere(name, gamma_n, dt, STEPS).1 < 1e-2
+}
+
+/// Just inside the bound the contact settles, just outside it never comes to rest (the
+/// instability pumps the contact until the sphere bounces off the floor), for Verlet (whose
+/// bound is the closed form) and Gear 5, from the sand fill's light damping to the
+/// `gamma_n = 100` of the issue; the threshold measured by bisection lies within 1 % of the
+/// bound. Printed for docs/limits.md.
+#[test]
+fn the_damped_bound_is_where_a_settling_contact_stops_settling() {
+    let m = mass();
+    println!("scheme gamma_n zeta bound_s measured/bound closed_form/bound");
+    for name in ["verlet", "gear5"] {
+        for gamma_n in [0.044, 1.0, 100.0] {
+            let b = bound(name, gamma_n);
+            let (peak, tail) = settling_sphere(name, gamma_n, 0.98 * b, STEPS);
+            assert!(
+                peak.is_finite() && tail < 1e-2,
+                "{name} gamma_n {gamma_n}: at 0.98 of the bound it does not settle ({peak}, {tail})"
+            );
+            assert!(
+                !settles(name, gamma_n, 1.02 * b),
+                "{name} gamma_n {gamma_n}: at 1.02 of the bound it settles"
+            );
+            let (mut lo, mut hi) = (0.98, 1.02);
+            for _ in 0..12 {
+                let mid = 0.5 * (lo + hi);
+                if settles(name, gamma_n, mid * b) {
+                    lo = mid;
+                } else {
+                    hi = mid;
+                }
+            }
+            let measured = 0.5 * (lo + hi);
+            let zeta = gamma_n / (2.0 * (KN * m).sqrt());
+            let closed = 2.0 * ((1.0 + zeta * zeta).sqrt() - zeta) / (KN / m).sqrt();
+            println!(
+                "{name} {gamma_n} {zeta:.4} {b:.4e} {measured:.4} {:.4}",
+                closed / b
+            );
+            assert!(
+                (measured - 1.0).abs() < 0.01,
+                "{name} gamma_n {gamma_n}: measured threshold {measured} of the bound"
+            );
+        }
+    }
+}
+
+fn gbpm() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_gbpm"))
+}
+
+fn field_error(e: Error) -> (String, String) {
+    match e {
+        Error::Field { field, reason } => (field, reason),
+        e => panic!("not a field error: {e}"),
+    }
+}
+
+/// The case-file error of loading `text` as `bad.toml`: (line, field, reason).
+fn case_error(text: &str) -> (Option<usize>, String, String) {
+    match gbpm::case::load_str(text, std::path::Path::new("bad.toml"), &[]) {
+        Err(Error::CaseFile {
+            line,
+            field,
+            reason,
+            ..
+        }) => (line, field, reason),
+        Err(e) => panic!("not a case-file error: {e}"),
+        Ok(_) => panic!("accepted:\n{text}"),
+    }
+}
+
+fn line_of(text: &str, needle: &str) -> usize {
+    text[..text.find(needle).unwrap()].matches('\n').count() + 1
+}
+
+/// The issue's symptom: the sand fill with gamma_n = 100 passed the (undamped) check and blew
+/// up at step 1468. It is refused now, naming the field, the bound and both fixes; with the
+/// check bypassed it still blows up, so the refusal is no false alarm.
+#[test]
+fn gamma_n_100_is_refused_before_step_one_and_would_blow_up() {
+    let mut s = Scenario::default();
+    s.contact.gamma_n = 100.0;
+    let (field, reason) = field_error(s.validate().unwrap_err());
+    assert_eq!(field, "contact.gamma_n", "{reason}");
+    for part in [
+        "unstable under gear5",
+        "dt < ",
+        "lower time.dt",
+        "gamma_n below",
+    ] {
+        assert!(reason.contains(part), "{part}: {reason}");
+    }
+    // The suggested gamma_n is stable at the scenario's dt, and the default damping is too.
+    let suggested: Real = reason
+        .split("gamma_n below ")
+        .nth(1)
+        .and_then(|r| r.split(' ').next())
+        .unwrap()
+        .parse()
+        .unwrap();
+    s.contact.gamma_n = suggested;
+    s.validate().unwrap();
+    Scenario::default().validate().unwrap();
+
+    // Bypassing the check: 30 grains, the issue's constants, fall and blow up on the floor.
+    let mut s = Scenario::default();
+    s.particles.count = 30;
+    s.contact.gamma_n = 100.0;
+    let fill = gbpm::sandfill::build(&s);
+    let mut sim = gbpm::simulation::Simulation::new(
+        fill.particles,
+        gbpm::forces::ForceField {
+            laws: s.contact_law().into(),
+            walls: fill.walls,
+            gravity: Vec3::new(0.0, 0.0, -s.time.gravity),
+        },
+        integrator(&s.run.integrator, s.run.corrector),
+        Box::new(gbpm::neighbour::BruteForce::new(2.0 * s.particles.radius)),
+        fill.domain,
+        s.time.dt,
+    )
+    .unwrap();
+    let stopped = (0..3000).find_map(|_| sim.step().err());
+    assert!(
+        matches!(stopped, Some(Error::Run { .. })),
+        "the unstable fill ran 3000 steps: {stopped:?}"
+    );
+}
+
+/// A case file's pair with too much damping for its dt names `pair.K.gamma_n` and its line.
+#[test]
+fn a_case_files_unstable_damping_names_the_pair_and_line() {
+    let text = std::fs::read_to_string("cases/sphere-wall.toml").unwrap();
+    let bad = text.replace("gamma_n = 0.044", "gamma_n = 1000.0");
+    assert_ne!(bad, text);
+    let (line, field, reason) = case_error(&bad);
+    assert_eq!(field, "pair.0.gamma_n", "{reason}");
+    assert_eq!(line, Some(line_of(&bad, "gamma_n = 1000.0")), "{reason}");
+    assert!(
+        reason.contains("grain sphere on a grain wall") && reason.contains("unstable under verlet"),
+        "{reason}"
+    );
+    // Hertz at 0.09 of the contact time with restitution 0.1: stable under Verlet, not
+    // under Gear 5, whose refusal names the pair's restitution.
+    let text = std::fs::read_to_string("cases/two-sphere-hertz.toml").unwrap();
+    let tc = gbpm::case::load_str(&text, std::path::Path::new("x.toml"), &[]).unwrap()[0]
+        .contact_time
+        .0;
+    let coarse = text
+        .replace("dt = 1e-7", &format!("dt = {:e}", 0.09 * tc))
+        .replace("restitution = 0.5", "restitution = 0.1");
+    assert!(coarse.contains("restitution = 0.1") && coarse.contains("integrator = \"verlet\""));
+    gbpm::case::load_str(&coarse, std::path::Path::new("x.toml"), &[]).unwrap();
+    let gear = coarse.replace("integrator = \"verlet\"", "integrator = \"gear5\"");
+    let (line, field, reason) = case_error(&gear);
+    assert_eq!(field, "pair.0.restitution", "{reason}");
+    assert_eq!(line, Some(line_of(&gear, "restitution = 0.1")), "{reason}");
+    assert!(reason.contains("restitution above"), "{reason}");
+}
+
+/// Counts above u32::MAX are refused before anything is allocated (a lattice of 2^32 spheres
+/// would otherwise be built first), in a scenario, a case file and on the command line.
+#[test]
+fn counts_above_u32_are_refused_before_allocating() {
+    let mut s = Scenario::default();
+    s.particles.count = u32::MAX as usize + 1;
+    let (field, reason) = field_error(s.validate().unwrap_err());
+    assert_eq!(field, "particles.count");
+    assert!(reason.contains("at most 4294967295"), "{reason}");
+
+    let text = gbpm::case::SANDFILL.replace("n = 4060", "n = 4294967296");
+    assert_ne!(text, gbpm::case::SANDFILL);
+    let started = std::time::Instant::now();
+    let (line, field, reason) = case_error(&text);
+    assert_eq!(field, "lattice.0.count", "{reason}");
+    assert!(
+        line.is_some() && reason.contains("at most 4294967295"),
+        "{reason}"
+    );
+    assert!(
+        started.elapsed().as_secs_f64() < 5.0,
+        "the lattice was built"
+    );
+
+    let out = gbpm()
+        .args([
+            "sandfill",
+            "--particles",
+            "4294967296",
+            "--steps",
+            "1",
+            "--out",
+        ])
+        .arg(tempfile::tempdir().unwrap().path())
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    assert!(stderr.contains("`particles.count`"), "{stderr}");
+}
+
+/// A count whose estimated memory exceeds the memory available is refused with the estimate,
+/// the memory available and the override; the override (and an unreadable meminfo) let it
+/// pass. The only test here that sets the override, so none races with it.
+#[test]
+fn a_run_that_needs_more_memory_than_available_is_refused_with_the_override() {
+    use gbpm::limits::{ALLOW_MEMORY_ENV, check_particles, estimated_bytes};
+    let gib = 1u64 << 30;
+    let reason = check_particles(1_000_000_000, Some(24 * gib)).unwrap_err();
+    for part in [
+        "estimated 1907",
+        "24.00 GiB",
+        "available",
+        "GBPM_ALLOW_MEMORY=1",
+    ] {
+        assert!(reason.contains(part), "{part}: {reason}");
+    }
+    check_particles(1_000_000_000, None).unwrap();
+    check_particles(4060, Some(estimated_bytes(4060))).unwrap();
+    check_particles(4060, Some(estimated_bytes(4060) - 1)).unwrap_err();
+    // The machine's own memory: a billion particles is more than this one has.
+    if let Some(free) = gbpm::limits::available_bytes()
+        && free < estimated_bytes(1_000_000_000)
+    {
+        let mut s = Scenario::default();
+        s.particles.count = 1_000_000_000;
+        let (field, reason) = field_error(s.validate().unwrap_err());
+        assert_eq!(field, "particles.count");
+        assert!(reason.contains(ALLOW_MEMORY_ENV), "{reason}");
+    }
+    // SAFETY: no other test of this binary reads or writes the environment concurrently
+    // except through check_particles, which the override only relaxes.
+    unsafe { std::env::set_var(ALLOW_MEMORY_ENV, "1") };
+    let passed = check_particles(1_000_000_000, Some(24 * gib));
+    unsafe { std::env::remove_var(ALLOW_MEMORY_ENV) };
+    passed.unwrap();
+    check_particles(u32::MAX as usize + 1, None).unwrap_err();
+}
+
+/// Step counts are bounded (1e11), naming the field: `duration = 1e308` no longer runs forever.
+#[test]
+fn step_counts_are_bounded() {
+    let mut s = Scenario::default();
+    s.time.duration = 1e308;
+    let (field, reason) = field_error(s.validate().unwrap_err());
+    assert_eq!(field, "time.duration");
+    assert!(reason.contains("at most 1e11"), "{reason}");
+    s.time.duration = 1e6; // 1e11 steps of 1e-5 s: the bound itself is accepted.
+    s.validate().unwrap();
+    s.time.duration = 1.00001e6;
+    s.validate().unwrap_err();
+
+    let text = std::fs::read_to_string("cases/sphere-wall.toml").unwrap();
+    let bad = text.replace("steps = 4000", "steps = 100000000100");
+    let (line, field, reason) = case_error(&bad);
+    assert_eq!(field, "time.steps", "{reason}");
+    assert_eq!(line, Some(line_of(&bad, "steps = 100000000100")));
+    assert!(reason.contains("at most 1e11"), "{reason}");
+    let bad = text.replace("steps = 4000", "duration = 1e308");
+    let (_, field, reason) = case_error(&bad);
+    assert_eq!(field, "time.duration", "{reason}");
+    assert!(reason.contains("at most 1e11"), "{reason}");
+
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("s.toml");
+    let scenario = Scenario::default()
+        .to_commented_toml()
+        .replace("duration = 0.4", "duration = 1e308");
+    std::fs::write(&path, scenario).unwrap();
+    let out = gbpm()
+        .args(["sandfill", "--particles", "20", "--config"])
+        .arg(&path)
+        .arg("--out")
+        .arg(dir.path().join("out"))
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    assert!(
+        stderr.contains("`time.duration`") && stderr.contains("at most 1e11"),
+        "{stderr}"
+    );
+}
