@@ -89,6 +89,23 @@ impl Scheme {
             m[(0, j)] = p.position[0].x;
             m[(1, j)] = p.velocity[0].x;
         }
+        // A non-finite entry (dt = 0, an overflow) is no stable step, and Schur's iteration
+        // would not end on it.
+        if !(dt > 0.0) || m.iter().any(|x| !x.is_finite()) {
+            return Real::INFINITY;
+        }
+        // In the scaled derivatives dt^k / k! x^(k) (the same eigenvalues): the entries are
+        // then of one order, where the raw ones span dt^-5 to dt^5 and Schur's eigenvalues
+        // of a small dt would carry that spread as error.
+        let mut scale = vec![1.0; q];
+        for k in 1..q {
+            scale[k] = scale[k - 1] * dt / k as Real;
+        }
+        for i in 0..q {
+            for j in 0..q {
+                m[(i, j)] *= scale[i] / scale[j];
+            }
+        }
         m.complex_eigenvalues()
             .iter()
             .map(|c| c.norm())
@@ -100,7 +117,8 @@ impl Scheme {
     /// w0 dt where [`Self::amplification`] exceeds 1 + [`GEAR_GROWTH_TOLERANCE`], scanned
     /// from 0 up to Verlet's bound (Gear's lies below it at every zeta measured) and bisected.
     pub fn omega_dt_limit(self, zeta: Real) -> Real {
-        let verlet = 2.0 * ((1.0 + zeta * zeta).sqrt() - zeta);
+        // 2 (sqrt(1 + zeta^2) - zeta), written without the cancellation at large zeta.
+        let verlet = 2.0 / ((1.0 + zeta * zeta).sqrt() + zeta);
         if self == Scheme::Verlet {
             return verlet;
         }
@@ -271,6 +289,24 @@ mod tests {
             let outside = Scheme::Verlet.amplification(x * 1.001, zeta);
             assert!(inside <= 1.0 + 1e-9, "zeta {zeta}: {inside}");
             assert!(outside > 1.0 + 1e-6, "zeta {zeta}: {outside}");
+        }
+    }
+
+    /// Extreme damping (a mutated kn of 2e-66 gives zeta ~ 1e32) and a zero step give a
+    /// bound, and do not hang in the eigenvalue iteration.
+    #[test]
+    fn extreme_damping_gives_a_bound() {
+        let gear = Scheme::Gear(5, CorrectorSet::VelocityDependent);
+        assert_eq!(gear.amplification(0.0, 1.0), Real::INFINITY);
+        assert_eq!(gear.amplification(Real::NAN, 1.0), Real::INFINITY);
+        for zeta in [1e8, 1e32, 1e150] {
+            let v = Scheme::Verlet.omega_dt_limit(zeta);
+            assert!((v * zeta - 1.0).abs() < 1e-12, "{zeta}: {v}");
+            // Gear's large-zeta bound is 0.150 of Verlet's; at 1e150 its scaled derivatives
+            // underflow and the step counts as unstable (a bound of 0: refused).
+            let g = gear.omega_dt_limit(zeta) / v;
+            let expected = if zeta < 1e100 { 0.150 } else { 0.0 };
+            assert!((g - expected).abs() < 1e-3, "{zeta}: {g}");
         }
     }
 
