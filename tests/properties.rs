@@ -1,0 +1,410 @@
+//! Property tests (proptest): random mutations of the default scenario and of the shipped case
+//! files never panic, and either load or fail with exit code 2 naming a field or a line; the
+//! contact law conserves momentum (F_ij = -F_ji exactly, torques r_c x F with each sphere's
+//! own lever arm) and an isolated collision with e <= 1 never ends with more kinetic energy
+//! than it started with.
+
+mod common;
+
+use common::*;
+use gbpm::contact::{ContactLaw, ContactStore, LawTable, NormalModel, geometry};
+use gbpm::forces::ForceField;
+use gbpm::particles::Particles;
+use gbpm::scenario::Scenario;
+use gbpm::walls::Wall;
+use gbpm::{Error, Real, Vec3};
+use proptest::prelude::*;
+use std::path::{Path, PathBuf};
+
+// ---------------------------------------------------------------------------------------
+// (a) Mutated input files.
+
+/// Values a user might type where a number was: out of range, non-finite, of the wrong type,
+/// past the integer types, or an expression that fails.
+const TOKENS: &[&str] = &[
+    "0",
+    "-1",
+    "-0.5",
+    "1",
+    "2",
+    "7",
+    "0.0",
+    "1e-300",
+    "1e308",
+    "-1e308",
+    "nan",
+    "inf",
+    "-inf",
+    "\"text\"",
+    "true",
+    "[]",
+    "{}",
+    "[1, 2]",
+    "[0.0, 0.0]",
+    "4294967296",
+    "18446744073709551615",
+    "99999999999999999999",
+    "\"= 1/0\"",
+    "\"= x\"",
+    "\"= 2^1000\"",
+    "\"\"",
+    "=",
+    "[",
+    "\"verlet\"",
+];
+
+#[derive(Debug, Clone)]
+enum Mutation {
+    Delete(usize),
+    Duplicate(usize),
+    /// Replace the value of line k (the whole line if it has no `=`) by a token.
+    Token(usize, usize),
+    /// ... or by a number.
+    Number(usize, f64),
+    /// Swap the keys of two lines.
+    SwapKeys(usize, usize),
+    /// Cut the text at this fraction of its length.
+    Truncate(f64),
+}
+
+fn mutation() -> impl Strategy<Value = Mutation> {
+    let line = any::<prop::sample::Index>().prop_map(|i| i.index(1 << 20));
+    prop_oneof![
+        line.clone().prop_map(Mutation::Delete),
+        line.clone().prop_map(Mutation::Duplicate),
+        (line.clone(), 0..TOKENS.len()).prop_map(|(l, t)| Mutation::Token(l, t)),
+        (line.clone(), any::<f64>()).prop_map(|(l, x)| Mutation::Number(l, x)),
+        (line.clone(), -20i32..20).prop_map(|(l, k)| Mutation::Number(l, k as f64)),
+        (line.clone(), line).prop_map(|(a, b)| Mutation::SwapKeys(a, b)),
+        (0.0..1.0f64).prop_map(Mutation::Truncate),
+    ]
+}
+
+fn apply(text: &str, m: &Mutation) -> String {
+    let mut lines: Vec<String> = text.lines().map(str::to_string).collect();
+    if lines.is_empty() {
+        return text.to_string();
+    }
+    let n = lines.len();
+    let set_value = |line: &str, value: &str| match line.split_once('=') {
+        Some((key, _)) => format!("{key}= {value}"),
+        None => value.to_string(),
+    };
+    match *m {
+        Mutation::Delete(k) => {
+            lines.remove(k % n);
+        }
+        Mutation::Duplicate(k) => {
+            let l = lines[k % n].clone();
+            lines.insert(k % n, l);
+        }
+        Mutation::Token(k, t) => lines[k % n] = set_value(&lines[k % n], TOKENS[t]),
+        Mutation::Number(k, x) => lines[k % n] = set_value(&lines[k % n], &format!("{x:?}")),
+        Mutation::SwapKeys(a, b) => {
+            let (a, b) = (a % n, b % n);
+            if let (Some((ka, va)), Some((kb, vb))) =
+                (lines[a].split_once('='), lines[b].split_once('='))
+            {
+                let (la, lb) = (format!("{kb}={va}"), format!("{ka}={vb}"));
+                lines[a] = la;
+                lines[b] = lb;
+            }
+        }
+        Mutation::Truncate(f) => {
+            let joined = lines.join("\n");
+            let mut cut = (joined.len() as f64 * f) as usize;
+            while !joined.is_char_boundary(cut) {
+                cut -= 1;
+            }
+            return joined[..cut].to_string();
+        }
+    }
+    lines.join("\n") + "\n"
+}
+
+/// A refused file's error: exit code 2, and it names a field or a line.
+fn assert_named(e: &Error, text: &str) {
+    assert_eq!(e.exit_code(), 2, "{e}\n---\n{text}");
+    let named = match e {
+        Error::Field { field, .. } => !field.is_empty(),
+        // toml's message: "TOML parse error at line L, column C" and the field if known.
+        Error::ScenarioFile { message, .. } => message.contains("line "),
+        Error::CaseFile { line, field, .. } => line.is_some() || !field.is_empty(),
+        _ => false,
+    };
+    assert!(named, "names neither a field nor a line: {e}\n---\n{text}");
+}
+
+fn shipped_cases() -> Vec<PathBuf> {
+    let mut files = Vec::new();
+    for dir in ["cases", "cases/chung-ooi"] {
+        for entry in std::fs::read_dir(dir).unwrap() {
+            let path = entry.unwrap().path();
+            if path.extension().is_some_and(|e| e == "toml") {
+                files.push(path);
+            }
+        }
+    }
+    files.sort();
+    assert!(files.len() >= 25, "{files:?}");
+    files
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 1000, ..ProptestConfig::default() })]
+
+    /// The default scenario, mutated: loading and validating never panics; it is accepted or
+    /// refused with exit code 2, naming a field or a line.
+    #[test]
+    fn a_mutated_scenario_loads_or_names_its_error(
+        mutations in prop::collection::vec(mutation(), 1..4)
+    ) {
+        let mut text = Scenario::default().to_commented_toml();
+        for m in &mutations {
+            text = apply(&text, m);
+        }
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("s.toml");
+        std::fs::write(&path, &text).unwrap();
+        if let Err(e) = Scenario::from_file(&path) {
+            assert_named(&e, &text);
+        }
+    }
+
+    /// Every shipped case file, mutated: loading (sweep, expressions, every check) never
+    /// panics; it gives checked cases or an error with exit code 2 naming a field or a line.
+    #[test]
+    fn a_mutated_case_file_loads_or_names_its_error(
+        file in any::<prop::sample::Index>(),
+        mutations in prop::collection::vec(mutation(), 1..4)
+    ) {
+        let files = shipped_cases();
+        let path = &files[file.index(files.len())];
+        let mut text = std::fs::read_to_string(path).unwrap();
+        for m in &mutations {
+            text = apply(&text, m);
+        }
+        if let Err(e) = gbpm::case::load_str(&text, path, &[]) {
+            assert_named(&e, &text);
+        }
+    }
+}
+
+// ---------------------------------------------------------------------------------------
+// (b) Momentum and torques of the contact law, through the force pass.
+
+/// A random contact law (Hooke or Hertz) with restitution at most 1.
+fn law() -> impl Strategy<Value = ContactLaw> {
+    let hooke = (1e2..1e5f64, 0.0..1.0f64, 0.0..0.2f64, 0.0..0.2f64).prop_map(
+        |(kn, kt_ratio, gamma_n, gamma_t)| NormalModel::HookeStiffness {
+            kn,
+            kt: kt_ratio * kn,
+            gamma_n,
+            gamma_t,
+        },
+    );
+    let hertz = (1e6..1e9f64, 0.0..0.5f64, 0.051..1.0f64, any::<bool>()).prop_map(
+        |(e, nu, restitution, elastic)| {
+            NormalModel::hertz(e, nu, if elastic { 1.0 } else { restitution })
+        },
+    );
+    (
+        prop_oneof![hooke, hertz],
+        0.0..1.0f64,
+        any::<bool>(),
+        any::<bool>(),
+    )
+        .prop_map(
+            |(normal, friction, limit_force, tangential_damping)| ContactLaw {
+                normal,
+                friction,
+                limit_force,
+                tangential_damping,
+            },
+        )
+}
+
+fn vec3(range: std::ops::Range<f64>) -> impl Strategy<Value = Vec3> {
+    (range.clone(), range.clone(), range).prop_map(|(x, y, z)| Vec3::new(x, y, z))
+}
+
+fn unit() -> impl Strategy<Value = Vec3> {
+    vec3(-1.0..1.0)
+        .prop_filter("a direction", |v| v.norm() > 0.1)
+        .prop_map(|v| v.normalize())
+}
+
+/// Round-off bound of a torque against r_c x F: |r_c| |F| times 16 ulp. The law computes
+/// -lever (n x F_t); r_c x F = -lever n x (F_n n + F_t) differs by the rounding of F's
+/// components (1 ulp of |F| each) carried through one cross product (2 products and a
+/// difference a component) and the lever's product: under 8 ulp, doubled for margin.
+fn torque_bound(lever: Real, f: &Vec3) -> Real {
+    16.0 * Real::EPSILON * lever * f.norm()
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 1000, ..ProptestConfig::default() })]
+
+    /// Two overlapping spheres of two materials (the pair's law alone, or a table of two
+    /// laws, which takes the scalar path rather than the vector lanes), with random radii,
+    /// densities, overlap, velocities and spins, the spring loaded over several steps: the
+    /// force on j is exactly minus the force on i, each torque is r_c x F with the sphere's
+    /// own lever arm to the contact point, and the angular momentum about the origin is
+    /// conserved to round-off.
+    #[test]
+    fn the_contact_law_conserves_momentum(
+        (ri, rj) in (2e-4..2e-3f64, 2e-4..2e-3f64),
+        (di, dj) in (500.0..8000.0f64, 500.0..8000.0f64),
+        overlap_fraction in 1e-4..0.05f64,
+        normal in unit(),
+        (vi, vj) in (vec3(-2.0..2.0), vec3(-2.0..2.0)),
+        (wi, wj) in (vec3(-500.0..500.0), vec3(-500.0..500.0)),
+        (law_ij, law_other, two_materials) in (law(), law(), any::<bool>()),
+        steps in 1usize..30,
+        dt in 1e-8..1e-6f64,
+        origin in vec3(-0.01..0.01),
+    ) {
+        let overlap = overlap_fraction * ri.min(rj);
+        let xj = origin;
+        let xi = xj + (ri + rj - overlap) * normal;
+        let mut p = Particles::new();
+        p.push_material(0, ri, di, xi, vi, wi);
+        p.push_material(if two_materials { 1 } else { 0 }, rj, dj, xj, vj, wj);
+        let laws = LawTable::new(2, |a, b| if a != b { law_ij } else if a == 0 { law_ij } else { law_other });
+        let forces = ForceField { laws, walls: vec![], gravity: Vec3::zeros() };
+        let mut store = ContactStore::default();
+        let g = geometry::sphere_sphere(&p.position[0], ri, &p.position[1], rj).unwrap();
+        for _ in 0..steps {
+            forces.evaluate(&mut p, &[(0, 1)], &mut store, dt, true);
+            let (fi, fj) = (p.force[0], p.force[1]);
+            prop_assert_eq!(fi, -fj, "F_ij = -F_ji exactly");
+            // The contact point from each centre: its own lever arm along the normal.
+            let ti = (-g.lever_i * g.normal).cross(&fi);
+            let tj = (g.lever_j * g.normal).cross(&fj);
+            prop_assert!((p.torque[0] - ti).norm() <= torque_bound(g.lever_i, &fi),
+                "torque on i {:?} vs r_c x F {:?}", p.torque[0], ti);
+            prop_assert!((p.torque[1] - tj).norm() <= torque_bound(g.lever_j, &fj),
+                "torque on j {:?} vs r_c x F {:?}", p.torque[1], tj);
+            let l_dot = p.position[0].cross(&fi) + p.position[1].cross(&fj) + p.torque[0] + p.torque[1];
+            let scale = (p.position[0].norm() + p.position[1].norm() + g.lever_i + g.lever_j) * fi.norm();
+            prop_assert!(l_dot.norm() <= 32.0 * Real::EPSILON * scale, "dL/dt = {:?}", l_dot);
+        }
+    }
+}
+
+// ---------------------------------------------------------------------------------------
+// (c) No energy from an isolated collision with e <= 1.
+
+/// The stiffest angular frequency of the contact, rad/s: Hooke's sqrt(kn / m_eff); Hertz's
+/// tangent stiffness at the elastic peak overlap at speed `v`; the tangential spring's
+/// sqrt(kt / m_t) with m_t = 2/7 m_eff (rolling solid spheres), whichever is larger.
+fn stiffest_frequency(law: &ContactLaw, m_eff: Real, r_eff: Real, v: Real) -> Real {
+    let (w_n, _) = gbpm::contact::stability::linearised(&law.normal, m_eff, r_eff, v);
+    let kt = match law.normal {
+        NormalModel::HookeStiffness { kt, .. } => kt,
+        NormalModel::Hertz { y_eff, g_eff, .. } => {
+            let (d, _) = gbpm::contact::closed_form::hertz_elastic_peak(m_eff, y_eff, r_eff, v);
+            8.0 * g_eff * (r_eff * d).sqrt()
+        }
+    };
+    w_n.max((kt / (2.0 / 7.0 * m_eff)).sqrt())
+}
+
+/// Kinetic energy, translational and rotational, J.
+fn energy(p: &Particles) -> Real {
+    p.kinetic_energy() + p.rotational_energy()
+}
+
+/// Runs the collision to separation, or for `max_steps` (an overdamped contact without the
+/// clamp never separates); the kinetic energy before and after, and whether it separated.
+fn collide(mut sim: gbpm::simulation::Simulation, max_steps: usize) -> (Real, Real, bool) {
+    let before = energy(&sim.particles);
+    let mut touched = false;
+    for _ in 0..max_steps {
+        sim.step().unwrap();
+        let touching = sim.stats.contacts + sim.contacts.wall_contacts() > 0;
+        touched |= touching;
+        if touched && !touching {
+            return (before, energy(&sim.particles), true);
+        }
+    }
+    (before, energy(&sim.particles), false)
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 300, ..ProptestConfig::default() })]
+
+    /// Two spheres (or a sphere and the floor) meet with random radii, densities, speeds,
+    /// obliquity and spins, a random law with e <= 1 (Hooke with friction; Hertz without:
+    /// its history spring can give energy back, dt-independent, up to 1.4e-3 of it,
+    /// measured, as LIGGGHTS's does), under velocity Verlet at dt = t / N
+    /// (N in 50..400 of the stiffest contact period t = 2 pi / w): at separation the kinetic
+    /// energy is at most what it was. The margin is the scheme's, not the law's: Verlet
+    /// conserves a shadow energy that differs from the true one by (w dt)^2 / 4 of the
+    /// potential, and contact onset and end, between two steps, each leave at most
+    /// (w dt)^2 of the kinetic energy unaccounted (the spring energy of one step's
+    /// penetration, k (v dt)^2 / 2, over m v^2 / 2), so the bound is 2 (w dt)^2 of it
+    /// (5e-3 at N = 50, 5e-4 at the cases' N of 160).
+    #[test]
+    fn an_isolated_collision_creates_no_energy(
+        (ri, rj) in (2e-4..2e-3f64, 2e-4..2e-3f64),
+        (di, dj) in (500.0..8000.0f64, 500.0..8000.0f64),
+        speed in 0.05..2.0f64,
+        direction in unit(),
+        offset in 0.0..0.9f64,
+        (wi, wj) in (vec3(-300.0..300.0), vec3(-300.0..300.0)),
+        law in law().prop_map(|mut l| {
+            // Hertz's tangential spring is left out: its stiffness 8 G* sqrt(R d) follows the
+            // overlap, and F = -kt(d) s is not conservative (docs/limits.md).
+            if matches!(l.normal, NormalModel::Hertz { .. }) {
+                l.friction = 0.0;
+            }
+            l
+        }),
+        per_period in 50.0..400.0f64,
+        on_wall in any::<bool>(),
+    ) {
+        let mut p = Particles::new();
+        let (mi, mj) = (4.0 / 3.0 * std::f64::consts::PI * ri.powi(3) * di,
+                        4.0 / 3.0 * std::f64::consts::PI * rj.powi(3) * dj);
+        let (m_eff, r_eff) = if on_wall { (mi, ri) } else { (mi * mj / (mi + mj), ri * rj / (ri + rj)) };
+        let w = stiffest_frequency(&law, m_eff, r_eff, speed);
+        let dt = 2.0 * std::f64::consts::PI / w / per_period;
+        // Start a few steps apart along the approach.
+        let gap = 3.0 * speed * dt;
+        let walls = if on_wall {
+            let floor = Wall { axis: 2, position: 0.0, inward: 1.0, material: 0 };
+            let v = Vec3::new(0.6 * direction.x, 0.6 * direction.y, -1.0).normalize() * speed;
+            p.push(ri, di, Vec3::new(0.0, 0.0, ri + gap), v, wi);
+            vec![floor]
+        } else {
+            // j at the origin, i approaching along -normal with an impact offset.
+            let side = direction.cross(&Vec3::new(0.3, -0.5, 0.8)).normalize();
+            let b = offset * (ri + rj);
+            let along = ((ri + rj).powi(2) - b * b).sqrt() + gap;
+            p.push(ri, di, along * direction + b * side, -speed * direction, wi);
+            p.push(rj, dj, Vec3::zeros(), Vec3::zeros(), wj);
+            vec![]
+        };
+        let sim = simulation(p, law, walls, Vec3::zeros(), integrator("verlet", Default::default()), dt);
+        // 20 periods: an underdamped contact ends within one.
+        let (before, after, _separated) = collide(sim, (20.0 * per_period) as usize);
+        let bound = 2.0 * (w * dt).powi(2) * before;
+        prop_assert!(after <= before + bound,
+            "energy grew by {:e} of {before:e} J (bound {:e})", (after - before) / before, bound / before);
+    }
+}
+
+#[test]
+fn the_mutations_change_the_text() {
+    let text = "a = 1\nb = 2\n";
+    assert_eq!(apply(text, &Mutation::Delete(0)), "b = 2\n");
+    assert_eq!(
+        apply(text, &Mutation::Duplicate(1)),
+        "a = 1\nb = 2\nb = 2\n"
+    );
+    assert_eq!(apply(text, &Mutation::Token(1, 10)), "a = 1\nb = nan\n");
+    assert_eq!(apply(text, &Mutation::SwapKeys(0, 1)), "b = 1\na = 2\n");
+    assert_eq!(apply(text, &Mutation::Truncate(0.5)), "a = 1");
+    assert!(Path::new("cases/example.toml").exists());
+}
