@@ -6,7 +6,7 @@
 mod common;
 
 use common::*;
-use gbpm::contact::stability::{self, Scheme};
+use gbpm::contact::stability::Scheme;
 use gbpm::contact::{ContactLaw, NormalModel};
 use gbpm::particles::Particles;
 use gbpm::scenario::Scenario;

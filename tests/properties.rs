@@ -51,13 +51,16 @@ const TOKENS: &[&str] = &[
     "=",
     "[",
     "\"verlet\"",
+    "1000000000",
+    "123456789012",
+    "4294967295",
 ];
 
 #[derive(Debug, Clone)]
 enum Mutation {
     Delete(usize),
     Duplicate(usize),
-    /// Replace the value of line k (the whole line if it has no `=`) by a token.
+    /// Replace the value of the k-th line setting one (the whole line if none does) by a token.
     Token(usize, usize),
     /// ... or by a number.
     Number(usize, f64),
@@ -69,14 +72,15 @@ enum Mutation {
 
 fn mutation() -> impl Strategy<Value = Mutation> {
     let line = any::<prop::sample::Index>().prop_map(|i| i.index(1 << 20));
+    // Values are where a user's mistakes go: a token replaces one three times as often.
     prop_oneof![
-        line.clone().prop_map(Mutation::Delete),
-        line.clone().prop_map(Mutation::Duplicate),
-        (line.clone(), 0..TOKENS.len()).prop_map(|(l, t)| Mutation::Token(l, t)),
-        (line.clone(), any::<f64>()).prop_map(|(l, x)| Mutation::Number(l, x)),
-        (line.clone(), -20i32..20).prop_map(|(l, k)| Mutation::Number(l, k as f64)),
-        (line.clone(), line).prop_map(|(a, b)| Mutation::SwapKeys(a, b)),
-        (0.0..1.0f64).prop_map(Mutation::Truncate),
+        1 => line.clone().prop_map(Mutation::Delete),
+        1 => line.clone().prop_map(Mutation::Duplicate),
+        3 => (line.clone(), 0..TOKENS.len()).prop_map(|(l, t)| Mutation::Token(l, t)),
+        1 => (line.clone(), any::<f64>()).prop_map(|(l, x)| Mutation::Number(l, x)),
+        1 => (line.clone(), -20i32..20).prop_map(|(l, k)| Mutation::Number(l, k as f64)),
+        1 => (line.clone(), line).prop_map(|(a, b)| Mutation::SwapKeys(a, b)),
+        1 => (0.0..1.0f64).prop_map(Mutation::Truncate),
     ]
 }
 
@@ -98,8 +102,14 @@ fn apply(text: &str, m: &Mutation) -> String {
             let l = lines[k % n].clone();
             lines.insert(k % n, l);
         }
-        Mutation::Token(k, t) => lines[k % n] = set_value(&lines[k % n], TOKENS[t]),
-        Mutation::Number(k, x) => lines[k % n] = set_value(&lines[k % n], &format!("{x:?}")),
+        Mutation::Token(k, t) => {
+            let k = value_line(&lines, k);
+            lines[k] = set_value(&lines[k], TOKENS[t]);
+        }
+        Mutation::Number(k, x) => {
+            let k = value_line(&lines, k);
+            lines[k] = set_value(&lines[k], &format!("{x:?}"));
+        }
         Mutation::SwapKeys(a, b) => {
             let (a, b) = (a % n, b % n);
             if let (Some((ka, va)), Some((kb, vb))) =
@@ -120,6 +130,19 @@ fn apply(text: &str, m: &Mutation) -> String {
         }
     }
     lines.join("\n") + "\n"
+}
+
+/// The k-th line (cyclically) that sets a value (`key = value`, not a comment), or line k
+/// if none does.
+fn value_line(lines: &[String], k: usize) -> usize {
+    let values: Vec<usize> = (0..lines.len())
+        .filter(|&i| !lines[i].trim_start().starts_with('#') && lines[i].contains('='))
+        .collect();
+    if values.is_empty() {
+        k % lines.len()
+    } else {
+        values[k % values.len()]
+    }
 }
 
 /// A refused file's error: exit code 2, and it names a field or a line.
@@ -270,7 +293,8 @@ proptest! {
         let mut p = Particles::new();
         p.push_material(0, ri, di, xi, vi, wi);
         p.push_material(if two_materials { 1 } else { 0 }, rj, dj, xj, vj, wj);
-        let laws = LawTable::new(2, |a, b| if a != b { law_ij } else if a == 0 { law_ij } else { law_other });
+        // The pair's law between 0 and 1 and for 0 with itself; material 1 with itself apart.
+        let laws = LawTable::new(2, |a, b| if a == 1 && b == 1 { law_other } else { law_ij });
         let forces = ForceField { laws, walls: vec![], gravity: Vec3::zeros() };
         let mut store = ContactStore::default();
         let g = geometry::sphere_sphere(&p.position[0], ri, &p.position[1], rj).unwrap();

@@ -91,7 +91,7 @@ impl Scheme {
         }
         // A non-finite entry (dt = 0, an overflow) is no stable step, and Schur's iteration
         // would not end on it.
-        if !(dt > 0.0) || m.iter().any(|x| !x.is_finite()) {
+        if dt.is_nan() || dt <= 0.0 || m.iter().any(|x| !x.is_finite()) {
             return Real::INFINITY;
         }
         // In the scaled derivatives dt^k / k! x^(k) (the same eigenvalues): the entries are
