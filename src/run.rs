@@ -106,6 +106,7 @@ fn trace_row(sim: &Simulation, wall_s: Real, steps_per_s: Real) -> TraceRow {
 /// checkpoint).
 pub fn sandfill(opts: &RunOptions) -> Result<Summary> {
     opts.scenario.validate()?;
+    check_steps(opts.steps)?;
     let out = OutDir::claim(&opts.out, opts.replace)?;
     let steps = opts.steps.unwrap_or_else(|| opts.scenario.steps());
     in_pool(opts, || fill(opts, &opts.scenario, None, out, steps))
@@ -116,6 +117,7 @@ pub fn sandfill(opts: &RunOptions) -> Result<Summary> {
 /// checkpoint's in everything that changes a result (see [`differing_field`]); `opts.steps`
 /// (the step to reach) defaults to the stopped run's.
 pub fn restart(opts: &RunOptions, checkpoint: &Path) -> Result<Summary> {
+    check_steps(opts.steps)?;
     let c = read_checkpoint(checkpoint)?;
     if let Some((field, theirs, ours)) = differing_field(&c.origin, &opts.scenario) {
         return Err(Error::Field {
@@ -146,6 +148,14 @@ pub fn restart(opts: &RunOptions, checkpoint: &Path) -> Result<Summary> {
     in_pool(opts, || {
         fill(opts, &opts.scenario, Some((&c, checkpoint)), out, steps)
     })
+}
+
+/// `--steps` within [`crate::limits::MAX_STEPS`].
+fn check_steps(steps: Option<u64>) -> Result<()> {
+    match steps {
+        Some(k) => crate::limits::check_steps(k as Real).map_err(|r| Error::field("--steps", r)),
+        None => Ok(()),
+    }
 }
 
 /// The checkpoint of a sand fill.

@@ -326,3 +326,27 @@ fn bench_options_are_checked_before_running() {
         assert!(!dir.path().join("runs").exists(), "{args:?} started a run");
     }
 }
+
+#[test]
+fn a_step_count_past_the_bound_is_refused_before_running() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = gbpm()
+        .args([
+            "sandfill",
+            "--particles",
+            "20",
+            "--steps",
+            "1000000000000",
+            "--out",
+        ])
+        .arg(dir.path().join("run"))
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    assert!(
+        stderr.contains("option `--steps`") && stderr.contains("at most 1e11"),
+        "{stderr}"
+    );
+    assert!(!dir.path().join("run").exists(), "nothing is written");
+}
