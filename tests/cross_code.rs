@@ -10,13 +10,20 @@
 //!   granular flow is chaotic; tolerances from the seed spread at 706 (reference/seed-spread-706)
 //!   and the 1 % / 3 % at 4060.
 //!
-//! When a program is on PATH the test runs it live; otherwise it compares with the recorded
-//! outputs under reference/<code>/<case>/ and prints a loud SKIP-LIVE line.
-//! GBPM_REQUIRE_REFERENCE_CODES=1 (as in CI) turns a missing program into a failure.
+//! A `libtest-mimic` harness (`harness = false`): each comparison is two trials, `(live)`,
+//! which runs the program in a temporary folder, and `(recorded)`, which compares with the
+//! outputs recorded under reference/<code>/<case>/. When a program is not on PATH its live
+//! trials are reported as ignored, with the reason (`... ignored (liggghts not installed)`);
+//! GBPM_REQUIRE_REFERENCE_CODES=1 (as in CI) makes them fail instead, and `--ignored` runs
+//! them (to fail on the missing program). The table of each comparison is printed with
+//! `--nocapture` and in the message of a failure.
 
 use gbpm::case::Case;
 use gbpm::compare::{self, Code, Outputs, suite};
+use libtest_mimic::{Arguments, Completion, Trial};
+use std::collections::BTreeMap;
 use std::path::PathBuf;
+use std::sync::{Arc, Mutex, OnceLock};
 
 /// The eight validation cases, each a file under cases/.
 const NAMES: [&str; 8] = [
@@ -44,35 +51,51 @@ fn recorded(code: Code, case: &Case) -> PathBuf {
         .join(case.folder_name())
 }
 
-/// The reference code's outputs: live when installed, recorded otherwise.
-fn reference(code: Code, case: &Case, live_allowed: bool) -> Outputs {
-    let required = std::env::var("GBPM_REQUIRE_REFERENCE_CODES").is_ok_and(|v| v == "1");
-    if code.installed() && live_allowed {
-        let dir = tempfile::tempdir().unwrap();
-        return compare::run_reference(code, case, dir.path()).unwrap();
-    }
-    if !code.installed() {
-        assert!(
-            !required,
-            "{} is not installed and GBPM_REQUIRE_REFERENCE_CODES=1",
-            code.name()
-        );
-        eprintln!(
-            "SKIP-LIVE: {} not installed; {} compared with the recorded {}",
-            code.name(),
-            case.name,
-            recorded(code, case).display()
-        );
-    }
-    compare::load_reference(code, case, &recorded(code, case)).unwrap()
+/// Where a trial takes the reference code's outputs from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Source {
+    /// The program, run now in a temporary folder.
+    Live,
+    /// The outputs recorded under reference/<code>/<case>/.
+    Recorded,
 }
 
-fn check(code: Code, name: &str, live_allowed: bool) {
+impl Source {
+    fn name(self) -> &'static str {
+        match self {
+            Source::Live => "live",
+            Source::Recorded => "recorded",
+        }
+    }
+}
+
+/// The reference code's outputs for `case` from `source`.
+fn reference(code: Code, case: &Case, source: Source) -> Outputs {
+    match source {
+        Source::Live => {
+            let dir = tempfile::tempdir().unwrap();
+            compare::run_reference(code, case, dir.path()).unwrap()
+        }
+        Source::Recorded => compare::load_reference(code, case, &recorded(code, case)).unwrap(),
+    }
+}
+
+/// gbpm's outputs for the case file `name` (verlet, neighbourhood grid), run once for all
+/// the trials that compare with it: gbpm's runs are bitwise reproducible.
+fn gbpm_outputs(name: &str) -> Arc<OnceLock<Outputs>> {
+    static RUNS: Mutex<BTreeMap<String, Arc<OnceLock<Outputs>>>> = Mutex::new(BTreeMap::new());
+    let run = RUNS.lock().unwrap().entry(name.into()).or_default().clone();
+    run.get_or_init(|| compare::run_gbpm(&case(name), "verlet", "neighbourhood-grid").unwrap());
+    run
+}
+
+fn check(code: Code, name: &str, source: Source, print: bool) {
     let case = case(name);
-    let ours = compare::run_gbpm(&case, "verlet", "neighbourhood-grid").unwrap();
-    let theirs = reference(code, &case, live_allowed);
-    let mut metrics = compare::compare(&case, code, &ours, &theirs).unwrap();
-    metrics.extend(compare::closed_forms(&case, &ours, &[(code, &theirs)]).unwrap());
+    let ours = gbpm_outputs(name);
+    let ours = ours.get().unwrap();
+    let theirs = reference(code, &case, source);
+    let mut metrics = compare::compare(&case, code, ours, &theirs).unwrap();
+    metrics.extend(compare::closed_forms(&case, ours, &[(code, &theirs)]).unwrap());
     let rows: Vec<suite::Row> = (metrics.iter().cloned())
         .map(|metric| suite::Row {
             run: case.name.clone(),
@@ -80,12 +103,20 @@ fn check(code: Code, name: &str, live_allowed: bool) {
             metric,
         })
         .collect();
-    println!("{name} against {}:\n{}", code.name(), suite::table(&rows));
+    let table = format!(
+        "{name} against {} ({}):\n{}",
+        code.name(),
+        source.name(),
+        suite::table(&rows)
+    );
+    if print {
+        println!("{table}");
+    }
     assert!(!metrics.is_empty());
     for m in &metrics {
         assert!(
             m.pass(),
-            "{name} against {}: {} = {:e}, tolerance {:?}",
+            "{name} against {}: {} = {:e}, tolerance {:?}\n{table}",
             code.name(),
             m.metric,
             m.rel_error,
@@ -94,36 +125,128 @@ fn check(code: Code, name: &str, live_allowed: bool) {
     }
 }
 
-macro_rules! cross_code {
-    ($($test:ident: $code:expr, $case:literal, $live:expr;)*) => {
-        $(#[test] fn $test() { check($code, $case, $live) })*
-    };
-}
-
-cross_code! {
-    two_sphere_liggghts: Code::Liggghts, "two-sphere", true;
-    two_sphere_yade: Code::Yade, "two-sphere", true;
-    two_sphere_oblique_liggghts: Code::Liggghts, "two-sphere-oblique", true;
-    two_sphere_oblique_yade: Code::Yade, "two-sphere-oblique", true;
-    sphere_wall_liggghts: Code::Liggghts, "sphere-wall", true;
-    sphere_wall_yade: Code::Yade, "sphere-wall", true;
-    sphere_wall_oblique_liggghts: Code::Liggghts, "sphere-wall-oblique", true;
-    sphere_wall_oblique_yade: Code::Yade, "sphere-wall-oblique", true;
-    two_sphere_hertz_liggghts: Code::Liggghts, "two-sphere-hertz", true;
-    two_sphere_hertz_yade: Code::Yade, "two-sphere-hertz", true;
+/// The comparisons of the validation cases: code, case file, and whether it runs live too.
+const CHECKS: [(Code, &str, bool); 17] = [
+    // The 4060 fill takes minutes in YADE: recorded only here, live through `gbpm compare`.
+    (Code::Liggghts, "sandfill-4060", false),
+    (Code::Yade, "sandfill-4060", false),
+    (Code::Liggghts, "sandfill-706", true),
+    (Code::Yade, "sandfill-706", true),
+    (Code::Liggghts, "cluster", true),
+    (Code::Yade, "cluster", true),
+    (Code::Liggghts, "two-sphere", true),
+    (Code::Yade, "two-sphere", true),
+    (Code::Liggghts, "two-sphere-oblique", true),
+    (Code::Yade, "two-sphere-oblique", true),
+    (Code::Liggghts, "sphere-wall", true),
+    (Code::Yade, "sphere-wall", true),
+    (Code::Liggghts, "sphere-wall-oblique", true),
+    (Code::Yade, "sphere-wall-oblique", true),
+    (Code::Liggghts, "two-sphere-hertz", true),
+    (Code::Yade, "two-sphere-hertz", true),
     // Two materials in one Hertz contact: the moduli's mixing and the scalar path of a
     // table of laws, against LIGGGHTS (YADE mixes G differently: reported in the file).
-    two_materials_liggghts: Code::Liggghts, "two-materials", true;
-    cluster_liggghts: Code::Liggghts, "cluster", true;
-    cluster_yade: Code::Yade, "cluster", true;
-    sandfill_706_liggghts: Code::Liggghts, "sandfill-706", true;
-    sandfill_706_yade: Code::Yade, "sandfill-706", true;
-    // The 4060 fill takes minutes in YADE: recorded only here, live through `gbpm compare`.
-    sandfill_4060_liggghts_recorded: Code::Liggghts, "sandfill-4060", false;
-    sandfill_4060_yade_recorded: Code::Yade, "sandfill-4060", false;
+    (Code::Liggghts, "two-materials", true),
+];
+
+/// The trial `name (source)`, comparing with `code`'s outputs from `source`. A live trial
+/// whose program is not on PATH is ignored at run time with the reason, unless
+/// GBPM_REQUIRE_REFERENCE_CODES=1 (then it fails) or the run asked for ignored trials
+/// (`--ignored`, `--include-ignored`: then it runs, and fails on the missing program).
+fn trial(
+    args: &Arguments,
+    name: &str,
+    code: Code,
+    source: Source,
+    test: impl FnOnce(Source) + Send + 'static,
+) -> Trial {
+    let missing = source == Source::Live && !code.installed();
+    let run_ignored = args.ignored || args.include_ignored;
+    Trial::ignorable_test(format!("{name} ({})", source.name()), move || {
+        if missing && !run_ignored {
+            if std::env::var("GBPM_REQUIRE_REFERENCE_CODES").is_ok_and(|v| v == "1") {
+                return Err(format!(
+                    "{} is not installed and GBPM_REQUIRE_REFERENCE_CODES=1",
+                    code.name()
+                )
+                .into());
+            }
+            return Ok(Completion::ignored_with(format!(
+                "{} not installed",
+                code.name()
+            )));
+        }
+        test(source);
+        Ok(Completion::Completed)
+    })
+    .with_ignored_flag(missing && args.ignored)
 }
 
-#[test]
+fn main() {
+    let args = Arguments::from_args();
+    let print = args.nocapture;
+    let mut trials = Vec::new();
+    // The long ones first, so that the two cores finish together.
+    for source in [Source::Live, Source::Recorded] {
+        trials.push(trial(
+            &args,
+            "chung_ooi_against_liggghts",
+            Code::Liggghts,
+            source,
+            chung_ooi_against_liggghts,
+        ));
+    }
+    for (code, name, live) in CHECKS {
+        for source in [Source::Live, Source::Recorded] {
+            if source == Source::Live && !live {
+                continue;
+            }
+            let id = format!("{}/{name}", code.name());
+            trials.push(trial(&args, &id, code, source, move |source| {
+                check(code, name, source, print)
+            }));
+        }
+    }
+    for source in [Source::Live, Source::Recorded] {
+        trials.push(trial(
+            &args,
+            "tangential_law_branches_against_liggghts",
+            Code::Liggghts,
+            source,
+            tangential_law_branches_against_liggghts,
+        ));
+        trials.push(trial(
+            &args,
+            "gear5_minus_liggghts_verlet_shrinks_first_order_in_dt",
+            Code::Liggghts,
+            source,
+            gear5_minus_liggghts_verlet_shrinks_first_order_in_dt,
+        ));
+        trials.push(trial(
+            &args,
+            "yade_hertz_against_a_wall_takes_half_the_radius",
+            Code::Yade,
+            source,
+            yade_hertz_against_a_wall_takes_half_the_radius,
+        ));
+    }
+    trials.push(Trial::test(
+        "recorded_references_carry_their_provenance",
+        || {
+            recorded_references_carry_their_provenance();
+            Ok(())
+        },
+    ));
+    trials.push(Trial::test(
+        "recorded_decks_are_the_decks_written_today",
+        || {
+            recorded_decks_are_the_decks_written_today();
+            Ok(())
+        },
+    ));
+    libtest_mimic::run(&args, trials).exit();
+}
+
 fn recorded_references_carry_their_provenance() {
     let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("reference");
     let mut seen = 0;
@@ -169,8 +292,7 @@ fn recorded_references_carry_their_provenance() {
     assert!(seen >= 16, "{seen} recordings");
 }
 
-#[test]
-fn gear5_minus_liggghts_verlet_shrinks_first_order_in_dt() {
+fn gear5_minus_liggghts_verlet_shrinks_first_order_in_dt(source: Source) {
     // Gear and LIGGGHTS's Verlet integrate the same law: their difference is integrator error.
     // On the spring-dashpot collision the force has kinks (contact onset, the clamp), where
     // every scheme drops to first order: the integrator study measures slopes 0.97-1.01 for
@@ -182,7 +304,7 @@ fn gear5_minus_liggghts_verlet_shrinks_first_order_in_dt() {
         for k in [4, 2, 1] {
             let case = case(name).with_dt_scale(k);
             let gear = compare::run_gbpm(&case, "gear5", "brute-force").unwrap();
-            let verlet = reference(Code::Liggghts, &case, true);
+            let verlet = reference(Code::Liggghts, &case, source);
             let (g, v) = (gear.frames.last().unwrap(), verlet.frames.last().unwrap());
             assert_eq!(g.step, v.step);
             let d = g
@@ -212,7 +334,6 @@ fn gear5_minus_liggghts_verlet_shrinks_first_order_in_dt() {
 /// Every recorded reference was made from exactly the deck gbpm writes today for its case
 /// (and every recording belongs to a shipped case): a case file or a deck writer that drifted
 /// from its recording fails here, not silently in the fallback comparison.
-#[test]
 fn recorded_decks_are_the_decks_written_today() {
     let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("reference");
     let mut checked = 0;
@@ -267,7 +388,7 @@ fn recorded_decks_are_the_decks_written_today() {
 
 /// Every point of each case file `names` against LIGGGHTS (live, or recorded): every row
 /// the files bound must pass; returns the number of tested rows.
-fn against_liggghts(names: &[String]) -> usize {
+fn against_liggghts(names: &[String], source: Source) -> usize {
     let mut tested = 0;
     for name in names {
         let cases = gbpm::case::load(&suite::find(name).unwrap()).unwrap();
@@ -278,7 +399,7 @@ fn against_liggghts(names: &[String]) -> usize {
             dir.path(),
             None,
             None,
-            &|code, case, _| Ok(reference(code, case, true)),
+            &|code, case, _| Ok(reference(code, case, source)),
         )
         .unwrap();
         for r in &rows {
@@ -297,15 +418,14 @@ fn against_liggghts(names: &[String]) -> usize {
 
 /// Every Chung & Ooi file (every point of its sweep) against LIGGGHTS, whose `model hertz
 /// tangential history` gbpm follows term by term: every observable the files bound to 1e-9;
-/// live when installed, recorded (reference/liggghts/chung-ooi-*) otherwise.
-#[test]
-fn chung_ooi_against_liggghts() {
+/// live, and recorded (reference/liggghts/chung-ooi-*).
+fn chung_ooi_against_liggghts(source: Source) {
     let names: Vec<String> = suite::list()
         .into_iter()
         .filter(|n| n.starts_with("chung-ooi/"))
         .collect();
     assert_eq!(names.len(), 15, "{names:?}");
-    let tested = against_liggghts(&names);
+    let tested = against_liggghts(&names, source);
     assert!(tested >= 650, "only {tested} rows tested");
 }
 
@@ -313,15 +433,14 @@ fn chung_ooi_against_liggghts() {
 /// (gamma_t > 0), Hertz with tangential damping on and off, each over impacts that stick and
 /// that slide; trajectories to 1e-9 (measured <= 6e-17). A sign flip of the tangential damping
 /// or a wrong Hertz kt fails here.
-#[test]
-fn tangential_law_branches_against_liggghts() {
+fn tangential_law_branches_against_liggghts(source: Source) {
     let names = [
         "hooke-damped-oblique",
         "hertz-oblique",
         "hertz-oblique-damped",
     ]
     .map(String::from);
-    let tested = against_liggghts(&names);
+    let tested = against_liggghts(&names, source);
     assert!(tested >= 48, "only {tested} rows tested");
 }
 
@@ -331,13 +450,12 @@ fn tangential_law_branches_against_liggghts() {
 /// YADE must then meet the elastic Hertz closed form with r / 2 (overlap x 2^(1/5), duration
 /// x 2^(1/5)) to the bound gbpm meets with r, 1e-4: this holds YADE's script to its known
 /// convention, and the YADE rows of sphere-wall Hertz cases are reported, not tested.
-#[test]
-fn yade_hertz_against_a_wall_takes_half_the_radius() {
+fn yade_hertz_against_a_wall_takes_half_the_radius(source: Source) {
     use gbpm::compare::observe::{self, Quantity};
     use gbpm::contact::{NormalModel, closed_form};
     for name in ["chung-ooi/test2", "chung-ooi/test2-mg"] {
         let case = case(name);
-        let yade = reference(Code::Yade, &case, true);
+        let yade = reference(Code::Yade, &case, source);
         let p = &case.particles;
         let law = case
             .materials
