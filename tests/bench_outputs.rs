@@ -2,11 +2,16 @@
 //! the figures decode as PNG and parse as SVG, the summary's memory per particle is the
 //! structures' own accounting, and false neighbours are zero for brute force and the same
 //! for the two grid structures. Nothing here is timed.
+//!
+//! A `libtest-mimic` harness (`harness = false`): the bench runs LIGGGHTS and YADE when they
+//! are on PATH, and the trial `bench_runs_<code>` is reported as ignored, with the reason,
+//! when one is not; GBPM_REQUIRE_REFERENCE_CODES=1 (as in CI) makes it fail instead.
 
 use gbpm::bench::{self, BenchOptions, figures::FIGURES};
 use gbpm::compare::Code;
 use gbpm::neighbour::NAMES;
 use gbpm::run::build_simulation;
+use libtest_mimic::{Arguments, Completion, Trial};
 use std::collections::BTreeMap;
 use std::path::Path;
 use std::sync::OnceLock;
@@ -14,19 +19,11 @@ use std::sync::OnceLock;
 const SIZES: [usize; 2] = [40, 120];
 const STEPS: u64 = 600;
 
+/// The reference codes on PATH, which the bench runs.
 fn codes() -> Vec<Code> {
     [Code::Liggghts, Code::Yade]
         .into_iter()
-        .filter(|c| {
-            let ok = c.installed();
-            if !ok {
-                eprintln!(
-                    "SKIP-LIVE: `{}` is not installed; the bench runs without it",
-                    c.name()
-                );
-            }
-            ok
-        })
+        .filter(Code::installed)
         .collect()
 }
 
@@ -68,7 +65,6 @@ fn read_csv(path: &Path) -> (Vec<String>, Vec<BTreeMap<String, String>>) {
     (header, rows)
 }
 
-#[test]
 fn every_file_has_its_columns_and_every_series_is_filled() {
     let (dir, b) = bench();
     let expect = [
@@ -125,7 +121,6 @@ fn every_file_has_its_columns_and_every_series_is_filled() {
     assert_eq!(md.matches("\n| ").count(), summary.len() + 1, "{md}");
 }
 
-#[test]
 fn figures_are_valid_png_and_svg() {
     let (dir, _) = bench();
     for stem in FIGURES {
@@ -142,7 +137,6 @@ fn figures_are_valid_png_and_svg() {
     }
 }
 
-#[test]
 fn bytes_per_particle_are_the_structures_own_accounting() {
     let (_, b) = bench();
     // Not `auto`: its memory depends on which structure won its timed trials (the loser is
@@ -169,7 +163,6 @@ fn bytes_per_particle_are_the_structures_own_accounting() {
     }
 }
 
-#[test]
 fn false_neighbours_are_zero_for_brute_force_and_equal_for_the_grids() {
     let (_, b) = bench();
     let series = |n: usize, s: &str| -> Vec<usize> {
@@ -189,4 +182,76 @@ fn false_neighbours_are_zero_for_brute_force_and_equal_for_the_grids() {
         );
         assert_eq!(grid, series(n, "neighbourhood-grid"), "{n}");
     }
+}
+
+/// The bench ran `code` at every size, for the steps asked, in a measured wall time.
+fn bench_runs(code: Code) {
+    let (dir, b) = bench();
+    let runs: Vec<_> = b.references.iter().filter(|r| r.code == code).collect();
+    assert_eq!(
+        runs.iter().map(|r| r.particles).collect::<Vec<_>>(),
+        SIZES,
+        "{} runs",
+        code.name()
+    );
+    for r in runs {
+        assert!(r.wall_time_s > 0.0 && r.steps == STEPS, "{r:?}");
+    }
+    let (_, summary) = read_csv(&dir.path().join("summary.csv"));
+    let rows = summary.iter().filter(|r| r["code"] == code.name()).count();
+    assert_eq!(rows, SIZES.len(), "{} rows in summary.csv", code.name());
+}
+
+fn main() {
+    let args = Arguments::from_args();
+    let run_ignored = args.ignored || args.include_ignored;
+    let test = |name: &str, f: fn()| {
+        Trial::test(name, move || {
+            f();
+            Ok(())
+        })
+    };
+    let mut trials = vec![
+        test(
+            "every_file_has_its_columns_and_every_series_is_filled",
+            every_file_has_its_columns_and_every_series_is_filled,
+        ),
+        test(
+            "figures_are_valid_png_and_svg",
+            figures_are_valid_png_and_svg,
+        ),
+        test(
+            "bytes_per_particle_are_the_structures_own_accounting",
+            bytes_per_particle_are_the_structures_own_accounting,
+        ),
+        test(
+            "false_neighbours_are_zero_for_brute_force_and_equal_for_the_grids",
+            false_neighbours_are_zero_for_brute_force_and_equal_for_the_grids,
+        ),
+    ];
+    // A missing program: ignored with the reason, failed under GBPM_REQUIRE_REFERENCE_CODES=1,
+    // run (and failed) by `--ignored`.
+    for code in [Code::Liggghts, Code::Yade] {
+        let missing = !code.installed();
+        let name = format!("bench_runs_{}", code.name());
+        let trial = Trial::ignorable_test(name, move || {
+            if missing && !run_ignored {
+                if std::env::var("GBPM_REQUIRE_REFERENCE_CODES").is_ok_and(|v| v == "1") {
+                    return Err(format!(
+                        "{} is not installed and GBPM_REQUIRE_REFERENCE_CODES=1",
+                        code.name()
+                    )
+                    .into());
+                }
+                return Ok(Completion::ignored_with(format!(
+                    "{} not installed",
+                    code.name()
+                )));
+            }
+            bench_runs(code);
+            Ok(Completion::Completed)
+        });
+        trials.push(trial.with_ignored_flag(missing && args.ignored));
+    }
+    libtest_mimic::run(&args, trials).exit();
 }
