@@ -7,8 +7,8 @@
 //! - the cluster: identical contact sets at every dump against LIGGGHTS; the chaos horizon is
 //!   reported;
 //! - sand fills: statistics (bed height, packing, coordination, kinetic-energy decay), because
-//!   granular flow is chaotic; tolerances from the seed spread at 706 (reference/seed-spread-706)
-//!   and the 1 % / 3 % at 4060.
+//!   granular flow is chaotic; tolerances from each fill's own seed spread
+//!   (reference/seed-spread-706, reference/seed-spread-4060).
 //!
 //! A `libtest-mimic` harness (`harness = false`): each comparison is two trials, `(live)`,
 //! which runs the program in a temporary folder, and `(recorded)`, which compares with the
