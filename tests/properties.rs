@@ -321,8 +321,18 @@ proptest! {
 
 /// The stiffest angular frequency of the contact, rad/s: Hooke's sqrt(kn / m_eff); Hertz's
 /// tangent stiffness at the elastic peak overlap at speed `v`; the tangential spring's
-/// sqrt(kt / m_t) with m_t = 2/7 m_eff (rolling solid spheres), whichever is larger.
+/// sqrt(kt / m_t) with m_t = 2/7 m_eff (rolling solid spheres); and the rates of the two
+/// dashpots, gamma_n / m_eff and gamma_t / m_t, whichever is largest. (A dashpot's rate sets
+/// its explicit stability as a stiffness does: a sticking contact's tangential dashpot, which
+/// no Coulomb cap bounds, as in LIGGGHTS, blew a collision up 6e5-fold at gamma_t dt / m_t =
+/// 77, a dt chosen from the stiffnesses alone.)
 fn stiffest_frequency(law: &ContactLaw, m_eff: Real, r_eff: Real, v: Real) -> Real {
+    let dashpots = match law.normal {
+        NormalModel::HookeStiffness {
+            gamma_n, gamma_t, ..
+        } => Real::max(gamma_n / m_eff, gamma_t / (2.0 / 7.0 * m_eff)),
+        NormalModel::Hertz { .. } => 0.0,
+    };
     let (w_n, _) = gbpm::contact::stability::linearised(&law.normal, m_eff, r_eff, v);
     let kt = match law.normal {
         NormalModel::HookeStiffness { kt, .. } => kt,
@@ -331,7 +341,7 @@ fn stiffest_frequency(law: &ContactLaw, m_eff: Real, r_eff: Real, v: Real) -> Re
             8.0 * g_eff * (r_eff * d).sqrt()
         }
     };
-    w_n.max((kt / (2.0 / 7.0 * m_eff)).sqrt())
+    w_n.max((kt / (2.0 / 7.0 * m_eff)).sqrt()).max(dashpots)
 }
 
 /// Kinetic energy, translational and rotational, J.
