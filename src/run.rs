@@ -240,7 +240,7 @@ fn fill(
         peak = Some(c.peak_kinetic_energy_j);
     }
     let resumed_from_step = from.map(|(c, _)| c.snapshot.step);
-    let (integrator, search) = (sim.integrator.describe(), sim.search.name().to_string());
+    let integrator = sim.integrator.describe();
     if let Some((c, path)) = from
         && c.integrator != integrator
     {
@@ -252,17 +252,8 @@ fn fill(
             ),
         });
     }
-    let mut checkpoint = |sim: &Simulation, out: &mut OutDir, peak: Real| -> Result<()> {
-        let c = Checkpoint {
-            kind: io::checkpoint::SANDFILL.into(),
-            origin: s.clone(),
-            steps,
-            integrator: integrator.clone(),
-            search: search.clone(),
-            peak_kinetic_energy_j: peak,
-            snapshot: sim.snapshot(),
-        };
-        out.write(io::checkpoint::FILE, |w| io::checkpoint::write_to(w, &c))
+    let mut checkpoint = |sim: &Simulation, out: &mut OutDir, peak: Real| {
+        io::checkpoint::save(out, io::checkpoint::SANDFILL, s, steps, sim, peak)
     };
     let output = Output {
         steps,

@@ -103,19 +103,13 @@ impl Simulation {
                 s.dt, self.dt
             ));
         }
-        let same =
-            |a: &[Real], b: &[Real]| a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits());
         for (what, theirs, ours) in [
             ("radius", &s.radius[..], &p.radius[..]),
             ("mass", &s.mass[..], &p.mass[..]),
             ("inertia", &s.inertia[..], &p.inertia[..]),
         ] {
-            if !same(theirs, ours) {
-                let i = (0..n).find(|&i| theirs[i].to_bits() != ours[i].to_bits());
-                return Err(format!(
-                    "particle {}'s {what} differs from this set-up's",
-                    i.unwrap_or(0)
-                ));
+            if let Some(i) = (0..n).find(|&i| theirs[i].to_bits() != ours[i].to_bits()) {
+                return Err(format!("particle {i}'s {what} differs from this set-up's"));
             }
         }
         if s.material[..] != p.material[..] {

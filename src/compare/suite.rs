@@ -356,26 +356,15 @@ pub fn run_alone(case: &Case, dir: &Path, a: &Alone) -> Result<Vec<Row>> {
             super::record(case, sim, &mut recorded.lock().expect("not poisoned"));
         }
     };
-    let (integrator, search) = (sim.integrator.describe(), sim.search.name().to_string());
-    let mut write_checkpoint = |sim: &crate::simulation::Simulation,
-                                out: &mut crate::io::out_dir::OutDir,
-                                peak: Real|
-     -> Result<()> {
-        let c = Checkpoint {
-            kind: checkpoint::CASE.into(),
-            origin: CaseOrigin {
+    let mut write_checkpoint =
+        |sim: &crate::simulation::Simulation, out: &mut crate::io::out_dir::OutDir, peak: Real| {
+            let origin = CaseOrigin {
                 name: case.name.clone(),
                 identity,
                 frames: recorded.lock().expect("not poisoned").clone(),
-            },
-            steps: case.steps,
-            integrator: integrator.clone(),
-            search: search.clone(),
-            peak_kinetic_energy_j: peak,
-            snapshot: sim.snapshot(),
+            };
+            checkpoint::save(out, checkpoint::CASE, origin, case.steps, sim, peak)
         };
-        out.write(checkpoint::FILE, |w| checkpoint::write_to(w, &c))
-    };
     let ran = crate::parallel::run_in_pool(threads, || {
         crate::run::step_and_write(
             &mut sim,

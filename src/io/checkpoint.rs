@@ -8,7 +8,9 @@
 //! the gbpm version that wrote it (the integrator's layout may change between versions); a
 //! truncated or altered file is refused by the trailer and the checksum.
 
+use super::out_dir::OutDir;
 use crate::Real;
+use crate::simulation::Simulation;
 use crate::snapshot::Snapshot;
 use crate::{Error, Result};
 use serde::de::DeserializeOwned;
@@ -73,10 +75,27 @@ impl<W: Write> Write for Hashing<W> {
     }
 }
 
-/// Writes `c` to `path` whole (temporary file, synced, renamed), streamed: the state is not
-/// copied in memory.
-pub fn write<O: Serialize>(path: &Path, c: &Checkpoint<O>) -> Result<()> {
-    super::write_with(path, |w| write_to(w, c))
+/// Writes the checkpoint of `sim` (a `kind` run built from `origin`, going to step `steps`,
+/// its peak kinetic energy so far `peak`) into `out` whole, streamed: the state is not copied
+/// in memory.
+pub fn save<O: Serialize>(
+    out: &mut OutDir,
+    kind: &str,
+    origin: O,
+    steps: u64,
+    sim: &Simulation,
+    peak: Real,
+) -> Result<()> {
+    let c = Checkpoint {
+        kind: kind.into(),
+        origin,
+        steps,
+        integrator: sim.integrator.describe(),
+        search: sim.search.name().into(),
+        peak_kinetic_energy_j: peak,
+        snapshot: sim.snapshot(),
+    };
+    out.write(FILE, |w| write_to(w, &c))
 }
 
 /// Writes `c` in the layout above.
