@@ -19,5 +19,5 @@ command -v cargo-mutants >/dev/null || { echo "cargo install cargo-mutants first
 fast=(--lib --test contact_collisions --test properties --test case_files
   --test a_table_of_laws_gives_the_one_laws_bits --test gear_predictor_corrector
   --test verlet_time_reversal_and_energy --test mindlin_oscillation)
-cargo mutants --file "$file" --profile release --shard "$shard" --timeout 180 --no-shuffle \
+cargo mutants --file "$file" --profile mutants --shard "$shard" --timeout 180 --no-shuffle \
   -o mutants.out -- "${fast[@]}"
