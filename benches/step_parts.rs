@@ -80,7 +80,7 @@ fn force_pass(bencher: divan::Bencher) {
     let mut store = sim.contacts.clone();
     bencher.bench_local(|| {
         sim.forces
-            .evaluate(&mut particles, &touching, &mut store, sim.dt, true)
+            .evaluate(&mut particles, &touching, &mut store, sim.dt, 0.0, true)
     });
 }
 

@@ -6,7 +6,7 @@ use crate::contact::law::Motion;
 use crate::contact::store::{PairContacts, WallSprings};
 use crate::contact::{ContactStore, LawTable};
 use crate::particles::Particles;
-use crate::walls::Wall;
+use crate::walls::{Placed, Shape, Wall, WallLoad};
 use crate::{Real, Vec3};
 use rayon::prelude::*;
 use std::ops::Range;
@@ -35,19 +35,26 @@ impl ForceField {
     /// its pairs (k, j), in increasing j (sorted pairs meet them in that order), then walls
     /// in wall order, then gravity. The pairs are summed in parts, one a thread, each
     /// that loop over its own particles, so the bits do not depend on the number of threads.
+    ///
+    /// The walls are placed where they are at `time`, the time of the positions. Returns the
+    /// load on each wall, summed by blocks of particles in block order (so also independent of
+    /// the threads).
     pub fn evaluate(
         &self,
         p: &mut Particles,
         touching: &[(u32, u32)],
         store: &mut ContactStore,
         dt: Real,
+        time: Real,
         shear_update: bool,
-    ) {
+    ) -> Vec<WallLoad> {
         let pairs = &mut store.pairs;
         pairs.begin_pass(touching);
         self.pair_sums(p, touching, pairs, dt, shear_update);
-        self.sum_per_particle(p, &mut store.walls, dt, shear_update);
+        let placed: Vec<Placed> = self.walls.iter().map(|w| w.at(time)).collect();
+        let loads = self.sum_per_particle(p, &placed, &mut store.walls, dt, shear_update);
         pairs.end_pass(touching);
+        loads
     }
 
     /// Every pair's response, added into `p.force` and `p.torque` (from zero) part by part,
@@ -89,17 +96,19 @@ impl ForceField {
         (p.force, p.torque) = (force, torque);
     }
 
-    /// Every particle's total: its pair sum (in `p.force` and `p.torque`), walls, gravity.
+    /// Every particle's total: its pair sum (in `p.force` and `p.torque`), walls, gravity;
+    /// and the walls' loads.
     fn sum_per_particle(
         &self,
         p: &mut Particles,
-        walls: &mut WallSprings,
+        walls: &[Placed],
+        springs: &mut WallSprings,
         dt: Real,
         shear_update: bool,
-    ) {
+    ) -> Vec<WallLoad> {
         let (x, v, omega) = (&p.position, &p.velocity, &p.omega);
         let (radius, mass, material) = (&p.radius, &p.mass, &p.material);
-        let wall_blocks = walls.blocks(x.len(), PARTICLE_CHUNK);
+        let wall_blocks = springs.blocks(x.len(), PARTICLE_CHUNK);
         let chunks = p
             .force
             .par_chunks_mut(PARTICLE_CHUNK)
@@ -107,47 +116,53 @@ impl ForceField {
             .zip(wall_blocks.par_iter_mut())
             .with_max_len(1)
             .enumerate();
-        chunks.for_each(|(chunk, ((force, torque), springs))| {
-            let first = chunk * PARTICLE_CHUNK;
-            let block = first..first + force.len();
-            let mut near_wall = [false; PARTICLE_CHUNK];
-            mark_near_walls(
-                &self.walls,
-                &x[block.clone()],
-                &radius[block],
-                &mut near_wall,
-            );
-            springs.begin();
-            for local in 0..force.len() {
-                let k = first + local;
-                let (mut f, mut t) = (force[local], torque[local]);
-                let near = if near_wall[local] {
-                    &self.walls[..]
-                } else {
-                    &[]
-                };
-                for (w, wall) in near.iter().enumerate() {
-                    if let Some(g) = wall.contact(&x[k], radius[k]) {
-                        let spring = springs.touching(k as u32, w as u32);
-                        let motion = Motion {
-                            relative_velocity: v[k],
-                            omega_i: omega[k],
-                            omega_j: Vec3::zeros(),
-                            mass_eff: mass[k],
-                            radius_eff: radius[k],
-                        };
-                        let law = self.laws.get(material[k], wall.material);
-                        let r = law.respond(&g, &motion, spring, dt, shear_update);
-                        f += r.force_i;
-                        t += r.torque_i;
+        let block_loads: Vec<Vec<WallLoad>> = chunks
+            .map(|(chunk, ((force, torque), springs))| {
+                let first = chunk * PARTICLE_CHUNK;
+                let block = first..first + force.len();
+                let mut near_wall = [false; PARTICLE_CHUNK];
+                mark_near_walls(walls, &x[block.clone()], &radius[block], &mut near_wall);
+                let mut loads = vec![WallLoad::default(); walls.len()];
+                springs.begin();
+                for local in 0..force.len() {
+                    let k = first + local;
+                    let (mut f, mut t) = (force[local], torque[local]);
+                    let near = if near_wall[local] { walls } else { &[] };
+                    for (w, wall) in near.iter().enumerate() {
+                        if let Some(touch) = wall.shape.touch(&x[k], radius[k]) {
+                            let spring = springs.touching(k as u32, w as u32);
+                            let motion = Motion {
+                                relative_velocity: v[k] - wall.velocity_at(&touch.point),
+                                omega_i: omega[k],
+                                omega_j: Vec3::zeros(),
+                                mass_eff: mass[k],
+                                radius_eff: radius[k],
+                            };
+                            let law = self.laws.get(material[k], self.walls[w].material);
+                            let r = law.respond(&touch.geometry, &motion, spring, dt, shear_update);
+                            f += r.force_i;
+                            t += r.torque_i;
+                            let load = &mut loads[w];
+                            load.force -= r.force_i;
+                            load.torque -= (touch.point - wall.pivot).cross(&r.force_i);
+                        }
                     }
+                    f += mass[k] * self.gravity;
+                    force[local] = f;
+                    torque[local] = t;
                 }
-                f += mass[k] * self.gravity;
-                force[local] = f;
-                torque[local] = t;
+                springs.end();
+                loads
+            })
+            .collect();
+        let mut total = vec![WallLoad::default(); walls.len()];
+        for loads in block_loads {
+            for (sum, load) in total.iter_mut().zip(loads) {
+                sum.force += load.force;
+                sum.torque += load.torque;
             }
-            springs.end();
-        });
+        }
+        total
     }
 }
 
@@ -254,23 +269,45 @@ fn split<T>(mut items: &mut [T], lens: impl Iterator<Item = usize>) -> Vec<&mut 
     out
 }
 
-/// Marks the spheres of a block that touch some wall, by [`Wall::contact`]'s test (a NaN
+/// Marks the spheres of a block that touch some wall, by [`Shape::touch`]'s test (a NaN
 /// centre counts as touching), in one branch-free pass per wall: most spheres touch none,
 /// and testing the five walls one by one, branch by branch, cost 1.4 ns a test.
-fn mark_near_walls(walls: &[Wall], x: &[Vec3], radius: &[Real], near: &mut [bool]) {
-    /// One wall, its axis a constant so that the loop reads one coordinate of every centre.
+fn mark_near_walls(walls: &[Placed], x: &[Vec3], radius: &[Real], near: &mut [bool]) {
+    /// One plane, its axis a constant so that the loop reads one coordinate of every centre.
     #[allow(clippy::neg_cmp_op_on_partial_ord)] // !(d >= r): NaN counts as touching.
-    fn mark<const AXIS: usize>(wall: &Wall, x: &[Vec3], radius: &[Real], near: &mut [bool]) {
+    fn plane<const AXIS: usize>(
+        (position, inward): (Real, Real),
+        x: &[Vec3],
+        radius: &[Real],
+        near: &mut [bool],
+    ) {
         for ((near, x), r) in near.iter_mut().zip(x).zip(radius) {
-            *near |= !(wall.inward * (x[AXIS] - wall.position) >= *r);
+            *near |= !(inward * (x[AXIS] - position) >= *r);
         }
     }
     for wall in walls {
-        match wall.axis {
-            0 => mark::<0>(wall, x, radius, near),
-            1 => mark::<1>(wall, x, radius, near),
-            2 => mark::<2>(wall, x, radius, near),
-            axis => unreachable!("a wall's axis is 0, 1 or 2, not {axis}"),
+        match wall.shape {
+            Shape::AxisPlane {
+                axis: 0,
+                position,
+                inward,
+            } => plane::<0>((position, inward), x, radius, near),
+            Shape::AxisPlane {
+                axis: 1,
+                position,
+                inward,
+            } => plane::<1>((position, inward), x, radius, near),
+            Shape::AxisPlane {
+                axis: 2,
+                position,
+                inward,
+            } => plane::<2>((position, inward), x, radius, near),
+            #[allow(clippy::neg_cmp_op_on_partial_ord)]
+            shape => {
+                for ((near, x), r) in near.iter_mut().zip(x).zip(radius) {
+                    *near |= !(shape.distance(x) >= *r);
+                }
+            }
         }
     }
 }

@@ -83,6 +83,40 @@ pub fn build_simulation(s: &Scenario) -> Result<(Simulation, Real)> {
     Ok((sim, fill.width))
 }
 
+/// A writer appending to `name` in `out`, which keeps the rows a stopped run wrote up to
+/// `step` (none for a fresh run), and whether it starts afresh.
+fn continued(out: &mut OutDir, name: &str, step: u64) -> Result<(TraceWriter, bool)> {
+    let kept = match out.owns(name) {
+        true => {
+            let path = out.file(name);
+            let text = std::fs::read_to_string(&path).map_err(|e| Error::io(&path, e))?;
+            io::trace::up_to_step(&text, step)
+        }
+        false => String::new(),
+    };
+    let fresh = kept.is_empty();
+    out.write(name, |w| w.write_all(kept.as_bytes()))?;
+    let path = out.file(name);
+    Ok((TraceWriter::new(&path, out.append(name)?, fresh)?, fresh))
+}
+
+/// The rows of `walls.csv` at the simulation's step: the load on each wall.
+fn wall_rows(sim: &Simulation) -> Vec<io::trace::WallRow> {
+    (sim.wall_loads.iter().enumerate())
+        .map(|(wall, l)| io::trace::WallRow {
+            step: sim.step,
+            time_s: sim.time,
+            wall,
+            force_x_n: l.force.x,
+            force_y_n: l.force.y,
+            force_z_n: l.force.z,
+            torque_x_nm: l.torque.x,
+            torque_y_nm: l.torque.y,
+            torque_z_nm: l.torque.z,
+        })
+        .collect()
+}
+
 fn trace_row(sim: &Simulation, wall_s: Real, steps_per_s: Real) -> TraceRow {
     TraceRow {
         step: sim.step,
@@ -368,26 +402,23 @@ pub fn step_and_write(
     mut checkpoint: Option<&mut WriteCheckpoint>,
 ) -> Result<Ran> {
     const TRACE: &str = "trace.csv";
+    const WALLS: &str = "walls.csv";
     let steps = o.steps;
-    let kept = match out.owns(TRACE) {
-        true => {
-            let path = out.file(TRACE);
-            let text = std::fs::read_to_string(&path).map_err(|e| Error::io(&path, e))?;
-            io::trace::up_to_step(&text, sim.step)
-        }
-        false => String::new(),
-    };
-    let fresh = kept.is_empty();
-    out.write(TRACE, |w| w.write_all(kept.as_bytes()))?;
     for name in stale_snapshots(out, sim.step) {
         out.remove(&name)?;
     }
-    let trace_path = out.file(TRACE);
-    let mut trace = TraceWriter::new(&trace_path, out.append(TRACE)?, fresh)?;
+    let (mut trace, fresh) = continued(out, TRACE, sim.step)?;
+    let mut walls = match sim.forces.walls.is_empty() {
+        true => None,
+        false => Some(continued(out, WALLS, sim.step)?.0),
+    };
     let start = Instant::now();
     let mut peak_ke = peak.unwrap_or_else(|| sim.particles.kinetic_energy());
     if fresh {
         trace.write(&trace_row(sim, 0.0, 0.0))?;
+        if let Some(w) = walls.as_mut() {
+            w.write_rows(&wall_rows(sim))?;
+        }
     }
     observe(sim);
     let write_vtk = |sim: &Simulation, out: &mut OutDir| -> Result<()> {
@@ -430,6 +461,9 @@ pub fn step_and_write(
             let row = trace_row(sim, wall, rate);
             peak_ke = peak_ke.max(row.kinetic_energy_j);
             written = trace.write(&row);
+            if let (Ok(()), Some(w)) = (&written, walls.as_mut()) {
+                written = w.write_rows(&wall_rows(sim));
+            }
             (last_step, last_wall) = (k, wall);
             bar.set_position(k);
             bar.set_message(format!(
@@ -466,6 +500,9 @@ pub fn step_and_write(
         }
     };
     keep(&mut outcome, trace.flush());
+    if let Some(w) = walls.as_mut() {
+        keep(&mut outcome, w.flush());
+    }
     let state = out.write("state.csv", |w| io::state::write_to(w, &sim.particles));
     keep(&mut outcome, state);
     let interrupted = matches!(outcome, Err(Error::Interrupted { .. }));

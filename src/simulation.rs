@@ -15,6 +15,7 @@ use crate::forces::ForceField;
 use crate::integrate::Integrator;
 use crate::neighbour::{BruteForce, NeighbourSearch};
 use crate::particles::Particles;
+use crate::walls::WallLoad;
 use crate::{Error, Real, Result, Vec3};
 use rayon::prelude::*;
 use std::time::Instant;
@@ -134,6 +135,8 @@ pub struct Simulation {
     pub check_search: bool,
     /// Wall time per phase of [`step`](Self::step), accumulated.
     pub phase_times: PhaseTimes,
+    /// The load on each wall at the last force pass, in wall order.
+    pub wall_loads: Vec<WallLoad>,
     candidates: Vec<(u32, u32)>,
     narrow: NarrowPhase,
     /// Overlapping pairs of the last narrow phase, sorted.
@@ -168,6 +171,7 @@ impl Simulation {
             candidates: Vec::new(),
             narrow: NarrowPhase::default(),
             touching: Vec::new(),
+            wall_loads: Vec::new(),
         };
         sim.check_state()?;
         sim.check_initial_overlaps()?;
@@ -196,15 +200,15 @@ impl Simulation {
         }
         for i in 0..p.len() {
             for w in &self.forces.walls {
-                if let Some(g) = w.contact(&p.position[i], p.radius[i]) {
+                let placed = w.at(self.step as Real * self.dt);
+                if let Some(touch) = placed.shape.touch(&p.position[i], p.radius[i]) {
                     return Err(Error::Run {
-                        step: 0,
+                        step: self.step,
                         particle: i,
                         reason: format!(
-                            "initial state overlaps the {} wall at {} by {:.3e} m",
-                            w.liggghts_primitive(),
-                            w.position,
-                            g.overlap
+                            "initial state overlaps {} by {:.3e} m",
+                            w.describe(),
+                            touch.geometry.overlap
                         ),
                     });
                 }
@@ -241,11 +245,12 @@ impl Simulation {
             self.verify_search()?;
             lap(&mut clock);
         }
-        self.forces.evaluate(
+        self.wall_loads = self.forces.evaluate(
             &mut self.particles,
             &self.touching,
             &mut self.contacts,
             self.dt,
+            self.step as Real * self.dt,
             shear_update,
         );
         self.phase_times.force_s += lap(&mut clock);

@@ -142,6 +142,44 @@ fn bad_case_files_name_file_line_field_and_reason() {
             "exactly one of `steps` and `duration`",
             None,
         ),
+        (
+            ex.replace("shape = \"plane\"\naxis", "shape = \"cylinder\"\naxis"),
+            "wall.0.position",
+            "a cylinder does not read `position`",
+            Some(line_of("position = 0.0\ninward")),
+        ),
+        (
+            ex.replace(
+                "position = 0.0\ninward = 1.0",
+                "point = [0.0, 0.0, 0.0]\nnormal = [0.0, 0.0, 0.0]",
+            )
+            .replace("axis = \"z\"\npoint", "point"),
+            "wall.0.normal",
+            "must not be zero",
+            // The axis line is gone: `normal` takes the line `position` had.
+            Some(line_of("position = 0.0\ninward")),
+        ),
+        (
+            ex.replace("inward = 1.0\nmaterial = \"plate\"", "material = \"plate\""),
+            "wall.0",
+            "an axis-aligned plane needs `inward`",
+            Some(line_of("[[wall]]")),
+        ),
+        (
+            ex.replace(
+                "shape = \"plane\"\naxis = \"z\"\nposition = 0.0\ninward = 1.0",
+                "shape = \"cylinder\"\naxis = \"z\"\ncentre = [0.0, 0.0, 0.0]\nradius = 0.05\nside = \"inside\"\nangular_velocity = [1.0, 0.0, 0.0]",
+            ),
+            "wall.0.angular_velocity",
+            "a cylinder turns only about its own axis",
+            None,
+        ),
+        (
+            ex.replace("inward = 1.0\nmaterial", "inward = 1.0\nvelocity = [0.0, 0.0, nan]\nmaterial"),
+            "wall.0.velocity",
+            "must be a finite number",
+            None,
+        ),
     ];
     for (text, field, reason, line) in cases {
         assert_ne!(text, ex, "the corpus entry for {reason} changed nothing");

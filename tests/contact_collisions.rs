@@ -118,12 +118,7 @@ fn sand_fill_constants_give_restitution_one_half() {
 }
 
 fn floor() -> Wall {
-    Wall {
-        axis: 2,
-        position: 0.0,
-        inward: 1.0,
-        material: 0,
-    }
+    Wall::plane(2, 0.0, 1.0, 0)
 }
 
 /// A sphere hits the floor with velocity `v` and spin `w`; runs until it leaves the floor.
@@ -303,6 +298,61 @@ fn hertz_contact_duration_matches_hertz_theory() {
         assert!(
             (o.restitution - 1.0).abs() < 1e-3,
             "{name} {set:?}: elastic, e = {}",
+            o.restitution
+        );
+    }
+}
+
+/// Damped Hertz head-on (LIGGGHTS `hertz` with restitution 0.5) against the normal equation
+/// of motion integrated independently (RK4 at t_c / 20000) from the manual's formulas:
+/// kn = 4/3 Y* sqrt(R* d), S_n = 2 Y* sqrt(R* d), gamma_n = -2 sqrt(5/6) beta sqrt(S_n m*),
+/// beta = ln e / sqrt(ln^2 e + pi^2), F = kn d + gamma_n d' clamped at 0. The damping's
+/// restitution is not e itself (0.550 here); the bound is the integrators' 1e-3.
+#[test]
+fn damped_hertz_restitution_matches_the_integrated_equation_of_motion() {
+    let (youngs, nu, e) = (1e8, 0.3, 0.5);
+    let law = ContactLaw {
+        normal: NormalModel::hertz(youngs, nu, e),
+        friction: 0.5,
+        limit_force: true,
+        tangential_damping: false,
+    };
+    let (m, y, r) = (mass() / 2.0, youngs / (2.0 * (1.0 - nu * nu)), R / 2.0);
+    let beta = e.ln() / (e.ln().powi(2) + PI * PI).sqrt();
+    let accel = |d: Real, rate: Real| {
+        let root = (r * d).sqrt();
+        let (kn, sn) = (4.0 / 3.0 * y * root, 2.0 * y * root);
+        let gn = -2.0 * (5.0 / 6.0 as Real).sqrt() * beta * (sn * m).sqrt();
+        -(kn * d + gn * rate).max(0.0) / m
+    };
+    let v = 0.5;
+    let tc = hertz_elastic_duration(m, y, r, v);
+    let h = tc / 20_000.0;
+    let (mut d, mut rate) = (0.0, v);
+    while d >= 0.0 {
+        let (k1d, k1v) = (rate, accel(d, rate));
+        let (k2d, k2v) = (
+            rate + 0.5 * h * k1v,
+            accel(d + 0.5 * h * k1d, rate + 0.5 * h * k1v),
+        );
+        let (k3d, k3v) = (
+            rate + 0.5 * h * k2v,
+            accel(d + 0.5 * h * k2d, rate + 0.5 * h * k2v),
+        );
+        let (k4d, k4v) = (rate + h * k3v, accel(d + h * k3d, rate + h * k3v));
+        d += h / 6.0 * (k1d + 2.0 * k2d + 2.0 * k3d + k4d);
+        rate += h / 6.0 * (k1v + 2.0 * k2v + 2.0 * k3v + k4v);
+    }
+    let expected = -rate / v;
+    assert!(
+        (0.5..0.6).contains(&expected),
+        "the damping's restitution {expected}"
+    );
+    for (name, set) in VARIANTS {
+        let o = head_on(law, name, set, v, tc / 1000.0);
+        assert!(
+            (o.restitution - expected).abs() < 1e-3 * expected,
+            "{name} {set:?}: e = {} vs {expected}",
             o.restitution
         );
     }

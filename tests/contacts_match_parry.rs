@@ -16,7 +16,7 @@ mod common;
 use common::rng;
 use gbpm::contact::geometry::sphere_sphere;
 use gbpm::neighbour::NAMES;
-use gbpm::walls::{Wall, open_box};
+use gbpm::walls::{Shape, Wall, open_box};
 use gbpm::{Real, Vec3};
 use parry3d_f64::math::{Pose, Vector};
 use parry3d_f64::query::contact;
@@ -99,9 +99,12 @@ fn gbpm_pairs(c: &Config, search: &str) -> BTreeMap<(u32, u32), (Real, Vec3)> {
 }
 
 fn half_space(w: &Wall) -> (Pose, HalfSpace) {
+    let Shape::AxisPlane { axis, position, .. } = w.shape else {
+        panic!("the box's walls are axis-aligned planes");
+    };
     let mut at = Vec3::zeros();
-    at[w.axis] = w.position;
-    let n = w.normal();
+    at[axis] = position;
+    let n = w.plane_normal().expect("a plane");
     // The solid wall fills the side opposite to the domain; its outward normal is the
     // domain's inward normal.
     (pose(&at), HalfSpace::new(Vector::new(n.x, n.y, n.z)))
@@ -142,7 +145,7 @@ fn check(c: &Config, what: &str) {
         let (wp, hs) = half_space(&w);
         for (i, x) in c.positions.iter().enumerate() {
             let ball = Ball::new(c.radii[i]);
-            let ours = w.contact(x, c.radii[i]);
+            let ours = w.at(0.0).shape.touch(x, c.radii[i]).map(|t| t.geometry);
             // The half-space goes first: parry 0.31.1's (support map, half-space) order passes
             // the relative pose to its kernel without inverting it (wrong contacts away from
             // the origin), while the (half-space, support map) order is right. Its `normal1`
@@ -155,7 +158,7 @@ fn check(c: &Config, what: &str) {
                     assert_close(
                         (g.overlap, g.normal),
                         (-k.dist, vector(k.normal1)),
-                        &format!("{what}, particle {i}, {} wall", w.liggghts_primitive()),
+                        &format!("{what}, particle {i}, {} wall", w.describe()),
                     );
                 }
                 (a, b) => panic!("{what}, particle {i}, wall {w:?}: gbpm {a:?}, parry {b:?}"),

@@ -132,6 +132,18 @@ fn sigint_and_sigterm_stop_after_the_step_and_the_run_resumes_to_the_same_bits()
             state(&dir) == state(&straight),
             "SIG{name}: resumed state differs"
         );
+        // The walls' loads continue too: the straight run's rows, and the stop's own row.
+        let walls = |d: &Path| std::fs::read_to_string(d.join("walls.csv")).unwrap();
+        let (resumed, straight) = (walls(&dir), walls(&straight));
+        let straight_rows: Vec<&str> = straight.lines().collect();
+        let at_stop = |l: &&str| l.starts_with(&format!("{step},"));
+        let kept: Vec<&str> = (resumed.lines())
+            .filter(|l| !at_stop(l) || straight_rows.contains(l))
+            .collect();
+        assert!(
+            kept == straight_rows,
+            "SIG{name}: resumed walls.csv differs"
+        );
         let summary = Summary::read(&dir.join("summary.json")).unwrap();
         assert_eq!(
             (summary.status.as_str(), summary.resumed_from_step),

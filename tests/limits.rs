@@ -51,12 +51,7 @@ fn settling_sphere(name: &str, gamma_n: Real, dt: Real, steps: u64) -> (Real, Re
         limit_force: false,
         tangential_damping: false,
     };
-    let floor = Wall {
-        axis: 2,
-        position: 0.0,
-        inward: 1.0,
-        material: 0,
-    };
+    let floor = Wall::plane(2, 0.0, 1.0, 0);
     let mut sim = simulation(
         p,
         law,

@@ -53,12 +53,7 @@ fn measured_period(name: &str, crossings: usize) -> (Real, Real) {
         limit_force: true,
         tangential_damping: false,
     };
-    let floor = Wall {
-        axis: 2,
-        position: 0.0,
-        inward: 1.0,
-        material: 0,
-    };
+    let floor = Wall::plane(2, 0.0, 1.0, 0);
     let mut p = Particles::new();
     p.push(
         R,

@@ -299,7 +299,7 @@ proptest! {
         let mut store = ContactStore::default();
         let g = geometry::sphere_sphere(&p.position[0], ri, &p.position[1], rj).unwrap();
         for _ in 0..steps {
-            forces.evaluate(&mut p, &[(0, 1)], &mut store, dt, true);
+            forces.evaluate(&mut p, &[(0, 1)], &mut store, dt, 0.0, true);
             let (fi, fj) = (p.force[0], p.force[1]);
             prop_assert_eq!(fi, -fj, "F_ij = -F_ji exactly");
             // The contact point from each centre: its own lever arm along the normal.
@@ -407,7 +407,7 @@ proptest! {
         // Start a few steps apart along the approach.
         let gap = 3.0 * speed * dt;
         let walls = if on_wall {
-            let floor = Wall { axis: 2, position: 0.0, inward: 1.0, material: 0 };
+            let floor = Wall::plane(2, 0.0, 1.0, 0);
             let v = Vec3::new(0.6 * direction.x, 0.6 * direction.y, -1.0).normalize() * speed;
             p.push(ri, di, Vec3::new(0.0, 0.0, ri + gap), v, wi);
             vec![floor]

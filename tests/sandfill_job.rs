@@ -1,4 +1,4 @@
-//! The main job end to end on a small N: `gbpm sandfill` writes trace.csv, state.csv,
+//! The main job end to end on a small N: `gbpm sandfill` writes trace.csv, walls.csv, state.csv,
 //! summary.json and VTK files with the promised columns and precision, and the default
 //! scenario printed by `gbpm scenario --print-default` is complete, commented and reads back
 //! to itself.
@@ -67,6 +67,16 @@ fn sandfill_writes_every_output_file() {
     assert!(
         rows.iter().all(|r| r.false_neighbours == 0),
         "brute force has no false neighbours"
+    );
+
+    // walls.csv: the load on each of the five walls at every trace step.
+    let walls = gbpm::io::trace::read_walls(&out.join("walls.csv")).unwrap();
+    let want: Vec<(u64, usize)> = (rows.iter())
+        .flat_map(|r| (0..5).map(move |w| (r.step, w)))
+        .collect();
+    assert_eq!(
+        walls.iter().map(|r| (r.step, r.wall)).collect::<Vec<_>>(),
+        want
     );
 
     let state = std::fs::read_to_string(out.join("state.csv")).unwrap();

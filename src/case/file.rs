@@ -213,9 +213,13 @@ pub enum RadiusFile {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "kebab-case")]
 pub enum WallShape {
-    /// An axis-aligned plane (LIGGGHTS `xplane`/`yplane`/`zplane`).
+    /// A plane: axis-aligned (`axis`, `position`, `inward`; LIGGGHTS `xplane`/`yplane`/
+    /// `zplane`) or of any orientation (`point`, `normal`).
     #[default]
     Plane,
+    /// An infinite cylinder along `axis` through `centre` of `radius`, with the spheres on its
+    /// `side` (LIGGGHTS `xcylinder`/`ycylinder`/`zcylinder`).
+    Cylinder,
 }
 
 /// An axis name.
@@ -230,21 +234,48 @@ pub enum Axis {
     Z,
 }
 
-/// `[[wall]]`.
+/// Which side of a cylinder the spheres are on.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Side {
+    /// Inside (a drum, a silo).
+    Inside,
+    /// Outside (a rod, an obstacle).
+    Outside,
+}
+
+/// `[[wall]]`: a shape, a material and an optional rigid motion. Each shape reads its own
+/// fields and refuses the others'.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct WallFile {
-    /// `plane` (meshes, cylinders and moving walls come next).
+    /// `plane` (the default) or `cylinder`.
     #[serde(default)]
     pub shape: WallShape,
-    /// Axis normal to the plane.
-    pub axis: Axis,
-    /// m, the plane's coordinate.
-    pub position: Real,
-    /// +1 when the particles are at larger coordinates than the plane, -1 otherwise.
-    pub inward: Real,
+    /// Axis normal to an axis-aligned plane, or along a cylinder.
+    pub axis: Option<Axis>,
+    /// m, an axis-aligned plane's coordinate.
+    pub position: Option<Real>,
+    /// +1 when the particles are at larger coordinates than an axis-aligned plane, -1 otherwise.
+    pub inward: Option<Real>,
+    /// m, a point of a plane of any orientation.
+    pub point: Option<[Real; 3]>,
+    /// A plane's normal towards the particles (normalised on reading).
+    pub normal: Option<[Real; 3]>,
+    /// m, a point of a cylinder's axis.
+    pub centre: Option<[Real; 3]>,
+    /// m, a cylinder's radius.
+    pub radius: Option<Real>,
+    /// `inside` or `outside`: where a cylinder's particles are.
+    pub side: Option<Side>,
     /// Material name.
     pub material: String,
+    /// m/s, velocity of translation (default still).
+    pub velocity: Option<[Real; 3]>,
+    /// rad/s, angular velocity; its direction is the axis of rotation (default still).
+    pub angular_velocity: Option<[Real; 3]>,
+    /// m, a point of the axis of rotation at time 0 (default the origin).
+    pub pivot: Option<[Real; 3]>,
 }
 
 /// `[domain]`.

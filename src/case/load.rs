@@ -616,22 +616,7 @@ fn resolve(f: &CaseFile, src: &Source) -> Result<Case> {
     }
 
     // Walls.
-    let mut walls = Vec::new();
-    for (k, w) in f.walls.iter().enumerate() {
-        let field = |n: &str| format!("wall.{k}.{n}");
-        if w.inward != 1.0 && w.inward != -1.0 {
-            return Err(err(
-                &field("inward"),
-                format!("must be 1 or -1, got {}", w.inward),
-            ));
-        }
-        walls.push(Wall {
-            axis: w.axis as usize,
-            position: finite(&field("position"), w.position)?,
-            inward: w.inward,
-            material: index(&field("material"), &w.material)? as u16,
-        });
-    }
+    let walls = super::walls::resolve(&f.walls, &err, &index)?;
 
     // Pairs: every pair that can meet must be given, once.
     let n = list.len();
@@ -799,7 +784,7 @@ fn resolve(f: &CaseFile, src: &Source) -> Result<Case> {
             ));
         }
         for (k, w) in walls.iter().enumerate() {
-            let d = w.distance(&x);
+            let d = w.at(0.0).shape.distance(&x);
             if d < s.radius {
                 return Err(err(
                     &format!("wall.{k}"),

@@ -12,6 +12,7 @@ pub mod file;
 pub mod load;
 pub mod materials;
 pub mod particles;
+mod walls;
 
 pub use load::{load, load_str};
 pub use materials::Materials;

@@ -248,7 +248,7 @@ fn lever_arm_bound(case: &Case) -> Real {
     let NormalModel::HookeStiffness { kn, .. } = law.normal else {
         return Real::NAN;
     };
-    let v_n = p.velocity[0].dot(&w.normal()).abs();
+    let v_n = p.velocity[0].dot(&w.shape.normal_at(&p.position[0])).abs();
     v_n * (p.mass[0] / kn).sqrt() / (2.0 * p.radius[0])
 }
 
@@ -332,7 +332,10 @@ pub fn trajectory(
 ) -> Result<Real, String> {
     let (r, v0) = scales(case);
     let pairs = paired(case, &gbpm.frames, &reference.frames)?;
-    let n = case.walls.first().map(|w| w.normal());
+    // The first wall's normal where sphere 0 starts (a plane's everywhere).
+    let n = (case.walls.first())
+        .filter(|_| !case.particles.is_empty())
+        .map(|w| w.shape.normal_at(&case.particles.position[0]));
     let wall = || n.ok_or_else(|| format!("`{}` needs a wall", q.name()));
     Ok(match q {
         Quantity::Position => max_difference(&pairs, |a| a.position) / r,
@@ -405,8 +408,8 @@ fn impact(case: &Case, f: &Frame) -> Result<Impact, String> {
             .walls
             .first()
             .ok_or("one sphere and no wall: nothing to hit")?;
-        let n = w.normal();
-        let overlap = a.radius - w.distance(&a.position);
+        let n = w.shape.normal_at(&a.position);
+        let overlap = a.radius - w.shape.distance(&a.position);
         (
             n,
             a.velocity,
@@ -542,7 +545,7 @@ fn normal_force(case: &Case, i: &Impact) -> Real {
 fn pair_of(case: &Case) -> (usize, usize, Real, Real) {
     let p = &case.particles;
     if p.len() == 1 {
-        let w = case.walls[0];
+        let w = &case.walls[0];
         (
             p.material[0] as usize,
             w.material as usize,

@@ -35,9 +35,30 @@ fn write_file(path: &Path, text: &str) -> Result<()> {
 
 /// Writes `deck.in` and `data.lmp` for `case` into `dir`.
 pub fn write_deck(case: &Case, dir: &Path) -> Result<()> {
+    let walls = wall_primitives(case)?;
     std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
     write_file(&dir.join(DATA), &data_file(case))?;
-    write_file(&dir.join(DECK), &deck(case))
+    write_file(&dir.join(DECK), &deck(case, &walls))
+}
+
+/// Each wall as a LIGGGHTS primitive (`zplane 0.0`, `zcylinder R cx cy`): still axis-aligned
+/// planes and cylinders. Other planes and moving walls are meshes in LIGGGHTS (`fix
+/// mesh/surface` + `fix move/mesh`), which gbpm does not write yet.
+fn wall_primitives(case: &Case) -> Result<Vec<String>> {
+    let refuse = |k: usize, why: &str| Error::NotExpressible {
+        code: "liggghts",
+        reason: format!("wall {k} ({}): {why}", case.walls[k].describe()),
+    };
+    (case.walls.iter().enumerate())
+        .map(|(k, w)| {
+            if !w.motion.is_still() {
+                return Err(refuse(k, "moving walls are meshes in LIGGGHTS (`fix move/mesh`), not written yet"));
+            }
+            w.shape
+                .liggghts_primitive()
+                .ok_or_else(|| refuse(k, "LIGGGHTS's primitive planes are axis-aligned; other planes are meshes, not written yet"))
+        })
+        .collect()
 }
 
 fn data_file(case: &Case) -> String {
@@ -171,7 +192,7 @@ fn model(case: &Case) -> (String, String, String) {
 /// LIGGGHTS 3.8 refuses Young's moduli above this in SI units unless `hard_particles yes`.
 const SOFT_PARTICLES_MAX_E: Real = 1e9;
 
-fn deck(case: &Case) -> String {
+fn deck(case: &Case, walls: &[String]) -> String {
     let (model, keywords, properties) = model(case);
     let mut s = String::new();
     let _ = writeln!(
@@ -209,13 +230,11 @@ fn deck(case: &Case) -> String {
             u.z
         );
     }
-    for (k, w) in case.walls.iter().enumerate() {
+    for (k, (w, primitive)) in case.walls.iter().zip(walls).enumerate() {
         let _ = writeln!(
             s,
-            "fix wall{k} all wall/gran {model} primitive type {} {} {:.17e} {keywords}",
+            "fix wall{k} all wall/gran {model} primitive type {} {primitive} {keywords}",
             w.material + 1,
-            w.liggghts_primitive(),
-            w.position
         );
     }
     s.push_str("fix integr all nve/sphere\n");

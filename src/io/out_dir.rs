@@ -14,9 +14,10 @@ use std::path::{Path, PathBuf};
 pub const MANIFEST: &str = "manifest.json";
 
 /// The names a run writes: the fixed ones and the VTK snapshots `state-STEP.vtk`.
-const OUTPUTS: [&str; 5] = [
+const OUTPUTS: [&str; 6] = [
     MANIFEST,
     "trace.csv",
+    "walls.csv",
     "state.csv",
     "summary.json",
     super::checkpoint::FILE,

@@ -35,6 +35,39 @@ pub struct TraceRow {
     pub rss_bytes: u64,
 }
 
+/// One row of `walls.csv`: the load on one wall at one step (see [`crate::walls::WallLoad`]).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct WallRow {
+    /// Step number.
+    pub step: u64,
+    /// Simulated time, s.
+    pub time_s: Real,
+    /// The wall's index, in the case's or scenario's order.
+    pub wall: usize,
+    /// Force of the spheres on the wall, N.
+    pub force_x_n: Real,
+    /// N.
+    pub force_y_n: Real,
+    /// N.
+    pub force_z_n: Real,
+    /// Torque about the wall's pivot, N m.
+    pub torque_x_nm: Real,
+    /// N m.
+    pub torque_y_nm: Real,
+    /// N m.
+    pub torque_z_nm: Real,
+}
+
+/// Reads a `walls.csv` file.
+pub fn read_walls(path: &Path) -> Result<Vec<WallRow>> {
+    let bad = |e: csv::Error| Error::Format {
+        path: path.into(),
+        reason: e.to_string(),
+    };
+    let mut reader = csv::Reader::from_path(path).map_err(bad)?;
+    reader.deserialize().map(|r| r.map_err(bad)).collect()
+}
+
 /// Appends trace rows as they come, each row in one write of a file opened for appending:
 /// a killed run leaves whole rows, and a failed write (a full disk) is cut back to the last
 /// whole row before the error is returned.
@@ -58,14 +91,21 @@ impl TraceWriter {
     }
 
     /// Appends a row.
-    pub fn write(&mut self, row: &TraceRow) -> Result<()> {
+    pub fn write<R: Serialize>(&mut self, row: &R) -> Result<()> {
+        self.write_rows(std::slice::from_ref(row))
+    }
+
+    /// Appends rows, in one write.
+    pub fn write_rows<R: Serialize>(&mut self, rows: &[R]) -> Result<()> {
         let mut w = csv::WriterBuilder::new()
             .has_headers(self.header)
             .from_writer(Vec::new());
-        w.serialize(row).map_err(|e| Error::Format {
-            path: self.path.clone(),
-            reason: e.to_string(),
-        })?;
+        for row in rows {
+            w.serialize(row).map_err(|e| Error::Format {
+                path: self.path.clone(),
+                reason: e.to_string(),
+            })?;
+        }
         let bytes = w.into_inner().expect("writing to memory cannot fail");
         if let Err(e) = self.file.write_all(&bytes) {
             let _ = self.file.set_len(self.len);

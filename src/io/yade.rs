@@ -41,6 +41,7 @@ use crate::io::liggghts::{
     DumpAtom, Frame, PairFrame, Thermo, at, ends_with_newline, finite, integer, read_output,
     read_utf8,
 };
+use crate::walls::Shape;
 use crate::{Error, Real, Result, Vec3};
 use std::fmt::Write as _;
 use std::path::Path;
@@ -60,6 +61,7 @@ pub const TIMING: &str = "timing.txt";
 /// express (its materials combine per-material values) is an error that says which.
 pub fn write_script(case: &Case, dir: &Path) -> Result<()> {
     let materials = yade_materials(case)?;
+    yade_walls(case)?;
     std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
     let p = &case.particles;
     let mut init = String::from(
@@ -93,6 +95,23 @@ struct YadeMaterial {
 /// its spheres meet (twice the contact values), else from its pair with the first material
 /// already set that it meets (the series solved for it); then every pair that meets must be
 /// what YADE's rules give. Pairs that never meet (two walls) are free.
+/// Each wall as a YADE `utils.wall` (position, axis): still axis-aligned planes only. Other
+/// shapes and moving walls are facets with kinematic engines in YADE, not written yet.
+fn yade_walls(case: &Case) -> Result<Vec<(Real, usize)>> {
+    (case.walls.iter().enumerate())
+        .map(|(k, w)| match w.shape {
+            Shape::AxisPlane { axis, position, .. } if w.motion.is_still() => Ok((position, axis)),
+            _ => Err(Error::NotExpressible {
+                code: "yade",
+                reason: format!(
+                    "wall {k} ({}): only still axis-aligned planes are written for YADE (`utils.wall`); other walls are facets there, not written yet",
+                    w.describe()
+                ),
+            }),
+        })
+        .collect()
+}
+
 fn yade_materials(case: &Case) -> Result<Vec<YadeMaterial>> {
     let m = &case.materials;
     let n = m.len();
@@ -267,11 +286,11 @@ fn script(case: &Case, yade: &[YadeMaterial]) -> String {
             );
         }
     }
-    for w in &case.walls {
+    for (w, (position, axis)) in case.walls.iter().zip(yade_walls(case).unwrap_or_default()) {
         let _ = writeln!(
             s,
-            "O.bodies.append(utils.wall({:.17e}, axis={}, sense=0, material=MATS[{}]))",
-            w.position, w.axis, w.material
+            "O.bodies.append(utils.wall({position:.17e}, axis={axis}, sense=0, material=MATS[{}]))",
+            w.material
         );
     }
     let _ = writeln!(s, "NW = {}", case.walls.len());

@@ -228,18 +228,8 @@ impl HertzSqueeze {
         let k = 2.0 * 2.0 * y_eff * (RADIUS * delta0).sqrt();
         let omega = (k / sphere_mass()).sqrt();
         let walls = vec![
-            Wall {
-                axis: 2,
-                position: 0.0,
-                inward: 1.0,
-                material: 0,
-            },
-            Wall {
-                axis: 2,
-                position: 2.0 * (RADIUS - delta0),
-                inward: -1.0,
-                material: 0,
-            },
+            Wall::plane(2, 0.0, 1.0, 0),
+            Wall::plane(2, 2.0 * (RADIUS - delta0), -1.0, 0),
         ];
         HertzSqueeze {
             law,
@@ -277,14 +267,14 @@ impl HertzSqueeze {
             gravity: Vec3::zeros(),
         };
         let mut store = ContactStore::default();
-        forces.evaluate(&mut p, &[], &mut store, dt, false);
+        forces.evaluate(&mut p, &[], &mut store, dt, 0.0, false);
         let mut integ = v.build();
         integ.start(&p, dt);
         let e0 = self.energy(&p);
         let mut worst: Real = 0.0;
         for _ in 0..steps {
             integ.predict(&mut p, dt);
-            forces.evaluate(&mut p, &[], &mut store, dt, true);
+            forces.evaluate(&mut p, &[], &mut store, dt, 0.0, true);
             integ.correct(&mut p, dt);
             let x = p.position[0].z - (RADIUS - self.delta0);
             if !x.is_finite() || x.abs() >= self.delta0 {
@@ -508,12 +498,7 @@ impl FrictionalImpact {
         let (vel, w0) = (Vec3::new(5.0, 0.0, -1.0), Vec3::new(0.0, 40.0, 0.0));
         let mut p = Particles::new();
         p.push(RADIUS, DENSITY, Vec3::new(0.0, 0.0, RADIUS + gap0), vel, w0);
-        let floor = Wall {
-            axis: 2,
-            position: 0.0,
-            inward: 1.0,
-            material: 0,
-        };
+        let floor = Wall::plane(2, 0.0, 1.0, 0);
         let mut sim = small_simulation(p, hooke(0.0, self.mu, true), vec![floor], v, dt)?;
         crossing_times(
             &mut sim,
@@ -592,12 +577,7 @@ impl Gas {
             }
         }
         let mut walls = open_box(width);
-        walls.push(Wall {
-            axis: 2,
-            position: width,
-            inward: -1.0,
-            material: 0,
-        });
+        walls.push(Wall::plane(2, width, -1.0, 0));
         let forces = ForceField {
             laws: hooke(0.0, 0.0, false).into(),
             walls,
