@@ -108,6 +108,17 @@ pub enum Error {
         /// The OS error.
         source: std::io::Error,
     },
+    /// A triangle mesh (an STL file, or triangles built in code when `path` is empty) that
+    /// cannot be used: the file, the triangle (0-based) where there is one, and why.
+    #[error("{}{}{reason}", if path.as_os_str().is_empty() { "triangle mesh: ".to_string() } else { format!("{}: ", path.display()) }, triangle.map_or(String::new(), |t| format!("triangle {t}: ")))]
+    Mesh {
+        /// The file; empty for a mesh built in code.
+        path: PathBuf,
+        /// The triangle at fault (0-based, in file order), when there is one.
+        triangle: Option<usize>,
+        /// What is wrong.
+        reason: String,
+    },
     /// A malformed input file (dump, trace...) with the place and reason.
     #[error("{path}: {reason}")]
     Format {

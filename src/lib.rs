@@ -16,6 +16,7 @@ pub mod forces;
 pub mod integrate;
 pub mod io;
 pub mod limits;
+pub mod mesh;
 pub mod metrics;
 pub mod neighbour;
 pub mod parallel;
