@@ -20,7 +20,7 @@
 //! Also STL: a known mesh written as ASCII and binary STL reads back with the same triangles;
 //! malformed, empty, degenerate or non-finite files are clear errors, not panics.
 
-use gbpm::mesh::{Feature, MeshContact, Region, TriMesh, closest_point_on_triangle};
+use gbpm::mesh::{MeshContact, Region, TriMesh, closest_point_on_triangle};
 use gbpm::{Real, Vec3};
 use nalgebra::Rotation3;
 use parry3d_f64::math::Vector;
@@ -304,17 +304,31 @@ fn reference(mesh: &TriMesh, centre: &Vec3, radius: Real) -> Vec<MeshContact> {
     found.sort_by_key(|c| (c.feature, c.triangle));
     let mut kept: Vec<MeshContact> = Vec::new();
     for c in found {
-        let same = kept
-            .last()
-            .is_some_and(|k| k.feature == c.feature && !matches!(c.feature, Feature::Face(_)));
-        let coincident = kept
+        if kept
             .iter()
-            .any(|k| (k.point - c.point).norm() <= mesh.coincidence_tolerance());
-        if !same && !coincident {
+            .all(|k| (k.point - c.point).norm() > mesh.coincidence_tolerance())
+        {
             kept.push(c);
         }
     }
     kept
+}
+
+/// The grid's candidates hold every triangle within `radius` of `centre` (by its closest
+/// point), each once.
+fn check_candidates(mesh: &TriMesh, centre: &Vec3, radius: Real, at: &str) {
+    let mut out = Vec::new();
+    mesh.candidates(centre, radius, &mut out);
+    let mut sorted = out.clone();
+    sorted.sort_unstable();
+    sorted.dedup();
+    let cell = mesh.cell_size();
+    assert_eq!(sorted.len(), out.len(), "{at}: a triangle visited twice, cell {cell}");
+    for t in 0..mesh.triangles().len() as u32 {
+        if (centre - mesh.closest_point(t, centre).0).norm() < radius {
+            assert!(sorted.binary_search(&t).is_ok(), "{at}: triangle {t} missed, cell {cell}");
+        }
+    }
 }
 
 fn to_parry(p: &Vec3) -> Vector {
@@ -362,7 +376,8 @@ fn contacts_match_parry_and_the_brute_force_reference() {
                 mesh.contacts(&centre, radius, &mut out);
 
                 assert_eq!(out, reference(&mesh, &centre, radius), "{at}: brute-force reference");
-                for m in &others {
+                for m in [&mesh].into_iter().chain(&others) {
+                    check_candidates(m, &centre, radius, &at);
                     let mut again = Vec::new();
                     m.contacts(&centre, radius, &mut again);
                     assert_eq!(out, again, "{at}: cell size {}", m.cell_size());

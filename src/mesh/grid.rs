@@ -122,7 +122,7 @@ impl Grid {
     }
 
     /// Calls `visit` once for every triangle listed in a cell that the box `[lo, hi]`
-    /// overlaps, the box already clipped to the mesh's box by the caller. A triangle listed in
+    /// overlaps (clamped to the grid). A triangle listed in
     /// several of those cells is visited only in the first cell (lowest i, j, k) that its own
     /// range and the box's range share, so no scratch set is needed.
     pub(crate) fn for_each_candidate(&self, lo: &Vec3, hi: &Vec3, mut visit: impl FnMut(u32)) {

@@ -329,25 +329,20 @@ impl TriMesh {
     /// 1. an edge or vertex contact of triangle T is dropped when another triangle sharing
     ///    that edge or vertex has a strictly closer point: the sphere is over the neighbour's
     ///    face (a convex crease), and T's contact is a ghost of the neighbour's;
-    /// 2. contacts on the same edge or vertex from several triangles are one, reported by
-    ///    the lowest-numbered triangle;
-    /// 3. contacts whose closest points coincide ([`Self::coincidence_tolerance`]) are one,
-    ///    the first in the output order: a sphere exactly over a shared edge may be classified
-    ///    face on one side and edge (or face) on the other by rounding.
+    /// 2. contacts whose closest points coincide ([`Self::coincidence_tolerance`]) are one,
+    ///    the first in the output order. This makes the contacts on one edge or vertex from
+    ///    several triangles one, reported by the lowest-numbered triangle (their points agree
+    ///    to rounding); and a sphere exactly over a shared edge, which rounding may classify
+    ///    face on one side and edge (or face) on the other, touches once.
     ///
     /// A concave crease keeps a contact per face touched, since their points differ.
     /// At distance 0 (the centre on the surface) the normal is the triangle's own normal.
     /// A non-finite centre or radius, a radius <= 0 and a sphere outside the mesh's box give
     /// no contact.
     pub fn contacts(&self, centre: &Vec3, radius: Real, out: &mut Vec<MeshContact>) {
-        if !(radius > 0.0 && radius.is_finite() && centre.iter().all(|x| x.is_finite())) {
+        let Some((lo, hi)) = self.reach(centre, radius) else {
             return;
-        }
-        let reach = Vec3::repeat(radius);
-        let (lo, hi) = (centre - reach, centre + reach);
-        if (0..3).any(|k| hi[k] < self.lo[k] || lo[k] > self.hi[k]) {
-            return;
-        }
+        };
         let start = out.len();
         self.grid.for_each_candidate(&lo, &hi, |t| {
             if let Some(contact) = self.touch(t, centre, radius)
@@ -357,6 +352,29 @@ impl TriMesh {
             }
         });
         self.merge(out, start);
+    }
+
+    /// Appends to `out` the triangles [`Self::contacts`] tests for the sphere: those listed in
+    /// the grid cells its bounding box overlaps, each once, in visiting order. Nothing for the
+    /// inputs `contacts` rejects.
+    pub fn candidates(&self, centre: &Vec3, radius: Real, out: &mut Vec<u32>) {
+        if let Some((lo, hi)) = self.reach(centre, radius) {
+            self.grid.for_each_candidate(&lo, &hi, |t| out.push(t));
+        }
+    }
+
+    /// The sphere's bounding box, or `None` when it cannot touch the mesh (outside the mesh's
+    /// box, or a non-finite centre or radius, or a radius <= 0).
+    fn reach(&self, centre: &Vec3, radius: Real) -> Option<(Vec3, Vec3)> {
+        if !(radius > 0.0 && radius.is_finite() && centre.iter().all(|x| x.is_finite())) {
+            return None;
+        }
+        let r = Vec3::repeat(radius);
+        let (lo, hi) = (centre - r, centre + r);
+        if (0..3).any(|k| hi[k] < self.lo[k] || lo[k] > self.hi[k]) {
+            return None;
+        }
+        Some((lo, hi))
     }
 
     /// The contact of triangle `t` with the sphere, if it touches.
@@ -397,19 +415,16 @@ impl TriMesh {
         })
     }
 
-    /// Rules 2 and 3 of [`Self::contacts`] on `out[start..]`, which ends sorted.
+    /// Rule 2 of [`Self::contacts`] on `out[start..]`, which ends sorted.
     fn merge(&self, out: &mut Vec<MeshContact>, start: usize) {
         out[start..].sort_unstable_by_key(|c| (c.feature, c.triangle));
         let mut kept = start;
         for i in start..out.len() {
             let c = out[i];
-            let same_feature = kept > start
-                && out[kept - 1].feature == c.feature
-                && !matches!(c.feature, Feature::Face(_));
             let coincident = out[start..kept]
                 .iter()
                 .any(|k| (k.point - c.point).norm() <= self.coincident);
-            if !same_feature && !coincident {
+            if !coincident {
                 out[kept] = c;
                 kept += 1;
             }
