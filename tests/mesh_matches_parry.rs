@@ -511,9 +511,10 @@ fn stl_round_trip_ascii_and_binary() {
     check_tetrahedron(&TriMesh::from_stl(&ascii, 1.0).unwrap(), 1.0);
     check_tetrahedron(&TriMesh::from_stl(&ascii, 0.001).unwrap(), 0.001);
 
-    // A binary file whose header begins with "solid", as some exporters write.
+    // A binary file whose header begins with a line "solid ...", as some exporters write
+    // (stl_io alone would take it for ASCII).
     let mut bytes = std::fs::read(&bin).unwrap();
-    bytes[..6].copy_from_slice(b"solid ");
+    bytes[..14].copy_from_slice(b"solid binary\r\n");
     let solid = dir.path().join("solid_header.stl");
     std::fs::write(&solid, bytes).unwrap();
     check_tetrahedron(&TriMesh::from_stl(&solid, 1.0).unwrap(), 1.0);
