@@ -121,7 +121,13 @@ fn icosphere(levels: usize) -> (Vec<Vec3>, Vec<[u32; 3]>) {
 /// The cube [-0.5, 0.5]^3, two triangles a face, outward normals.
 fn cube() -> (Vec<Vec3>, Vec<[u32; 3]>) {
     let vs = (0..8)
-        .map(|i| v((i & 1) as Real, ((i >> 1) & 1) as Real, ((i >> 2) & 1) as Real) - v(0.5, 0.5, 0.5))
+        .map(|i| {
+            v(
+                (i & 1) as Real,
+                ((i >> 1) & 1) as Real,
+                ((i >> 2) & 1) as Real,
+            ) - v(0.5, 0.5, 0.5)
+        })
         .collect();
     let ts = vec![
         [0, 2, 1],
@@ -175,10 +181,11 @@ fn weld(vs: Vec<Vec3>, ts: Vec<[u32; 3]>) -> (Vec<Vec3>, Vec<[u32; 3]>) {
     let ids: Vec<u32> = vs
         .iter()
         .map(|p| {
-            *map.entry(p.map(|x| (x + 0.0).to_bits()).data.0).or_insert_with(|| {
-                out.push(*p);
-                out.len() as u32 - 1
-            })
+            *map.entry(p.map(|x| (x + 0.0).to_bits()).data.0)
+                .or_insert_with(|| {
+                    out.push(*p);
+                    out.len() as u32 - 1
+                })
         })
         .collect();
     (out, ts.iter().map(|t| t.map(|i| ids[i as usize])).collect())
@@ -187,15 +194,33 @@ fn weld(vs: Vec<Vec3>, ts: Vec<[u32; 3]>) -> (Vec<Vec3>, Vec<[u32; 3]>) {
 /// Two strips meeting in the valley x = 0, rising with slope 0.8 each side.
 fn v_groove() -> (Vec<Vec3>, Vec<[u32; 3]>) {
     let (mut vs, mut ts) = (Vec::new(), Vec::new());
-    patch(&mut vs, &mut ts, 4, |s, t| v(-1.0 + s, 2.0 * t - 1.0, 0.8 * (1.0 - s)), |i, j| (i + j) % 2 == 0);
-    patch(&mut vs, &mut ts, 4, |s, t| v(s, 2.0 * t - 1.0, 0.8 * s), |i, _| i % 2 == 0);
+    patch(
+        &mut vs,
+        &mut ts,
+        4,
+        |s, t| v(-1.0 + s, 2.0 * t - 1.0, 0.8 * (1.0 - s)),
+        |i, j| (i + j) % 2 == 0,
+    );
+    patch(
+        &mut vs,
+        &mut ts,
+        4,
+        |s, t| v(s, 2.0 * t - 1.0, 0.8 * s),
+        |i, _| i % 2 == 0,
+    );
     weld(vs, ts)
 }
 
 /// The inside corner of a box: the floor z = 0 and the walls x = 0, y = 0 over [0, 1]^2.
 fn box_corner() -> (Vec<Vec3>, Vec<[u32; 3]>) {
     let (mut vs, mut ts) = (Vec::new(), Vec::new());
-    patch(&mut vs, &mut ts, 3, |s, t| v(s, t, 0.0), |i, j| (i + j) % 2 == 0);
+    patch(
+        &mut vs,
+        &mut ts,
+        3,
+        |s, t| v(s, t, 0.0),
+        |i, j| (i + j) % 2 == 0,
+    );
     patch(&mut vs, &mut ts, 3, |s, t| v(0.0, s, t), |_, _| true);
     patch(&mut vs, &mut ts, 3, |s, t| v(t, 0.0, s), |_, _| false);
     weld(vs, ts)
@@ -207,14 +232,24 @@ fn flat_fan(rng: &mut ChaCha8Rng, n: usize) -> (Vec<Vec3>, Vec<[u32; 3]>) {
     let mut angles = vec![0.0];
     let mut a: Real = 0.0;
     for k in 1..n {
-        let step = if k % 4 == 1 { 1e-7 } else { rng.gen_range(0.2..0.9) };
+        let step = if k % 4 == 1 {
+            1e-7
+        } else {
+            rng.gen_range(0.2..0.9)
+        };
         a += step;
         angles.push(a);
     }
     let scale = (2.0 * std::f64::consts::PI - 0.3) / a;
     let mut vs = vec![v(0., 0., 0.)];
-    vs.extend(angles.iter().map(|&t| v((t * scale).cos(), (t * scale).sin(), 0.0)));
-    let ts = (0..n as u32).map(|k| [0, 1 + k, 1 + (k + 1) % n as u32]).collect();
+    vs.extend(
+        angles
+            .iter()
+            .map(|&t| v((t * scale).cos(), (t * scale).sin(), 0.0)),
+    );
+    let ts = (0..n as u32)
+        .map(|k| [0, 1 + k, 1 + (k + 1) % n as u32])
+        .collect();
     (vs, ts)
 }
 
@@ -261,8 +296,16 @@ fn transform(rng: &mut ChaCha8Rng, c: &Case) -> (Vec<Vec3>, Rotation3<Real>, Vec
         rng.gen_range(-1.5..1.5),
         rng.gen_range(-3.0..3.0),
     );
-    let shift = v(rng.gen_range(-10.0..10.0), rng.gen_range(-10.0..10.0), rng.gen_range(-10.0..10.0));
-    (c.vertices.iter().map(|p| rot * p + shift).collect(), rot, shift)
+    let shift = v(
+        rng.gen_range(-10.0..10.0),
+        rng.gen_range(-10.0..10.0),
+        rng.gen_range(-10.0..10.0),
+    );
+    (
+        c.vertices.iter().map(|p| rot * p + shift).collect(),
+        rot,
+        shift,
+    )
 }
 
 /// The contacts by the rules of `TriMesh::contacts`, written again: every triangle, the
@@ -288,11 +331,16 @@ fn reference(mesh: &TriMesh, centre: &Vec3, radius: Real) -> Vec<MeshContact> {
             Region::Vertex(k) => vec![ts[t][k as usize]],
         };
         if !shared.is_empty()
-            && (0..ts.len()).any(|u| u != t && shared.iter().all(|s| ts[u].contains(s)) && dist(u) < d)
+            && (0..ts.len())
+                .any(|u| u != t && shared.iter().all(|s| ts[u].contains(s)) && dist(u) < d)
         {
             continue;
         }
-        let normal = if d > 0.0 { (centre - point) / d } else { mesh.normal(t as u32) };
+        let normal = if d > 0.0 {
+            (centre - point) / d
+        } else {
+            mesh.normal(t as u32)
+        };
         found.push(MeshContact {
             point,
             normal,
@@ -323,10 +371,17 @@ fn check_candidates(mesh: &TriMesh, centre: &Vec3, radius: Real, at: &str) {
     sorted.sort_unstable();
     sorted.dedup();
     let cell = mesh.cell_size();
-    assert_eq!(sorted.len(), out.len(), "{at}: a triangle visited twice, cell {cell}");
+    assert_eq!(
+        sorted.len(),
+        out.len(),
+        "{at}: a triangle visited twice, cell {cell}"
+    );
     for t in 0..mesh.triangles().len() as u32 {
         if (centre - mesh.closest_point(t, centre).0).norm() < radius {
-            assert!(sorted.binary_search(&t).is_ok(), "{at}: triangle {t} missed, cell {cell}");
+            assert!(
+                sorted.binary_search(&t).is_ok(),
+                "{at}: triangle {t} missed, cell {cell}"
+            );
         }
     }
 }
@@ -352,8 +407,13 @@ fn contacts_match_parry_and_the_brute_force_reference() {
     for case in cases(&mut rng) {
         for trial in 0..2 {
             let (vertices, rot, shift) = transform(&mut rng, &case);
-            let mut mesh = TriMesh::from_triangles(vertices.clone(), case.triangles.clone()).unwrap();
-            let parry = ParryMesh::new(vertices.iter().map(to_parry).collect(), case.triangles.clone()).unwrap();
+            let mut mesh =
+                TriMesh::from_triangles(vertices.clone(), case.triangles.clone()).unwrap();
+            let parry = ParryMesh::new(
+                vertices.iter().map(to_parry).collect(),
+                case.triangles.clone(),
+            )
+            .unwrap();
             let magnitude = vertices.iter().map(|p| p.abs().max()).fold(0.0, Real::max);
             let tol = TOL * magnitude;
             let cells = [rng.gen_range(0.05..0.6), 1e-6, 10.0];
@@ -366,16 +426,25 @@ fn contacts_match_parry_and_the_brute_force_reference() {
             }
             let (lo, hi) = vertices
                 .iter()
-                .fold((vertices[0], vertices[0]), |(lo, hi), p| (lo.inf(p), hi.sup(p)));
+                .fold((vertices[0], vertices[0]), |(lo, hi), p| {
+                    (lo.inf(p), hi.sup(p))
+                });
             let mut out = Vec::new();
             for s in 0..1500 {
                 let radius = 10f64.powf(rng.gen_range(-2.0..-0.3));
                 let centre = Vec3::from_fn(|k, _| rng.gen_range(lo[k] - radius..hi[k] + radius));
-                let at = format!("{} trial {trial} sphere {s}: centre {centre:?} radius {radius}", case.name);
+                let at = format!(
+                    "{} trial {trial} sphere {s}: centre {centre:?} radius {radius}",
+                    case.name
+                );
                 out.clear();
                 mesh.contacts(&centre, radius, &mut out);
 
-                assert_eq!(out, reference(&mesh, &centre, radius), "{at}: brute-force reference");
+                assert_eq!(
+                    out,
+                    reference(&mesh, &centre, radius),
+                    "{at}: brute-force reference"
+                );
                 for m in [&mesh].into_iter().chain(&others) {
                     check_candidates(m, &centre, radius, &at);
                     let mut again = Vec::new();
@@ -383,14 +452,18 @@ fn contacts_match_parry_and_the_brute_force_reference() {
                     assert_eq!(out, again, "{at}: cell size {}", m.cell_size());
                 }
 
-                let (proj, (tri, location)) = parry.project_local_point_and_get_location(to_parry(&centre), false);
+                let (proj, (tri, location)) =
+                    parry.project_local_point_and_get_location(to_parry(&centre), false);
                 let q = v(proj.point.x, proj.point.y, proj.point.z);
                 let d = (centre - q).norm();
                 if (d - radius).abs() <= 1e-9 * radius {
                     continue; // grazing: either answer is right within rounding
                 }
                 if d > radius {
-                    assert!(out.is_empty(), "{at}: parry distance {d} > radius, got {out:?}");
+                    assert!(
+                        out.is_empty(),
+                        "{at}: parry distance {d} > radius, got {out:?}"
+                    );
                     checked[1] += 1;
                     continue;
                 }
@@ -399,13 +472,28 @@ fn contacts_match_parry_and_the_brute_force_reference() {
                     .max_by(|a, b| a.overlap.total_cmp(&b.overlap))
                     .unwrap_or_else(|| panic!("{at}: parry distance {d} < radius, no contact"));
                 let ours = radius - near.overlap;
-                assert!((ours - d).abs() <= tol, "{at}: distance {ours} != parry {d}");
-                assert!((near.point - q).norm() <= tol, "{at}: point {:?} != parry {q:?}", near.point);
+                assert!(
+                    (ours - d).abs() <= tol,
+                    "{at}: distance {ours} != parry {d}"
+                );
+                assert!(
+                    (near.point - q).norm() <= tol,
+                    "{at}: point {:?} != parry {q:?}",
+                    near.point
+                );
                 if d > 1e-6 * magnitude {
                     let n = (centre - q) / d;
-                    assert!((near.normal - n).norm() <= tol / d, "{at}: normal {:?} != {n:?}", near.normal);
+                    assert!(
+                        (near.normal - n).norm() <= tol / d,
+                        "{at}: normal {:?} != {n:?}",
+                        near.normal
+                    );
                 }
-                assert_eq!(near.feature, mesh.feature(tri, region_of(location)), "{at}: feature (parry triangle {tri})");
+                assert_eq!(
+                    near.feature,
+                    mesh.feature(tri, region_of(location)),
+                    "{at}: feature (parry triangle {tri})"
+                );
 
                 let local = rot.inverse() * (centre - shift);
                 let once = match case.at_most_once {
@@ -421,7 +509,6 @@ fn contacts_match_parry_and_the_brute_force_reference() {
             }
         }
     }
-    eprintln!("checked {checked:?}");
     // The draws reach every branch, many times.
     assert!(checked.iter().all(|&n| n > 200), "{checked:?}");
 }
@@ -534,24 +621,37 @@ fn bad_stl_files_are_clear_errors() {
 
     let missing = path("missing.stl");
     let m = error(&missing);
-    assert!(m.contains("missing.stl") && m.contains("No such file"), "{m}");
+    assert!(
+        m.contains("missing.stl") && m.contains("No such file"),
+        "{m}"
+    );
 
     std::fs::write(path("empty.stl"), b"").unwrap();
     let m = error(&path("empty.stl"));
-    assert!(m.contains("empty.stl: not an ASCII or binary STL file"), "{m}");
+    assert!(
+        m.contains("empty.stl: not an ASCII or binary STL file"),
+        "{m}"
+    );
 
     std::fs::write(path("no_facet.stl"), b"solid x\nendsolid x\n").unwrap();
     let m = error(&path("no_facet.stl"));
     assert!(m.ends_with("no_facet.stl: the mesh has no triangle"), "{m}");
     write_binary(&path("no_facet_bin.stl"), &[]);
     let m = error(&path("no_facet_bin.stl"));
-    assert!(m.ends_with("no_facet_bin.stl: the mesh has no triangle"), "{m}");
+    assert!(
+        m.ends_with("no_facet_bin.stl: the mesh has no triangle"),
+        "{m}"
+    );
 
     let mut f = std::fs::File::create(path("garbage.stl")).unwrap();
-    f.write_all(b"solid x\n  facet normal 0 0 1\n    outer loop\n      vertex 0 0 zero\n").unwrap();
+    f.write_all(b"solid x\n  facet normal 0 0 1\n    outer loop\n      vertex 0 0 zero\n")
+        .unwrap();
     drop(f);
     let m = error(&path("garbage.stl"));
-    assert!(m.contains("garbage.stl: triangle 0: unreadable facet"), "{m}");
+    assert!(
+        m.contains("garbage.stl: triangle 0: unreadable facet"),
+        "{m}"
+    );
 
     // A binary file cut in its third facet.
     write_binary(&path("cut.stl"), &tetrahedron());
@@ -564,7 +664,10 @@ fn bad_stl_files_are_clear_errors() {
     facets[2][1] = facets[2][2];
     write_binary(&path("degenerate.stl"), &facets);
     let m = error(&path("degenerate.stl"));
-    assert!(m.contains("degenerate.stl: triangle 2: degenerate (zero-area) triangle"), "{m}");
+    assert!(
+        m.contains("degenerate.stl: triangle 2: degenerate (zero-area) triangle"),
+        "{m}"
+    );
     let mut facets = tetrahedron();
     facets[3][1] = [0.5, 0.5, 0.0];
     facets[3][2] = [1.0, 1.0, 0.0];
@@ -576,9 +679,14 @@ fn bad_stl_files_are_clear_errors() {
     facets[1][2][0] = f32::NAN;
     write_binary(&path("nan.stl"), &facets);
     let m = error(&path("nan.stl"));
-    assert!(m.contains("nan.stl: triangle 1: vertex 2 has a non-finite coordinate"), "{m}");
+    assert!(
+        m.contains("nan.stl: triangle 1: vertex 2 has a non-finite coordinate"),
+        "{m}"
+    );
 
     write_binary(&path("ok.stl"), &tetrahedron());
-    let m = TriMesh::from_stl(path("ok.stl"), -1.0).unwrap_err().to_string();
+    let m = TriMesh::from_stl(path("ok.stl"), -1.0)
+        .unwrap_err()
+        .to_string();
     assert!(m.contains("ok.stl: scale -1 must be finite and > 0"), "{m}");
 }

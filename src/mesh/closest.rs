@@ -85,10 +85,26 @@ mod tests {
     fn every_region_of_a_right_triangle() {
         let [a, b, c] = tri();
         let cases = [
-            (Vec3::new(0.2, 0.2, 1.0), Vec3::new(0.2, 0.2, 0.0), Region::Face),
-            (Vec3::new(0.5, -1.0, 1.0), Vec3::new(0.5, 0.0, 0.0), Region::Edge(0)),
-            (Vec3::new(1.0, 1.0, -2.0), Vec3::new(0.5, 0.5, 0.0), Region::Edge(1)),
-            (Vec3::new(-1.0, 0.5, 0.0), Vec3::new(0.0, 0.5, 0.0), Region::Edge(2)),
+            (
+                Vec3::new(0.2, 0.2, 1.0),
+                Vec3::new(0.2, 0.2, 0.0),
+                Region::Face,
+            ),
+            (
+                Vec3::new(0.5, -1.0, 1.0),
+                Vec3::new(0.5, 0.0, 0.0),
+                Region::Edge(0),
+            ),
+            (
+                Vec3::new(1.0, 1.0, -2.0),
+                Vec3::new(0.5, 0.5, 0.0),
+                Region::Edge(1),
+            ),
+            (
+                Vec3::new(-1.0, 0.5, 0.0),
+                Vec3::new(0.0, 0.5, 0.0),
+                Region::Edge(2),
+            ),
             (Vec3::new(-1.0, -1.0, 3.0), a, Region::Vertex(0)),
             (Vec3::new(2.0, -0.5, 0.0), b, Region::Vertex(1)),
             (Vec3::new(-0.5, 2.0, 0.0), c, Region::Vertex(2)),

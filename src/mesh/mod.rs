@@ -142,7 +142,10 @@ impl TriMesh {
                 ),
             ));
         }
-        if let Some(i) = vertices.iter().position(|v| !v.iter().all(|x| x.is_finite())) {
+        if let Some(i) = vertices
+            .iter()
+            .position(|v| !v.iter().all(|x| x.is_finite()))
+        {
             let v = vertices[i];
             return Err(mesh_error(
                 path,
@@ -160,7 +163,10 @@ impl TriMesh {
                 return Err(mesh_error(
                     path,
                     Some(t),
-                    format!("vertex index {i} is out of range ({} vertices)", vertices.len()),
+                    format!(
+                        "vertex index {i} is out of range ({} vertices)",
+                        vertices.len()
+                    ),
                 ));
             }
             let [a, b, c] = tri.map(|i| vertices[i as usize]);
@@ -240,9 +246,10 @@ impl TriMesh {
     /// sphere diameter keeps a query to a few cells. Error: `cell` not finite and > 0.
     pub fn index(&mut self, cell: Real) -> Result<()> {
         if !(cell.is_finite() && cell > 0.0) {
-            return Err(Error::field(
-                "mesh cell size",
-                format!("{cell} must be finite and > 0"),
+            return Err(mesh_error(
+                Path::new(""),
+                None,
+                format!("cell size {cell} must be finite and > 0"),
             ));
         }
         self.grid = Grid::new(&self.lo, &self.hi, &self.boxes, cell);

@@ -42,7 +42,11 @@ impl TriMesh {
         let mut triangles = Vec::new();
         for (t, facet) in reader.enumerate() {
             let facet = facet.map_err(|e| {
-                mesh_error(path, Some(t), format!("unreadable facet (malformed or truncated file): {e}"))
+                mesh_error(
+                    path,
+                    Some(t),
+                    format!("unreadable facet (malformed or truncated file): {e}"),
+                )
             })?;
             let mut triangle = [0u32; 3];
             for (k, v) in facet.vertices.iter().enumerate() {

@@ -20,7 +20,9 @@ fn fan(n: usize) -> TriMesh {
         let a = 2.0 * std::f64::consts::PI * k as Real / n as Real;
         vertices.push(v(a.cos(), a.sin(), 0.));
     }
-    let triangles = (0..n as u32).map(|k| [0, 1 + k, 1 + (k + 1) % n as u32]).collect();
+    let triangles = (0..n as u32)
+        .map(|k| [0, 1 + k, 1 + (k + 1) % n as u32])
+        .collect();
     TriMesh::from_triangles(vertices, triangles).unwrap()
 }
 
@@ -181,14 +183,26 @@ fn a_tiny_cell_is_grown_to_the_cap_and_gives_the_same_contacts() {
     let after: Vec<_> = centres.iter().map(|c| contacts(&m, *c, 0.3)).collect();
     assert_eq!(before, after);
     m.index(1e3).unwrap();
-    assert_eq!(m.grid_dims(), [2, 1, 1], "one cell per axis (two when the side fits exactly)");
-    assert!(m.index(0.0).is_err() && m.index(Real::NAN).is_err());
+    assert_eq!(
+        m.grid_dims(),
+        [2, 1, 1],
+        "one cell per axis (two when the side fits exactly)"
+    );
+    let e = m.index(0.0).unwrap_err().to_string();
+    assert_eq!(e, "triangle mesh: cell size 0 must be finite and > 0");
+    assert!(m.index(Real::NAN).is_err() && m.index(Real::INFINITY).is_err());
 }
 
 #[test]
 fn a_cube_has_the_topology_of_a_closed_surface() {
     let vertices = (0..8)
-        .map(|i| v((i & 1) as Real, ((i >> 1) & 1) as Real, ((i >> 2) & 1) as Real))
+        .map(|i| {
+            v(
+                (i & 1) as Real,
+                ((i >> 1) & 1) as Real,
+                ((i >> 2) & 1) as Real,
+            )
+        })
         .collect();
     let triangles = vec![
         [0, 2, 1],
@@ -232,9 +246,15 @@ fn bad_triangles_are_errors_naming_the_triangle() {
         "triangle mesh: the mesh has no triangle"
     );
     let m = msg(TriMesh::from_triangles(vs(), vec![[0, 1, 2], [0, 1, 9]]));
-    assert!(m.starts_with("triangle mesh: triangle 1: vertex index 9"), "{m}");
+    assert!(
+        m.starts_with("triangle mesh: triangle 1: vertex index 9"),
+        "{m}"
+    );
     let m = msg(TriMesh::from_triangles(vs(), vec![[0, 1, 2], [0, 1, 3]]));
-    assert!(m.starts_with("triangle mesh: triangle 1: degenerate"), "{m}");
+    assert!(
+        m.starts_with("triangle mesh: triangle 1: degenerate"),
+        "{m}"
+    );
     let m = msg(TriMesh::from_triangles(vs(), vec![[0, 1, 1]]));
     assert!(m.contains("triangle 0: degenerate"), "{m}");
     let mut bad = vs();
