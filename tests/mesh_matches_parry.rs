@@ -432,7 +432,22 @@ fn contacts_match_parry_and_the_brute_force_reference() {
             let mut out = Vec::new();
             for s in 0..1500 {
                 let radius = 10f64.powf(rng.gen_range(-2.0..-0.3));
-                let centre = Vec3::from_fn(|k, _| rng.gen_range(lo[k] - radius..hi[k] + radius));
+                let centre = if s % 2 == 0 {
+                    Vec3::from_fn(|k, _| rng.gen_range(lo[k] - radius..hi[k] + radius))
+                } else {
+                    // Near a point of a triangle drawn uniformly by index, not by area, so
+                    // that the slivers and small triangles are hit too.
+                    let t = case.triangles[rng.gen_range(0..case.triangles.len())];
+                    let (u, w): (Real, Real) = (rng.r#gen(), rng.r#gen());
+                    let (u, w) = if u + w > 1.0 {
+                        (1.0 - u, 1.0 - w)
+                    } else {
+                        (u, w)
+                    };
+                    let [a, b, c] = t.map(|i| vertices[i as usize]);
+                    let dir = Vec3::from_fn(|_, _| rng.gen_range(-1.0..1.0));
+                    a + (b - a) * u + (c - a) * w + dir * (1.5 * radius)
+                };
                 let at = format!(
                     "{} trial {trial} sphere {s}: centre {centre:?} radius {radius}",
                     case.name
