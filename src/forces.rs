@@ -6,7 +6,7 @@ use crate::contact::law::Motion;
 use crate::contact::store::{PairContacts, WallSprings};
 use crate::contact::{ContactStore, LawTable};
 use crate::particles::Particles;
-use crate::walls::{Placed, Shape, Wall, WallLoad};
+use crate::walls::{Placed, SLOTS_PER_WALL, Shape, Wall, WallLoad};
 use crate::{Real, Vec3};
 use rayon::prelude::*;
 use std::ops::Range;
@@ -123,14 +123,23 @@ impl ForceField {
                 let mut near_wall = [false; PARTICLE_CHUNK];
                 mark_near_walls(walls, &x[block.clone()], &radius[block], &mut near_wall);
                 let mut loads = vec![WallLoad::default(); walls.len()];
+                let (mut scratch, mut touches) = (Vec::new(), Vec::new());
                 springs.begin();
                 for local in 0..force.len() {
                     let k = first + local;
                     let (mut f, mut t) = (force[local], torque[local]);
                     let near = if near_wall[local] { walls } else { &[] };
                     for (w, wall) in near.iter().enumerate() {
-                        if let Some(touch) = wall.shape.touch(&x[k], radius[k]) {
-                            let spring = springs.touching(k as u32, w as u32);
+                        touches.clear();
+                        if let Shape::Mesh(_) = wall.shape {
+                            wall.touches(&x[k], radius[k], &mut scratch, &mut touches);
+                            touches.truncate(SLOTS_PER_WALL as usize);
+                        } else {
+                            touches.extend(wall.shape.touch(&x[k], radius[k]));
+                        }
+                        for (slot, touch) in touches.iter().enumerate() {
+                            let key = w as u32 * SLOTS_PER_WALL + slot as u32;
+                            let spring = springs.touching(k as u32, key);
                             let motion = Motion {
                                 relative_velocity: v[k] - wall.velocity_at(&touch.point),
                                 omega_i: omega[k],
@@ -302,10 +311,9 @@ fn mark_near_walls(walls: &[Placed], x: &[Vec3], radius: &[Real], near: &mut [bo
                 position,
                 inward,
             } => plane::<2>((position, inward), x, radius, near),
-            #[allow(clippy::neg_cmp_op_on_partial_ord)]
-            shape => {
+            _ => {
                 for ((near, x), r) in near.iter_mut().zip(x).zip(radius) {
-                    *near |= !(shape.distance(x) >= *r);
+                    *near |= wall.may_touch(x, *r);
                 }
             }
         }

@@ -128,8 +128,9 @@ impl Simulation {
         }
         let within = |&((i, j), _): &((u32, u32), [Real; 3])| (i as usize) < n && (j as usize) < n;
         let walls = self.forces.walls.len();
-        let wall_within =
-            |&((i, w), _): &((u32, u32), [Real; 3])| (i as usize) < n && (w as usize) < walls;
+        let wall_within = |&((i, key), _): &((u32, u32), [Real; 3])| {
+            (i as usize) < n && ((key / crate::walls::SLOTS_PER_WALL) as usize) < walls
+        };
         let sorted = |v: &[((u32, u32), [Real; 3])]| v.windows(2).all(|w| w[0].0 < w[1].0);
         let pairs_sound = s.pair_springs.iter().all(within)
             && s.pair_springs.iter().all(|((i, j), _)| i < j)

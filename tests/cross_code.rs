@@ -25,7 +25,7 @@ use std::collections::BTreeMap;
 use std::path::PathBuf;
 use std::sync::{Arc, Mutex, OnceLock};
 
-/// The eight validation cases, each a file under cases/.
+/// The validation cases recorded for both codes, each a file under cases/.
 const NAMES: [&str; 8] = [
     "two-sphere",
     "two-sphere-oblique",
@@ -126,7 +126,7 @@ fn check(code: Code, name: &str, source: Source, print: bool) {
 }
 
 /// The comparisons of the validation cases: code, case file, and whether it runs live too.
-const CHECKS: [(Code, &str, bool); 17] = [
+const CHECKS: [(Code, &str, bool); 20] = [
     // The 4060 fill takes minutes in YADE: recorded only here, live through `gbpm compare`.
     (Code::Liggghts, "sandfill-4060", false),
     (Code::Yade, "sandfill-4060", false),
@@ -147,6 +147,11 @@ const CHECKS: [(Code, &str, bool); 17] = [
     // Two materials in one Hertz contact: the moduli's mixing and the scalar path of a
     // table of laws, against LIGGGHTS (YADE mixes G differently: reported in the file).
     (Code::Liggghts, "two-materials", true),
+    // Mesh walls on a face, an edge and a vertex (one contact each), against LIGGGHTS's
+    // `fix mesh/surface`; YADE's facets are not written yet.
+    (Code::Liggghts, "sphere-mesh-face", true),
+    (Code::Liggghts, "sphere-mesh-edge", true),
+    (Code::Liggghts, "sphere-mesh-vertex", true),
 ];
 
 /// The trial `name (source)`, comparing with `code`'s outputs from `source`. A live trial
@@ -369,6 +374,15 @@ fn recorded_decks_are_the_decks_written_today() {
             }
             let dir = tempfile::tempdir().unwrap();
             compare::write_deck(code, case, dir.path()).unwrap();
+            // The meshes a deck reads are part of it.
+            let meshes: Vec<String> = (0..case.walls.len())
+                .map(|k| format!("mesh{k}.stl"))
+                .filter(|f| dir.path().join(f).is_file())
+                .collect();
+            let files = files
+                .iter()
+                .copied()
+                .chain(meshes.iter().map(|s| s.as_str()));
             for file in files {
                 let today = std::fs::read(dir.path().join(file)).unwrap();
                 let then = std::fs::read(recorded.join(file)).unwrap();

@@ -47,11 +47,25 @@ fn mindlin_period() -> Real {
 /// Settles a sphere on the floor, pushes it sideways at `v0` and measures the period of the
 /// tangential force over `crossings` zero crossings; returns it and the largest |Ft| / (mu Fn).
 fn measured_period(name: &str, crossings: usize) -> (Real, Real) {
+    let (half, peak, _) = oscillation(name, crossings, 0.3, false);
+    (2.0 * half, peak)
+}
+
+/// Settles a sphere on the floor under the Hertz law of restitution `e` (tangential damping
+/// on or off), pushes it sideways and returns the mean half period of the tangential force
+/// over `crossings` zero crossings, the largest |Ft| / (mu Fn), and the |Ft| peak between
+/// each two crossings with its time.
+fn oscillation(
+    name: &str,
+    crossings: usize,
+    e: Real,
+    tangential_damping: bool,
+) -> (Real, Real, Vec<(Real, Real)>) {
     let law = ContactLaw {
-        normal: NormalModel::hertz(E, NU, 0.3),
+        normal: NormalModel::hertz(E, NU, e),
         friction: FRICTION,
         limit_force: true,
-        tangential_damping: false,
+        tangential_damping,
     };
     let floor = Wall::plane(2, 0.0, 1.0, 0);
     let mut p = Particles::new();
@@ -67,8 +81,9 @@ fn measured_period(name: &str, crossings: usize) -> (Real, Real) {
     let gravity = Vec3::new(0.0, 0.0, -G);
     let integ = integrator(name, CorrectorSet::VelocityDependent);
     let mut sim = simulation(p, law, vec![floor], gravity, integ, dt);
-    // Settled: the normal bounce damped to nothing (restitution 0.3).
-    for _ in 0..30_000 {
+    // Settled: the normal bounce damped to nothing.
+    let settle = if e < 0.5 { 30_000 } else { 150_000 };
+    for _ in 0..settle {
         sim.step().unwrap();
     }
     assert!(
@@ -79,13 +94,21 @@ fn measured_period(name: &str, crossings: usize) -> (Real, Real) {
     let m = sim.particles.mass[0];
     sim.particles.velocity[0].x = 1e-5;
     let (mut last, mut times, mut peak) = (sim.particles.force[0].x, Vec::new(), 0.0);
+    let (mut peaks, mut top) = (Vec::new(), (0.0, 0.0));
     while times.len() < crossings + 1 {
         let t0 = sim.time;
         sim.step().unwrap();
         let f = sim.particles.force[0].x;
         peak = Real::max(peak, f.abs() / (FRICTION * m * G));
+        if f.abs() > top.0 {
+            top = (f.abs(), sim.time);
+        }
         if last != 0.0 && f.signum() != last.signum() {
             times.push(t0 + dt * last / (last - f));
+            if times.len() > 1 {
+                peaks.push(top);
+            }
+            top = (0.0, 0.0);
         }
         last = f;
         assert!(
@@ -95,7 +118,7 @@ fn measured_period(name: &str, crossings: usize) -> (Real, Real) {
         );
     }
     let half = (times[crossings] - times[0]) / crossings as Real;
-    (2.0 * half, peak)
+    (half, peak, peaks)
 }
 
 #[test]
@@ -112,6 +135,40 @@ fn the_tangential_oscillation_has_mindlins_period_for_every_integrator() {
             (measured / t - 1.0).abs() < 1e-5,
             "{name}: period {measured:e} s, Mindlin's {t:e} s (ratio {})",
             measured / t
+        );
+    }
+}
+
+/// Hertz-Mindlin tangential damping (LIGGGHTS `tangential_damping on`): gamma_t =
+/// 2 sqrt(5/6) |beta| sqrt(S_t m), S_t = 8 G* sqrt(R delta), beta = ln e / sqrt(ln^2 e + pi^2),
+/// acting on the contact point's effective mass m_t: the tangential oscillation's peaks decay
+/// as exp(-gamma_t t / (2 m_t)). Measured from the peaks between 12 zero crossings (e = 0.9,
+/// damping ratio 0.057) with Verlet, LIGGGHTS's scheme: 2.2e-4 off at dt = T/1000; bound
+/// 1e-3, against errors of the law of tens of per cent. Gear-5 decays faster by an error first
+/// order in dt (2.8 % at T/1000, 0.69 % at T/4000; docs/validation-notes.md), so it is not
+/// held to this bound.
+#[test]
+fn the_tangential_damping_decays_the_oscillation_at_its_closed_form_rate() {
+    let e: Real = 0.9;
+    let m = 4.0 / 3.0 * PI * R.powi(3) * RHO;
+    let y_star = E / (2.0 * (1.0 - NU * NU));
+    let g_star = E / (4.0 * (2.0 - NU) * (1.0 + NU));
+    let delta = (m * G / (4.0 / 3.0 * y_star * R.sqrt())).powf(2.0 / 3.0);
+    let st = 8.0 * g_star * (R * delta).sqrt();
+    let beta = e.ln() / (e.ln().powi(2) + PI * PI).sqrt();
+    let gamma_t = 2.0 * (5.0 / 6.0 as Real).sqrt() * beta.abs() * (st * m).sqrt();
+    let lever = R - delta / 2.0;
+    let m_t = 1.0 / (1.0 / m + lever * lever / (0.4 * m * R * R));
+    let rate = gamma_t / (2.0 * m_t);
+    {
+        let name = "verlet";
+        let (_, _, peaks) = oscillation(name, 12, e, true);
+        let ((f0, t0), (f1, t1)) = (peaks[1], peaks[peaks.len() - 1]);
+        let measured = (f0 / f1).ln() / (t1 - t0);
+        println!("{name}: decay rate {measured:.6e} 1/s vs {rate:.6e}");
+        assert!(
+            (measured / rate - 1.0).abs() < 1e-3,
+            "{name}: decay rate {measured:e} 1/s, closed form {rate:e} 1/s"
         );
     }
 }

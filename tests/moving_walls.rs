@@ -325,3 +325,65 @@ fn the_box_walls_carry_what_the_bed_does_not() {
         "the bed must reach the floor ({floor_loaded} steps loaded)"
     );
 }
+
+/// A triangulated floor moves as the plane it triangulates: a sphere dropped on a square of
+/// two triangles sliding and turning about a vertical axis follows the trajectory it has on
+/// the moving plane, to round-off (the mesh is queried in its own frame).
+#[test]
+fn a_moving_mesh_floor_is_the_moving_plane() {
+    use gbpm::mesh::TriMesh;
+    let l = 0.02;
+    let square = TriMesh::from_triangles(
+        vec![
+            Vec3::new(-l, -l, 0.0),
+            Vec3::new(l, -l, 0.0),
+            Vec3::new(l, l, 0.0),
+            Vec3::new(-l, l, 0.0),
+        ],
+        vec![[0, 1, 2], [0, 2, 3]],
+    )
+    .unwrap();
+    let motion = Motion {
+        velocity: Vec3::new(0.3, -0.1, 0.0),
+        angular_velocity: Vec3::new(0.0, 0.0, 40.0),
+        pivot: Vec3::new(0.004, -0.002, 0.0),
+    };
+    let mut plane = Wall::plane(2, 0.0, 1.0, 0);
+    plane.motion = motion;
+    let mesh = Wall {
+        shape: Shape::Mesh(std::sync::Arc::new(square)),
+        material: 0,
+        motion,
+    };
+    let dt = contact_time() / 500.0;
+    let start = || {
+        sphere(
+            Vec3::new(0.003, 0.004, R + 1e-6),
+            Vec3::new(0.2, 0.1, -0.3),
+            Vec3::new(30.0, -10.0, 5.0),
+        )
+    };
+    let mut on_plane = simulation(start(), hooke_law(0.5), vec![plane], G, verlet(), dt);
+    let mut on_mesh = simulation(start(), hooke_law(0.5), vec![mesh], G, verlet(), dt);
+    let mut touched = 0;
+    for _ in 0..3000 {
+        on_plane.step().unwrap();
+        on_mesh.step().unwrap();
+        touched += usize::from(on_mesh.contacts.wall_contacts() > 0);
+        let (a, b) = (&on_plane.particles, &on_mesh.particles);
+        let dx = (a.position[0] - b.position[0]).norm();
+        let dv = (a.velocity[0] - b.velocity[0]).norm();
+        assert!(
+            dx < 1e-12 * R && dv < 1e-10,
+            "step {}: off by {dx:e} m, {dv:e} m/s",
+            on_mesh.step
+        );
+        let (la, lb) = (on_plane.wall_loads[0], on_mesh.wall_loads[0]);
+        assert!(
+            (la.force - lb.force).norm() <= 1e-9 * la.force.norm().max(1e-12),
+            "step {}: loads {la:?} vs {lb:?}",
+            on_mesh.step
+        );
+    }
+    assert!(touched > 100, "touched {touched} steps");
+}

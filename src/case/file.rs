@@ -220,6 +220,9 @@ pub enum WallShape {
     /// An infinite cylinder along `axis` through `centre` of `radius`, with the spheres on its
     /// `side` (LIGGGHTS `xcylinder`/`ycylinder`/`zcylinder`).
     Cylinder,
+    /// A triangle mesh read from an STL `file` (ASCII or binary; relative to the case file),
+    /// its coordinates times `scale` (LIGGGHTS `fix mesh/surface`).
+    Mesh,
 }
 
 /// An axis name.
@@ -249,7 +252,7 @@ pub enum Side {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct WallFile {
-    /// `plane` (the default) or `cylinder`.
+    /// `plane` (the default), `cylinder` or `mesh`.
     #[serde(default)]
     pub shape: WallShape,
     /// Axis normal to an axis-aligned plane, or along a cylinder.
@@ -268,6 +271,10 @@ pub struct WallFile {
     pub radius: Option<Real>,
     /// `inside` or `outside`: where a cylinder's particles are.
     pub side: Option<Side>,
+    /// A mesh's STL file, relative to the case file.
+    pub file: Option<String>,
+    /// A mesh's scale: its coordinates in the file times this are metres (default 1).
+    pub scale: Option<Real>,
     /// Material name.
     pub material: String,
     /// m/s, velocity of translation (default still).

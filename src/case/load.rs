@@ -616,7 +616,8 @@ fn resolve(f: &CaseFile, src: &Source) -> Result<Case> {
     }
 
     // Walls.
-    let walls = super::walls::resolve(&f.walls, &err, &index)?;
+    let dir = src.path.parent().unwrap_or(Path::new("."));
+    let walls = super::walls::resolve(&f.walls, &err, &index, dir, 2.0 * p.max_radius())?;
 
     // Pairs: every pair that can meet must be given, once.
     let n = list.len();

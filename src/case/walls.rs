@@ -2,17 +2,24 @@
 //! and refuses the others' (naming them), and a motion must keep the shape what it is.
 
 use super::file::{Side, WallFile, WallShape};
+use crate::mesh::TriMesh;
 use crate::walls::{Motion, Shape, Wall};
 use crate::{Error, Real, Result, Vec3};
+use std::path::Path;
+use std::sync::Arc;
 
 /// `err(field, reason)`: an error naming the field (and its line).
 pub(super) type FieldError<'a> = &'a dyn Fn(&str, String) -> Error;
 
 /// The walls of `walls`, in order; `material(field, name)` is the material's index.
+/// Meshes are read from files relative to `dir` and binned in cells of `cell` (the largest
+/// sphere diameter).
 pub(super) fn resolve(
     walls: &[WallFile],
     err: FieldError,
     material: &dyn Fn(&str, &str) -> Result<usize>,
+    dir: &Path,
+    cell: Real,
 ) -> Result<Vec<Wall>> {
     walls
         .iter()
@@ -22,7 +29,7 @@ pub(super) fn resolve(
                 "" => format!("wall.{k}"),
                 n => format!("wall.{k}.{n}"),
             };
-            let shape = shape(w, &field, err)?;
+            let shape = shape(w, &field, err, dir, cell)?;
             let motion = motion(w, &shape, &field, err)?;
             let material = material(&field("material"), &w.material)? as u16;
             Ok(Wall {
@@ -50,7 +57,13 @@ fn finite3(field: &str, v: [Real; 3], err: FieldError) -> Result<Vec3> {
 }
 
 /// The shape, from exactly the fields it reads.
-fn shape(w: &WallFile, field: &dyn Fn(&str) -> String, err: FieldError) -> Result<Shape> {
+fn shape(
+    w: &WallFile,
+    field: &dyn Fn(&str) -> String,
+    err: FieldError,
+    dir: &Path,
+    cell: Real,
+) -> Result<Shape> {
     let given = [
         ("axis", w.axis.is_some()),
         ("position", w.position.is_some()),
@@ -60,6 +73,8 @@ fn shape(w: &WallFile, field: &dyn Fn(&str) -> String, err: FieldError) -> Resul
         ("centre", w.centre.is_some()),
         ("radius", w.radius.is_some()),
         ("side", w.side.is_some()),
+        ("file", w.file.is_some()),
+        ("scale", w.scale.is_some()),
     ];
     let only = |wanted: &[&str], what: &str| -> Result<()> {
         for (name, present) in given {
@@ -74,7 +89,7 @@ fn shape(w: &WallFile, field: &dyn Fn(&str) -> String, err: FieldError) -> Resul
             }
         }
         for name in wanted {
-            if !given.iter().any(|(n, present)| n == name && *present) {
+            if *name != "scale" && !given.iter().any(|(n, present)| n == name && *present) {
                 return Err(err(
                     &field(""),
                     format!("{what} needs `{name}` (it takes {})", wanted.join(", ")),
@@ -124,6 +139,21 @@ fn shape(w: &WallFile, field: &dyn Fn(&str) -> String, err: FieldError) -> Resul
                 radius,
                 inside: w.side == Some(Side::Inside),
             })
+        }
+        WallShape::Mesh => {
+            only(&["file", "scale"], "a mesh")?;
+            let scale = finite(&field("scale"), w.scale.unwrap_or(1.0), err)?;
+            if scale <= 0.0 {
+                return Err(err(&field("scale"), format!("must be > 0, got {scale}")));
+            }
+            let path = dir.join(w.file.as_deref().unwrap_or_default());
+            let mut mesh =
+                TriMesh::from_stl(&path, scale).map_err(|e| err(&field("file"), e.to_string()))?;
+            if cell > 0.0 && cell.is_finite() {
+                mesh.index(cell)
+                    .map_err(|e| err(&field("file"), e.to_string()))?;
+            }
+            Ok(Shape::Mesh(Arc::new(mesh)))
         }
     }
 }

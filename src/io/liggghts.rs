@@ -14,6 +14,7 @@
 
 use crate::case::Case;
 use crate::case::file::NormalKind;
+use crate::walls::Shape;
 use crate::{Error, Real, Result, Vec3};
 use std::fmt::Write as _;
 use std::path::Path;
@@ -33,32 +34,96 @@ fn write_file(path: &Path, text: &str) -> Result<()> {
     std::fs::write(path, text).map_err(|e| Error::io(path, e))
 }
 
-/// Writes `deck.in` and `data.lmp` for `case` into `dir`.
+/// Writes `deck.in`, `data.lmp` and each mesh wall's `meshK.stl` for `case` into `dir`.
 pub fn write_deck(case: &Case, dir: &Path) -> Result<()> {
-    let walls = wall_primitives(case)?;
+    let walls = deck_walls(case)?;
     std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
     write_file(&dir.join(DATA), &data_file(case))?;
+    for (k, w) in case.walls.iter().enumerate() {
+        if let Shape::Mesh(mesh) = &w.shape {
+            write_file(
+                &dir.join(format!("mesh{k}.stl")),
+                &ascii_stl(mesh, &format!("mesh{k}")),
+            )?;
+        }
+    }
     write_file(&dir.join(DECK), &deck(case, &walls))
 }
 
-/// Each wall as a LIGGGHTS primitive (`zplane 0.0`, `zcylinder R cx cy`): still axis-aligned
-/// planes and cylinders. Other planes and moving walls are meshes in LIGGGHTS (`fix
-/// mesh/surface` + `fix move/mesh`), which gbpm does not write yet.
-fn wall_primitives(case: &Case) -> Result<Vec<String>> {
+/// How a wall goes into the deck.
+enum DeckWall {
+    /// `fix wallK all wall/gran ... primitive type T <this>`.
+    Primitive(String),
+    /// `fix mK all mesh/surface file meshK.stl`, in the one mesh wall fix, moved by this
+    /// `fix move/mesh` style if any.
+    Mesh(Option<String>),
+}
+
+/// Each wall as a LIGGGHTS primitive (`zplane 0.0`, `zcylinder R cx cy`: still axis-aligned
+/// planes and cylinders) or a mesh (`fix mesh/surface`, moved by `fix move/mesh linear` or
+/// `rotate`). Refused: other planes, moving primitives, a mesh both translating and turning
+/// (LIGGGHTS's `rotate` keeps its origin still).
+fn deck_walls(case: &Case) -> Result<Vec<DeckWall>> {
     let refuse = |k: usize, why: &str| Error::NotExpressible {
         code: "liggghts",
         reason: format!("wall {k} ({}): {why}", case.walls[k].describe()),
     };
     (case.walls.iter().enumerate())
         .map(|(k, w)| {
-            if !w.motion.is_still() {
-                return Err(refuse(k, "moving walls are meshes in LIGGGHTS (`fix move/mesh`), not written yet"));
+            let m = &w.motion;
+            if let Shape::Mesh(_) = w.shape {
+                let (v, omega) = (m.velocity, m.angular_velocity);
+                return match (v == Vec3::zeros(), omega == Vec3::zeros()) {
+                    (true, true) => Ok(DeckWall::Mesh(None)),
+                    (false, true) => Ok(DeckWall::Mesh(Some(format!(
+                        "linear {:.17e} {:.17e} {:.17e}",
+                        v.x, v.y, v.z
+                    )))),
+                    (true, false) => {
+                        let (p, axis) = (m.pivot, omega / omega.norm());
+                        Ok(DeckWall::Mesh(Some(format!(
+                            "rotate origin {:.17e} {:.17e} {:.17e} axis {:.17e} {:.17e} {:.17e} period {:.17e}",
+                            p.x,
+                            p.y,
+                            p.z,
+                            axis.x,
+                            axis.y,
+                            axis.z,
+                            2.0 * std::f64::consts::PI / omega.norm()
+                        ))))
+                    }
+                    (false, false) => Err(refuse(k, "LIGGGHTS's `move/mesh rotate` keeps its origin still: a mesh both translating and turning is not written")),
+                };
             }
-            w.shape
-                .liggghts_primitive()
-                .ok_or_else(|| refuse(k, "LIGGGHTS's primitive planes are axis-aligned; other planes are meshes, not written yet"))
+            if !w.motion.is_still() {
+                return Err(refuse(k, "moving primitive walls are not written (LIGGGHTS moves meshes only)"));
+            }
+            (w.shape.liggghts_primitive()).map(DeckWall::Primitive).ok_or_else(|| {
+                refuse(k, "LIGGGHTS's primitive planes are axis-aligned; write this plane as a mesh")
+            })
         })
         .collect()
+}
+
+/// `mesh` as an ASCII STL with 17 significant digits (its normals from the vertex order).
+fn ascii_stl(mesh: &crate::mesh::TriMesh, name: &str) -> String {
+    let mut s = format!("solid {name}\n");
+    let v = mesh.vertices();
+    for (t, tri) in mesh.triangles().iter().enumerate() {
+        let n = mesh.normal(t as u32);
+        let _ = writeln!(
+            s,
+            "facet normal {:.17e} {:.17e} {:.17e}\nouter loop",
+            n.x, n.y, n.z
+        );
+        for &i in tri {
+            let p = v[i as usize];
+            let _ = writeln!(s, "vertex {:.17e} {:.17e} {:.17e}", p.x, p.y, p.z);
+        }
+        s.push_str("endloop\nendfacet\n");
+    }
+    let _ = writeln!(s, "endsolid {name}");
+    s
 }
 
 fn data_file(case: &Case) -> String {
@@ -192,7 +257,7 @@ fn model(case: &Case) -> (String, String, String) {
 /// LIGGGHTS 3.8 refuses Young's moduli above this in SI units unless `hard_particles yes`.
 const SOFT_PARTICLES_MAX_E: Real = 1e9;
 
-fn deck(case: &Case, walls: &[String]) -> String {
+fn deck(case: &Case, walls: &[DeckWall]) -> String {
     let (model, keywords, properties) = model(case);
     let mut s = String::new();
     let _ = writeln!(
@@ -230,11 +295,36 @@ fn deck(case: &Case, walls: &[String]) -> String {
             u.z
         );
     }
-    for (k, (w, primitive)) in case.walls.iter().zip(walls).enumerate() {
+    let mut meshes = Vec::new();
+    for (k, (w, deck_wall)) in case.walls.iter().zip(walls).enumerate() {
+        match deck_wall {
+            DeckWall::Primitive(primitive) => {
+                let _ = writeln!(
+                    s,
+                    "fix wall{k} all wall/gran {model} primitive type {} {primitive} {keywords}",
+                    w.material + 1,
+                );
+            }
+            DeckWall::Mesh(moved) => {
+                let _ = writeln!(
+                    s,
+                    "fix m{k} all mesh/surface file mesh{k}.stl type {}",
+                    w.material + 1
+                );
+                if let Some(style) = moved {
+                    let _ = writeln!(s, "fix move{k} all move/mesh mesh m{k} {style}");
+                }
+                meshes.push(format!("m{k}"));
+            }
+        }
+    }
+    if !meshes.is_empty() {
+        // LIGGGHTS takes one mesh wall fix, holding every mesh.
         let _ = writeln!(
             s,
-            "fix wall{k} all wall/gran {model} primitive type {} {primitive} {keywords}",
-            w.material + 1,
+            "fix meshes all wall/gran {model} mesh n_meshes {} meshes {} {keywords}",
+            meshes.len(),
+            meshes.join(" ")
         );
     }
     s.push_str("fix integr all nve/sphere\n");

@@ -70,6 +70,13 @@ pub struct TriMesh {
     grid: Grid,
 }
 
+/// Two meshes are equal when their vertices and triangles are (the rest follows from them).
+impl PartialEq for TriMesh {
+    fn eq(&self, other: &TriMesh) -> bool {
+        self.vertices == other.vertices && self.triangles == other.triangles
+    }
+}
+
 /// Lists of triangles per item (edge or vertex), compressed: `items[start[i]..start[i + 1]]`.
 #[derive(Clone, Debug)]
 struct Adjacency {
@@ -359,6 +366,29 @@ impl TriMesh {
             }
         });
         self.merge(out, start);
+    }
+
+    /// The corners of the box holding every vertex.
+    pub fn bounds(&self) -> (Vec3, Vec3) {
+        (self.lo, self.hi)
+    }
+
+    /// The point of the mesh nearest to `x`, its distance and its triangle (the lowest-numbered
+    /// of the nearest), by a pass over every triangle: for set-up checks, not for stepping.
+    /// `None` for a non-finite `x`.
+    pub fn nearest(&self, x: &Vec3) -> Option<(Vec3, Real, u32)> {
+        if !x.iter().all(|c| c.is_finite()) {
+            return None;
+        }
+        let mut best: Option<(Vec3, Real, u32)> = None;
+        for t in 0..self.triangles.len() as u32 {
+            let (p, _) = self.closest_point(t, x);
+            let d = (x - p).norm();
+            if best.is_none_or(|(_, b, _)| d < b) {
+                best = Some((p, d, t));
+            }
+        }
+        best
     }
 
     /// Appends to `out` the triangles [`Self::contacts`] tests for the sphere: those listed in

@@ -6,8 +6,14 @@ mod shape;
 pub use shape::{Shape, Touch};
 
 use crate::contact::table::Material;
+use crate::mesh::MeshContact;
 use crate::{Real, Vec3};
 use nalgebra::Rotation3;
+
+/// The contact history keeps up to this many touches of one sphere with one wall (a mesh
+/// touched at a concave corner); a sphere's contacts with wall w are keyed w * this + slot,
+/// the slot being the touch's rank in the mesh's contact order. Further touches are dropped.
+pub const SLOTS_PER_WALL: u32 = 8;
 
 /// A wall: its shape at time 0, its material and its prescribed rigid motion.
 #[derive(Debug, Clone, PartialEq)]
@@ -43,10 +49,12 @@ impl Motion {
 }
 
 /// A wall where it is at one time, and the velocity of its points.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct Placed {
-    /// The surface at that time.
+    /// The surface at that time (a moving mesh: at time 0, with `frame` placing it).
     pub shape: Shape,
+    /// Where a moving mesh is: its own frame's rotation (about the time-0 pivot) and shift.
+    pub frame: Option<(Rotation3<Real>, Vec3)>,
     /// Velocity of translation, m/s.
     pub velocity: Vec3,
     /// Angular velocity, rad/s.
@@ -56,6 +64,66 @@ pub struct Placed {
 }
 
 impl Placed {
+    /// Every touch of a sphere at `x` with the wall, appended to `out` in the wall's order (one
+    /// at most but for a mesh); `scratch` is working space.
+    pub fn touches(
+        &self,
+        x: &Vec3,
+        radius: Real,
+        scratch: &mut Vec<MeshContact>,
+        out: &mut Vec<Touch>,
+    ) {
+        let Shape::Mesh(mesh) = &self.shape else {
+            out.extend(self.shape.touch(x, radius));
+            return;
+        };
+        scratch.clear();
+        match &self.frame {
+            None => {
+                mesh.contacts(x, radius, scratch);
+                out.extend(scratch.iter().map(|c| shape::mesh_touch(c, radius)));
+            }
+            Some((rotation, shift)) => {
+                // The sphere in the mesh's frame, its touches back in the world's.
+                let pivot = self.pivot - shift;
+                mesh.contacts(&self.in_mesh_frame(x), radius, scratch);
+                out.extend(scratch.iter().map(|c| {
+                    let mut t = shape::mesh_touch(c, radius);
+                    t.geometry.normal = rotation * c.normal;
+                    t.point = self.pivot + rotation * (c.point - pivot);
+                    t
+                }));
+            }
+        }
+    }
+
+    /// True when a sphere at `x` may touch the wall: exact for planes and cylinders (a NaN
+    /// centre counts as touching), the mesh's box grown by `radius` for a mesh.
+    #[inline]
+    #[allow(clippy::neg_cmp_op_on_partial_ord)] // !(d >= r): NaN counts as near.
+    pub fn may_touch(&self, x: &Vec3, radius: Real) -> bool {
+        match &self.shape {
+            Shape::Mesh(mesh) => {
+                let local = self.in_mesh_frame(x);
+                let (lo, hi) = mesh.bounds();
+                (0..3).all(|k| local[k] >= lo[k] - radius && local[k] <= hi[k] + radius)
+            }
+            shape => !(shape.distance(x) >= radius),
+        }
+    }
+
+    /// `x` in a mesh's own frame (the world's at time 0).
+    #[inline]
+    fn in_mesh_frame(&self, x: &Vec3) -> Vec3 {
+        match &self.frame {
+            None => *x,
+            Some((rotation, shift)) => {
+                let pivot = self.pivot - shift;
+                pivot + rotation.inverse_transform_vector(&(x - self.pivot))
+            }
+        }
+    }
+
     /// Velocity of the wall's point `x`, m/s.
     #[inline]
     pub fn velocity_at(&self, x: &Vec3) -> Vec3 {
@@ -86,7 +154,8 @@ impl Wall {
         let m = &self.motion;
         if m.is_still() {
             return Placed {
-                shape: self.shape,
+                shape: self.shape.clone(),
+                frame: None,
                 velocity: Vec3::zeros(),
                 angular_velocity: Vec3::zeros(),
                 pivot: m.pivot,
@@ -96,8 +165,13 @@ impl Wall {
         let turn = m.angular_velocity * t;
         let rotation =
             (m.angular_velocity != Vec3::zeros()).then(|| Rotation3::from_scaled_axis(turn));
+        let frame = match self.shape {
+            Shape::Mesh(_) => Some((rotation.unwrap_or_else(Rotation3::identity), shift)),
+            _ => None,
+        };
         Placed {
             shape: self.shape.moved(rotation.as_ref(), &m.pivot, &shift),
+            frame,
             velocity: m.velocity,
             angular_velocity: m.angular_velocity,
             pivot: m.pivot + shift,

@@ -1,10 +1,12 @@
 //! The shapes of walls, in place: the sphere-wall narrow phase of each.
 
 use crate::contact::Geometry;
+use crate::mesh::TriMesh;
 use crate::{Real, Vec3};
+use std::sync::Arc;
 
 /// A wall's surface, placed in space.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub enum Shape {
     /// The plane `x[axis] = position`, acting on spheres on its `inward` side (LIGGGHTS
     /// `xplane`/`yplane`/`zplane`; YADE `utils.wall`).
@@ -37,6 +39,10 @@ pub enum Shape {
         /// Spheres inside (true) or outside (false).
         inside: bool,
     },
+    /// A triangle mesh, double-sided, in its own frame (the world's at time 0; a moving mesh
+    /// is queried in it, see [`crate::walls::Placed`]) (LIGGGHTS `fix mesh/surface`; YADE
+    /// facets from `ymport.stl`). One contact per touch: see [`TriMesh::contacts`].
+    Mesh(Arc<TriMesh>),
 }
 
 /// A sphere touching a wall: the contact's geometry (normal from the wall to the sphere, lever
@@ -70,13 +76,23 @@ impl Shape {
                 let r = radial(axis, x, &centre).norm();
                 if inside { radius - r } else { r - radius }
             }
+            Shape::Mesh(ref mesh) => mesh.nearest(x).map_or(Real::INFINITY, |(_, d, _)| d),
         }
     }
 
     /// Sphere-wall narrow phase: `Some` when the sphere's surface crosses the wall (distance
-    /// strictly below the radius, also when the centre lies behind the wall).
+    /// strictly below the radius, also when the centre lies behind the wall). For a mesh,
+    /// the deepest of its contacts (the force pass takes them all).
     #[inline]
     pub fn touch(&self, x: &Vec3, radius: Real) -> Option<Touch> {
+        if let Shape::Mesh(mesh) = self {
+            let mut contacts = Vec::new();
+            mesh.contacts(x, radius, &mut contacts);
+            let deepest = contacts
+                .iter()
+                .max_by(|a, b| a.overlap.total_cmp(&b.overlap))?;
+            return Some(mesh_touch(deepest, radius));
+        }
         let d = self.distance(x);
         if d >= radius {
             return None;
@@ -122,6 +138,9 @@ impl Shape {
                 };
                 if inside { -outward } else { outward }
             }
+            Shape::Mesh(ref mesh) => (mesh.nearest(x)).map_or(Vec3::zeros(), |(p, d, t)| {
+                if d > 0.0 { (x - p) / d } else { mesh.normal(t) }
+            }),
         }
     }
 
@@ -170,6 +189,8 @@ impl Shape {
                 radius,
                 inside,
             },
+            // Queried in its own frame: see `Placed`.
+            Shape::Mesh(ref mesh) => Shape::Mesh(mesh.clone()),
         }
     }
 
@@ -197,6 +218,7 @@ impl Shape {
                     centre[b]
                 ))
             }
+            Shape::Mesh(_) => None,
         }
     }
 
@@ -222,7 +244,23 @@ impl Shape {
                 name(axis),
                 if inside { "inside" } else { "outside" }
             ),
+            Shape::Mesh(ref mesh) => format!("the mesh of {} triangles", mesh.triangles().len()),
         }
+    }
+}
+
+/// A mesh contact as a touch: the geometry of a sphere on the touched point (LIGGGHTS's lever
+/// r - delta/2, as for the other walls).
+#[inline]
+pub(crate) fn mesh_touch(c: &crate::mesh::MeshContact, radius: Real) -> Touch {
+    Touch {
+        geometry: Geometry {
+            normal: c.normal,
+            overlap: c.overlap,
+            lever_i: radius - 0.5 * c.overlap,
+            lever_j: 0.0,
+        },
+        point: c.point,
     }
 }
 
