@@ -16,8 +16,8 @@ dirty=$(git status --porcelain --untracked-files=no | grep -q . && echo " (with 
 runs() {
   for case in $cases; do echo "$case 1 $case"; done
   if [ "$1" = liggghts ] && [ -z "${CASES:-}" ]; then
-    # Mesh walls: LIGGGHTS only (YADE's facets are not written yet).
-    for case in sphere-mesh-face sphere-mesh-edge sphere-mesh-vertex; do echo "$case 1 $case"; done
+    # Cylinders and meshes: LIGGGHTS only (YADE's facets are not written yet).
+    for case in sphere-cylinder sphere-mesh-face sphere-mesh-edge sphere-mesh-vertex; do echo "$case 1 $case"; done
     for case in two-sphere sphere-wall; do
       for k in 2 4; do echo "$case $k $case-dt${k}x"; done
     done
