@@ -8,7 +8,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 codes=${*:-liggghts yade}
-cases=${CASES:-two-sphere two-sphere-oblique sphere-wall sphere-wall-oblique cluster two-sphere-hertz sandfill-706 sandfill-4060}
+cases=${CASES:-two-sphere two-sphere-oblique sphere-wall sphere-wall-oblique cluster two-sphere-hertz sandfill-706 sandfill-4060 sphere-mesh-face sphere-mesh-edge sphere-mesh-vertex}
 cargo build --release --quiet
 commit=$(git rev-parse HEAD)
 dirty=$(git status --porcelain --untracked-files=no | grep -q . && echo " (with uncommitted changes)" || true)
@@ -16,8 +16,8 @@ dirty=$(git status --porcelain --untracked-files=no | grep -q . && echo " (with 
 runs() {
   for case in $cases; do echo "$case 1 $case"; done
   if [ "$1" = liggghts ] && [ -z "${CASES:-}" ]; then
-    # Cylinders and meshes: LIGGGHTS only (YADE's facets are not written yet).
-    for case in sphere-cylinder sphere-mesh-face sphere-mesh-edge sphere-mesh-vertex; do echo "$case 1 $case"; done
+    # A cylinder: LIGGGHTS only (YADE has no cylinder wall).
+    echo "sphere-cylinder 1 sphere-cylinder"
     for case in two-sphere sphere-wall; do
       for k in 2 4; do echo "$case $k $case-dt${k}x"; done
     done

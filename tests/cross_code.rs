@@ -126,7 +126,7 @@ fn check(code: Code, name: &str, source: Source, print: bool) {
 }
 
 /// The comparisons of the validation cases: code, case file, and whether it runs live too.
-const CHECKS: [(Code, &str, bool); 21] = [
+const CHECKS: [(Code, &str, bool); 24] = [
     // The 4060 fill takes minutes in YADE: recorded only here, live through `gbpm compare`.
     (Code::Liggghts, "sandfill-4060", false),
     (Code::Yade, "sandfill-4060", false),
@@ -147,12 +147,16 @@ const CHECKS: [(Code, &str, bool); 21] = [
     // Two materials in one Hertz contact: the moduli's mixing and the scalar path of a
     // table of laws, against LIGGGHTS (YADE mixes G differently: reported in the file).
     (Code::Liggghts, "two-materials", true),
-    // A cylinder (LIGGGHTS's primitive) and mesh walls on a face, an edge and a vertex (one
-    // contact each, `fix mesh/surface`); YADE's facets are not written yet.
+    // A cylinder (LIGGGHTS's primitive; YADE has none) and mesh walls on a face, an edge and
+    // a vertex (one contact each in LIGGGHTS's `fix mesh/surface`; YADE's facets push once
+    // per facet: its edge and vertex rows are reported).
     (Code::Liggghts, "sphere-cylinder", true),
     (Code::Liggghts, "sphere-mesh-face", true),
+    (Code::Yade, "sphere-mesh-face", true),
     (Code::Liggghts, "sphere-mesh-edge", true),
+    (Code::Yade, "sphere-mesh-edge", true),
     (Code::Liggghts, "sphere-mesh-vertex", true),
+    (Code::Yade, "sphere-mesh-vertex", true),
 ];
 
 /// The trial `name (source)`, comparing with `code`'s outputs from `source`. A live trial

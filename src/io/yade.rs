@@ -32,7 +32,9 @@
 //! - **Several materials**: friction is the smaller angle, Hooke stiffnesses combine in series,
 //!   Hertz takes one restitution; a case whose pair values break those rules is refused.
 //! - **Damping.** NewtonIntegrator's default damping is 0.2; the script sets 0.
-//! - Body ids: walls come first in YADE; the export gives gbpm's sphere ids.
+//! - **Meshes** are facets, one interaction per facet touched: a sphere on an edge or a vertex
+//!   shared by several facets is pushed once per facet (gbpm and LIGGGHTS: once).
+//! - Body ids: walls (planes, facets) come first in YADE; the export gives gbpm's sphere ids.
 
 use crate::case::Case;
 use crate::case::file::NormalKind;
@@ -95,16 +97,28 @@ struct YadeMaterial {
 /// its spheres meet (twice the contact values), else from its pair with the first material
 /// already set that it meets (the series solved for it); then every pair that meets must be
 /// what YADE's rules give. Pairs that never meet (two walls) are free.
-/// Each wall as a YADE `utils.wall` (position, axis): still axis-aligned planes only. Other
-/// shapes and moving walls are facets with kinematic engines in YADE, not written yet.
-fn yade_walls(case: &Case) -> Result<Vec<(Real, usize)>> {
+/// How a wall goes into the script.
+enum YadeWall {
+    /// `utils.wall(position, axis)`.
+    Plane(Real, usize),
+    /// One `utils.facet` per triangle.
+    Facets(std::sync::Arc<crate::mesh::TriMesh>),
+}
+
+/// Each wall as a YADE `utils.wall` (still axis-aligned planes) or facets (still meshes; YADE
+/// makes one interaction per facet touched, with no look at the neighbours). Other shapes and
+/// moving walls are refused.
+fn yade_walls(case: &Case) -> Result<Vec<YadeWall>> {
     (case.walls.iter().enumerate())
-        .map(|(k, w)| match w.shape {
-            Shape::AxisPlane { axis, position, .. } if w.motion.is_still() => Ok((position, axis)),
+        .map(|(k, w)| match &w.shape {
+            Shape::AxisPlane { axis, position, .. } if w.motion.is_still() => {
+                Ok(YadeWall::Plane(*position, *axis))
+            }
+            Shape::Mesh(mesh) if w.motion.is_still() => Ok(YadeWall::Facets(mesh.clone())),
             _ => Err(Error::NotExpressible {
                 code: "yade",
                 reason: format!(
-                    "wall {k} ({}): only still axis-aligned planes are written for YADE (`utils.wall`); other walls are facets there, not written yet",
+                    "wall {k} ({}): only still axis-aligned planes (`utils.wall`) and still meshes (facets) are written for YADE",
                     w.describe()
                 ),
             }),
@@ -286,14 +300,33 @@ fn script(case: &Case, yade: &[YadeMaterial]) -> String {
             );
         }
     }
-    for (w, (position, axis)) in case.walls.iter().zip(yade_walls(case).unwrap_or_default()) {
-        let _ = writeln!(
-            s,
-            "O.bodies.append(utils.wall({position:.17e}, axis={axis}, sense=0, material=MATS[{}]))",
-            w.material
-        );
+    let mut bodies = 0;
+    for (w, yade_wall) in case.walls.iter().zip(yade_walls(case).unwrap_or_default()) {
+        match yade_wall {
+            YadeWall::Plane(position, axis) => {
+                let _ = writeln!(
+                    s,
+                    "O.bodies.append(utils.wall({position:.17e}, axis={axis}, sense=0, material=MATS[{}]))",
+                    w.material
+                );
+                bodies += 1;
+            }
+            YadeWall::Facets(mesh) => {
+                let v = mesh.vertices();
+                for t in mesh.triangles() {
+                    let [a, b, c] = t.map(|i| v[i as usize]);
+                    let _ = writeln!(
+                        s,
+                        "O.bodies.append(utils.facet([Vector3({:.17e}, {:.17e}, {:.17e}), Vector3({:.17e}, {:.17e}, {:.17e}), Vector3({:.17e}, {:.17e}, {:.17e})], fixed=True, material=MATS[{}]))",
+                        a.x, a.y, a.z, b.x, b.y, b.z, c.x, c.y, c.z, w.material
+                    );
+                    bodies += 1;
+                }
+            }
+        }
     }
-    let _ = writeln!(s, "NW = {}", case.walls.len());
+    // Wall bodies (planes and facets) come first; the spheres' YADE ids start here.
+    let _ = writeln!(s, "NW = {bodies}");
     s.push_str(
         r#"ids = []
 for line in open('initial.txt'):
@@ -334,8 +367,8 @@ def export():
 
 O.engines = [
     ForceResetter(),
-    InsertionSortCollider([Bo1_Sphere_Aabb(), Bo1_Wall_Aabb()]),
-    InteractionLoop([Ig2_Sphere_Sphere_ScGeom(), Ig2_Wall_Sphere_ScGeom()], [IP2], [LAW2]),
+    InsertionSortCollider([Bo1_Sphere_Aabb(), Bo1_Wall_Aabb()FACET_BOUND]),
+    InteractionLoop([Ig2_Sphere_Sphere_ScGeom(), Ig2_Wall_Sphere_ScGeom()FACET_GEOM], [IP2], [LAW2]),
     PyRunner(command='export()', iterPeriod=DUMP, initRun=True),
     NewtonIntegrator(damping=0.0, gravity=G),
 ]
@@ -349,7 +382,13 @@ thermo.close()
 open('timing.txt', 'w').write('%r\n' % elapsed)
 "#,
     );
-    s
+    // The facet functors only when there are facets (the other scripts stay as recorded).
+    let facets = case.walls.iter().any(|w| matches!(w.shape, Shape::Mesh(_)));
+    let (bound, geom) = match facets {
+        true => (", Bo1_Facet_Aabb()", ", Ig2_Facet_Sphere_ScGeom()"),
+        false => ("", ""),
+    };
+    s.replace("FACET_BOUND", bound).replace("FACET_GEOM", geom)
 }
 
 /// Parses the export of a YADE run in `dir`: `frames.txt` (each frame's spheres, ids 0..n once
