@@ -8,7 +8,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 codes=${*:-liggghts yade}
-cases=${CASES:-two-sphere two-sphere-oblique sphere-wall sphere-wall-oblique cluster two-sphere-hertz sandfill-706 sandfill-4060 sphere-mesh-face sphere-mesh-edge sphere-mesh-vertex}
+cases=${CASES:-two-sphere two-sphere-oblique sphere-wall sphere-wall-oblique cluster two-sphere-hertz sandfill-706 sandfill-4060 sphere-mesh-face sphere-mesh-edge sphere-mesh-vertex sphere-mesh-roll}
 cargo build --release --quiet
 commit=$(git rev-parse HEAD)
 dirty=$(git status --porcelain --untracked-files=no | grep -q . && echo " (with uncommitted changes)" || true)

@@ -126,7 +126,7 @@ fn check(code: Code, name: &str, source: Source, print: bool) {
 }
 
 /// The comparisons of the validation cases: code, case file, and whether it runs live too.
-const CHECKS: [(Code, &str, bool); 24] = [
+const CHECKS: [(Code, &str, bool); 26] = [
     // The 4060 fill takes minutes in YADE: recorded only here, live through `gbpm compare`.
     (Code::Liggghts, "sandfill-4060", false),
     (Code::Yade, "sandfill-4060", false),
@@ -157,6 +157,10 @@ const CHECKS: [(Code, &str, bool); 24] = [
     (Code::Yade, "sphere-mesh-edge", true),
     (Code::Liggghts, "sphere-mesh-vertex", true),
     (Code::Yade, "sphere-mesh-vertex", true),
+    // Rolling over a convex crease: reported only (LIGGGHTS's ghost edge contact; the case
+    // file says why); the data must still be sound.
+    (Code::Liggghts, "sphere-mesh-roll", true),
+    (Code::Yade, "sphere-mesh-roll", true),
 ];
 
 /// The trial `name (source)`, comparing with `code`'s outputs from `source`. A live trial
