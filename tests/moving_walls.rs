@@ -387,3 +387,53 @@ fn a_moving_mesh_floor_is_the_moving_plane() {
     }
     assert!(touched > 100, "touched {touched} steps");
 }
+
+/// Energy bookkeeping: an elastic, frictionless sphere hitting a plate that rises at u leaves
+/// with the kinetic energy the plate's work gave it (the plate's force on it times the plate's
+/// velocity, summed over the steps), and with the closed form v' = 2u - v.
+#[test]
+fn a_moving_plate_gives_the_sphere_the_work_it_does() {
+    let mut law = hooke_law(0.0);
+    if let gbpm::contact::NormalModel::HookeStiffness { gamma_n, .. } = &mut law.normal {
+        *gamma_n = 0.0;
+    }
+    let u = Vec3::new(0.0, 0.0, 0.3);
+    let dt = contact_time() / 2000.0;
+    let v0 = Vec3::new(0.0, 0.0, -0.5);
+    let start = sphere(Vec3::new(0.0, 0.0, R + 1e-6), v0, Vec3::zeros());
+    let mut sim = simulation(
+        start,
+        law,
+        vec![moving_floor(u)],
+        Vec3::zeros(),
+        verlet(),
+        dt,
+    );
+    let (mut work, mut touched) = (0.0, false);
+    let mut last_force = Vec3::zeros();
+    for _ in 0..100_000 {
+        sim.step().unwrap();
+        // Trapezoidal, as Verlet's kicks: the power at both ends of the step.
+        let force = -sim.wall_loads[0].force;
+        work += 0.5 * (last_force + force).dot(&u) * dt;
+        last_force = force;
+        let touching = sim.contacts.wall_contacts() > 0;
+        if touched && !touching {
+            break;
+        }
+        touched |= touching;
+    }
+    let v = sim.particles.velocity[0];
+    let gained = 0.5 * mass() * (v.norm_squared() - v0.norm_squared());
+    assert!(gained > 0.0, "the rising plate must speed the sphere up");
+    let off = (gained - work).abs() / gained;
+    assert!(
+        off < 1e-6,
+        "kinetic energy gained {gained:e} J, plate's work {work:e} J: off {off:e}"
+    );
+    let closed = 2.0 * u - v0;
+    assert!(
+        (v - closed).norm() < 1e-5 * closed.norm(),
+        "v' = {v:?}, closed form {closed:?}"
+    );
+}
