@@ -22,6 +22,15 @@ pub struct ForceField {
     pub gravity: Vec3,
 }
 
+/// What a force pass gives besides the forces.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ForcePass {
+    /// The load on each wall, in wall order.
+    pub wall_loads: Vec<WallLoad>,
+    /// Wall time of the per-particle pass (walls and gravity), s.
+    pub walls_s: Real,
+}
+
 /// Particles per parallel task of the per-particle sums.
 pub(crate) const PARTICLE_CHUNK: usize = 256;
 
@@ -38,7 +47,7 @@ impl ForceField {
     ///
     /// The walls are placed where they are at `time`, the time of the positions. Returns the
     /// load on each wall, summed by blocks of particles in block order (so also independent of
-    /// the threads).
+    /// the threads), and the wall time the walls' part took.
     pub fn evaluate(
         &self,
         p: &mut Particles,
@@ -47,14 +56,19 @@ impl ForceField {
         dt: Real,
         time: Real,
         shear_update: bool,
-    ) -> Vec<WallLoad> {
+    ) -> ForcePass {
         let pairs = &mut store.pairs;
         pairs.begin_pass(touching);
         self.pair_sums(p, touching, pairs, dt, shear_update);
+        let start = std::time::Instant::now();
         let placed: Vec<Placed> = self.walls.iter().map(|w| w.at(time)).collect();
-        let loads = self.sum_per_particle(p, &placed, &mut store.walls, dt, shear_update);
+        let wall_loads = self.sum_per_particle(p, &placed, &mut store.walls, dt, shear_update);
+        let walls_s = start.elapsed().as_secs_f64();
         pairs.end_pass(touching);
-        loads
+        ForcePass {
+            wall_loads,
+            walls_s,
+        }
     }
 
     /// Every pair's response, added into `p.force` and `p.torque` (from zero) part by part,

@@ -88,8 +88,12 @@ pub struct PhaseTimes {
     pub search_s: Real,
     /// Narrow phase: distance test and canonical sort of the touching pairs.
     pub narrow_s: Real,
-    /// Force pass: contact law on pairs and walls, gravity (LIGGGHTS: Pair + wall fixes).
+    /// Force pass: the contact law on pairs (LIGGGHTS: Pair).
     pub force_s: Real,
+    /// The per-particle part of the force pass: wall contacts and loads, gravity, the sums
+    /// (LIGGGHTS: the wall and gravity fixes, part of Modify).
+    #[serde(default)]
+    pub walls_s: Real,
     /// State checks (the last good state is kept by the predictor, in `integrate_s`).
     pub check_s: Real,
 }
@@ -97,7 +101,12 @@ pub struct PhaseTimes {
 impl PhaseTimes {
     /// Sum of the phases, s.
     pub fn total_s(&self) -> Real {
-        self.integrate_s + self.search_s + self.narrow_s + self.force_s + self.check_s
+        self.integrate_s
+            + self.search_s
+            + self.narrow_s
+            + self.force_s
+            + self.walls_s
+            + self.check_s
     }
 }
 
@@ -245,7 +254,7 @@ impl Simulation {
             self.verify_search()?;
             lap(&mut clock);
         }
-        self.wall_loads = self.forces.evaluate(
+        let pass = self.forces.evaluate(
             &mut self.particles,
             &self.touching,
             &mut self.contacts,
@@ -253,7 +262,9 @@ impl Simulation {
             self.step as Real * self.dt,
             shear_update,
         );
-        self.phase_times.force_s += lap(&mut clock);
+        self.wall_loads = pass.wall_loads;
+        self.phase_times.force_s += lap(&mut clock) - pass.walls_s;
+        self.phase_times.walls_s += pass.walls_s;
         Ok(())
     }
 

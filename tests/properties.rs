@@ -7,6 +7,7 @@
 mod common;
 
 use common::*;
+use gbpm::contact::law::Motion;
 use gbpm::contact::{ContactLaw, ContactStore, LawTable, NormalModel, geometry};
 use gbpm::forces::ForceField;
 use gbpm::particles::Particles;
@@ -312,6 +313,50 @@ proptest! {
             let l_dot = p.position[0].cross(&fi) + p.position[1].cross(&fj) + p.torque[0] + p.torque[1];
             let scale = (p.position[0].norm() + p.position[1].norm() + g.lever_i + g.lever_j) * fi.norm();
             prop_assert!(l_dot.norm() <= 32.0 * Real::EPSILON * scale, "dL/dt = {:?}", l_dot);
+        }
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(256))]
+
+    /// The tangential force (the total minus the normal force along the normal) lies in the
+    /// tangent plane, for any law, sticking or sliding, dashpot on or off, whatever the normal
+    /// velocity: the tangential spring and dashpot act on the tangential relative velocity only.
+    #[test]
+    fn the_tangential_force_lies_in_the_tangent_plane(
+        (ri, rj) in (2e-4..2e-3f64, 2e-4..2e-3f64),
+        overlap_fraction in 1e-4..0.05f64,
+        normal in unit(),
+        vr in vec3(-2.0..2.0),
+        (wi, wj) in (vec3(-500.0..500.0), vec3(-500.0..500.0)),
+        law in law(),
+        steps in 1usize..10,
+        dt in 1e-8..1e-6f64,
+    ) {
+        let overlap = overlap_fraction * ri.min(rj);
+        let g = gbpm::contact::Geometry {
+            normal,
+            overlap,
+            lever_i: ri - 0.5 * overlap,
+            lever_j: rj - 0.5 * overlap,
+        };
+        let m = 1e-5;
+        let motion = Motion {
+            relative_velocity: vr,
+            omega_i: wi,
+            omega_j: wj,
+            mass_eff: m,
+            radius_eff: ri * rj / (ri + rj),
+        };
+        let mut shear = Vec3::zeros();
+        for _ in 0..steps {
+            let r = law.respond(&g, &motion, &mut shear, dt, true);
+            let tangential = r.force_i - r.normal_force * normal;
+            let scale = r.force_i.norm().max(r.normal_force.abs());
+            prop_assert!(tangential.dot(&normal).abs() <= 64.0 * Real::EPSILON * scale.max(1e-300),
+                "tangential force {:?} has a normal part {:e} (|F| {:e})",
+                tangential, tangential.dot(&normal), scale);
         }
     }
 }
