@@ -454,7 +454,7 @@ fn chung_ooi_against_liggghts(source: Source) {
 
 /// Every branch of the tangential law against LIGGGHTS: Hooke with tangential damping
 /// (gamma_t > 0), Hertz with tangential damping on and off, each over impacts that stick and
-/// that slide; trajectories to 1e-9 (measured <= 6e-17). A sign flip of the tangential damping
+/// that slide; trajectories to 1e-9 (measured <= 4e-16). A sign flip of the tangential damping
 /// or a wrong Hertz kt fails here.
 fn tangential_law_branches_against_liggghts(source: Source) {
     let names = [
