@@ -16,8 +16,9 @@ dirty=$(git status --porcelain --untracked-files=no | grep -q . && echo " (with 
 runs() {
   for case in $cases; do echo "$case 1 $case"; done
   if [ "$1" = liggghts ] && [ -z "${CASES:-}" ]; then
-    # A cylinder: LIGGGHTS only (YADE has no cylinder wall).
+    # A cylinder (YADE has no cylinder wall) and a moving plate (YADE's engines not written).
     echo "sphere-cylinder 1 sphere-cylinder"
+    echo "sphere-moving-plate 1 sphere-moving-plate"
     for case in two-sphere sphere-wall; do
       for k in 2 4; do echo "$case $k $case-dt${k}x"; done
     done

@@ -14,6 +14,7 @@
 
 use crate::case::Case;
 use crate::case::file::NormalKind;
+use crate::mesh::TriMesh;
 use crate::walls::Shape;
 use crate::{Error, Real, Result, Vec3};
 use std::fmt::Write as _;
@@ -39,8 +40,8 @@ pub fn write_deck(case: &Case, dir: &Path) -> Result<()> {
     let walls = deck_walls(case)?;
     std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
     write_file(&dir.join(DATA), &data_file(case))?;
-    for (k, w) in case.walls.iter().enumerate() {
-        if let Shape::Mesh(mesh) = &w.shape {
+    for (k, w) in walls.iter().enumerate() {
+        if let DeckWall::Mesh(mesh, _) = w {
             write_file(
                 &dir.join(format!("mesh{k}.stl")),
                 &ascii_stl(mesh, &format!("mesh{k}")),
@@ -54,15 +55,58 @@ pub fn write_deck(case: &Case, dir: &Path) -> Result<()> {
 enum DeckWall {
     /// `fix wallK all wall/gran ... primitive type T <this>`.
     Primitive(String),
-    /// `fix mK all mesh/surface file meshK.stl`, in the one mesh wall fix, moved by this
-    /// `fix move/mesh` style if any.
-    Mesh(Option<String>),
+    /// `fix mK all mesh/surface file meshK.stl` (this mesh), in the one mesh wall fix, moved by
+    /// this `fix move/mesh` style if any.
+    Mesh(std::sync::Arc<TriMesh>, Option<String>),
+}
+
+/// A plane as a square of two triangles in it, centred where the domain's centre projects on
+/// it, as large as stays inside LIGGGHTS's box for the whole run (LIGGGHTS drops mesh
+/// elements that leave it): half side half the box's smallest extent, less the distance the
+/// run moves it, less 1 %. Its front is the plane's normal side; LIGGGHTS's meshes are double-
+/// sided where gbpm's planes push a sphere behind them to the front, the same while the spheres
+/// stay in front, and over the square, not near its rim (the case must keep them there).
+fn plane_as_mesh(case: &Case, k: usize) -> Result<TriMesh> {
+    let w = &case.walls[k];
+    let (min, max) = (case.domain.min, case.domain.max);
+    let centre = 0.5 * (min + max);
+    let normal = w.shape.normal_at(&centre);
+    let point = centre - w.shape.distance(&centre) * normal;
+    let t = case.steps as Real * case.dt;
+    let travel = w.motion.velocity * t;
+    let half = 0.5 * 0.99 * (max - min).min() - travel.norm();
+    // Two tangents completing the normal to a right-handed frame.
+    let helper = if normal.x.abs() < 0.9 {
+        Vec3::x()
+    } else {
+        Vec3::y()
+    };
+    let u = normal.cross(&helper).normalize();
+    let v = normal.cross(&u);
+    let corners: Vec<Vec3> = [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)]
+        .iter()
+        .map(|&(a, b)| point + half * (a * u + b * v))
+        .collect();
+    let inside = |x: &Vec3| (0..3).all(|i| x[i] > min[i] && x[i] < max[i]);
+    let stays = corners.iter().all(|c| inside(c) && inside(&(c + travel)));
+    if !(half > 0.0 && stays) || w.motion.angular_velocity != Vec3::zeros() {
+        return Err(Error::NotExpressible {
+            code: "liggghts",
+            reason: format!(
+                "wall {k} ({}): as a LIGGGHTS mesh it must stay inside the box all run: a larger [domain], or a plane that does not turn",
+                w.describe()
+            ),
+        });
+    }
+    // (u, v, normal) is right-handed, so counter-clockwise in (u, v) faces the normal.
+    TriMesh::from_triangles(corners, vec![[0, 1, 2], [0, 2, 3]])
 }
 
 /// Each wall as a LIGGGHTS primitive (`zplane 0.0`, `zcylinder R cx cy`: still axis-aligned
 /// planes and cylinders) or a mesh (`fix mesh/surface`, moved by `fix move/mesh linear` or
-/// `rotate`). Refused: other planes, moving primitives, a mesh both translating and turning
-/// (LIGGGHTS's `rotate` keeps its origin still).
+/// `rotate`): meshes, and planes of any other orientation or moving, as a square of two
+/// triangles. Refused: moving cylinders, a wall both translating and turning (LIGGGHTS's
+/// `rotate` keeps its origin still).
 fn deck_walls(case: &Case) -> Result<Vec<DeckWall>> {
     let refuse = |k: usize, why: &str| Error::NotExpressible {
         code: "liggghts",
@@ -71,17 +115,37 @@ fn deck_walls(case: &Case) -> Result<Vec<DeckWall>> {
     (case.walls.iter().enumerate())
         .map(|(k, w)| {
             let m = &w.motion;
-            if let Shape::Mesh(_) = w.shape {
-                let (v, omega) = (m.velocity, m.angular_velocity);
-                return match (v == Vec3::zeros(), omega == Vec3::zeros()) {
-                    (true, true) => Ok(DeckWall::Mesh(None)),
-                    (false, true) => Ok(DeckWall::Mesh(Some(format!(
-                        "linear {:.17e} {:.17e} {:.17e}",
-                        v.x, v.y, v.z
-                    )))),
-                    (true, false) => {
-                        let (p, axis) = (m.pivot, omega / omega.norm());
-                        Ok(DeckWall::Mesh(Some(format!(
+            let mesh = match &w.shape {
+                Shape::Mesh(mesh) => mesh.clone(),
+                Shape::AxisPlane { .. } if m.is_still() => {
+                    return Ok(DeckWall::Primitive(
+                        w.shape.liggghts_primitive().expect("an axis-aligned plane"),
+                    ));
+                }
+                Shape::Cylinder { .. } if m.is_still() => {
+                    return Ok(DeckWall::Primitive(
+                        w.shape.liggghts_primitive().expect("a cylinder"),
+                    ));
+                }
+                Shape::AxisPlane { .. } | Shape::Plane { .. } => {
+                    std::sync::Arc::new(plane_as_mesh(case, k)?)
+                }
+                Shape::Cylinder { .. } => {
+                    return Err(refuse(k, "a moving cylinder: LIGGGHTS moves meshes only, and gbpm does not write a cylinder as one yet"));
+                }
+            };
+            let (v, omega) = (m.velocity, m.angular_velocity);
+            match (v == Vec3::zeros(), omega == Vec3::zeros()) {
+                (true, true) => Ok(DeckWall::Mesh(mesh, None)),
+                (false, true) => Ok(DeckWall::Mesh(
+                    mesh,
+                    Some(format!("linear {:.17e} {:.17e} {:.17e}", v.x, v.y, v.z)),
+                )),
+                (true, false) => {
+                    let (p, axis) = (m.pivot, omega / omega.norm());
+                    Ok(DeckWall::Mesh(
+                        mesh,
+                        Some(format!(
                             "rotate origin {:.17e} {:.17e} {:.17e} axis {:.17e} {:.17e} {:.17e} period {:.17e}",
                             p.x,
                             p.y,
@@ -90,17 +154,11 @@ fn deck_walls(case: &Case) -> Result<Vec<DeckWall>> {
                             axis.y,
                             axis.z,
                             2.0 * std::f64::consts::PI / omega.norm()
-                        ))))
-                    }
-                    (false, false) => Err(refuse(k, "LIGGGHTS's `move/mesh rotate` keeps its origin still: a mesh both translating and turning is not written")),
-                };
+                        )),
+                    ))
+                }
+                (false, false) => Err(refuse(k, "LIGGGHTS's `move/mesh rotate` keeps its origin still: a wall both translating and turning is not written")),
             }
-            if !w.motion.is_still() {
-                return Err(refuse(k, "moving primitive walls are not written (LIGGGHTS moves meshes only)"));
-            }
-            (w.shape.liggghts_primitive()).map(DeckWall::Primitive).ok_or_else(|| {
-                refuse(k, "LIGGGHTS's primitive planes are axis-aligned; write this plane as a mesh")
-            })
         })
         .collect()
 }
@@ -305,7 +363,7 @@ fn deck(case: &Case, walls: &[DeckWall]) -> String {
                     w.material + 1,
                 );
             }
-            DeckWall::Mesh(moved) => {
+            DeckWall::Mesh(_, moved) => {
                 let _ = writeln!(
                     s,
                     "fix m{k} all mesh/surface file mesh{k}.stl type {}",
