@@ -19,6 +19,7 @@ runs() {
     # A cylinder (YADE has no cylinder wall) and a moving plate (YADE's engines not written).
     echo "sphere-cylinder 1 sphere-cylinder"
     echo "sphere-moving-plate 1 sphere-moving-plate"
+    echo "sphere-turntable 1 sphere-turntable"
     for case in two-sphere sphere-wall; do
       for k in 2 4; do echo "$case $k $case-dt${k}x"; done
     done

@@ -126,7 +126,7 @@ fn check(code: Code, name: &str, source: Source, print: bool) {
 }
 
 /// The comparisons of the validation cases: code, case file, and whether it runs live too.
-const CHECKS: [(Code, &str, bool); 27] = [
+const CHECKS: [(Code, &str, bool); 28] = [
     // The 4060 fill takes minutes in YADE: recorded only here, live through `gbpm compare`.
     (Code::Liggghts, "sandfill-4060", false),
     (Code::Yade, "sandfill-4060", false),
@@ -153,6 +153,8 @@ const CHECKS: [(Code, &str, bool); 27] = [
     (Code::Liggghts, "sphere-cylinder", true),
     // A moving wall: a rising, sliding plate (LIGGGHTS: a square mesh and `fix move/mesh`).
     (Code::Liggghts, "sphere-moving-plate", true),
+    // A turning mesh: a triangulated turntable (`fix move/mesh rotate`).
+    (Code::Liggghts, "sphere-turntable", true),
     (Code::Liggghts, "sphere-mesh-face", true),
     (Code::Yade, "sphere-mesh-face", true),
     (Code::Liggghts, "sphere-mesh-edge", true),
