@@ -487,3 +487,44 @@ fn the_mutations_change_the_text() {
     assert_eq!(apply(text, &Mutation::Truncate(0.5)), "a = 1");
     assert!(Path::new("cases/example.toml").exists());
 }
+
+/// The Coulomb cap holds to the rounding of the force just above it too: a spring loaded to
+/// 1 + 2.5e-10 times the cap, inside the 1e-9 margin of the law's fast sticking test, still
+/// slides to the cap (the fast test may only send doubtful contacts to the exact one).
+#[test]
+fn the_coulomb_cap_holds_just_above_it() {
+    let law = ContactLaw {
+        normal: NormalModel::HookeStiffness {
+            kn: 2000.0,
+            kt: 500.0,
+            gamma_n: 0.0,
+            gamma_t: 0.0,
+        },
+        friction: 0.5,
+        limit_force: true,
+        tangential_damping: false,
+    };
+    let g = gbpm::contact::Geometry {
+        normal: Vec3::z(),
+        overlap: 1e-5,
+        lever_i: 1e-3,
+        lever_j: 1e-3,
+    };
+    let motion = Motion {
+        relative_velocity: Vec3::zeros(),
+        omega_i: Vec3::zeros(),
+        omega_j: Vec3::zeros(),
+        mass_eff: 1e-5,
+        radius_eff: 5e-4,
+    };
+    let cap = 0.5 * 2000.0 * 1e-5;
+    for excess in [2.5e-10, 1e-12, 1e-6, 0.5] {
+        let mut shear = Vec3::new(cap * (1.0 + excess) / 500.0, 0.0, 0.0);
+        let r = law.respond(&g, &motion, &mut shear, 1e-7, false);
+        let ft = (r.force_i - r.normal_force * g.normal).norm();
+        assert!(
+            ft <= cap * (1.0 + 4.0 * Real::EPSILON),
+            "excess {excess:e}: |Ft| = {ft:e} N above the cap {cap:e} N"
+        );
+    }
+}
