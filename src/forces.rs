@@ -145,12 +145,8 @@ impl ForceField {
                     let near = if near_wall[local] { walls } else { &[] };
                     for (w, wall) in near.iter().enumerate() {
                         touches.clear();
-                        if let Shape::Mesh(_) = wall.shape {
-                            wall.touches(&x[k], radius[k], &mut scratch, &mut touches);
-                            touches.truncate(SLOTS_PER_WALL as usize);
-                        } else {
-                            touches.extend(wall.shape.touch(&x[k], radius[k]));
-                        }
+                        wall.touches(&x[k], radius[k], &mut scratch, &mut touches);
+                        touches.truncate(SLOTS_PER_WALL as usize);
                         for (slot, touch) in touches.iter().enumerate() {
                             let key = w as u32 * SLOTS_PER_WALL + slot as u32;
                             let spring = springs.touching(k as u32, key);

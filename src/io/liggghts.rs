@@ -115,23 +115,18 @@ fn deck_walls(case: &Case) -> Result<Vec<DeckWall>> {
     (case.walls.iter().enumerate())
         .map(|(k, w)| {
             let m = &w.motion;
+            if m.is_still()
+                && let Some(primitive) = w.shape.liggghts_primitive()
+            {
+                return Ok(DeckWall::Primitive(primitive));
+            }
             let mesh = match &w.shape {
                 Shape::Mesh(mesh) => mesh.clone(),
-                Shape::AxisPlane { .. } if m.is_still() => {
-                    return Ok(DeckWall::Primitive(
-                        w.shape.liggghts_primitive().expect("an axis-aligned plane"),
-                    ));
-                }
-                Shape::Cylinder { .. } if m.is_still() => {
-                    return Ok(DeckWall::Primitive(
-                        w.shape.liggghts_primitive().expect("a cylinder"),
-                    ));
+                Shape::Cylinder { .. } => {
+                    return Err(refuse(k, "a moving cylinder: LIGGGHTS moves meshes only, and gbpm does not write a cylinder as one yet"));
                 }
                 Shape::AxisPlane { .. } | Shape::Plane { .. } => {
                     std::sync::Arc::new(plane_as_mesh(case, k)?)
-                }
-                Shape::Cylinder { .. } => {
-                    return Err(refuse(k, "a moving cylinder: LIGGGHTS moves meshes only, and gbpm does not write a cylinder as one yet"));
                 }
             };
             let (v, omega) = (m.velocity, m.angular_velocity);

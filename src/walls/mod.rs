@@ -78,23 +78,16 @@ impl Placed {
             return;
         };
         scratch.clear();
-        match &self.frame {
-            None => {
-                mesh.contacts(x, radius, scratch);
-                out.extend(scratch.iter().map(|c| shape::mesh_touch(c, radius)));
+        // The sphere in the mesh's frame, its touches back in the world's.
+        mesh.contacts(&self.in_mesh_frame(x), radius, scratch);
+        out.extend(scratch.iter().map(|c| {
+            let mut t = shape::mesh_touch(c, radius);
+            if let Some((rotation, shift)) = &self.frame {
+                t.geometry.normal = rotation * c.normal;
+                t.point = self.pivot + rotation * (c.point - (self.pivot - shift));
             }
-            Some((rotation, shift)) => {
-                // The sphere in the mesh's frame, its touches back in the world's.
-                let pivot = self.pivot - shift;
-                mesh.contacts(&self.in_mesh_frame(x), radius, scratch);
-                out.extend(scratch.iter().map(|c| {
-                    let mut t = shape::mesh_touch(c, radius);
-                    t.geometry.normal = rotation * c.normal;
-                    t.point = self.pivot + rotation * (c.point - pivot);
-                    t
-                }));
-            }
-        }
+            t
+        }));
     }
 
     /// True when a sphere at `x` may touch the wall: exact for planes and cylinders (a NaN
