@@ -68,7 +68,7 @@ fn moved() -> Vec<Vec3> {
 
 fn search_for(name: &str) -> Box<dyn neighbour::NeighbourSearch> {
     let sim = pile();
-    neighbour::for_contacts(name, &sim.particles, sim.domain.min, sim.domain.max).unwrap()
+    neighbour::for_contacts(name, &sim.particles, &sim.domain).unwrap()
 }
 
 /// The force pass over the pile's touching pairs, one thread.
@@ -79,8 +79,17 @@ fn force_pass(bencher: divan::Bencher) {
     let mut particles = sim.particles.clone();
     let mut store = sim.contacts.clone();
     bencher.bench_local(|| {
-        sim.forces
-            .evaluate(&mut particles, &touching, &mut store, sim.dt, 0.0, true)
+        sim.forces.evaluate(
+            &mut particles,
+            &touching,
+            &mut store,
+            &gbpm::forces::PassAt {
+                dt: sim.dt,
+                time: 0.0,
+                shear_update: true,
+                periodic: sim.domain.periodic(),
+            },
+        )
     });
 }
 
@@ -132,6 +141,7 @@ fn narrow_phase(bencher: divan::Bencher, name: &str) {
             &p.position,
             &p.radius,
             s.radius(),
+            &gbpm::domain::Periodic::NONE,
             &mut touching,
         )
     });

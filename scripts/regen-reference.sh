@@ -20,6 +20,8 @@ runs() {
     echo "sphere-cylinder 1 sphere-cylinder"
     echo "sphere-moving-plate 1 sphere-moving-plate"
     echo "sphere-turntable 1 sphere-turntable"
+    # A box periodic along x and y (YADE's periodic cell not written).
+    echo "periodic-box 1 periodic-box"
     for case in two-sphere sphere-wall; do
       for k in 2 4; do echo "$case $k $case-dt${k}x"; done
     done

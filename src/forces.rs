@@ -5,6 +5,7 @@ use crate::contact::lanes::{BATCH, PairBatch, PairSums};
 use crate::contact::law::Motion;
 use crate::contact::store::{PairContacts, WallSprings};
 use crate::contact::{ContactStore, LawTable};
+use crate::domain::Periodic;
 use crate::particles::Particles;
 use crate::walls::{Placed, SLOTS_PER_WALL, Shape, Wall, WallLoad};
 use crate::{Real, Vec3};
@@ -31,6 +32,19 @@ pub struct ForcePass {
     pub walls_s: Real,
 }
 
+/// When and where a force pass is evaluated.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PassAt {
+    /// Time step, s (the tangential springs' increment).
+    pub dt: Real,
+    /// Time of the positions, s: where the walls are placed.
+    pub time: Real,
+    /// Whether the tangential springs advance (not at the set-up's evaluation).
+    pub shear_update: bool,
+    /// The box's periodic axes: pair separations are taken to their nearest image.
+    pub periodic: Periodic,
+}
+
 /// Particles per parallel task of the per-particle sums.
 pub(crate) const PARTICLE_CHUNK: usize = 256;
 
@@ -45,21 +59,25 @@ impl ForceField {
     /// in wall order, then gravity. The pairs are summed in parts, one a thread, each
     /// that loop over its own particles, so the bits do not depend on the number of threads.
     ///
-    /// The walls are placed where they are at `time`, the time of the positions. Returns the
-    /// load on each wall, summed by blocks of particles in block order (so also independent of
-    /// the threads), and the wall time the walls' part took.
+    /// `at` says when and where (see [`PassAt`]). Returns the load on each wall, summed by
+    /// blocks of particles in block order (so also independent of the threads), and the wall
+    /// time the walls' part took.
     pub fn evaluate(
         &self,
         p: &mut Particles,
         touching: &[(u32, u32)],
         store: &mut ContactStore,
-        dt: Real,
-        time: Real,
-        shear_update: bool,
+        at: &PassAt,
     ) -> ForcePass {
+        let PassAt {
+            dt,
+            time,
+            shear_update,
+            ref periodic,
+        } = *at;
         let pairs = &mut store.pairs;
         pairs.begin_pass(touching);
-        self.pair_sums(p, touching, pairs, dt, shear_update);
+        self.pair_sums(p, touching, pairs, dt, shear_update, periodic);
         let start = std::time::Instant::now();
         let placed: Vec<Placed> = self.walls.iter().map(|w| w.at(time)).collect();
         let wall_loads = self.sum_per_particle(p, &placed, &mut store.walls, dt, shear_update);
@@ -80,6 +98,7 @@ impl ForceField {
         pairs: &mut PairContacts,
         dt: Real,
         shear_update: bool,
+        periodic: &Periodic,
     ) {
         let (mut force, mut torque) = (std::mem::take(&mut p.force), std::mem::take(&mut p.torque));
         let parts = Part::cut(touching, p.len(), rayon::current_num_threads());
@@ -103,7 +122,7 @@ impl ForceField {
                     p: state,
                     dt,
                     shear_update,
-                    batch: PairBatch::default(),
+                    batch: PairBatch::in_box(*periodic),
                 };
                 part.sum(&mut law, touching, found, springs, &mut sums);
             });

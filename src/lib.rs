@@ -11,6 +11,7 @@ pub mod bench;
 pub mod case;
 pub mod compare;
 pub mod contact;
+pub mod domain;
 pub mod error;
 pub mod forces;
 pub mod integrate;

@@ -66,12 +66,7 @@ pub fn build_simulation(s: &Scenario) -> Result<(Simulation, Real)> {
         gravity: Vec3::new(0.0, 0.0, -s.time.gravity),
     };
     let integrator = integrate::by_name(&s.run.integrator, s.run.corrector)?;
-    let search = neighbour::for_contacts(
-        &s.run.search,
-        &fill.particles,
-        fill.domain.min,
-        fill.domain.max,
-    )?;
+    let search = neighbour::for_contacts(&s.run.search, &fill.particles, &fill.domain)?;
     let sim = Simulation::new(
         fill.particles,
         forces,

@@ -59,10 +59,7 @@ pub fn build(s: &Scenario) -> SandFill {
         walls: open_box(width),
         // Twice the column height leaves room for any rebound (restitution < 1 cannot lift a
         // grain above its start); beyond it a particle has been shot out by a blown-up force.
-        domain: Domain {
-            min: Vec3::zeros(),
-            max: Vec3::new(width, width, 2.0 * top),
-        },
+        domain: Domain::new(Vec3::zeros(), Vec3::new(width, width, 2.0 * top)),
         width,
     }
 }

@@ -4,14 +4,15 @@
 //! 2. neighbour search: update the structure, collect candidate pairs;
 //! 3. narrow phase: keep touching pairs, sorted by (i, j) (the canonical order);
 //! 4. force pass: pair contacts, wall contacts, gravity;
-//! 5. integrator correct;
+//! 5. integrator correct, and centres that left through a periodic face brought back;
 //! 6. check the new state (finite, inside the domain); on failure restore the last good one,
 //!    the state the predictor started from.
 
 use crate::contact::ContactStore;
 use crate::contact::geometry::sphere_sphere;
 use crate::contact::narrow::{Candidates, NarrowPhase};
-use crate::forces::ForceField;
+pub use crate::domain::Domain;
+use crate::forces::{ForceField, PassAt};
 use crate::integrate::Integrator;
 use crate::neighbour::{BruteForce, NeighbourSearch};
 use crate::particles::Particles;
@@ -22,41 +23,6 @@ use std::time::Instant;
 
 /// Particles per parallel task of the state check.
 const CHECK_CHUNK: usize = 1024;
-
-/// The box particle centres must stay in, m.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Domain {
-    /// Lower corner.
-    pub min: Vec3,
-    /// Upper corner.
-    pub max: Vec3,
-}
-
-impl Domain {
-    /// True when `x` lies inside (faces included).
-    pub fn contains(&self, x: &Vec3) -> bool {
-        (0..3).all(|k| x[k] >= self.min[k] && x[k] <= self.max[k])
-    }
-
-    /// True when every point of `x` lies inside: counted without a branch, so that the
-    /// loop runs in vector lanes (NaN counts as outside). Written out, not as a count of
-    /// `!contains` over a branch-free `contains`: that rewrite took the check's time, but
-    /// moved the 706 fill's force pass, code it does not touch, from 57.4 to 58.6 ns (how the
-    /// compiler partitioned the crate; two runs each, in turn).
-    fn holds_all(&self, x: &[Vec3]) -> bool {
-        let (lo, hi) = (self.min, self.max);
-        let outside = x.iter().fold(0u32, |n, x| {
-            let inside = (x.x >= lo.x)
-                & (x.x <= hi.x)
-                & (x.y >= lo.y)
-                & (x.y <= hi.y)
-                & (x.z >= lo.z)
-                & (x.z <= hi.z);
-            n + u32::from(!inside)
-        });
-        outside == 0
-    }
-}
 
 /// True when every component of `v` is finite (counted, as [`Domain::holds_all`]).
 fn all_finite(v: &[Vec3]) -> bool {
@@ -193,13 +159,15 @@ impl Simulation {
     /// contract, never a miss, makes that exact) so that large N stays affordable.
     fn check_initial_overlaps(&mut self) -> Result<()> {
         let p = &self.particles;
+        let periodic = self.domain.periodic();
         let mut pairs = Vec::new();
         self.search.update(&p.position);
         self.search.candidate_pairs(&p.position, &mut pairs);
         for &(a, b) in &pairs {
             let (i, j) = (a.min(b) as usize, a.max(b) as usize);
-            if let Some(g) = sphere_sphere(&p.position[i], p.radius[i], &p.position[j], p.radius[j])
-            {
+            // j's image nearest to i.
+            let xj = p.position[i] - periodic.image(p.position[i] - p.position[j]);
+            if let Some(g) = sphere_sphere(&p.position[i], p.radius[i], &xj, p.radius[j]) {
                 return Err(Error::InitialOverlap {
                     i,
                     j,
@@ -240,6 +208,7 @@ impl Simulation {
             &p.position,
             &p.radius,
             self.search.radius(),
+            &self.domain.periodic(),
             &mut self.touching,
         );
         self.stats = StepStats {
@@ -254,14 +223,14 @@ impl Simulation {
             self.verify_search()?;
             lap(&mut clock);
         }
-        let pass = self.forces.evaluate(
-            &mut self.particles,
-            &self.touching,
-            &mut self.contacts,
-            self.dt,
-            self.step as Real * self.dt,
+        let at = PassAt {
+            dt: self.dt,
+            time: self.step as Real * self.dt,
             shear_update,
-        );
+            periodic: self.domain.periodic(),
+        };
+        let pass =
+            (self.forces).evaluate(&mut self.particles, &self.touching, &mut self.contacts, &at);
         self.wall_loads = pass.wall_loads;
         self.phase_times.force_s += lap(&mut clock) - pass.walls_s;
         self.phase_times.walls_s += pass.walls_s;
@@ -278,13 +247,15 @@ impl Simulation {
             .iter_mut()
             .for_each(|p| *p = (p.0.min(p.1), p.0.max(p.1)));
         found.sort_unstable();
-        let mut exact = BruteForce::new(eps);
+        let periodic = self.domain.periodic();
+        let mut exact = BruteForce::new(eps).in_box(periodic);
         exact.update(&p.position);
         let mut truth = Vec::new();
         exact.candidate_pairs(&p.position, &mut truth);
         for (i, j) in truth {
             if found.binary_search(&(i, j)).is_err() {
-                let distance = (p.position[i as usize] - p.position[j as usize]).norm();
+                let (xi, xj) = (p.position[i as usize], p.position[j as usize]);
+                let distance = periodic.image(xi - xj).norm();
                 return Err(Error::MissedNeighbour {
                     step: self.step,
                     search: self.search.name().into(),
@@ -364,6 +335,9 @@ impl Simulation {
         let outcome = self.evaluate_forces(true).and_then(|_| {
             let mut clock = Instant::now();
             self.integrator.correct(&mut self.particles, self.dt);
+            self.domain
+                .periodic()
+                .wrap_all(&mut self.particles.position);
             self.phase_times.integrate_s += lap(&mut clock);
             let checked = self.check_state();
             self.phase_times.check_s += lap(&mut clock);

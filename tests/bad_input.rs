@@ -164,10 +164,7 @@ fn initial_overlap_and_particles_outside_the_domain_are_rejected() {
             walls: vec![],
             gravity: Vec3::zeros(),
         };
-        let domain = gbpm::simulation::Domain {
-            min: Vec3::repeat(-0.1),
-            max: Vec3::repeat(0.1),
-        };
+        let domain = gbpm::simulation::Domain::new(Vec3::repeat(-0.1), Vec3::repeat(0.1));
         let integ = integrator("verlet", Default::default());
         gbpm::simulation::Simulation::new(
             p,

@@ -180,6 +180,30 @@ fn bad_case_files_name_file_line_field_and_reason() {
             "must be a finite number",
             None,
         ),
+        (
+            ex.replace("max = [0.02, 0.02, 0.03]", "max = [0.02, 0.02, 0.03]\nperiodic = [\"z\"]"),
+            "wall.0",
+            "would cut the box along axis z, which is periodic",
+            Some(line_of("[[wall]]")),
+        ),
+        (
+            ex.replace(
+                "max = [0.02, 0.02, 0.03]",
+                "max = [0.02, 0.02, 0.03]\nperiodic = [\"x\", \"y\", \"x\"]",
+            ),
+            "domain.periodic",
+            "names axis x twice",
+            Some(line_of("max = [0.02, 0.02, 0.03]") + 1),
+        ),
+        (
+            ex.replace(
+                "min = [-0.02, -0.02, -0.01]\nmax = [0.02, 0.02, 0.03]",
+                "min = [-0.007, -0.02, -0.01]\nmax = [0.007, 0.02, 0.03]\nperiodic = [\"x\"]",
+            ),
+            "domain.periodic",
+            "shorter than the 1.5000e-2 m a periodic axis needs",
+            None,
+        ),
     ];
     for (text, field, reason, line) in cases {
         assert_ne!(text, ex, "the corpus entry for {reason} changed nothing");

@@ -126,7 +126,7 @@ fn check(code: Code, name: &str, source: Source, print: bool) {
 }
 
 /// The comparisons of the validation cases: code, case file, and whether it runs live too.
-const CHECKS: [(Code, &str, bool); 28] = [
+const CHECKS: [(Code, &str, bool); 29] = [
     // The 4060 fill takes minutes in YADE: recorded only here, live through `gbpm compare`.
     (Code::Liggghts, "sandfill-4060", false),
     (Code::Yade, "sandfill-4060", false),
@@ -165,6 +165,9 @@ const CHECKS: [(Code, &str, bool); 28] = [
     // file says why); the data must still be sound.
     (Code::Liggghts, "sphere-mesh-roll", true),
     (Code::Yade, "sphere-mesh-roll", true),
+    // The 4060 fill in a box periodic along x and y (LIGGGHTS `boundary p p f`; YADE's
+    // periodic cell is not written): statistics within the fill's own seed spread.
+    (Code::Liggghts, "periodic-box", true),
 ];
 
 /// The trial `name (source)`, comparing with `code`'s outputs from `source`. A live trial

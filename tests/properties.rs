@@ -300,7 +300,13 @@ proptest! {
         let mut store = ContactStore::default();
         let g = geometry::sphere_sphere(&p.position[0], ri, &p.position[1], rj).unwrap();
         for _ in 0..steps {
-            forces.evaluate(&mut p, &[(0, 1)], &mut store, dt, 0.0, true);
+            let at = gbpm::forces::PassAt {
+                dt,
+                time: 0.0,
+                shear_update: true,
+                periodic: gbpm::domain::Periodic::NONE,
+            };
+            forces.evaluate(&mut p, &[(0, 1)], &mut store, &at);
             let (fi, fj) = (p.force[0], p.force[1]);
             prop_assert_eq!(fi, -fj, "F_ij = -F_ji exactly");
             // The contact point from each centre: its own lever arm along the normal.

@@ -293,6 +293,9 @@ pub struct DomainFile {
     pub min: [Real; 3],
     /// m.
     pub max: [Real; 3],
+    /// The axes along which the box repeats (periodic boundaries); none by default.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub periodic: Vec<Axis>,
 }
 
 /// `[time]`.

@@ -756,10 +756,45 @@ fn resolve(f: &CaseFile, src: &Source) -> Result<Case> {
     };
 
     // Domain, overlaps.
-    let domain = Domain {
-        min: vec3(f.domain.min),
-        max: vec3(f.domain.max),
-    };
+    let mut domain = Domain::new(vec3(f.domain.min), vec3(f.domain.max));
+    for (n, &axis) in f.domain.periodic.iter().enumerate() {
+        let k = axis as usize;
+        if domain.periodic[k] {
+            return Err(err(
+                "domain.periodic",
+                format!("names axis {} twice (entry {n})", ["x", "y", "z"][k]),
+            ));
+        }
+        domain.periodic[k] = true;
+        // The search's rule (neighbour::by_name_in), checked here to name the line.
+        let largest = spheres.iter().map(|(s, _)| s.radius).fold(0.0, Real::max);
+        let eps = 2.0 * largest;
+        let reach = 3.0 * (1.0 + crate::neighbour::DEFAULT_SKIN_FRACTION) * eps;
+        let length = domain.max[k] - domain.min[k];
+        if length.is_nan() || length < reach {
+            return Err(err(
+                "domain.periodic",
+                format!(
+                    "the box is {length:.4e} m along {}, shorter than the {reach:.4e} m a \
+                     periodic axis needs (three search radii with their skin, {:.2} x the \
+                     largest diameter): a pair would meet through two images",
+                    ["x", "y", "z"][k],
+                    3.0 * (1.0 + crate::neighbour::DEFAULT_SKIN_FRACTION)
+                ),
+            ));
+        }
+        if let Some((w, wall)) = walls.iter().enumerate().find(|(_, w)| w.blocks_axis(k)) {
+            return Err(err(
+                &format!("wall.{w}"),
+                format!(
+                    "{} would cut the box along axis {}, which is periodic: particles \
+                     crossing it come back through the opposite face",
+                    wall.describe(),
+                    ["x", "y", "z"][k]
+                ),
+            ));
+        }
+    }
     for k in 0..3 {
         finite("domain.min", domain.min[k])?;
         finite("domain.max", domain.max[k])?;

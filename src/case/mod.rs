@@ -135,8 +135,7 @@ impl Case {
     /// A gbpm simulation of this case with `integrator` and `search`.
     pub fn simulation(&self, integrator: &str, search: &str) -> Result<Simulation> {
         let integ = integrate::by_name(integrator, CorrectorSet::VelocityDependent)?;
-        let search =
-            neighbour::for_contacts(search, &self.particles, self.domain.min, self.domain.max)?;
+        let search = neighbour::for_contacts(search, &self.particles, &self.domain)?;
         Simulation::new(
             self.particles.clone(),
             self.forces(),

@@ -17,6 +17,7 @@
 use super::geometry::overlapping;
 use super::law::{ContactLaw, Motion, NormalModel};
 use super::table::LawTable;
+use crate::domain::Periodic;
 use crate::particles::Particles;
 use crate::{Real, Vec3};
 
@@ -48,6 +49,8 @@ impl Columns3 {
 /// Up to [`BATCH`] pair contacts (i, j): their inputs, then their responses. Lanes past
 /// `len` hold stale values; they are computed and never read.
 pub struct PairBatch {
+    /// Separations are gathered as their nearest image along these axes.
+    periodic: Periodic,
     len: usize,
     delta: Columns3,
     radius_i: Column,
@@ -67,6 +70,7 @@ pub struct PairBatch {
 impl Default for PairBatch {
     fn default() -> Self {
         PairBatch {
+            periodic: Periodic::NONE,
             len: 0,
             delta: Columns3::ZERO,
             radius_i: [0.0; BATCH],
@@ -86,6 +90,26 @@ impl Default for PairBatch {
 }
 
 impl PairBatch {
+    /// An empty batch that gathers separations to their nearest image along the axes of
+    /// `periodic`.
+    pub fn in_box(periodic: Periodic) -> Self {
+        PairBatch {
+            periodic,
+            ..Self::default()
+        }
+    }
+
+    /// x_i - x_j, to its nearest image in a periodic box.
+    #[inline(always)]
+    fn separation(&self, p: &Particles, i: usize, j: usize) -> Vec3 {
+        let d = p.position[i] - p.position[j];
+        if self.periodic.any() {
+            self.periodic.image(d)
+        } else {
+            d
+        }
+    }
+
     /// Reads the contacts `keys` (at most [`BATCH`]) and their springs `shear`; the masses only
     /// for a law that reads them.
     pub fn gather(&mut self, law: &ContactLaw, p: &Particles, keys: &[(u32, u32)], shear: &[Vec3]) {
@@ -94,7 +118,7 @@ impl PairBatch {
         self.len = keys.len();
         for (l, (&(i, j), s)) in keys.iter().zip(shear).enumerate() {
             let (i, j) = (i as usize, j as usize);
-            self.delta.set(l, &(p.position[i] - p.position[j]));
+            self.delta.set(l, &self.separation(p, i, j));
             self.radius_i[l] = p.radius[i];
             self.radius_j[l] = p.radius[j];
             if masses {
@@ -224,7 +248,7 @@ impl PairBatch {
         self.len = keys.len();
         for (l, (&(i, j), s)) in keys.iter().zip(shear).enumerate() {
             let (i, j) = (i as usize, j as usize);
-            let delta = p.position[i] - p.position[j];
+            let delta = self.separation(p, i, j);
             let g = overlapping(&delta, delta.norm_squared(), p.radius[i], p.radius[j]);
             let (mi, mj, ri, rj) = (p.mass[i], p.mass[j], p.radius[i], p.radius[j]);
             let motion = Motion {

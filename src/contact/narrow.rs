@@ -15,6 +15,7 @@
 //! neighbourhood grid the list was 27 bytes a particle of the 1e6 fill's peak memory (3.4e6
 //! candidates a step).
 
+use crate::domain::Periodic;
 use crate::neighbour::{NeighbourSearch, ParticleLists};
 use crate::{Real, Vec3};
 use rayon::prelude::*;
@@ -112,13 +113,33 @@ struct Block {
 
 impl NarrowPhase {
     /// Writes into `touching` the overlapping pairs among `candidates`, sorted; counts the
-    /// candidates and the false neighbours (candidates at `search_radius` or more).
+    /// candidates and the false neighbours (candidates at `search_radius` or more). Separations
+    /// are measured to the nearest image along the axes of `periodic`.
     pub fn run(
         &mut self,
         candidates: Candidates,
         x: &[Vec3],
         radius: &[Real],
         search_radius: Real,
+        periodic: &Periodic,
+        touching: &mut Vec<(u32, u32)>,
+    ) -> Counts {
+        if periodic.any() {
+            self.run_in::<true>(candidates, x, radius, search_radius, periodic, touching)
+        } else {
+            self.run_in::<false>(candidates, x, radius, search_radius, periodic, touching)
+        }
+    }
+
+    /// [`Self::run`], with `WRAP` whether separations need their nearest image: the loops of
+    /// a box without periodic axes are those of the plain distance.
+    fn run_in<const WRAP: bool>(
+        &mut self,
+        candidates: Candidates,
+        x: &[Vec3],
+        radius: &[Real],
+        search_radius: Real,
+        periodic: &Periodic,
         touching: &mut Vec<(u32, u32)>,
     ) -> Counts {
         let eps2 = search_radius * search_radius;
@@ -136,7 +157,7 @@ impl NarrowPhase {
                 .with_max_len(1)
                 .for_each(|(pairs, block)| {
                     let parts = pairs.chunks(BUFFER).map(|p| p.iter().copied());
-                    block.run(parts, x, radius, eps2)
+                    block.run::<WRAP, _>(parts, x, radius, eps2, periodic)
                 }),
             Candidates::Columns { i, j } => {
                 assert_eq!(i.len(), j.len(), "candidate columns of different lengths");
@@ -147,14 +168,21 @@ impl NarrowPhase {
                     .for_each(|((i, j), block)| {
                         let parts = (i.chunks(BUFFER).zip(j.chunks(BUFFER)))
                             .map(|(i, j)| i.iter().copied().zip(j.iter().copied()));
-                        block.run(parts, x, radius, eps2)
+                        block.run::<WRAP, _>(parts, x, radius, eps2, periodic)
                     })
             }
             Candidates::Lists(lists) => {
                 blocks.enumerate().with_max_len(1).for_each(|(k, block)| {
                     let first = k * LIST_CHUNK;
                     let last = (first + LIST_CHUNK).min(lists.particles());
-                    block.run_lists(lists, first as u32..last as u32, x, radius, eps2)
+                    block.run_lists::<WRAP>(
+                        lists,
+                        first as u32..last as u32,
+                        x,
+                        radius,
+                        eps2,
+                        periodic,
+                    )
                 })
             }
         }
@@ -206,12 +234,13 @@ impl NarrowPhase {
 
 impl Block {
     /// `parts`: the block's candidates, at most [`BUFFER`] a part.
-    fn run<P: Iterator<Item = (u32, u32)>>(
+    fn run<const WRAP: bool, P: Iterator<Item = (u32, u32)>>(
         &mut self,
         parts: impl Iterator<Item = P>,
         x: &[Vec3],
         radius: &[Real],
         eps2: Real,
+        periodic: &Periodic,
     ) {
         let mut buffer = [(0u32, 0u32); BUFFER];
         self.touching.clear();
@@ -222,7 +251,8 @@ impl Block {
                 candidates += 1;
                 let (i, j) = (a.min(b), a.max(b));
                 let (iu, ju) = (i as usize, j as usize);
-                let (far, touching) = classify(x[iu], x[ju], radius[iu] + radius[ju], eps2);
+                let radsum = radius[iu] + radius[ju];
+                let (far, touching) = classify::<WRAP>(x[iu], x[ju], radsum, eps2, periodic);
                 false_neighbours += usize::from(far);
                 buffer[len] = (i, j);
                 len += usize::from(touching);
@@ -239,13 +269,14 @@ impl Block {
     /// The same over the lists of `particles`: the later particles of each list, its tail.
     /// The buffer is shared by consecutive particles (a lattice's tails hold ~4 entries),
     /// emptied when the next tail might not fit.
-    fn run_lists(
+    fn run_lists<const WRAP: bool>(
         &mut self,
         lists: &dyn ParticleLists,
         particles: std::ops::Range<u32>,
         x: &[Vec3],
         radius: &[Real],
         eps2: Real,
+        periodic: &Periodic,
     ) {
         let mut buffer = [(0u32, 0u32); BUFFER];
         self.touching.clear();
@@ -264,8 +295,9 @@ impl Block {
                     len = 0;
                 }
                 for &j in part {
+                    let radsum = ri + radius[j as usize];
                     let (far, touching) =
-                        classify(xi, x[j as usize], ri + radius[j as usize], eps2);
+                        classify::<WRAP>(xi, x[j as usize], radsum, eps2, periodic);
                     false_neighbours += usize::from(far);
                     buffer[len] = (i, j);
                     len += usize::from(touching);
@@ -282,10 +314,22 @@ impl Block {
 }
 
 /// One candidate's test: (farther than eps: a false neighbour, closer than the sum of the
-/// radii: touching). Two flags, not a branch, so that the loops above stay branch-free.
+/// radii: touching). Two flags, not a branch, so that the loops above stay branch-free. With
+/// `WRAP`, the separation's nearest image along the axes of `periodic`.
 #[inline(always)]
-fn classify(xi: Vec3, xj: Vec3, radsum: Real, eps2: Real) -> (bool, bool) {
-    let rsq = (xi - xj).norm_squared();
+fn classify<const WRAP: bool>(
+    xi: Vec3,
+    xj: Vec3,
+    radsum: Real,
+    eps2: Real,
+    periodic: &Periodic,
+) -> (bool, bool) {
+    let d = if WRAP {
+        periodic.image(xi - xj)
+    } else {
+        xi - xj
+    };
+    let rsq = d.norm_squared();
     (rsq >= eps2, rsq < radsum * radsum)
 }
 
@@ -323,6 +367,7 @@ mod tests {
             &x,
             &radius,
             1.0,
+            &Periodic::NONE,
             &mut touching,
         );
         assert_eq!(
@@ -399,7 +444,8 @@ mod tests {
                     .chain([columns, Candidates::Lists(&lists)])
                 {
                     let mut touching = vec![(9, 9); 5];
-                    let f = narrow.run(candidates, &x, &radius, eps, &mut touching);
+                    let f =
+                        narrow.run(candidates, &x, &radius, eps, &Periodic::NONE, &mut touching);
                     assert_eq!(touching, expected, "{threads} threads");
                     assert_eq!(f, expected_counts, "{threads} threads");
                 }

@@ -318,9 +318,10 @@ fn deck(case: &Case, walls: &[DeckWall]) -> String {
         "# LIGGGHTS 3.8 deck written by gbpm for case {}; run: liggghts -in {DECK}",
         case.name
     );
-    s.push_str(
-        "atom_style granular\natom_modify map array\ncommunicate single vel yes\nboundary f f f\nnewton off\nunits si\nprocessors 1 1 1\n",
-    );
+    let boundary = case.domain.periodic.map(|p| if p { "p" } else { "f" });
+    s.push_str("atom_style granular\natom_modify map array\ncommunicate single vel yes\n");
+    let _ = writeln!(s, "boundary {}", boundary.join(" "));
+    s.push_str("newton off\nunits si\nprocessors 1 1 1\n");
     if case
         .materials
         .list

@@ -2,6 +2,7 @@
 //! one the chapter names as the cause of brute force's saw-tooth speed trace.
 
 use super::NeighbourSearch;
+use crate::domain::Periodic;
 use crate::{Real, Vec3};
 
 /// Rows of the pair scan per parallel task.
@@ -12,6 +13,8 @@ const PARALLEL_ROWS: usize = 64;
 #[derive(Debug, Clone)]
 pub struct BruteForce {
     radius: Real,
+    /// Separations are measured to the nearest image along these axes.
+    periodic: Periodic,
     /// Coordinates copied apart (structure of arrays) so the reject loop streams one axis.
     x: Vec<Real>,
     y: Vec<Real>,
@@ -23,15 +26,28 @@ impl BruteForce {
     pub fn new(radius: Real) -> Self {
         BruteForce {
             radius,
+            periodic: Periodic::NONE,
             x: Vec::new(),
             y: Vec::new(),
             z: Vec::new(),
         }
     }
 
-    /// True when `(dx, dy, dz)` is within the radius: cheap per-axis rejects first.
+    /// The same search in a box periodic along the axes of `periodic`.
+    pub fn in_box(self, periodic: Periodic) -> Self {
+        BruteForce { periodic, ..self }
+    }
+
+    /// True when `(dx, dy, dz)` (its nearest image) is within the radius: cheap per-axis
+    /// rejects first.
     #[inline]
     fn within(&self, dx: Real, dy: Real, dz: Real) -> bool {
+        let (dx, dy, dz) = if self.periodic.any() {
+            let d = self.periodic.image(Vec3::new(dx, dy, dz));
+            (d.x, d.y, d.z)
+        } else {
+            (dx, dy, dz)
+        };
         let eps = self.radius;
         dx.abs() < eps
             && dy.abs() < eps

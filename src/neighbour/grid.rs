@@ -14,20 +14,30 @@
 //! rounding error of that expression over the grid (see [`Grid::fit`]), so that two points less
 //! than eps apart never get coordinates two apart. A point exactly on a face or corner goes to
 //! the cell `floor` gives, the same way every time.
+//!
+//! **Periodic axes** ([`Grid::wrapped`]). Along an axis of a periodic box the grid tiles the
+//! box exactly, with cells of side L / floor(L / h) (at least h), and the neighbours of the
+//! last cell include the first: two centres within eps across the faces are in adjacent cells,
+//! counted modulo the cells. Such an axis needs at least three cells, so that a cell's
+//! neighbours on either side are different cells.
 
+use crate::domain::Periodic;
 use crate::{Real, Vec3};
 
-/// A regular grid of cubic cells, numbered x-fastest.
+/// A regular grid of cells, numbered x-fastest: cubes, except along a periodic axis, where the
+/// side is stretched to tile the box.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Grid {
     /// Lower corner of cell (0, 0, 0), m.
     origin: Vec3,
-    /// Cell side h, m.
-    side: Real,
-    /// 1 / h, 1/m.
-    inv_side: Real,
+    /// Cell side along each axis, m.
+    side: Vec3,
+    /// 1 / side, 1/m.
+    inv_side: Vec3,
     /// Cells per axis, each >= 1.
     dims: [u32; 3],
+    /// Per axis, whether the cells wrap around.
+    periodic: [bool; 3],
 }
 
 impl Grid {
@@ -89,10 +99,32 @@ impl Grid {
         }
         Grid {
             origin,
-            side,
-            inv_side: 1.0 / side,
+            side: Vec3::repeat(side),
+            inv_side: Vec3::repeat(1.0 / side),
             dims,
+            periodic: [false; 3],
         }
+    }
+
+    /// This grid with every periodic axis of `periodic` tiled exactly: origin at the box's
+    /// lower face, floor(L / h) cells of side L / floor(L / h) >= h. `None` when such an axis
+    /// would have fewer than three cells.
+    pub fn wrapped(mut self, periodic: &Periodic) -> Option<Grid> {
+        for k in 0..3 {
+            if periodic.axes[k] {
+                let l = periodic.length[k];
+                let cells = (l / self.side[k]).floor();
+                if cells.is_nan() || cells < 3.0 || cells > u32::MAX as Real {
+                    return None;
+                }
+                self.origin[k] = periodic.min[k];
+                self.dims[k] = cells as u32;
+                self.side[k] = l / cells;
+                self.inv_side[k] = cells / l;
+                self.periodic[k] = true;
+            }
+        }
+        Some(self)
     }
 
     /// Lower corner of cell (0, 0, 0), m.
@@ -100,9 +132,9 @@ impl Grid {
         self.origin
     }
 
-    /// Cell side h, m (at least the requested minimum side).
+    /// Smallest cell side h, m (at least the requested minimum side).
     pub fn side(&self) -> Real {
-        self.side
+        self.side.min()
     }
 
     /// Cells per axis.
@@ -120,7 +152,7 @@ impl Grid {
     pub fn coords(&self, x: &Vec3) -> [u32; 3] {
         let mut c = [0u32; 3];
         for k in 0..3 {
-            let f = ((x[k] - self.origin[k]) * self.inv_side).floor();
+            let f = ((x[k] - self.origin[k]) * self.inv_side[k]).floor();
             let top = (self.dims[k] - 1) as Real;
             c[k] = if f.is_nan() || f < 0.0 {
                 0
@@ -152,34 +184,59 @@ impl Grid {
         self.index(self.coords(x))
     }
 
-    /// Per axis, the inclusive range of the 3-neighbourhood of `c`, clipped to the grid.
+    /// Along axis `k`, the cells next to coordinate `c` and `c` itself as at most two
+    /// inclusive ranges, in increasing order: clipped to the grid, or wrapped around along a
+    /// periodic axis (the first cell's left neighbour is the last).
     #[inline]
-    pub fn span(&self, c: [u32; 3]) -> [(u32, u32); 3] {
-        let mut s = [(0, 0); 3];
-        for k in 0..3 {
-            s[k] = (c[k].saturating_sub(1), (c[k] + 1).min(self.dims[k] - 1));
+    pub fn neighbour_ranges(&self, c: [u32; 3], k: usize) -> ([(u32, u32); 2], usize) {
+        let (c, d) = (c[k], self.dims[k]);
+        if !self.periodic[k] {
+            ([(c.saturating_sub(1), (c + 1).min(d - 1)), (0, 0)], 1)
+        } else if c == 0 {
+            ([(0, 1), (d - 1, d - 1)], 2)
+        } else if c == d - 1 {
+            ([(0, 0), (d - 2, d - 1)], 2)
+        } else {
+            ([(c - 1, c + 1), (0, 0)], 1)
         }
-        s
     }
 
-    /// Calls `f` on every cell of the 3x3x3 neighbourhood of `c` (fewer at the edges),
-    /// x-fastest.
+    /// Calls `f` with the coordinates of every cell of the 3x3x3 neighbourhood of `c` (fewer
+    /// at the edges of a non-periodic axis), x-fastest.
     #[inline]
-    pub fn for_each_neighbour(&self, c: [u32; 3], mut f: impl FnMut(u32)) {
-        let s = self.span(c);
-        for z in s[2].0..=s[2].1 {
-            for y in s[1].0..=s[1].1 {
-                let row = self.dims[0] * (y + self.dims[1] * z);
-                for x in s[0].0..=s[0].1 {
-                    f(row + x);
+    pub fn for_each_neighbour_coords(&self, c: [u32; 3], mut f: impl FnMut([u32; 3])) {
+        let (rx, nx) = self.neighbour_ranges(c, 0);
+        let (ry, ny) = self.neighbour_ranges(c, 1);
+        let (rz, nz) = self.neighbour_ranges(c, 2);
+        for &(z0, z1) in &rz[..nz] {
+            for z in z0..=z1 {
+                for &(y0, y1) in &ry[..ny] {
+                    for y in y0..=y1 {
+                        for &(x0, x1) in &rx[..nx] {
+                            for x in x0..=x1 {
+                                f([x, y, z]);
+                            }
+                        }
+                    }
                 }
             }
         }
     }
 
-    /// True when cells `a` and `b` are the same or adjacent (Chebyshev distance <= 1).
+    /// Calls `f` on every cell of the 3x3x3 neighbourhood of `c` (fewer at the edges of a
+    /// non-periodic axis).
     #[inline]
-    pub fn adjacent(a: [u32; 3], b: [u32; 3]) -> bool {
-        (0..3).all(|k| a[k].abs_diff(b[k]) <= 1)
+    pub fn for_each_neighbour(&self, c: [u32; 3], mut f: impl FnMut(u32)) {
+        self.for_each_neighbour_coords(c, |c| f(self.index(c)));
+    }
+
+    /// True when cells `a` and `b` are the same or adjacent (Chebyshev distance <= 1, modulo
+    /// the cells along a periodic axis).
+    #[inline]
+    pub fn adjacent(&self, a: [u32; 3], b: [u32; 3]) -> bool {
+        (0..3).all(|k| {
+            let gap = a[k].abs_diff(b[k]);
+            gap <= 1 || (self.periodic[k] && gap == self.dims[k] - 1)
+        })
     }
 }

@@ -20,6 +20,10 @@
 //! The two grid methods share one fixed [`Grid`] (extent set at the first update, outside
 //! points clamped to the edge cells: more false neighbours, never a miss), hence return the
 //! same candidates.
+//!
+//! In a box with periodic axes ([`crate::domain`]) every structure measures separations to the
+//! nearest image and the grids wrap around, so that a neighbour across a periodic face is
+//! never missed either: the contract below holds with |x_i - x_j| the periodic distance.
 
 pub mod auto;
 pub mod brute_force;
@@ -37,6 +41,7 @@ pub use linked_cells::LinkedCells;
 pub use neighbourhood_grid::NeighbourhoodGrid;
 pub use verlet_list::{DEFAULT_SKIN_FRACTION, VerletList};
 
+use crate::domain::{Domain, Periodic};
 use crate::{Error, Real, Result, Vec3};
 
 /// A spatial search structure over the particle centres.
@@ -116,7 +121,7 @@ pub fn by_name_with_skin(
     radius: Real,
     skin: Option<Real>,
 ) -> Result<Box<dyn NeighbourSearch>> {
-    by_name_in(name, radius, skin, None)
+    by_name_in(name, radius, skin, None, &Periodic::NONE)
 }
 
 /// The grid over a known domain [lo, hi] for `particles` particles: one cell of padding, cell
@@ -134,32 +139,65 @@ pub fn domain_grid(lo: Vec3, hi: Vec3, radius: Real, particles: usize) -> Grid {
 }
 
 /// The structure `name` for contact detection among `particles` whose centres stay in
-/// [lo, hi]: eps = twice the largest radius (the contact distance), default skin, and the grid
+/// `domain`: eps = twice the largest radius (the contact distance), default skin, and the grid
 /// structures on the domain's grid.
 pub fn for_contacts(
     name: &str,
     particles: &crate::particles::Particles,
-    lo: Vec3,
-    hi: Vec3,
+    domain: &Domain,
 ) -> Result<Box<dyn NeighbourSearch>> {
     let eps = 2.0 * particles.max_radius();
-    let grid = domain_grid(lo, hi, eps, particles.len());
-    by_name_in(name, eps, None, Some(grid))
+    let grid = domain_grid(domain.min, domain.max, eps, particles.len());
+    by_name_in(name, eps, None, Some(grid), &domain.periodic())
 }
 
 /// As [`by_name_with_skin`]; `grid`, when given, is the fixed grid of `linked-cells` and
 /// `neighbourhood-grid` (see [`domain_grid`]) instead of one fitted at the first update.
+/// Separations are measured to the nearest image along the axes of `periodic`; each such axis
+/// must be at least three list radii (eps + skin) long, an error naming `domain.periodic`
+/// otherwise.
 pub fn by_name_in(
     name: &str,
     radius: Real,
     skin: Option<Real>,
     grid: Option<Grid>,
+    periodic: &Periodic,
 ) -> Result<Box<dyn NeighbourSearch>> {
     let skin = skin.unwrap_or(DEFAULT_SKIN_FRACTION * radius);
+    let grid = match (grid, periodic.any()) {
+        (grid, false) => grid,
+        (grid, true) => {
+            let reach = 3.0 * (radius + skin);
+            for k in (0..3).filter(|&k| periodic.axes[k]) {
+                if periodic.length[k].is_nan() || periodic.length[k] < reach {
+                    return Err(Error::Field {
+                        field: "domain.periodic".into(),
+                        reason: format!(
+                            "the box is {:.4e} m long along {}, shorter than three list radii                              (3 (eps + skin) = {reach:.4e} m, eps = {radius:.4e} m the largest                              diameter): a pair would meet through two images",
+                            periodic.length[k],
+                            ["x", "y", "z"][k]
+                        ),
+                    });
+                }
+            }
+            let box_hi = periodic.min + periodic.length;
+            let fitted = grid.unwrap_or_else(|| domain_grid(periodic.min, box_hi, radius, 0));
+            Some(fitted.wrapped(periodic).ok_or_else(|| Error::Field {
+                field: "domain.periodic".into(),
+                reason: format!(
+                    "a periodic axis holds fewer than three cells of the search grid (side                      {:.4e} m)",
+                    fitted.side()
+                ),
+            })?)
+        }
+    };
+    let periodic = *periodic;
     match name {
-        "brute-force" => Ok(Box::new(BruteForce::new(radius))),
-        "verlet-list" => Ok(Box::new(VerletList::new(radius, skin))),
-        "verlet-list-cells" => Ok(Box::new(VerletList::with_cells(radius, skin))),
+        "brute-force" => Ok(Box::new(BruteForce::new(radius).in_box(periodic))),
+        "verlet-list" => Ok(Box::new(VerletList::new(radius, skin).in_box(periodic))),
+        "verlet-list-cells" => Ok(Box::new(
+            VerletList::with_cells(radius, skin).in_box(periodic),
+        )),
         "linked-cells" => Ok(Box::new(match grid {
             Some(g) => LinkedCells::with_grid(radius, g),
             None => LinkedCells::new(radius),
@@ -171,7 +209,7 @@ pub fn by_name_in(
         "auto" => Ok(Box::new(Auto::new(
             auto::CHOICES
                 .iter()
-                .map(|name| by_name_in(name, radius, Some(skin), grid))
+                .map(|name| by_name_in(name, radius, Some(skin), grid, &periodic))
                 .collect::<Result<_>>()?,
         ))),
         _ => Err(Error::UnknownName {

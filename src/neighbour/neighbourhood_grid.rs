@@ -169,7 +169,7 @@ impl NeighbourhoodGrid {
             .map(|x| cells.key(grid.coords(x)))
             .collect();
         for &key in &self.cell {
-            for_each_neighbour_coords(&grid, cells.coords(key), |c| {
+            grid.for_each_neighbour_coords(cells.coords(key), |c| {
                 cells.get_mut(cells.key(c)).len += 1
             });
         }
@@ -200,7 +200,7 @@ impl NeighbourhoodGrid {
         self.entries.reserve_exact(total as usize);
         self.entries.resize(total as usize, 0);
         for (i, &key) in self.cell.iter().enumerate() {
-            for_each_neighbour_coords(&grid, cells.coords(key), |c| {
+            grid.for_each_neighbour_coords(cells.coords(key), |c| {
                 let r = cells.get_mut(cells.key(c));
                 self.entries[(r.start + r.len) as usize] = i as u32;
                 r.len += 1;
@@ -294,14 +294,14 @@ impl NeighbourhoodGrid {
         // At most 27 cells each way; fixed arrays keep the move allocation-free.
         let (mut leave, mut n_leave) = ([0u32; 27], 0);
         let (mut enter, mut n_enter) = ([0u32; 27], 0);
-        for_each_neighbour_coords(grid, ca, |c| {
-            if !Grid::adjacent(c, cb) {
+        grid.for_each_neighbour_coords(ca, |c| {
+            if !grid.adjacent(c, cb) {
                 leave[n_leave] = self.cells.key(c);
                 n_leave += 1;
             }
         });
-        for_each_neighbour_coords(grid, cb, |c| {
-            if !Grid::adjacent(c, ca) {
+        grid.for_each_neighbour_coords(cb, |c| {
+            if !grid.adjacent(c, ca) {
                 enter[n_enter] = self.cells.key(c);
                 n_enter += 1;
             }
@@ -314,19 +314,6 @@ impl NeighbourhoodGrid {
         }
         self.cell[i as usize] = self.cells.key(cb);
         self.moves += 1;
-    }
-}
-
-/// Calls `f` with the coordinates of every cell of the clipped 3x3x3 neighbourhood of `c`.
-#[inline]
-fn for_each_neighbour_coords(grid: &Grid, c: [u32; 3], mut f: impl FnMut([u32; 3])) {
-    let s = grid.span(c);
-    for z in s[2].0..=s[2].1 {
-        for y in s[1].0..=s[1].1 {
-            for x in s[0].0..=s[0].1 {
-                f([x, y, z]);
-            }
-        }
     }
 }
 

@@ -34,6 +34,7 @@
 
 use super::NeighbourSearch;
 use super::verlet_list_cells::CellBins;
+use crate::domain::Periodic;
 use crate::{Real, Vec3};
 use rayon::prelude::*;
 
@@ -58,6 +59,9 @@ const ROUND_MARGIN: Real = 1e-12;
 pub struct VerletList {
     radius: Real,
     skin: Real,
+    /// Separations and displacements are measured to the nearest image along these axes (a
+    /// centre wrapped through a face has moved by its short displacement, not by L).
+    periodic: Periodic,
     reference: Vec<Vec3>,
     offsets: Vec<u32>,
     neighbours: Vec<u32>,
@@ -79,6 +83,7 @@ impl VerletList {
         VerletList {
             radius,
             skin: skin.max(0.0),
+            periodic: Periodic::NONE,
             reference: Vec::new(),
             offsets: Vec::new(),
             neighbours: Vec::new(),
@@ -96,6 +101,17 @@ impl VerletList {
             bins: Some(CellBins::new()),
             ..Self::new(radius, skin)
         }
+    }
+
+    /// The same lists in a box periodic along the axes of `periodic`.
+    pub fn in_box(self, periodic: Periodic) -> Self {
+        VerletList { periodic, ..self }
+    }
+
+    /// The separation `b - a`, to its nearest image.
+    #[inline]
+    fn separation(&self, a: &Vec3, b: &Vec3) -> Vec3 {
+        separation(&self.periodic, a, b)
     }
 
     /// The skin, m.
@@ -130,13 +146,14 @@ impl VerletList {
         self.reference.extend_from_slice(positions);
         let r = self.list_radius();
         let r2 = r * r;
+        let periodic = self.periodic;
         let within = |a: &Vec3, b: &Vec3| {
-            let d = b - a;
+            let d = separation(&periodic, a, b);
             d.x.abs() < r && d.y.abs() < r && d.z.abs() < r && d.norm_squared() < r2
         };
         let n = positions.len();
         if let Some(bins) = &mut self.bins {
-            bins.build(positions, r);
+            bins.build(positions, r, &self.periodic);
         }
         let bins = self.bins.as_ref();
         // Rows in parallel blocks, concatenated in row order: the lists of a serial build.
@@ -163,7 +180,9 @@ impl VerletList {
                                 let mut end = list.len();
                                 list.resize(end + run.len(), 0);
                                 for &j in run {
-                                    let near = (positions[j as usize] - xi).norm_squared() < r2;
+                                    let near = separation(&periodic, &xi, &positions[j as usize])
+                                        .norm_squared()
+                                        < r2;
                                     list[end] = j;
                                     end += usize::from((j as usize > i) & near);
                                 }
@@ -198,6 +217,16 @@ impl VerletList {
         self.common = Vec3::zeros();
         self.max_displacement = 0.0;
         self.builds += 1;
+    }
+}
+
+/// The separation `b - a`, to its nearest image along the axes of `periodic`.
+#[inline]
+fn separation(periodic: &Periodic, a: &Vec3, b: &Vec3) -> Vec3 {
+    if periodic.any() {
+        periodic.image(b - a)
+    } else {
+        b - a
     }
 }
 
@@ -247,7 +276,7 @@ impl VerletList {
             .map(|(x, x0)| {
                 // A NaN is kept (f64::max would drop it): it fails every comparison below.
                 x.iter().zip(x0).fold(0.0, |m: Real, (x, x0)| {
-                    let d2 = (x - x0 - c).norm_squared();
+                    let d2 = (self.separation(x0, x) - c).norm_squared();
                     if d2 > m || d2.is_nan() { d2 } else { m }
                 })
             })
@@ -262,9 +291,9 @@ impl VerletList {
             .zip(self.reference.par_chunks(BUILD_ROWS))
             .with_max_len(128)
             .map(|(x, x0)| {
-                x.iter()
-                    .zip(x0)
-                    .fold(Drift::NONE, |drift, (x, x0)| drift.with(x - x0))
+                x.iter().zip(x0).fold(Drift::NONE, |drift, (x, x0)| {
+                    drift.with(self.separation(x0, x))
+                })
             })
             .reduce(|| Drift::NONE, Drift::merge)
     }
@@ -325,7 +354,11 @@ impl NeighbourSearch for VerletList {
         let r = (self.radius + self.max_displacement) * (1.0 + ROUND_MARGIN);
         let r2 = r * r;
         let x = &(x - self.common);
-        let within = |j: u32| (self.reference[j as usize] - x).norm_squared() < r2;
+        let within = |j: u32| {
+            self.separation(x, &self.reference[j as usize])
+                .norm_squared()
+                < r2
+        };
         match &self.bins {
             None => out.extend((0..self.reference.len() as u32).filter(|&j| within(j))),
             Some(bins) => bins.for_each_near(x, |j| {

@@ -9,6 +9,7 @@
 //! of [`VerletList`](super::VerletList).
 
 use super::grid::Grid;
+use crate::domain::Periodic;
 use crate::{Real, Vec3};
 
 /// Cell budget of the rebuild grid: at most this many cells per particle (plus 64).
@@ -29,15 +30,18 @@ impl CellBins {
         Self::default()
     }
 
-    /// Sorts `positions` into a fresh grid of side >= `side` over their bounding box.
-    pub fn build(&mut self, positions: &[Vec3], side: Real) {
-        let grid = Grid::fit(
+    /// Sorts `positions` into a fresh grid of side >= `side` over their bounding box, tiling
+    /// the box exactly along the periodic axes of `periodic` (which [`super::by_name_in`] has
+    /// checked are at least three cells long).
+    pub fn build(&mut self, positions: &[Vec3], side: Real, periodic: &Periodic) {
+        let fitted = Grid::fit(
             positions,
             side,
             0.0,
             0,
             MAX_CELLS_PER_PARTICLE * positions.len() + 64,
         );
+        let grid = fitted.wrapped(periodic).unwrap_or(fitted);
         let cells = grid.cells();
         self.cell_start.clear();
         self.cell_start.resize(cells + 1, 0);
@@ -72,14 +76,23 @@ impl CellBins {
     #[inline]
     pub fn for_each_near_run(&self, x: &Vec3, mut f: impl FnMut(&[u32])) {
         let Some(grid) = &self.grid else { return };
-        let [sx, sy, sz] = grid.span(grid.coords(x));
+        let c = grid.coords(x);
+        let (rx, nx) = grid.neighbour_ranges(c, 0);
+        let (ry, ny) = grid.neighbour_ranges(c, 1);
+        let (rz, nz) = grid.neighbour_ranges(c, 2);
         let [dx, dy, _] = grid.dims();
-        for z in sz.0..=sz.1 {
-            for y in sy.0..=sy.1 {
-                let row = (dx * (y + dy * z)) as usize;
-                let start = self.cell_start[row + sx.0 as usize] as usize;
-                let end = self.cell_start[row + sx.1 as usize + 1] as usize;
-                f(&self.sorted[start..end]);
+        for &(z0, z1) in &rz[..nz] {
+            for z in z0..=z1 {
+                for &(y0, y1) in &ry[..ny] {
+                    for y in y0..=y1 {
+                        let row = (dx * (y + dy * z)) as usize;
+                        for &(x0, x1) in &rx[..nx] {
+                            let start = self.cell_start[row + x0 as usize] as usize;
+                            let end = self.cell_start[row + x1 as usize + 1] as usize;
+                            f(&self.sorted[start..end]);
+                        }
+                    }
+                }
             }
         }
     }

@@ -267,14 +267,34 @@ impl HertzSqueeze {
             gravity: Vec3::zeros(),
         };
         let mut store = ContactStore::default();
-        forces.evaluate(&mut p, &[], &mut store, dt, 0.0, false);
+        forces.evaluate(
+            &mut p,
+            &[],
+            &mut store,
+            &crate::forces::PassAt {
+                dt,
+                time: 0.0,
+                shear_update: false,
+                periodic: crate::domain::Periodic::NONE,
+            },
+        );
         let mut integ = v.build();
         integ.start(&p, dt);
         let e0 = self.energy(&p);
         let mut worst: Real = 0.0;
         for _ in 0..steps {
             integ.predict(&mut p, dt);
-            forces.evaluate(&mut p, &[], &mut store, dt, 0.0, true);
+            forces.evaluate(
+                &mut p,
+                &[],
+                &mut store,
+                &crate::forces::PassAt {
+                    dt,
+                    time: 0.0,
+                    shear_update: true,
+                    periodic: crate::domain::Periodic::NONE,
+                },
+            );
             integ.correct(&mut p, dt);
             let x = p.position[0].z - (RADIUS - self.delta0);
             if !x.is_finite() || x.abs() >= self.delta0 {
@@ -420,10 +440,7 @@ fn small_simulation(
         walls,
         gravity: Vec3::zeros(),
     };
-    let domain = Domain {
-        min: Vec3::repeat(-1.0),
-        max: Vec3::repeat(1.0),
-    };
+    let domain = Domain::new(Vec3::repeat(-1.0), Vec3::repeat(1.0));
     let search = Box::new(BruteForce::new(2.0 * p.max_radius()));
     Simulation::new(p, forces, v.build(), search, domain, dt).ok()
 }
@@ -583,10 +600,7 @@ impl Gas {
             walls,
             gravity: Vec3::zeros(),
         };
-        let domain = Domain {
-            min: Vec3::repeat(-width),
-            max: Vec3::repeat(2.0 * width),
-        };
+        let domain = Domain::new(Vec3::repeat(-width), Vec3::repeat(2.0 * width));
         let search = Box::new(BruteForce::new(2.0 * RADIUS));
         Simulation::new(p, forces, v.build(), search, domain, self.dt)
     }

@@ -179,6 +179,19 @@ impl Wall {
         }
     }
 
+    /// True when the wall cuts across axis `k` (a plane not parallel to it, a cylinder along
+    /// another axis), which a periodic axis cannot have: its particles come back through the
+    /// opposite face. A mesh is not imaged across periodic faces; a floor spanning the box
+    /// along the axis is as it should be.
+    pub fn blocks_axis(&self, k: usize) -> bool {
+        match &self.shape {
+            Shape::AxisPlane { axis, .. } => *axis == k,
+            Shape::Plane { normal, .. } => normal[k] != 0.0,
+            Shape::Cylinder { axis, .. } => *axis != k,
+            Shape::Mesh(_) => false,
+        }
+    }
+
     /// Signed distance from the wall at time 0 to `x`, positive on the spheres' side.
     pub fn distance(&self, x: &Vec3) -> Real {
         self.shape.distance(x)

@@ -102,10 +102,7 @@ pub fn simulation(
         walls,
         gravity,
     };
-    let domain = Domain {
-        min: Vec3::repeat(-1.0),
-        max: Vec3::repeat(1.0),
-    };
+    let domain = Domain::new(Vec3::repeat(-1.0), Vec3::repeat(1.0));
     let search = Box::new(BruteForce::new(2.0 * p.max_radius()));
     Simulation::new(p, forces, integ, search, domain, dt).unwrap()
 }
