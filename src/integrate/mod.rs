@@ -68,3 +68,123 @@ pub fn by_name(name: &str, corrector: CorrectorSet) -> Result<Box<dyn Integrator
         }
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Three spheres with distinct states and forces (a spring to the origin, evaluated by
+    /// `force`), for the interface's contract.
+    fn spheres() -> Particles {
+        let mut p = Particles::new();
+        for k in 0..3 {
+            let s = k as Real + 1.0;
+            p.push(
+                1e-3 * s,
+                2500.0,
+                Vec3::new(0.1 * s, -0.2, 0.05 * s),
+                Vec3::new(-s, 0.5, 0.25),
+                Vec3::new(3.0, -s, 7.0),
+            );
+        }
+        force(&mut p);
+        p
+    }
+
+    fn force(p: &mut Particles) {
+        for i in 0..p.len() {
+            p.force[i] = -10.0 * p.position[i];
+            p.torque[i] = -1e-6 * p.omega[i];
+        }
+    }
+
+    fn kinematics(p: &Particles) -> [Vec<Vec3>; 4] {
+        [
+            p.position.clone(),
+            p.velocity.clone(),
+            p.rotation.clone(),
+            p.omega.clone(),
+        ]
+    }
+
+    fn all() -> Vec<Box<dyn Integrator>> {
+        let mut out: Vec<_> = (NAMES.iter())
+            .map(|n| by_name(n, CorrectorSet::VelocityDependent).unwrap())
+            .collect();
+        out.push(by_name("gear5", CorrectorSet::PositionOnly).unwrap());
+        out
+    }
+
+    /// Every integrator names itself, keeps the state a step started from, counts the memory
+    /// it holds, and its carried state round-trips (a checkpoint resumes to the same bits)
+    /// while another scheme's is refused.
+    #[test]
+    fn every_integrator_keeps_its_start_and_round_trips_what_it_carries() {
+        let dt = 1e-4;
+        for (k, name) in NAMES.iter().enumerate() {
+            let mut a = all().remove(k);
+            assert!(a.describe().starts_with(name), "{}", a.describe());
+            let mut p = spheres();
+            a.start(&p, dt);
+            for _ in 0..5 {
+                a.predict(&mut p, dt);
+                force(&mut p);
+                a.correct(&mut p, dt);
+            }
+            let before = kinematics(&p);
+            // What a checkpoint between steps holds.
+            let carried: Vec<Vec<Vec3>> = a.carried().iter().map(|c| c.to_vec()).collect();
+            a.predict(&mut p, dt);
+            let kept = a.started_from();
+            let kept = [&kept.position, &kept.velocity, &kept.rotation, &kept.omega];
+            for (b, k) in before.iter().zip(kept) {
+                assert_eq!(&b[..], &k[..p.len()], "{name}: the kept start");
+            }
+            assert_ne!(kinematics(&p), before, "{name}: predict moved nothing");
+            let kept_bytes = 4 * p.len() * std::mem::size_of::<Vec3>();
+            let carried_bytes: usize = carried.iter().map(|c| c.len()).sum::<usize>() * 24;
+            assert!(
+                a.heap_bytes() >= kept_bytes + carried_bytes,
+                "{name}: {} bytes",
+                a.heap_bytes()
+            );
+            let values = name.strip_prefix("gear").map_or(2, |q| q.parse().unwrap());
+            assert_eq!(carried.len(), if values > 2 { 2 } else { 0 }, "{name}");
+            for c in &carried {
+                assert_eq!(c.len(), p.len() * (values - 2), "{name}");
+            }
+            // A fresh integrator given the carried state steps to the same bits.
+            let mut b = all().remove(k);
+            let mut q = p.clone();
+            force(&mut p);
+            a.correct(&mut p, dt);
+            b.start(&q, dt);
+            b.restore_carried(&carried).unwrap();
+            // Undo b's start-up: its step resumes from the state a kept.
+            [q.position, q.velocity, q.rotation, q.omega] = before.clone();
+            b.predict(&mut q, dt);
+            force(&mut q);
+            b.correct(&mut q, dt);
+            assert_eq!(
+                kinematics(&p),
+                kinematics(&q),
+                "{name}: resumed to other bits"
+            );
+            // Another scheme's carried state is refused.
+            let other = if values == 5 { 6 } else { 5 };
+            let wrong = vec![vec![Vec3::zeros(); p.len() * (other - 2)]; 2];
+            assert!(
+                b.restore_carried(&wrong).is_err(),
+                "{name} took gear{other}'s state"
+            );
+        }
+    }
+
+    #[test]
+    fn an_unknown_name_lists_the_known_ones() {
+        let e = by_name("gear7", CorrectorSet::VelocityDependent)
+            .err()
+            .unwrap();
+        assert!(e.to_string().contains("gear4, gear5, gear6, verlet"), "{e}");
+    }
+}
