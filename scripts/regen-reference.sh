@@ -8,7 +8,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 codes=${*:-liggghts yade}
-cases=${CASES:-two-sphere two-sphere-oblique sphere-wall sphere-wall-oblique cluster two-sphere-hertz sandfill-706 sandfill-4060 sphere-mesh-face sphere-mesh-edge sphere-mesh-vertex sphere-mesh-roll}
+cases=${CASES:-two-sphere two-sphere-oblique sphere-wall sphere-wall-oblique cluster two-sphere-hertz sandfill-706 sandfill-4060 sphere-mesh-face sphere-mesh-edge sphere-mesh-vertex sphere-mesh-roll rotating-drum sphere-turntable}
 cargo build --release --quiet
 commit=$(git rev-parse HEAD)
 dirty=$(git status --porcelain --untracked-files=no | grep -q . && echo " (with uncommitted changes)" || true)
@@ -16,10 +16,10 @@ dirty=$(git status --porcelain --untracked-files=no | grep -q . && echo " (with 
 runs() {
   for case in $cases; do echo "$case 1 $case"; done
   if [ "$1" = liggghts ] && [ -z "${CASES:-}" ]; then
-    # A cylinder (YADE has no cylinder wall) and a moving plate (YADE's engines not written).
+    # A cylinder (YADE has no cylinder wall) and a moving plate (YADE: moving planes not
+    # written).
     echo "sphere-cylinder 1 sphere-cylinder"
     echo "sphere-moving-plate 1 sphere-moving-plate"
-    echo "sphere-turntable 1 sphere-turntable"
     # A box periodic along x and y (YADE's periodic cell not written).
     echo "periodic-box 1 periodic-box"
     for case in two-sphere sphere-wall; do

@@ -126,7 +126,7 @@ fn check(code: Code, name: &str, source: Source, print: bool) {
 }
 
 /// The comparisons of the validation cases: code, case file, and whether it runs live too.
-const CHECKS: [(Code, &str, bool); 29] = [
+const CHECKS: [(Code, &str, bool); 32] = [
     // The 4060 fill takes minutes in YADE: recorded only here, live through `gbpm compare`.
     (Code::Liggghts, "sandfill-4060", false),
     (Code::Yade, "sandfill-4060", false),
@@ -153,8 +153,10 @@ const CHECKS: [(Code, &str, bool); 29] = [
     (Code::Liggghts, "sphere-cylinder", true),
     // A moving wall: a rising, sliding plate (LIGGGHTS: a square mesh and `fix move/mesh`).
     (Code::Liggghts, "sphere-moving-plate", true),
-    // A turning mesh: a triangulated turntable (`fix move/mesh rotate`).
+    // A turning mesh: a triangulated turntable (`fix move/mesh rotate`; YADE's
+    // RotationEngine on facets, reported: its tangential conventions, see two-sphere-oblique).
     (Code::Liggghts, "sphere-turntable", true),
+    (Code::Yade, "sphere-turntable", true),
     (Code::Liggghts, "sphere-mesh-face", true),
     (Code::Yade, "sphere-mesh-face", true),
     (Code::Liggghts, "sphere-mesh-edge", true),
@@ -168,6 +170,11 @@ const CHECKS: [(Code, &str, bool); 29] = [
     // The 4060 fill in a box periodic along x and y (LIGGGHTS `boundary p p f`; YADE's
     // periodic cell is not written): statistics within the fill's own seed spread.
     (Code::Liggghts, "periodic-box", true),
+    // A turning drum's dynamic angle of repose (a mesh turned by `fix move/mesh rotate` and
+    // by YADE's RotationEngine), within the drum's seed spread. YADE takes 12 minutes here:
+    // recorded only, live through `gbpm compare`.
+    (Code::Liggghts, "rotating-drum", true),
+    (Code::Yade, "rotating-drum", false),
 ];
 
 /// The trial `name (source)`, comparing with `code`'s outputs from `source`. A live trial

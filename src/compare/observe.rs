@@ -85,11 +85,13 @@ pub enum Quantity {
     KeDecayTime,
     /// Peak kinetic energy, J.
     PeakKineticEnergy,
+    /// Dynamic angle of repose in a turning drum, degrees (see [`repose_angle`]).
+    ReposeAngle,
     /// Wall nanoseconds per particle-step (reported).
     Speed,
 }
 
-const QUANTITIES: [(&str, Quantity); 23] = [
+const QUANTITIES: [(&str, Quantity); 24] = [
     ("position", Quantity::Position),
     ("velocity", Quantity::Velocity),
     ("spin", Quantity::Spin),
@@ -115,6 +117,7 @@ const QUANTITIES: [(&str, Quantity); 23] = [
     ("coordination", Quantity::Coordination),
     ("ke-decay-time", Quantity::KeDecayTime),
     ("peak-kinetic-energy", Quantity::PeakKineticEnergy),
+    ("repose-angle", Quantity::ReposeAngle),
     ("speed", Quantity::Speed),
 ];
 
@@ -136,7 +139,11 @@ impl Quantity {
     /// what happens during a contact).
     pub fn every_frame(&self) -> bool {
         use Quantity::*;
-        self.is_trajectory() || matches!(self, ContactDuration | MaxOverlap | MaxNormalForce)
+        self.is_trajectory()
+            || matches!(
+                self,
+                ContactDuration | MaxOverlap | MaxNormalForce | ReposeAngle
+            )
     }
 
     /// True when it is compared frame by frame between two codes (no single value per run).
@@ -442,6 +449,7 @@ pub fn value(q: Quantity, case: &Case, o: &Outputs) -> Result<Real, String> {
         BedHeight | PackingFraction | Coordination | KeDecayTime | PeakKineticEnergy | Speed => {
             return statistic(q, case, o);
         }
+        ReposeAngle => return repose_angle(case, o),
         _ => {}
     }
     let (first, last) = match (o.frames.first(), o.frames.last()) {
@@ -561,6 +569,50 @@ fn pair_of(case: &Case) -> (usize, usize, Real, Real) {
             r0 * r1 / (r0 + r1),
         )
     }
+}
+
+/// The dynamic angle of repose of the bed in a turning drum (the first wall with an angular
+/// velocity), degrees: in the plane across the drum's axis, the angle between straight down and
+/// the line from the axis to the centroid of the sphere centres, averaged over the frames of the
+/// second half of the run (the steady state). For a flat free surface the centroid of the bed,
+/// a circular segment, lies on the perpendicular bisector of its chord, so this is the slope of
+/// the surface; no fit of a surface that grains jump off, and every grain counts.
+fn repose_angle(case: &Case, o: &Outputs) -> Result<Real, String> {
+    let drum = (case.walls.iter())
+        .find(|w| w.motion.angular_velocity != Vec3::zeros())
+        .ok_or("`repose-angle` needs a turning wall (the drum)")?;
+    let axis = drum.motion.angular_velocity.normalize();
+    let g = case.gravity - axis * axis.dot(&case.gravity);
+    if g.norm() <= 1e-12 * case.gravity.norm().max(1.0) {
+        return Err("`repose-angle` needs gravity across the drum's axis".into());
+    }
+    let down = g.normalize();
+    let across = axis.cross(&down);
+    let n = case.particles.len();
+    let steady: Vec<_> = (o.frames.iter())
+        .filter(|f| 2 * f.step >= case.steps)
+        .collect();
+    if steady.len() < 2 || steady.last().map(|f| f.step) != Some(case.steps) {
+        return Err(format!(
+            "`repose-angle` needs the frames of the second half of the run up to step {}; {} found",
+            case.steps,
+            steady.len()
+        ));
+    }
+    let mut sum = 0.0;
+    for f in &steady {
+        if f.atoms.len() != n {
+            return Err(format!(
+                "the frame of step {} holds {} atoms, the case {n}",
+                f.step,
+                f.atoms.len()
+            ));
+        }
+        let centroid = f.atoms.iter().map(|a| a.position).sum::<Vec3>() / n as Real;
+        let d = centroid - drum.motion.pivot;
+        sum += d.dot(&across).atan2(d.dot(&down)).to_degrees();
+    }
+    Ok((sum / steady.len() as Real).abs())
 }
 
 fn statistic(q: Quantity, case: &Case, o: &Outputs) -> Result<Real, String> {
@@ -773,4 +825,63 @@ fn sliding_limit(
         Quantity::FinalSpin => i0.omega.dot(&n.cross(&t)) + r0 * mu * m_eff * (1.0 + e) * un / i0m,
         _ => unreachable!(),
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::io::liggghts::{DumpAtom, Frame};
+
+    /// A bed whose centre positions are mirror images about the line through the drum's axis
+    /// at `tilt` degrees from straight down: its repose angle is `tilt`, whatever the frames
+    /// before the second half hold.
+    #[test]
+    fn the_repose_angle_is_the_tilt_of_a_symmetric_bed() {
+        let path =
+            std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("cases/rotating-drum.toml");
+        let case = crate::case::load(&path).unwrap().remove(0);
+        let n = case.particles.len();
+        let pivot = case.walls[0].motion.pivot;
+        // The drum turns about +y, gravity along -z: down is -z, across is y x (-z) = -x.
+        for tilt in [0.0_f64, 12.5, -31.0] {
+            let (s, c) = tilt.to_radians().sin_cos();
+            let bisector = Vec3::new(-s, 0.0, -c);
+            let chord = Vec3::new(c, 0.0, -s);
+            let frame = |step: u64, shift: Real| Frame {
+                step,
+                atoms: (0..n)
+                    .map(|k| {
+                        let side = if k % 2 == 0 { 1.0 } else { -1.0 };
+                        let u = side * (1 + k / 2 % 7) as Real * 2e-3;
+                        let w = 0.01 + (k / 14) as Real * 1e-4 + shift;
+                        DumpAtom {
+                            id: k,
+                            radius: 1e-3,
+                            position: pivot + u * chord + w * bisector + Vec3::y() * 0.01,
+                            velocity: Vec3::zeros(),
+                            omega: Vec3::zeros(),
+                        }
+                    })
+                    .collect(),
+            };
+            let every = case.dump_every;
+            let frames: Vec<Frame> = (0..=case.steps / every)
+                .map(|k| k * every)
+                .map(|step| {
+                    // The first half far off the bisector: it must not count.
+                    let mut f = frame(step, 1e-3 * (step % 3) as Real);
+                    if 2 * step < case.steps {
+                        f.atoms.iter_mut().for_each(|a| a.position.x += 0.02);
+                    }
+                    f
+                })
+                .collect();
+            let o = Outputs {
+                frames,
+                ..Default::default()
+            };
+            let angle = value(Quantity::ReposeAngle, &case, &o).unwrap();
+            assert!((angle - tilt.abs()).abs() < 1e-9, "tilt {tilt}: {angle}");
+        }
+    }
 }

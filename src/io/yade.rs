@@ -64,6 +64,18 @@ pub const TIMING: &str = "timing.txt";
 pub fn write_script(case: &Case, dir: &Path) -> Result<()> {
     let materials = yade_materials(case)?;
     yade_walls(case)?;
+    if case.domain.periodic.iter().any(|&p| p) {
+        // YADE's periodic cell repeats along all three axes: a box periodic along some
+        // only would need its other faces as walls inside the cell, not written yet.
+        return Err(Error::NotExpressible {
+            code: "yade",
+            reason: format!(
+                "{}: periodic boundaries are not written for YADE (its cell repeats along \
+                 every axis)",
+                case.name
+            ),
+        });
+    }
     std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
     let p = &case.particles;
     let mut init = String::from(
@@ -101,24 +113,34 @@ struct YadeMaterial {
 enum YadeWall {
     /// `utils.wall(position, axis)`.
     Plane(Real, usize),
-    /// One `utils.facet` per triangle.
-    Facets(std::sync::Arc<crate::mesh::TriMesh>),
+    /// One `utils.facet` per triangle, moved by a kinematic engine when the wall moves.
+    Facets(
+        std::sync::Arc<crate::mesh::TriMesh>,
+        Option<crate::walls::Motion>,
+    ),
 }
 
-/// Each wall as a YADE `utils.wall` (still axis-aligned planes) or facets (still meshes; YADE
-/// makes one interaction per facet touched, with no look at the neighbours). Other shapes and
-/// moving walls are refused.
+/// Each wall as a YADE `utils.wall` (still axis-aligned planes) or facets (meshes; YADE makes
+/// one interaction per facet touched, with no look at the neighbours), a moving mesh turned by
+/// a `RotationEngine` about its pivot or carried by a `TranslationEngine` (one of the two:
+/// YADE's rotation turns about a fixed point). Other shapes and moving planes are refused.
 fn yade_walls(case: &Case) -> Result<Vec<YadeWall>> {
     (case.walls.iter().enumerate())
         .map(|(k, w)| match &w.shape {
             Shape::AxisPlane { axis, position, .. } if w.motion.is_still() => {
                 Ok(YadeWall::Plane(*position, *axis))
             }
-            Shape::Mesh(mesh) if w.motion.is_still() => Ok(YadeWall::Facets(mesh.clone())),
+            Shape::Mesh(mesh) if w.motion.is_still() => Ok(YadeWall::Facets(mesh.clone(), None)),
+            Shape::Mesh(mesh)
+                if w.motion.velocity == Vec3::zeros()
+                    || w.motion.angular_velocity == Vec3::zeros() =>
+            {
+                Ok(YadeWall::Facets(mesh.clone(), Some(w.motion)))
+            }
             _ => Err(Error::NotExpressible {
                 code: "yade",
                 reason: format!(
-                    "wall {k} ({}): only still axis-aligned planes (`utils.wall`) and still meshes (facets) are written for YADE",
+                    "wall {k} ({}): only still axis-aligned planes (`utils.wall`) and meshes (facets) that translate or turn are written for YADE",
                     w.describe()
                 ),
             }),
@@ -301,6 +323,8 @@ fn script(case: &Case, yade: &[YadeMaterial]) -> String {
         }
     }
     let mut bodies = 0;
+    // The kinematic engines of the moving facets, run before NewtonIntegrator moves them.
+    let mut engines = String::new();
     for (w, yade_wall) in case.walls.iter().zip(yade_walls(case).unwrap_or_default()) {
         match yade_wall {
             YadeWall::Plane(position, axis) => {
@@ -311,7 +335,8 @@ fn script(case: &Case, yade: &[YadeMaterial]) -> String {
                 );
                 bodies += 1;
             }
-            YadeWall::Facets(mesh) => {
+            YadeWall::Facets(mesh, motion) => {
+                let first = bodies;
                 let v = mesh.vertices();
                 for t in mesh.triangles() {
                     let [a, b, c] = t.map(|i| v[i as usize]);
@@ -321,6 +346,29 @@ fn script(case: &Case, yade: &[YadeMaterial]) -> String {
                         a.x, a.y, a.z, b.x, b.y, b.z, c.x, c.y, c.z, w.material
                     );
                     bodies += 1;
+                }
+                let ids = format!("list(range({first}, {bodies}))");
+                let vec = |v: Vec3| format!("Vector3({:.17e}, {:.17e}, {:.17e})", v.x, v.y, v.z);
+                match motion {
+                    Some(m) if m.angular_velocity != Vec3::zeros() => {
+                        let omega = m.angular_velocity;
+                        let _ = writeln!(
+                            engines,
+                            "    RotationEngine(ids={ids}, rotationAxis={}, angularVelocity={:.17e}, rotateAroundZero=True, zeroPoint={}),",
+                            vec(omega.normalize()),
+                            omega.norm(),
+                            vec(m.pivot)
+                        );
+                    }
+                    Some(m) => {
+                        let _ = writeln!(
+                            engines,
+                            "    TranslationEngine(ids={ids}, translationAxis={}, velocity={:.17e}),",
+                            vec(m.velocity.normalize()),
+                            m.velocity.norm()
+                        );
+                    }
+                    None => {}
                 }
             }
         }
@@ -370,7 +418,7 @@ O.engines = [
     InsertionSortCollider([Bo1_Sphere_Aabb(), Bo1_Wall_Aabb()FACET_BOUND]),
     InteractionLoop([Ig2_Sphere_Sphere_ScGeom(), Ig2_Wall_Sphere_ScGeom()FACET_GEOM], [IP2], [LAW2]),
     PyRunner(command='export()', iterPeriod=DUMP, initRun=True),
-    NewtonIntegrator(damping=0.0, gravity=G),
+KINEMATIC    NewtonIntegrator(damping=0.0, gravity=G),
 ]
 O.dt = DT
 start = time.time()
@@ -388,7 +436,9 @@ open('timing.txt', 'w').write('%r\n' % elapsed)
         true => (", Bo1_Facet_Aabb()", ", Ig2_Facet_Sphere_ScGeom()"),
         false => ("", ""),
     };
-    s.replace("FACET_BOUND", bound).replace("FACET_GEOM", geom)
+    s.replace("FACET_BOUND", bound)
+        .replace("FACET_GEOM", geom)
+        .replace("KINEMATIC", &engines)
 }
 
 /// Parses the export of a YADE run in `dir`: `frames.txt` (each frame's spheres, ids 0..n once

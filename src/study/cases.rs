@@ -267,34 +267,21 @@ impl HertzSqueeze {
             gravity: Vec3::zeros(),
         };
         let mut store = ContactStore::default();
-        forces.evaluate(
-            &mut p,
-            &[],
-            &mut store,
-            &crate::forces::PassAt {
-                dt,
-                time: 0.0,
-                shear_update: false,
-                periodic: crate::domain::Periodic::NONE,
-            },
-        );
+        // A still wall: the time does not matter; the first pass does not advance the spring.
+        let at = |shear_update| crate::forces::PassAt {
+            dt,
+            time: 0.0,
+            shear_update,
+            periodic: crate::domain::Periodic::NONE,
+        };
+        forces.evaluate(&mut p, &[], &mut store, &at(false));
         let mut integ = v.build();
         integ.start(&p, dt);
         let e0 = self.energy(&p);
         let mut worst: Real = 0.0;
         for _ in 0..steps {
             integ.predict(&mut p, dt);
-            forces.evaluate(
-                &mut p,
-                &[],
-                &mut store,
-                &crate::forces::PassAt {
-                    dt,
-                    time: 0.0,
-                    shear_update: true,
-                    periodic: crate::domain::Periodic::NONE,
-                },
-            );
+            forces.evaluate(&mut p, &[], &mut store, &at(true));
             integ.correct(&mut p, dt);
             let x = p.position[0].z - (RADIUS - self.delta0);
             if !x.is_finite() || x.abs() >= self.delta0 {
