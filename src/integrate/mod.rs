@@ -180,6 +180,37 @@ mod tests {
         }
     }
 
+    /// A derivative set for one particle through the accessor is the one the predictor sweeps
+    /// for it, in a full block and in the partial last one, for every carried order: the
+    /// predictor then moves that particle, and no other.
+    #[test]
+    fn gear_derivatives_set_for_one_particle_move_that_particle_alone() {
+        let n = CHUNK + CHUNK / 2 + 3;
+        let dt = 1e-3;
+        for i in [0, CHUNK - 1, CHUNK, CHUNK + 7, n - 1] {
+            for order in 2..6 {
+                let mut p = Particles::new();
+                for k in 0..n {
+                    let x = Vec3::new(k as Real, 0.0, 0.0);
+                    p.push(0.1, 1000.0, x, Vec3::zeros(), Vec3::zeros());
+                }
+                let mut gear = Gear::new(6, CorrectorSet::VelocityDependent);
+                gear.start(&p, dt);
+                let mut d = vec![Vec3::zeros(); order - 1];
+                // Across the line of centres (y = z = 0): any change shows, however small.
+                d[order - 2] = Vec3::new(0.0, 2.0, 3.0);
+                gear.set_translation_derivatives(i, &d);
+                assert_eq!(gear.translation_derivative(order, i), d[order - 2]);
+                let before = p.position.clone();
+                gear.predict(&mut p, dt);
+                for k in 0..n {
+                    let moved = p.position[k] != before[k];
+                    assert_eq!(moved, k == i, "order {order} of particle {i}: {k} moved");
+                }
+            }
+        }
+    }
+
     #[test]
     fn an_unknown_name_lists_the_known_ones() {
         let e = by_name("gear7", CorrectorSet::VelocityDependent)
