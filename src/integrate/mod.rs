@@ -195,6 +195,7 @@ mod tests {
                     p.push(0.1, 1000.0, x, Vec3::zeros(), Vec3::zeros());
                 }
                 let mut gear = Gear::new(6, CorrectorSet::VelocityDependent);
+                assert_eq!(gear.values(), 6);
                 gear.start(&p, dt);
                 let mut d = vec![Vec3::zeros(); order - 1];
                 // Across the line of centres (y = z = 0): any change shows, however small.
