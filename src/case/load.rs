@@ -766,10 +766,11 @@ fn resolve(f: &CaseFile, src: &Source) -> Result<Case> {
             ));
         }
         domain.periodic[k] = true;
-        // The search's rule (neighbour::by_name_in), checked here to name the line.
+        // The search's rule, checked here to name the line.
         let largest = spheres.iter().map(|(s, _)| s.radius).fold(0.0, Real::max);
         let eps = 2.0 * largest;
-        let reach = 3.0 * (1.0 + crate::neighbour::DEFAULT_SKIN_FRACTION) * eps;
+        let skin = crate::neighbour::DEFAULT_SKIN_FRACTION * eps;
+        let reach = crate::neighbour::shortest_period(eps, skin);
         let length = domain.max[k] - domain.min[k];
         if length.is_nan() || length < reach {
             return Err(err(
@@ -779,7 +780,7 @@ fn resolve(f: &CaseFile, src: &Source) -> Result<Case> {
                      periodic axis needs (three search radii with their skin, {:.2} x the \
                      largest diameter): a pair would meet through two images",
                     ["x", "y", "z"][k],
-                    3.0 * (1.0 + crate::neighbour::DEFAULT_SKIN_FRACTION)
+                    reach / eps
                 ),
             ));
         }

@@ -24,6 +24,10 @@
 use crate::domain::Periodic;
 use crate::{Real, Vec3};
 
+/// Relative margin of a periodic axis's cell side over the minimum side, against the rounding
+/// of the cell coordinates (far above it, far below anything the false neighbours notice).
+const PERIODIC_MARGIN: Real = 1e-9;
+
 /// A regular grid of cells, numbered x-fastest: cubes, except along a periodic axis, where the
 /// side is stretched to tile the box.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -107,14 +111,19 @@ impl Grid {
     }
 
     /// This grid with every periodic axis of `periodic` tiled exactly: origin at the box's
-    /// lower face, floor(L / h) cells of side L / floor(L / h) >= h. `None` when such an axis
-    /// would have fewer than three cells.
-    pub fn wrapped(mut self, periodic: &Periodic) -> Option<Grid> {
+    /// lower face, floor(L / h) cells of side L / floor(L / h) >= h, but at least three (of
+    /// side L / 3, below an h the cell budget enlarged) as long as L / 3 is at least
+    /// `min_side` with a rounding margin. `None` when L is shorter: see
+    /// [`super::shortest_period`].
+    pub fn wrapped(mut self, periodic: &Periodic, min_side: Real) -> Option<Grid> {
         for k in 0..3 {
             if periodic.axes[k] {
                 let l = periodic.length[k];
-                let cells = (l / self.side[k]).floor();
-                if cells.is_nan() || cells < 3.0 || cells > u32::MAX as Real {
+                if l.is_nan() || l < 3.0 * min_side * (1.0 + PERIODIC_MARGIN) {
+                    return None;
+                }
+                let cells = (l / self.side[k]).floor().max(3.0);
+                if cells > u32::MAX as Real {
                     return None;
                 }
                 self.origin[k] = periodic.min[k];
@@ -238,5 +247,43 @@ impl Grid {
             let gap = a[k].abs_diff(b[k]);
             gap <= 1 || (self.periodic[k] && gap == self.dims[k] - 1)
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A periodic axis keeps three cells when the cell budget enlarged the side past L / 3
+    /// (a dilute box), and is refused only below three minimum sides.
+    #[test]
+    fn a_periodic_axis_keeps_three_cells_under_a_small_cell_budget() {
+        let periodic = Periodic {
+            axes: [true, false, false],
+            min: Vec3::zeros(),
+            length: Vec3::new(1.0, 5.0, 5.0),
+        };
+        let corners = [Vec3::zeros(), Vec3::new(1.0, 5.0, 5.0)];
+        // A budget of 8 cells makes the side larger than the box.
+        let coarse = Grid::fit(&corners, 0.3, 0.0, 0, 8);
+        assert!(coarse.side() > 1.0 / 3.0, "side {}", coarse.side());
+        let wrapped = coarse.wrapped(&periodic, 0.3).unwrap();
+        assert_eq!(wrapped.dims()[0], 3);
+        assert!(
+            wrapped.adjacent([0, 0, 0], [2, 0, 0]),
+            "the first and last cells meet"
+        );
+        let fine = Grid::fit(&corners, 0.1, 0.0, 0, 1 << 20)
+            .wrapped(&periodic, 0.1)
+            .unwrap();
+        assert_eq!(
+            fine.dims()[0],
+            9,
+            "floor(1 / side) with the rounding margin"
+        );
+        assert!(
+            coarse.wrapped(&periodic, 0.34).is_none(),
+            "1 m is under 3 x 0.34 m"
+        );
     }
 }

@@ -124,6 +124,14 @@ pub fn by_name_with_skin(
     by_name_in(name, radius, skin, None, &Periodic::NONE)
 }
 
+/// The shortest periodic axis the structures take for search radius `radius` and Verlet skin
+/// `skin`, m: three list radii, 3 (eps + skin), so that a pair meets through one image only
+/// and a grid's cells have distinct neighbours on both sides; with a hair (1e-8) over the
+/// grids' rounding margins.
+pub fn shortest_period(radius: Real, skin: Real) -> Real {
+    3.0 * (radius + skin) * (1.0 + 1e-8)
+}
+
 /// The grid over a known domain [lo, hi] for `particles` particles: one cell of padding, cell
 /// side at least `radius`, within the same cell budget as a fitted grid. Giving it to the grid
 /// structures avoids clamping the particles that later leave the first update's extent (the
@@ -167,13 +175,15 @@ pub fn by_name_in(
     let grid = match (grid, periodic.any()) {
         (grid, false) => grid,
         (grid, true) => {
-            let reach = 3.0 * (radius + skin);
+            let reach = shortest_period(radius, skin);
             for k in (0..3).filter(|&k| periodic.axes[k]) {
                 if periodic.length[k].is_nan() || periodic.length[k] < reach {
                     return Err(Error::Field {
                         field: "domain.periodic".into(),
                         reason: format!(
-                            "the box is {:.4e} m long along {}, shorter than three list radii                              (3 (eps + skin) = {reach:.4e} m, eps = {radius:.4e} m the largest                              diameter): a pair would meet through two images",
+                            "the box is {:.4e} m long along {}, shorter than three list radii \
+                             (3 (eps + skin) = {reach:.4e} m, eps = {radius:.4e} m the largest \
+                             diameter): a pair would meet through two images",
                             periodic.length[k],
                             ["x", "y", "z"][k]
                         ),
@@ -182,13 +192,12 @@ pub fn by_name_in(
             }
             let box_hi = periodic.min + periodic.length;
             let fitted = grid.unwrap_or_else(|| domain_grid(periodic.min, box_hi, radius, 0));
-            Some(fitted.wrapped(periodic).ok_or_else(|| Error::Field {
-                field: "domain.periodic".into(),
-                reason: format!(
-                    "a periodic axis holds fewer than three cells of the search grid (side                      {:.4e} m)",
-                    fitted.side()
-                ),
-            })?)
+            // The length was checked just above against the rule `wrapped` applies.
+            Some(
+                fitted
+                    .wrapped(periodic, radius)
+                    .expect("a periodic axis of three cells"),
+            )
         }
     };
     let periodic = *periodic;

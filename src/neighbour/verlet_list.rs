@@ -103,7 +103,8 @@ impl VerletList {
         }
     }
 
-    /// The same lists in a box periodic along the axes of `periodic`.
+    /// The same lists in a box periodic along the axes of `periodic`, each at least
+    /// [`super::shortest_period`] long (what [`super::by_name_in`] checks).
     pub fn in_box(self, periodic: Periodic) -> Self {
         VerletList { periodic, ..self }
     }
@@ -220,7 +221,8 @@ impl VerletList {
     }
 }
 
-/// The separation `b - a`, to its nearest image along the axes of `periodic`.
+/// The separation `b - a`, to its nearest image along the axes of `periodic` (the test
+/// first, so that without periodic axes the hot loops keep the plain difference).
 #[inline]
 fn separation(periodic: &Periodic, a: &Vec3, b: &Vec3) -> Vec3 {
     if periodic.any() {

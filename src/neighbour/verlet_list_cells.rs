@@ -41,7 +41,10 @@ impl CellBins {
             0,
             MAX_CELLS_PER_PARTICLE * positions.len() + 64,
         );
-        let grid = fitted.wrapped(periodic).unwrap_or(fitted);
+        // by_name_in checked each periodic length against the rule `wrapped` applies.
+        let grid = fitted
+            .wrapped(periodic, side)
+            .expect("a periodic axis of three cells");
         let cells = grid.cells();
         self.cell_start.clear();
         self.cell_start.resize(cells + 1, 0);
