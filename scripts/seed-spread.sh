@@ -4,7 +4,9 @@
 # code re-runs the fill with jitter seeds 1..S (default 5). Writes OUT/values.csv
 # (code,seed,metric,value) and OUT/spread.md (mean, relative standard deviation over all
 # runs, and the tolerance 3 sqrt(2) sigma used by `gbpm compare`).
-# Usage: [CODES=...] scripts/seed-spread.sh [OUT] [N] [S] [CASE]
+# SEED_FIELD names the seed a case varies when it is not its lattice's (`insert.0.seed` for a
+# case filled by insertion).
+# Usage: [CODES=...] [SEED_FIELD=...] scripts/seed-spread.sh [OUT] [N] [S] [CASE]
 #   (default reference/seed-spread-706 706 5 sandfill-N)
 set -euo pipefail
 out=${1:-reference/seed-spread-706}
@@ -18,7 +20,8 @@ work=$(mktemp -d)
 echo "code,seed,metric,value" > "$out/values.csv"
 for seed in $(seq 1 "$seeds"); do
   for code in $codes; do
-    ./target/release/gbpm compare "$case" --code "$code" --seed "$seed" --out "$work/$code-$seed" >/dev/null || true
+    if [ -n "${SEED_FIELD:-}" ]; then seeding=(--set "$SEED_FIELD=$seed"); else seeding=(--seed "$seed"); fi
+    ./target/release/gbpm compare "$case" --code "$code" "${seeding[@]}" --out "$work/$code-$seed" >/dev/null || true
     python3 - "$work/$code-$seed/compare.csv" "$code" "$seed" "${codes%% *}" >> "$out/values.csv" <<'PY'
 import csv, sys
 path, code, seed = sys.argv[1:4]

@@ -11,7 +11,7 @@
 //! A separation shorter than L / 2 is left as it is, to the bit: a run with periodic axes whose
 //! particles never come near a periodic face gives the bits of the same run without them.
 
-use crate::Vec3;
+use crate::{Real, Vec3};
 
 /// The box particle centres must stay in, m, and its periodic axes.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -22,6 +22,9 @@ pub struct Domain {
     pub max: Vec3,
     /// Per axis (x, y, z), whether the box repeats along it.
     pub periodic: [bool; 3],
+    /// Per axis, whether its lower face ([0]) and upper face ([1]) are outlets: a centre past
+    /// an outlet leaves the run ([`crate::flow`]) instead of stopping it.
+    pub outlets: [[bool; 2]; 3],
 }
 
 impl Domain {
@@ -31,12 +34,40 @@ impl Domain {
             min,
             max,
             periodic: [false; 3],
+            outlets: [[false; 2]; 3],
         }
     }
 
-    /// True when `x` lies inside (faces included).
+    /// The bounds a centre is held to: the box, unbounded past an outlet.
+    fn bounds(&self) -> (Vec3, Vec3) {
+        let (mut lo, mut hi) = (self.min, self.max);
+        for k in 0..3 {
+            if self.outlets[k][0] {
+                lo[k] = Real::NEG_INFINITY;
+            }
+            if self.outlets[k][1] {
+                hi[k] = Real::INFINITY;
+            }
+        }
+        (lo, hi)
+    }
+
+    /// True when `x` lies inside (faces included), or past an outlet.
     pub fn contains(&self, x: &Vec3) -> bool {
-        (0..3).all(|k| x[k] >= self.min[k] && x[k] <= self.max[k])
+        let (lo, hi) = self.bounds();
+        (0..3).all(|k| x[k] >= lo[k] && x[k] <= hi[k])
+    }
+
+    /// True when `x` lies past an outlet (then it leaves the run).
+    pub fn discharges(&self, x: &Vec3) -> bool {
+        (0..3).any(|k| {
+            (self.outlets[k][0] && x[k] < self.min[k]) || (self.outlets[k][1] && x[k] > self.max[k])
+        })
+    }
+
+    /// True when some face is an outlet.
+    pub fn has_outlets(&self) -> bool {
+        self.outlets.iter().flatten().any(|&o| o)
     }
 
     /// The periodic geometry of the box.
@@ -51,7 +82,7 @@ impl Domain {
     /// True when every point of `x` lies inside: counted without a branch, so that the
     /// loop runs in vector lanes (NaN counts as outside).
     pub(crate) fn holds_all(&self, x: &[Vec3]) -> bool {
-        let (lo, hi) = (self.min, self.max);
+        let (lo, hi) = self.bounds();
         let outside = x.iter().fold(0u32, |n, x| {
             let inside = (x.x >= lo.x)
                 & (x.x <= hi.x)
@@ -140,6 +171,7 @@ mod tests {
             min: Vec3::new(-1.0, 0.0, 0.0),
             max: Vec3::new(1.0, 3.0, 1.0),
             periodic: [true, true, false],
+            outlets: [[false; 2]; 3],
         }
         .periodic()
     }

@@ -13,6 +13,7 @@ pub mod compare;
 pub mod contact;
 pub mod domain;
 pub mod error;
+pub mod flow;
 pub mod forces;
 pub mod integrate;
 pub mod io;

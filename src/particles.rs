@@ -90,6 +90,30 @@ impl Particles {
         self.len() - 1
     }
 
+    /// Keeps only the particles `survivors` (increasing old indices), in that order.
+    pub fn keep(&mut self, survivors: &[u32]) {
+        fn pick<T: Copy>(v: &mut Vec<T>, survivors: &[u32]) {
+            for (new, &old) in survivors.iter().enumerate() {
+                v[new] = v[old as usize];
+            }
+            v.truncate(survivors.len());
+        }
+        pick(&mut self.radius, survivors);
+        pick(&mut self.mass, survivors);
+        pick(&mut self.inertia, survivors);
+        pick(&mut self.material, survivors);
+        for v in [
+            &mut self.position,
+            &mut self.velocity,
+            &mut self.rotation,
+            &mut self.omega,
+            &mut self.force,
+            &mut self.torque,
+        ] {
+            pick(v, survivors);
+        }
+    }
+
     /// Largest radius, m (0 when empty).
     pub fn max_radius(&self) -> Real {
         self.radius.iter().copied().fold(0.0, Real::max)

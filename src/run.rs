@@ -126,6 +126,11 @@ fn trace_row(sim: &Simulation, wall_s: Real, steps_per_s: Real) -> TraceRow {
         false_neighbours: sim.stats.false_neighbours,
         search_bytes: sim.search.heap_bytes(),
         rss_bytes: metrics::rss_bytes().0,
+        particles: sim.particles.len(),
+        inserted: sim.flow.inserted,
+        missed: sim.flow.missed,
+        discharged: sim.flow.discharged,
+        discharged_mass_kg: sim.flow.discharged_mass_kg,
     }
 }
 

@@ -6,12 +6,15 @@
 //! 4. force pass: pair contacts, wall contacts, gravity;
 //! 5. integrator correct, and centres that left through a periodic face brought back;
 //! 6. check the new state (finite, inside the domain); on failure restore the last good one,
-//!    the state the predictor started from.
+//!    the state the predictor started from;
+//! 7. after a sound step, spheres past an outlet leave and insertion batches add theirs
+//!    ([`crate::flow`]).
 
 use crate::contact::ContactStore;
 use crate::contact::geometry::sphere_sphere;
 use crate::contact::narrow::{Candidates, NarrowPhase};
 pub use crate::domain::Domain;
+use crate::flow::{FlowCounts, Insertion, Renumbering};
 use crate::forces::{ForceField, PassAt};
 use crate::integrate::Integrator;
 use crate::neighbour::{BruteForce, NeighbourSearch};
@@ -112,6 +115,10 @@ pub struct Simulation {
     pub phase_times: PhaseTimes,
     /// The load on each wall at the last force pass, in wall order.
     pub wall_loads: Vec<WallLoad>,
+    /// Where spheres are added during the run (see [`Simulation::with_insertions`]).
+    insertions: Vec<Insertion>,
+    /// What insertion and outlets did so far.
+    pub flow: FlowCounts,
     candidates: Vec<(u32, u32)>,
     narrow: NarrowPhase,
     /// Overlapping pairs of the last narrow phase, sorted.
@@ -147,12 +154,97 @@ impl Simulation {
             narrow: NarrowPhase::default(),
             touching: Vec::new(),
             wall_loads: Vec::new(),
+            insertions: Vec::new(),
+            flow: FlowCounts::default(),
         };
         sim.check_state()?;
         sim.check_initial_overlaps()?;
         sim.evaluate_forces(false)?;
         sim.integrator.start(&sim.particles, dt);
         Ok(sim)
+    }
+
+    /// Adds spheres during the run through `insertions`; an error when one inserts spheres
+    /// larger than the search was built for (its radius is the contact distance of the
+    /// largest spheres).
+    pub fn with_insertions(mut self, insertions: Vec<Insertion>) -> Result<Self> {
+        let reach = self.search.radius();
+        for (k, ins) in insertions.iter().enumerate() {
+            if 2.0 * ins.radius.largest > reach * (1.0 + 1e-12) {
+                return Err(Error::Field {
+                    field: format!("insert[{k}].radius"),
+                    reason: format!(
+                        "its largest radius {:e} m exceeds half the search radius {reach:e} m: \
+                         build the search for the largest sphere the run will hold",
+                        ins.radius.largest
+                    ),
+                });
+            }
+        }
+        self.insertions = insertions;
+        Ok(self)
+    }
+
+    /// The insertions of the run.
+    pub fn insertions(&self) -> &[Insertion] {
+        &self.insertions
+    }
+
+    /// Spheres past an outlet leave (counted), then the insertion batches due after this
+    /// step add theirs; everything holding per-particle state is renumbered.
+    fn exchange(&mut self) {
+        if !self.domain.has_outlets() && self.insertions.is_empty() {
+            return;
+        }
+        let before = self.particles.len();
+        let domain = self.domain;
+        let leaving =
+            domain.has_outlets() && self.particles.position.iter().any(|x| domain.discharges(x));
+        let survivors: Vec<u32> = match leaving {
+            true => {
+                let p = &self.particles;
+                let (mut kept, mut mass) = (Vec::with_capacity(before), 0.0);
+                for i in 0..before {
+                    if domain.discharges(&p.position[i]) {
+                        self.flow.discharged += 1;
+                        mass += p.mass[i];
+                    } else {
+                        kept.push(i as u32);
+                    }
+                }
+                self.flow.discharged_mass_kg += mass;
+                self.particles.keep(&kept);
+                kept
+            }
+            false => (0..before as u32).collect(),
+        };
+        let periodic = domain.periodic();
+        for ins in &self.insertions {
+            if let Some(batch) = ins.batch_after(self.step) {
+                let p = &mut self.particles;
+                let first = p.len();
+                let (placed, missed) =
+                    ins.place(batch, self.dt, p, &self.forces.walls, self.time, &periodic);
+                // Clear of every sphere and wall, a new sphere feels gravity alone.
+                for i in first..p.len() {
+                    p.force[i] = p.mass[i] * self.forces.gravity;
+                }
+                self.flow.inserted += placed;
+                self.flow.missed += missed;
+            }
+        }
+        let after = self.particles.len();
+        if !leaving && after == before {
+            return;
+        }
+        let change = Renumbering {
+            survivors,
+            before,
+            after,
+        };
+        self.contacts
+            .renumber(&change, crate::forces::PARTICLE_CHUNK);
+        self.integrator.renumber(&self.particles, &change);
     }
 
     /// Any overlap of the initial state, found through the simulation's own search (its
@@ -346,6 +438,7 @@ impl Simulation {
         match outcome {
             Ok(()) => {
                 self.time = self.step as Real * self.dt;
+                self.exchange();
                 Ok(())
             }
             Err(e) => {

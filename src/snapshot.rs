@@ -5,6 +5,7 @@
 //! the search structure is not part of it, since no result depends on which candidates it
 //! returns (the guarantee of [`crate::neighbour`]).
 
+use crate::flow::{FlowCounts, Renumbering};
 use crate::simulation::Simulation;
 use crate::{Real, Vec3};
 use serde::{Deserialize, Serialize};
@@ -51,6 +52,8 @@ pub struct Snapshot<'a> {
     pub pair_springs: Vec<((u32, u32), [Real; 3])>,
     /// Touching (particle, wall) contacts, sorted, and their springs, m.
     pub wall_springs: Vec<((u32, u32), [Real; 3])>,
+    /// What insertion and outlets did up to this step.
+    pub flow: FlowCounts,
 }
 
 fn vectors(v: &[Vec3]) -> Vectors<'_> {
@@ -82,13 +85,21 @@ impl Simulation {
             carried: self.integrator.carried().into_iter().map(vectors).collect(),
             pair_springs: self.contacts.pairs.springs(),
             wall_springs: self.contacts.walls.springs(),
+            flow: self.flow,
         }
     }
 
     /// Puts `s` back: from here the simulation steps as the one `s` was taken from. The
     /// simulation must be built from the same set-up (same particles and constants, the same
     /// integrator and time step); otherwise an error says what differs and nothing is changed.
+    /// A run whose spheres come and go (insertions, outlets) holds other spheres than its
+    /// set-up: its snapshot's particle set replaces the set-up's, and a snapshot that does not
+    /// fit the integrator leaves the simulation unfit to step (the error says so).
     pub fn restore(&mut self, s: &Snapshot) -> Result<(), String> {
+        let changing = self.domain.has_outlets() || !self.insertions().is_empty();
+        if changing && s.radius.len() != self.particles.len() {
+            self.take_particle_set(s)?;
+        }
         let p = &self.particles;
         let n = p.len();
         if s.radius.len() != n {
@@ -153,6 +164,55 @@ impl Simulation {
             .restore(&s.wall_springs, n, crate::forces::PARTICLE_CHUNK);
         self.step = s.step;
         self.time = s.time;
+        self.flow = s.flow;
+        Ok(())
+    }
+
+    /// The constants of `s`'s spheres in place of the set-up's, the integrator sized for them: the first half of restoring a run whose particle set changed.
+    fn take_particle_set(&mut self, s: &Snapshot) -> Result<(), String> {
+        let m = s.radius.len();
+        if [
+            s.mass.len(),
+            s.inertia.len(),
+            s.material.len(),
+            s.force.len(),
+            s.torque.len(),
+        ]
+        .iter()
+        .any(|&l| l != m)
+        {
+            return Err("a constant column does not have one row per particle".into());
+        }
+        let sound = |v: &[Real]| v.iter().all(|x| x.is_finite() && *x > 0.0);
+        if !(sound(&s.radius) && sound(&s.mass) && sound(&s.inertia)) {
+            return Err("a radius, mass or inertia is not finite and positive".into());
+        }
+        let laws = self.forces.laws.materials();
+        if let Some(i) = s.material.iter().position(|&k| usize::from(k) >= laws) {
+            return Err(format!("particle {i}'s material is not of this set-up"));
+        }
+        let before = self.particles.len();
+        let p = &mut self.particles;
+        p.radius = s.radius.to_vec();
+        p.mass = s.mass.to_vec();
+        p.inertia = s.inertia.to_vec();
+        p.material = s.material.to_vec();
+        for v in [
+            &mut p.position,
+            &mut p.velocity,
+            &mut p.rotation,
+            &mut p.omega,
+        ] {
+            v.resize(m, Vec3::zeros());
+        }
+        p.force = owned(&s.force);
+        p.torque = owned(&s.torque);
+        let all_new = Renumbering {
+            survivors: Vec::new(),
+            before,
+            after: m,
+        };
+        self.integrator.renumber(&self.particles, &all_new);
         Ok(())
     }
 }

@@ -22,6 +22,7 @@ fn box_of(side: Real, periodic: [bool; 3]) -> Domain {
         min: Vec3::zeros(),
         max: Vec3::repeat(side),
         periodic,
+        outlets: [[false; 2]; 3],
     }
 }
 

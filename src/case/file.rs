@@ -31,6 +31,9 @@ pub struct CaseFile {
     /// Spheres generated on the sand fill's jittered lattice.
     #[serde(default, rename = "lattice")]
     pub lattices: Vec<LatticeFile>,
+    /// Spheres added during the run.
+    #[serde(default, rename = "insert")]
+    pub insertions: Vec<InsertFile>,
     /// Walls.
     #[serde(default, rename = "wall")]
     pub walls: Vec<WallFile>,
@@ -185,6 +188,66 @@ pub struct LatticeFile {
     pub seed: u64,
 }
 
+/// `[[insert]]`: spheres added in a box at a rate during the run (LIGGGHTS's
+/// `fix insert/rate/region`), each clear of every sphere and wall.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct InsertFile {
+    /// Material name.
+    pub material: String,
+    /// The radii.
+    pub radius: RadiusFile,
+    /// m, lower corner of the box the centres are drawn in.
+    pub min: [Real; 3],
+    /// m, upper corner.
+    pub max: [Real; 3],
+    /// Spheres per second.
+    pub rate: Real,
+    /// Spheres in all.
+    pub count: u64,
+    /// Steps between two batches; the first follows step 1.
+    pub every: u64,
+    /// m/s, initial velocity (default still).
+    #[serde(default)]
+    pub velocity: [Real; 3],
+    /// Seed of the batches' ChaCha8 streams.
+    pub seed: u64,
+    /// Random centres tried per sphere before it is given up and counted as missed
+    /// (default 100).
+    pub attempts: Option<u32>,
+}
+
+/// A face of the domain, by the axis and the side it bounds: `-z` is the floor.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Face {
+    /// x = min.
+    #[serde(rename = "-x")]
+    LowX,
+    /// x = max.
+    #[serde(rename = "+x")]
+    HighX,
+    /// y = min.
+    #[serde(rename = "-y")]
+    LowY,
+    /// y = max.
+    #[serde(rename = "+y")]
+    HighY,
+    /// z = min.
+    #[serde(rename = "-z")]
+    LowZ,
+    /// z = max.
+    #[serde(rename = "+z")]
+    HighZ,
+}
+
+impl Face {
+    /// (axis, side): side 0 the lower face, 1 the upper.
+    pub fn axis_side(self) -> (usize, usize) {
+        let k = self as usize;
+        (k / 2, k % 2)
+    }
+}
+
 /// How a generator's radii are drawn.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(untagged, deny_unknown_fields)]
@@ -296,6 +359,10 @@ pub struct DomainFile {
     /// The axes along which the box repeats (periodic boundaries); none by default.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub periodic: Vec<Axis>,
+    /// Faces that are outlets: a sphere whose centre passes one leaves the run, counted (a
+    /// hopper's orifice under it); none by default.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub outlets: Vec<Face>,
 }
 
 /// `[time]`.

@@ -574,10 +574,12 @@ fn resolve(f: &CaseFile, src: &Source) -> Result<Case> {
         let made = particles::lattice(l).map_err(|(f, r)| err(&format!("{table}.{f}"), r))?;
         spheres.extend(made.into_iter().map(|s| (s, table.clone())));
     }
-    if spheres.is_empty() {
+    if spheres.is_empty() && f.insertions.is_empty() {
         return Err(err(
             "sphere",
-            "the case has no particle: add [[sphere]], [[particles_file]] or [[lattice]]".into(),
+            "the case has no particle: add [[sphere]], [[particles_file]], [[lattice]] or \
+             [[insert]]"
+                .into(),
         ));
     }
     if spheres.len() > u32::MAX as usize {
@@ -615,9 +617,15 @@ fn resolve(f: &CaseFile, src: &Source) -> Result<Case> {
         p.push_material(m as u16, s.radius, density, s.position, s.velocity, s.spin);
     }
 
+    // Insertions, and the probe spheres that stand for their spheres in the checks below.
+    let density = |m: usize| list[m].density;
+    let boxed = Domain::new(vec3(f.domain.min), vec3(f.domain.max));
+    let insertions = super::insert::resolve(&f.insertions, &err, &index, &density, &boxed)?;
+    let probe = super::insert::with_probes(&p, &insertions);
+
     // Walls.
     let dir = src.path.parent().unwrap_or(Path::new("."));
-    let walls = super::walls::resolve(&f.walls, &err, &index, dir, 2.0 * p.max_radius())?;
+    let walls = super::walls::resolve(&f.walls, &err, &index, dir, 2.0 * probe.max_radius())?;
 
     // Pairs: every pair that can meet must be given, once.
     let n = list.len();
@@ -707,7 +715,7 @@ fn resolve(f: &CaseFile, src: &Source) -> Result<Case> {
         given[b * n + a] = Some((values, k));
     }
     let count: Vec<usize> = (0..n)
-        .map(|m| p.material.iter().filter(|&&x| x as usize == m).count())
+        .map(|m| probe.material.iter().filter(|&&x| x as usize == m).count())
         .collect();
     let wall_used: Vec<bool> = (0..n)
         .map(|m| walls.iter().any(|w| w.material as usize == m))
@@ -767,8 +775,7 @@ fn resolve(f: &CaseFile, src: &Source) -> Result<Case> {
         }
         domain.periodic[k] = true;
         // The search's rule, checked here to name the line.
-        let largest = spheres.iter().map(|(s, _)| s.radius).fold(0.0, Real::max);
-        let eps = 2.0 * largest;
+        let eps = 2.0 * probe.max_radius();
         let skin = crate::neighbour::DEFAULT_SKIN_FRACTION * eps;
         let reach = crate::neighbour::shortest_period(eps, skin);
         let length = domain.max[k] - domain.min[k];
@@ -795,6 +802,23 @@ fn resolve(f: &CaseFile, src: &Source) -> Result<Case> {
                 ),
             ));
         }
+    }
+    for (n, &face) in f.domain.outlets.iter().enumerate() {
+        let (k, side) = face.axis_side();
+        let axis = ["x", "y", "z"][k];
+        if domain.outlets[k][side] {
+            return Err(err(
+                "domain.outlets",
+                format!("names a face twice (entry {n})"),
+            ));
+        }
+        if domain.periodic[k] {
+            return Err(err(
+                "domain.outlets",
+                format!("a face of axis {axis} is an outlet, but the axis is periodic"),
+            ));
+        }
+        domain.outlets[k][side] = true;
     }
     for k in 0..3 {
         finite("domain.min", domain.min[k])?;
@@ -882,7 +906,7 @@ fn resolve(f: &CaseFile, src: &Source) -> Result<Case> {
         Some(x) => x,
         None => DEFAULT_DT_FRACTION,
     };
-    let (tc, how) = shortest_contact_time(&materials, &p, &walls, gravity, &domain);
+    let (tc, how) = shortest_contact_time(&materials, &probe, &walls, gravity, &domain);
     if dt > fraction * tc {
         return Err(err(
             "time.dt",
@@ -895,9 +919,9 @@ fn resolve(f: &CaseFile, src: &Source) -> Result<Case> {
     }
     // The damped contact's own stability (contact::stability), for every contact that can
     // occur; the error names the pair's damping field.
-    let v = impact_speed(&p, gravity, &domain);
+    let v = impact_speed(&probe, gravity, &domain);
     let damping = if hertz { "restitution" } else { "gamma_n" };
-    for c in meeting(&materials, &p, &walls) {
+    for c in meeting(&materials, &probe, &walls) {
         if !c.wall && !spheres_meet(c.a, c.b) {
             continue;
         }
@@ -932,9 +956,29 @@ fn resolve(f: &CaseFile, src: &Source) -> Result<Case> {
     crate::neighbour::by_name(&f.run.search, 1.0).map_err(|e| err("run.search", e.to_string()))?;
 
     let mut observables = Vec::new();
+    let flow = !insertions.is_empty() || domain.has_outlets();
     for (k, o) in f.observables.iter().enumerate() {
-        observables
-            .push(Observable::from_file(o).map_err(|(x, r)| err(&format!("observe.{k}{x}"), r))?);
+        let field = format!("observe.{k}");
+        let o = Observable::from_file(o).map_err(|(x, r)| err(&format!("{field}{x}"), r))?;
+        use crate::compare::observe::Quantity;
+        let reads_counts = matches!(o.quantity, Quantity::DischargeRate | Quantity::Speed);
+        if flow && !reads_counts {
+            return Err(err(
+                &format!("{field}.quantity"),
+                format!(
+                    "`{}` reads frames of the same spheres; a case whose spheres come and go \
+                     ([[insert]], [domain] outlets) compares discharge-rate and speed",
+                    o.quantity.name()
+                ),
+            ));
+        }
+        if o.quantity == Quantity::DischargeRate && !domain.has_outlets() {
+            return Err(err(
+                &format!("{field}.quantity"),
+                "`discharge-rate` needs an outlet: [domain] outlets = [\"-z\"]".into(),
+            ));
+        }
+        observables.push(o);
     }
     Ok(Case {
         name: f.name.clone(),
@@ -951,6 +995,8 @@ fn resolve(f: &CaseFile, src: &Source) -> Result<Case> {
         integrator: f.run.integrator.clone(),
         search: f.run.search.clone(),
         observables,
+        insertions,
+        parameters: f.parameters.clone(),
         dt_fraction_raised: (fraction > DEFAULT_DT_FRACTION).then_some(fraction),
         contact_time: (tc, how),
     })

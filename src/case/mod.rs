@@ -9,6 +9,7 @@
 //! - [`particles`]: the spheres from lists, files and generators.
 
 pub mod file;
+mod insert;
 pub mod load;
 pub mod materials;
 pub mod particles;
@@ -18,6 +19,7 @@ pub use load::{load, load_str};
 pub use materials::Materials;
 
 use crate::compare::observe::Observable;
+use crate::flow::Insertion;
 use crate::forces::ForceField;
 use crate::integrate::{self, CorrectorSet};
 use crate::neighbour;
@@ -59,6 +61,10 @@ pub struct Case {
     pub search: String,
     /// What is compared.
     pub observables: Vec<Observable>,
+    /// Spheres added during the run.
+    pub insertions: Vec<Insertion>,
+    /// The file's `[parameters]` at this point (closed forms read some, e.g. an orifice).
+    pub parameters: std::collections::BTreeMap<String, Real>,
     /// Set when the case raised the dt bound above 1/10 of the contact time: the bound used,
     /// as a fraction of the contact time.
     pub dt_fraction_raised: Option<Real>,
@@ -85,6 +91,8 @@ impl Case {
             integrator: s.run.integrator.clone(),
             search: s.run.search.clone(),
             observables: Vec::new(),
+            insertions: Vec::new(),
+            parameters: Default::default(),
             dt_fraction_raised: None,
             contact_time: s.collision_time(),
         }
@@ -120,7 +128,7 @@ impl Case {
     /// Verlet-list skin used by the reference codes' decks, m: half a radius, LIGGGHTS's usual
     /// choice for granular runs (it only changes how often lists are rebuilt, not the physics).
     pub fn skin(&self) -> Real {
-        0.5 * self.particles.max_radius()
+        0.5 * self.largest_radius()
     }
 
     /// The force field of this case.
@@ -135,7 +143,12 @@ impl Case {
     /// A gbpm simulation of this case with `integrator` and `search`.
     pub fn simulation(&self, integrator: &str, search: &str) -> Result<Simulation> {
         let integ = integrate::by_name(integrator, CorrectorSet::VelocityDependent)?;
-        let search = neighbour::for_contacts(search, &self.particles, &self.domain)?;
+        let search = neighbour::for_spheres_up_to(
+            search,
+            self.largest_radius(),
+            self.most_spheres(),
+            &self.domain,
+        )?;
         Simulation::new(
             self.particles.clone(),
             self.forces(),
@@ -143,7 +156,25 @@ impl Case {
             search,
             self.domain,
             self.dt,
-        )
+        )?
+        .with_insertions(self.insertions.clone())
+    }
+
+    /// True when spheres come and go during the run (insertions, outlets): its comparisons
+    /// read the energies and counts over time, not frames of the same spheres.
+    pub fn has_flow(&self) -> bool {
+        !self.insertions.is_empty() || self.domain.has_outlets()
+    }
+
+    /// The largest radius the run will hold, inserted spheres included, m.
+    pub fn largest_radius(&self) -> Real {
+        (self.insertions.iter()).fold(self.particles.max_radius(), |r, i| r.max(i.radius.largest))
+    }
+
+    /// The most spheres the run can hold: the initial ones and every one to insert.
+    pub fn most_spheres(&self) -> usize {
+        let inserted: u64 = self.insertions.iter().map(|i| i.count).sum();
+        self.particles.len() + inserted as usize
     }
 }
 

@@ -2,8 +2,8 @@
 //! generated on the sand fill's lattice with one radius, uniform radii or a discrete mix.
 
 use super::file::{LatticeFile, ParticlesFile, ParticlesFormat, RadiusFile};
+use crate::flow::{Draw, RadiusDraw};
 use crate::{Real, Vec3, sandfill};
-use rand::Rng;
 use std::path::Path;
 
 /// One sphere before it is placed in [`crate::particles::Particles`].
@@ -64,36 +64,8 @@ pub fn lattice(l: &LatticeFile) -> Result<Vec<Sphere>, SourceError> {
         .collect())
 }
 
-/// How radii are drawn.
-struct RadiusDraw {
-    largest: Real,
-    kind: Draw,
-}
-
-enum Draw {
-    Single,
-    /// The sand fill's draw: largest (1 - p u), u uniform in [0, 1].
-    Uniform(Real),
-    /// Radii and their cumulative number fractions.
-    Discrete(Vec<Real>, Vec<Real>),
-}
-
-impl RadiusDraw {
-    fn draw(&self, rng: &mut rand_chacha::ChaCha8Rng) -> Real {
-        match &self.kind {
-            Draw::Single => self.largest,
-            Draw::Uniform(p) if *p > 0.0 => self.largest * (1.0 - p * rng.gen_range(0.0..=1.0)),
-            Draw::Uniform(_) => self.largest,
-            Draw::Discrete(radii, cumulative) => {
-                let u: Real = rng.gen_range(0.0..1.0);
-                let k = cumulative.partition_point(|&c| c <= u);
-                radii[k.min(radii.len() - 1)]
-            }
-        }
-    }
-}
-
-fn radius_draw(r: &RadiusFile) -> Result<RadiusDraw, SourceError> {
+/// The draw of a radius table, checked: errors name the field.
+pub(crate) fn radius_draw(r: &RadiusFile) -> Result<RadiusDraw, SourceError> {
     let positive = |field: &str, v: Real| {
         if v.is_finite() && v > 0.0 {
             Ok(v)

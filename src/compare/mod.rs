@@ -227,10 +227,17 @@ pub fn recorded_reference(code: Code, case: &Case, root: &Path, dir: &Path) -> R
 /// never a comparison that may pass.
 pub fn load_reference(code: Code, case: &Case, dir: &Path) -> Result<Outputs> {
     let n = case.particles.len();
+    // A case whose spheres come and go has no frames of the same spheres to read.
+    let framed = !case.has_flow();
     let (out, files) = match code {
         Code::Liggghts => {
-            let frames = liggghts::read_dump(&dir.join(liggghts::DUMP), n)?;
-            let pairs = liggghts::read_pairs(&dir.join(liggghts::PAIRS), n)?;
+            let (frames, pairs) = match framed {
+                true => (
+                    liggghts::read_dump(&dir.join(liggghts::DUMP), n)?,
+                    liggghts::read_pairs(&dir.join(liggghts::PAIRS), n)?,
+                ),
+                false => (Vec::new(), Vec::new()),
+            };
             let (thermo, wall_time_s) = liggghts::read_log(&dir.join(liggghts::LOG))?;
             let out = Outputs {
                 frames,
@@ -252,6 +259,7 @@ pub fn load_reference(code: Code, case: &Case, dir: &Path) -> Result<Outputs> {
     let dumps: Vec<u64> = (0..=case.steps)
         .step_by(every as usize)
         .filter(|s| code == Code::Liggghts || s.is_multiple_of(case.dump_every))
+        .filter(|_| framed)
         .collect();
     let mut thermo: Vec<u64> = (0..=case.steps).step_by(case.dump_every as usize).collect();
     // LIGGGHTS prints thermo at the last step of a run too; YADE's PyRunner and gbpm do not.
@@ -363,7 +371,7 @@ fn run_gbpm_in_pool(case: &Case, integrator: &str, search: &str) -> Result<Outpu
 /// touching pairs every [`Case::frame_every`] steps, the energies every dump.
 pub fn record(case: &Case, sim: &crate::simulation::Simulation, out: &mut Outputs) {
     let k = sim.step;
-    if k.is_multiple_of(case.frame_every()) {
+    if k.is_multiple_of(case.frame_every()) && !case.has_flow() {
         out.frames.push(frame(k, &sim.particles));
         let pairs = sim
             .contacts
@@ -378,6 +386,8 @@ pub fn record(case: &Case, sim: &crate::simulation::Simulation, out: &mut Output
             step: k,
             kinetic_energy: sim.particles.kinetic_energy(),
             rotational_energy: sim.particles.rotational_energy(),
+            atoms: sim.particles.len(),
+            discharged_mass_kg: sim.flow.discharged_mass_kg,
         });
     }
 }

@@ -87,11 +87,13 @@ pub enum Quantity {
     PeakKineticEnergy,
     /// Dynamic angle of repose in a turning drum, degrees (see [`repose_angle`]).
     ReposeAngle,
+    /// Steady discharge rate through the outlets, kg/s (see [`discharge_rate`]).
+    DischargeRate,
     /// Wall nanoseconds per particle-step (reported).
     Speed,
 }
 
-const QUANTITIES: [(&str, Quantity); 24] = [
+const QUANTITIES: [(&str, Quantity); 25] = [
     ("position", Quantity::Position),
     ("velocity", Quantity::Velocity),
     ("spin", Quantity::Spin),
@@ -118,6 +120,7 @@ const QUANTITIES: [(&str, Quantity); 24] = [
     ("ke-decay-time", Quantity::KeDecayTime),
     ("peak-kinetic-energy", Quantity::PeakKineticEnergy),
     ("repose-angle", Quantity::ReposeAngle),
+    ("discharge-rate", Quantity::DischargeRate),
     ("speed", Quantity::Speed),
 ];
 
@@ -450,6 +453,7 @@ pub fn value(q: Quantity, case: &Case, o: &Outputs) -> Result<Real, String> {
             return statistic(q, case, o);
         }
         ReposeAngle => return repose_angle(case, o),
+        DischargeRate => return discharge_rate(case, o),
         _ => {}
     }
     let (first, last) = match (o.frames.first(), o.frames.last()) {
@@ -615,7 +619,72 @@ fn repose_angle(case: &Case, o: &Outputs) -> Result<Real, String> {
     Ok((sum / steady.len() as Real).abs())
 }
 
+/// The fraction of the mass a run will have held between which its discharge is taken as
+/// steady: past the first spheres' free fall through the orifice, before the bed gets
+/// shallower than the hopper's cone.
+pub const STEADY_DISCHARGE: (Real, Real) = (0.2, 0.6);
+
+/// The steady discharge rate, kg/s: the least-squares slope of the discharged mass against
+/// time over the thermo rows where it lies within [`STEADY_DISCHARGE`] of the mass the run
+/// will have held (the initial spheres' and every insertion's count times its mean sphere
+/// mass). An error when the run does not discharge that far or no outlet is open.
+pub fn discharge_rate(case: &Case, o: &Outputs) -> Result<Real, String> {
+    if !case.domain.has_outlets() {
+        return Err("`discharge-rate` needs an outlet ([domain] outlets)".into());
+    }
+    let held = case.particles.mass.iter().sum::<Real>()
+        + (case.insertions.iter())
+            .map(|i| i.count as Real * i.mean_mass())
+            .sum::<Real>();
+    let (lo, hi) = (STEADY_DISCHARGE.0 * held, STEADY_DISCHARGE.1 * held);
+    let rows: Vec<(Real, Real)> = (o.thermo.iter())
+        .filter(|t| (lo..=hi).contains(&t.discharged_mass_kg))
+        .map(|t| (t.step as Real * case.dt, t.discharged_mass_kg))
+        .collect();
+    let reached = o
+        .thermo
+        .iter()
+        .map(|t| t.discharged_mass_kg)
+        .fold(0.0, Real::max);
+    if reached < hi || rows.len() < 5 {
+        return Err(format!(
+            "`discharge-rate` needs the discharged mass to pass {:.0} % of the {held:.4e} kg the run \
+             holds over five thermo rows or more; it reached {:.1} % ({} rows in the window): \
+             run longer",
+            100.0 * STEADY_DISCHARGE.1,
+            100.0 * reached / held,
+            rows.len()
+        ));
+    }
+    let k = rows.len() as Real;
+    let (mt, mm) = rows
+        .iter()
+        .fold((0.0, 0.0), |(a, b), (t, m)| (a + t / k, b + m / k));
+    let (sxy, sxx) = rows.iter().fold((0.0, 0.0), |(a, b), (t, m)| {
+        (a + (t - mt) * (m - mm), b + (t - mt) * (t - mt))
+    });
+    Ok(sxy / sxx)
+}
+
+/// Wall nanoseconds per particle-step: the particles counted from the thermo rows where the
+/// code reports them (their number changes in a run with insertions or outlets), the case's
+/// otherwise.
+fn speed(case: &Case, o: &Outputs) -> Result<Real, String> {
+    let reported = o.thermo.iter().any(|t| t.atoms > 0);
+    let n = match reported {
+        true => o.thermo.iter().map(|t| t.atoms as Real).sum::<Real>() / o.thermo.len() as Real,
+        false => case.particles.len() as Real,
+    };
+    if n == 0.0 {
+        return Err("no particle-steps to time".into());
+    }
+    Ok(o.wall_time_s * 1e9 / (n * case.steps as Real))
+}
+
 fn statistic(q: Quantity, case: &Case, o: &Outputs) -> Result<Real, String> {
+    if q == Quantity::Speed {
+        return speed(case, o);
+    }
     let n = case.particles.len();
     let last = o
         .frames
@@ -674,7 +743,6 @@ fn statistic(q: Quantity, case: &Case, o: &Outputs) -> Result<Real, String> {
                 .map(|t| t.kinetic_energy)
                 .fold(0.0, Real::max)
         }
-        Quantity::Speed => o.wall_time_s * 1e9 / (n as Real * case.steps as Real),
         _ => unreachable!(),
     })
 }
@@ -702,6 +770,9 @@ pub fn relative(q: Quantity, case: &Case, a: Real, b: Real) -> Real {
 /// run's normal restitution; `None` where there is none (the reason says why).
 pub fn closed_form(q: Quantity, case: &Case, gbpm: &Outputs) -> Result<Real, String> {
     use Quantity::*;
+    if q == DischargeRate {
+        return beverloo(case);
+    }
     let (a, b, m_eff, r_eff) = pair_of(case);
     let law = case.materials.law(a, b);
     let first = gbpm.frames.first().ok_or("no frame")?;
@@ -754,6 +825,38 @@ pub fn closed_form(q: Quantity, case: &Case, gbpm: &Outputs) -> Result<Real, Str
         }
         _ => Err(format!("`{}` has no closed form", q.name())),
     }
+}
+
+/// Beverloo's constants (Beverloo, Leniger & van de Velde 1961; Nedderman 1992, ch. 10):
+/// C and k of a circular orifice, and the bulk packing fraction of the flowing bed.
+pub const BEVERLOO: (Real, Real, Real) = (0.58, 1.5, 0.6);
+
+/// Beverloo's discharge rate of a circular orifice of diameter D (the case's
+/// `[parameters] orifice_diameter`), kg/s: C rho_b sqrt(g) (D - k d)^(5/2), d the mean
+/// diameter of the inserted spheres, rho_b their density times the bulk packing fraction
+/// ([`BEVERLOO`]). A flat-bottomed silo's correlation: a steep cone discharges somewhat faster
+/// (see `cases/hopper.toml`).
+pub fn beverloo(case: &Case) -> Result<Real, String> {
+    let d_orifice = *case.parameters.get("orifice_diameter").ok_or(
+        "Beverloo's correlation needs the orifice diameter: [parameters] orifice_diameter (m)",
+    )?;
+    let [ins] = &case.insertions[..] else {
+        return Err("Beverloo's correlation is computed for a case with one [[insert]]".into());
+    };
+    let fractions = ins.radius.fractions();
+    if fractions.is_empty() {
+        return Err("Beverloo's correlation needs a single or discrete radius".into());
+    }
+    let d: Real = fractions.iter().map(|(r, f)| 2.0 * r * f).sum();
+    let (c, k, packing) = BEVERLOO;
+    let g = case.gravity.norm();
+    let span = d_orifice - k * d;
+    if span <= 0.0 {
+        return Err(format!(
+            "the orifice ({d_orifice:e} m) is under {k} sphere diameters ({d:e} m): it jams"
+        ));
+    }
+    Ok(c * packing * ins.density * g.sqrt() * span.powf(2.5))
 }
 
 /// The rigid-body Coulomb limit of an impact that slides throughout (Chung & Ooi 2011,

@@ -7,6 +7,7 @@
 //! the search, and of the number of threads (every parallel loop writes disjoint slots, and
 //! every sum runs in the canonical order).
 
+use crate::flow::Renumbering;
 use crate::{Real, Vec3};
 use rayon::prelude::*;
 
@@ -39,6 +40,25 @@ impl ContactStore {
     /// Heap bytes held.
     pub fn heap_bytes(&self) -> usize {
         self.pairs.heap_bytes() + self.walls.heap_bytes()
+    }
+
+    /// The particle set changed between two passes: the springs of removed particles are
+    /// dropped, the others renumbered (the survivors keep their order, so the pairs stay
+    /// sorted); wall springs are laid out again for blocks of `block` particles.
+    pub fn renumber(&mut self, change: &Renumbering, block: usize) {
+        if change.only_appends() && change.before == change.after {
+            return;
+        }
+        let new = change.new_index();
+        let map = |((i, j), s): ((u32, u32), [Real; 3])| -> Option<((u32, u32), [Real; 3])> {
+            Some(((new[i as usize]?, new[j as usize]?), s))
+        };
+        let pairs: Vec<_> = self.pairs.springs().into_iter().filter_map(map).collect();
+        self.pairs.restore(&pairs);
+        let walls: Vec<_> = (self.walls.springs().into_iter())
+            .filter_map(|((i, w), s)| Some(((new[i as usize]?, w), s)))
+            .collect();
+        self.walls.restore(&walls, change.after, block);
     }
 }
 

@@ -6,6 +6,7 @@
 //! Delta a = a_cor - a_pr (7-1) corrects the n-th derivative by c_n n!/dt^n dt^2/2 Delta a (7-2).
 
 use super::{CHUNK, Integrator};
+use crate::flow::Renumbering;
 use crate::particles::{Kinematics, Particles};
 use crate::{Real, Vec3};
 use rayon::prelude::*;
@@ -344,16 +345,17 @@ impl Integrator for Gear {
 
     fn start(&mut self, p: &Particles, dt: Real) {
         self.set_step(dt);
-        let (n, m) = (p.len(), self.values - 2);
-        // Start-up: the acceleration from the initial forces, higher derivatives zero.
+        // Start-up: the acceleration from the initial forces, higher derivatives zero, as for
+        // particles appended to none.
         for d in [&mut self.translation, &mut self.rotation] {
-            d.higher = vec![Vec3::zeros(); n * m];
+            d.higher.clear();
         }
-        for i in 0..n {
-            let slot = Derivatives::slot(n, m, 2, i);
-            self.translation.higher[slot] = p.force[i] / p.mass[i];
-            self.rotation.higher[slot] = p.torque[i] / p.inertia[i];
-        }
+        let all_new = Renumbering {
+            survivors: Vec::new(),
+            before: 0,
+            after: p.len(),
+        };
+        self.renumber(p, &all_new);
     }
 
     fn predict(&mut self, p: &mut Particles, _dt: Real) {
@@ -362,6 +364,29 @@ impl Integrator for Gear {
 
     fn correct(&mut self, p: &mut Particles, _dt: Real) {
         self.sweep(p, true);
+    }
+
+    fn renumber(&mut self, p: &Particles, change: &Renumbering) {
+        let m = self.values - 2;
+        let (before, after) = (change.before, p.len());
+        debug_assert_eq!(self.particles(), before, "start first");
+        let kept = change.survivors.len();
+        for (d, cause, resistance) in [
+            (&mut self.translation, &p.force, &p.mass),
+            (&mut self.rotation, &p.torque, &p.inertia),
+        ] {
+            let mut higher = vec![Vec3::zeros(); after * m];
+            for (new, &old) in change.survivors.iter().enumerate() {
+                for order in 2..m + 2 {
+                    higher[Derivatives::slot(after, m, order, new)] =
+                        d.higher[Derivatives::slot(before, m, order, old as usize)];
+                }
+            }
+            for i in kept..after {
+                higher[Derivatives::slot(after, m, 2, i)] = cause[i] / resistance[i];
+            }
+            d.higher = higher;
+        }
     }
 
     fn started_from(&self) -> &Kinematics {

@@ -11,6 +11,7 @@ pub mod verlet;
 pub use gear::{CorrectorSet, Gear};
 pub use verlet::VelocityVerlet;
 
+use crate::flow::Renumbering;
 use crate::particles::{Kinematics, Particles};
 use crate::{Error, Real, Result, Vec3};
 
@@ -44,6 +45,10 @@ pub trait Integrator: Send {
     /// Puts back what [`carried`](Self::carried) gave, into an integrator started on the same
     /// particles and time step; an error (and nothing changed) when the shapes differ.
     fn restore_carried(&mut self, carried: &[Vec<Vec3>]) -> std::result::Result<(), String>;
+    /// The particle set changed between two steps (see [`Renumbering`]): the survivors keep
+    /// what is carried for them, under their new index; an appended particle starts as at
+    /// [`start`](Self::start), from its force and torque in `p`.
+    fn renumber(&mut self, p: &Particles, change: &Renumbering);
     /// Heap bytes of the integrator's own state (the derivatives it carries, the kinematics
     /// it started the step from).
     fn heap_bytes(&self) -> usize;

@@ -3,6 +3,7 @@
 //! with velocities stored at half steps.
 
 use super::{CHUNK, Integrator};
+use crate::flow::Renumbering;
 use crate::particles::{Kinematics, Particles};
 use crate::{Real, Vec3};
 use rayon::prelude::*;
@@ -72,6 +73,9 @@ impl Integrator for VelocityVerlet {
             }
         });
     }
+
+    /// Nothing carried: the next half kick reads the forces in `p`.
+    fn renumber(&mut self, _p: &Particles, _change: &Renumbering) {}
 
     fn started_from(&self) -> &Kinematics {
         &self.kept

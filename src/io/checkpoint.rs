@@ -24,7 +24,7 @@ pub const FILE: &str = "checkpoint.gbpm";
 const MAGIC: &[u8] = b"gbpm checkpoint\n";
 const END: &[u8] = b"gbpm end";
 /// The layout described above; a change of it changes this number.
-const FORMAT: u32 = 2;
+const FORMAT: u32 = 3;
 /// Trailer: length, CRC-32, end mark.
 const TRAILER: usize = 8 + 4 + 8;
 

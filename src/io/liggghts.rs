@@ -38,6 +38,7 @@ fn write_file(path: &Path, text: &str) -> Result<()> {
 /// Writes `deck.in`, `data.lmp` and each mesh wall's `meshK.stl` for `case` into `dir`.
 pub fn write_deck(case: &Case, dir: &Path) -> Result<()> {
     let walls = deck_walls(case)?;
+    let inserts = deck_insertions(case)?;
     std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
     write_file(&dir.join(DATA), &data_file(case))?;
     for (k, w) in walls.iter().enumerate() {
@@ -48,7 +49,81 @@ pub fn write_deck(case: &Case, dir: &Path) -> Result<()> {
             )?;
         }
     }
-    write_file(&dir.join(DECK), &deck(case, &walls))
+    write_file(&dir.join(DECK), &deck(case, &walls, &inserts))
+}
+
+/// The smallest prime >= `n`: LIGGGHTS wants its seeds prime and > 10000.
+fn prime_at_least(n: u64) -> u64 {
+    let prime = |k: u64| {
+        k >= 2
+            && (2..)
+                .take_while(|d| d * d <= k)
+                .all(|d| !k.is_multiple_of(d))
+    };
+    (n..).find(|&k| prime(k)).expect("primes are unbounded")
+}
+
+/// The insertions as `fix particletemplate/sphere`, `fix particledistribution/discrete/
+/// numberbased`, a `region block` and `fix insert/rate/region` (the same rate, batch interval,
+/// count, velocity and attempts; LIGGGHTS draws its own positions: statistics only). Each
+/// insertion `K` is the fix `insK`, whose second output is the mass it inserted.
+fn deck_insertions(case: &Case) -> Result<String> {
+    use crate::flow::Draw;
+    let mut s = String::new();
+    for (k, ins) in case.insertions.iter().enumerate() {
+        if let Draw::Uniform(_) = ins.radius.kind {
+            return Err(Error::NotExpressible {
+                code: "liggghts",
+                reason: format!(
+                    "insert {k}: LIGGGHTS's templates take constant radii (a uniform draw \
+                         would be a discrete list of them)"
+                ),
+            });
+        }
+        let seed = |j: u64| prime_at_least(10007 + 1000 * (k as u64) + 97 * j + ins.seed);
+        let mut templates = Vec::new();
+        for (j, (r, f)) in ins.radius.fractions().iter().enumerate() {
+            let _ = writeln!(
+                s,
+                "fix ins{k}t{j} all particletemplate/sphere {} atom_type {} density constant \
+                 {:.17e} radius constant {:.17e}",
+                seed(j as u64 + 1),
+                ins.material + 1,
+                ins.density,
+                r
+            );
+            templates.push(format!("ins{k}t{j} {f:.17e}"));
+        }
+        let _ = writeln!(
+            s,
+            "fix ins{k}d all particledistribution/discrete/numberbased {} {} {}",
+            seed(0),
+            templates.len(),
+            templates.join(" ")
+        );
+        let (lo, hi) = (ins.min, ins.max);
+        let _ = writeln!(
+            s,
+            "region ins{k}r block {:.17e} {:.17e} {:.17e} {:.17e} {:.17e} {:.17e} units box",
+            lo.x, hi.x, lo.y, hi.y, lo.z, hi.z
+        );
+        let v = ins.velocity;
+        let _ = writeln!(
+            s,
+            "fix ins{k} all insert/rate/region seed {} distributiontemplate ins{k}d nparticles {} \
+             particlerate {:.17e} insert_every {} overlapcheck yes maxattempt {} vel constant \
+             {:.17e} {:.17e} {:.17e} region ins{k}r ntry_mc 100000",
+            seed(99),
+            ins.count,
+            ins.rate,
+            ins.every,
+            ins.attempts,
+            v.x,
+            v.y,
+            v.z
+        );
+    }
+    Ok(s)
 }
 
 /// How a wall goes into the deck.
@@ -197,6 +272,10 @@ fn data_file(case: &Case) -> String {
     for (k, axis) in ["x", "y", "z"].iter().enumerate() {
         let _ = writeln!(s, "{:.17e} {:.17e} {axis}lo {axis}hi", lo[k], hi[k]);
     }
+    if p.is_empty() {
+        // A run filled by insertion: no Atoms section (LIGGGHTS wants none for 0 atoms).
+        return s;
+    }
     let _ = writeln!(s, "\nAtoms\n");
     for i in 0..p.len() {
         let x = p.position[i];
@@ -310,7 +389,7 @@ fn model(case: &Case) -> (String, String, String) {
 /// LIGGGHTS 3.8 refuses Young's moduli above this in SI units unless `hard_particles yes`.
 const SOFT_PARTICLES_MAX_E: Real = 1e9;
 
-fn deck(case: &Case, walls: &[DeckWall]) -> String {
+fn deck(case: &Case, walls: &[DeckWall], inserts: &str) -> String {
     let (model, keywords, properties) = model(case);
     let mut s = String::new();
     let _ = writeln!(
@@ -381,15 +460,35 @@ fn deck(case: &Case, walls: &[DeckWall]) -> String {
             meshes.join(" ")
         );
     }
+    s.push_str(inserts);
     s.push_str("fix integr all nve/sphere\n");
     s.push_str(
         "compute ket all ke\ncompute rke all erotate/sphere\ncompute pgl all pair/gran/local id\n",
     );
-    let _ = writeln!(
-        s,
-        "thermo_style custom step atoms c_ket c_rke\nthermo_modify norm no format float %.16e\nthermo {}",
-        case.dump_every
-    );
+    if case.has_flow() {
+        // The mass that left: what was in the run and inserted, less what is in it now
+        // (atoms past a face are lost and not an error: only the outlets let them out).
+        let initial: Real = case.particles.mass.iter().sum();
+        let inserted: String = (0..case.insertions.len())
+            .map(|k| format!("+f_ins{k}[2]"))
+            .collect();
+        let _ = writeln!(
+            s,
+            "variable discharged equal {initial:.17e}{inserted}-mass(all)\n\
+             thermo_style custom step atoms c_ket c_rke v_discharged\n\
+             thermo_modify norm no lost ignore format float %.16e\nthermo {}",
+            case.dump_every
+        );
+    } else {
+        let _ = writeln!(
+            s,
+            "thermo_style custom step atoms c_ket c_rke\nthermo_modify norm no format float \
+             %.16e\nthermo {}",
+            case.dump_every
+        );
+    }
+    // A case whose spheres come and go writes its first and last frames, which are not read
+    // (the comparisons read the thermo table).
     let every = case.frame_every();
     let _ = writeln!(
         s,
@@ -765,7 +864,8 @@ pub fn read_pairs(path: &Path, atoms: usize) -> Result<Vec<PairFrame>> {
     Ok(frames)
 }
 
-/// One row of the thermo table: step, translational and rotational kinetic energy (J).
+/// One row of the thermo table: step, translational and rotational kinetic energy (J), and,
+/// where the code reports them, the spheres in the run and the mass that left it.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Thermo {
     /// Step.
@@ -774,6 +874,13 @@ pub struct Thermo {
     pub kinetic_energy: Real,
     /// Rotational kinetic energy, J.
     pub rotational_energy: Real,
+    /// Spheres in the run (0 where the code does not report it).
+    #[serde(default)]
+    pub atoms: usize,
+    /// Mass that left through the outlets so far, kg (0 for a case without insertion or
+    /// outlets).
+    #[serde(default)]
+    pub discharged_mass_kg: Real,
 }
 
 /// The thermo table (`step atoms c_ket c_rke`, headed `Step Atoms ket rke`) and the loop time
@@ -810,17 +917,26 @@ pub fn read_log(path: &Path) -> Result<(Vec<Thermo>, Real)> {
                 ));
             }
         } else if in_table && let Some(step) = fields.first().and_then(|f| f.parse::<u64>().ok()) {
-            let [_, atoms, ke, rke] = fields[..] else {
-                return Err(at(
-                    path,
-                    n,
-                    format!(
-                        "thermo row of {} fields, expected 4 (step atoms ket rke): truncated?",
-                        fields.len()
-                    ),
-                ));
+            let (atoms, ke, rke, discharged) = match fields[..] {
+                [_, atoms, ke, rke] => (atoms, ke, rke, None),
+                [_, atoms, ke, rke, discharged] => (atoms, ke, rke, Some(discharged)),
+                _ => {
+                    return Err(at(
+                        path,
+                        n,
+                        format!(
+                            "thermo row of {} fields, expected 4 or 5 (step atoms ket rke \
+                             [discharged]): truncated?",
+                            fields.len()
+                        ),
+                    ));
+                }
             };
-            integer(path, n, "atom count", atoms)?;
+            let atoms = integer(path, n, "atom count", atoms)?;
+            let discharged = match discharged {
+                Some(d) => finite(path, n, "discharged", d)?,
+                None => 0.0,
+            };
             if let Some(prev) = rows.last().map(|t| t.step)
                 && step <= prev
             {
@@ -834,6 +950,8 @@ pub fn read_log(path: &Path) -> Result<(Vec<Thermo>, Real)> {
                 step,
                 kinetic_energy: finite(path, n, "ket", ke)?,
                 rotational_energy: finite(path, n, "rke", rke)?,
+                atoms,
+                discharged_mass_kg: discharged,
             });
         }
     }

@@ -33,6 +33,21 @@ pub struct TraceRow {
     pub search_bytes: usize,
     /// Resident set size of the process, bytes.
     pub rss_bytes: u64,
+    /// Spheres in the run (it changes with insertions and outlets).
+    #[serde(default)]
+    pub particles: usize,
+    /// Spheres inserted so far.
+    #[serde(default)]
+    pub inserted: u64,
+    /// Spheres an insertion batch found no room for so far.
+    #[serde(default)]
+    pub missed: u64,
+    /// Spheres that left through an outlet so far.
+    #[serde(default)]
+    pub discharged: u64,
+    /// Their mass, kg.
+    #[serde(default)]
+    pub discharged_mass_kg: Real,
 }
 
 /// One row of `walls.csv`: the load on one wall at one step (see [`crate::walls::WallLoad`]).

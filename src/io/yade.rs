@@ -76,6 +76,15 @@ pub fn write_script(case: &Case, dir: &Path) -> Result<()> {
             ),
         });
     }
+    if case.has_flow() {
+        return Err(Error::NotExpressible {
+            code: "yade",
+            reason: format!(
+                "{}: insertion during the run and outlets are not written for YADE yet",
+                case.name
+            ),
+        });
+    }
     std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
     let p = &case.particles;
     let mut init = String::from(
@@ -630,6 +639,8 @@ pub fn read_outputs(case: &Case, dir: &Path) -> Result<Outputs> {
             step,
             kinetic_energy: finite(&path, line, "ke", ke)?,
             rotational_energy: finite(&path, line, "rke", rke)?,
+            atoms: 0,
+            discharged_mass_kg: 0.0,
         });
     }
     ends_with_newline(&path, &text)?;

@@ -154,8 +154,19 @@ pub fn for_contacts(
     particles: &crate::particles::Particles,
     domain: &Domain,
 ) -> Result<Box<dyn NeighbourSearch>> {
-    let eps = 2.0 * particles.max_radius();
-    let grid = domain_grid(domain.min, domain.max, eps, particles.len());
+    for_spheres_up_to(name, particles.max_radius(), particles.len(), domain)
+}
+
+/// As [`for_contacts`], for a run that will hold up to `count` spheres of radius up to
+/// `largest` (m): spheres inserted during the run included.
+pub fn for_spheres_up_to(
+    name: &str,
+    largest: Real,
+    count: usize,
+    domain: &Domain,
+) -> Result<Box<dyn NeighbourSearch>> {
+    let eps = 2.0 * largest;
+    let grid = domain_grid(domain.min, domain.max, eps, count);
     by_name_in(name, eps, None, Some(grid), &domain.periodic())
 }
 
