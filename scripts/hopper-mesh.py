@@ -2,20 +2,22 @@
 """Writes cases/meshes/hopper.stl: a conical hopper over a cylindrical silo, axis along z.
 
 The cone runs from the orifice (radius R0 at z = 0) up to the silo's radius RT at the height
-where its half-angle from the vertical is THETA; the silo goes on up to z = TOP. Each ring is
-a polygon of SEGMENTS sides through the circle's points (the orifice's narrowest width is
-2 R0 cos(pi / SEGMENTS), 0.2 % less than 2 R0). Usage: scripts/hopper-mesh.py [OUT]
+where its half-angle from the vertical is THETA; the silo goes on up to z = TOP. THETA = 90 is
+a flat-bottomed silo (cases/meshes/silo.stl): the cone is then the floor's annulus. Each ring
+is a polygon of SEGMENTS sides through the circle's points (the orifice's narrowest width is
+2 R0 cos(pi / SEGMENTS), 0.2 % less than 2 R0).
+Usage: scripts/hopper-mesh.py [OUT [THETA]]   (cases/meshes/silo.stl: OUT 90)
 """
 import math
 import sys
 
 R0 = 0.007          # orifice radius, m (diameter 14 mm: 7 sphere diameters)
 RT = 0.020          # silo radius, m
-THETA = 30.0        # cone half-angle from the vertical, degrees
+THETA = float(sys.argv[2]) if len(sys.argv) > 2 else 30.0  # cone half-angle, degrees
 TOP = 0.070         # silo top, m
 SEGMENTS = 48
 
-H = (RT - R0) / math.tan(math.radians(THETA))
+H = 0.0 if THETA == 90.0 else (RT - R0) / math.tan(math.radians(THETA))
 
 
 def ring(r, z):

@@ -22,6 +22,9 @@ runs() {
     echo "sphere-moving-plate 1 sphere-moving-plate"
     # A box periodic along x and y (YADE's periodic cell not written).
     echo "periodic-box 1 periodic-box"
+    # Insertion and outlets (not written for YADE).
+    echo "hopper 1 hopper"
+    echo "silo 1 silo"
     for case in two-sphere sphere-wall; do
       for k in 2 4; do echo "$case $k $case-dt${k}x"; done
     done

@@ -234,10 +234,27 @@ struct BenchArgs {
     /// Output directory.
     #[arg(long, default_value = "out/bench")]
     out: PathBuf,
+    /// Time these case files (shipped names or paths, comma separated: a drum, a hopper)
+    /// instead of the sand fills, with their own integrator and search, beside --against;
+    /// writes OUT/cases.md with each code's split of its step.
+    #[arg(long, value_delimiter = ',')]
+    cases: Vec<String>,
 }
 
 fn bench(a: BenchArgs) -> gbpm::Result<()> {
     use gbpm::bench::{self, BenchOptions};
+    if !a.cases.is_empty() {
+        let against = (a.against.iter())
+            .map(|c| compare::Code::by_name(c))
+            .collect::<gbpm::Result<Vec<_>>>()?;
+        if a.threads == 0 {
+            return Err(Error::field("--threads", "must be at least 1"));
+        }
+        let timings = bench::cases::run(&a.cases, &against, a.threads, &a.out)?;
+        print!("{}", bench::cases::markdown(&timings));
+        println!("wrote {}", a.out.join("cases.md").display());
+        return Ok(());
+    }
     let searches = if a.search.iter().any(|s| s == "all") {
         gbpm::neighbour::NAMES
             .iter()

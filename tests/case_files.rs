@@ -60,7 +60,83 @@ fn the_example_sweeps_and_evaluates_its_expressions() {
 fn bad_case_files_name_file_line_field_and_reason() {
     let ex = example();
     let line_of = |needle: &str| ex[..ex.find(needle).unwrap()].matches('\n').count() + 1;
+    // The example with a sound [[insert]] of glass (and the glass pair its spheres need)
+    // before its wall, `from` replaced by `to` in it.
+    let insert = |from: &str, to: &str| {
+        let block = "[[insert]]\nmaterial = \"glass\"\nradius = 0.001\nmin = [-0.01, -0.01, 0.01]\n\
+                     max = [0.01, 0.01, 0.02]\nrate = 1000.0\ncount = 10\nevery = 100\nseed = 1\n\n\
+                     [[pair]]\nmaterials = [\"glass\", \"glass\"]\nfriction = 0.3\n\
+                     restitution = 0.6\n\n";
+        assert!(block.contains(from), "{from}");
+        ex.replace(
+            "[[wall]]\nshape",
+            &format!("{}[[wall]]\nshape", block.replace(from, to)),
+        )
+    };
     let cases: Vec<(String, &str, &str, Option<usize>)> = vec![
+        (
+            ex.replace(
+                "max = [0.02, 0.02, 0.03]",
+                "max = [0.02, 0.02, 0.03]\noutlets = [\"-z\", \"+x\", \"-z\"]",
+            ),
+            "domain.outlets",
+            "names a face twice (entry 2)",
+            Some(line_of("max = [0.02, 0.02, 0.03]") + 1),
+        ),
+        (
+            ex.replace(
+                "max = [0.02, 0.02, 0.03]",
+                "max = [0.02, 0.02, 0.03]\nperiodic = [\"x\"]\noutlets = [\"+x\"]",
+            ),
+            "domain.outlets",
+            "the axis is periodic",
+            None,
+        ),
+        (
+            insert("0.02]\nrate", "0.05]\nrate"),
+            "insert.0.max",
+            "reaches outside the domain",
+            None,
+        ),
+        (
+            insert("rate = 1000.0", "rate = -1.0"),
+            "insert.0.rate",
+            "must be > 0",
+            None,
+        ),
+        (
+            insert("every = 100", "every = 0"),
+            "insert.0.every",
+            "must be >= 1",
+            None,
+        ),
+        (
+            insert("material = \"glass\"", "material = \"sand\""),
+            "insert.0.material",
+            "unknown material `sand`",
+            None,
+        ),
+        (
+            insert(
+                "radius = 0.001",
+                "radius = { radii = [0.001], number_fractions = [1.0, 2.0] }",
+            ),
+            "insert.0.radius",
+            "2 fractions for 1 radii",
+            None,
+        ),
+        (
+            insert("materials = [\"glass\", \"glass\"]", "materials = [\"steel\", \"steel\"]"),
+            "pair",
+            "no [[pair]] gives the values of (glass, glass), which meet in this case",
+            None,
+        ),
+        (
+            insert("seed = 1", "seed = 1"),
+            "observe.0.quantity",
+            "reads frames of the same spheres",
+            None,
+        ),
         (
             ex.replace("poisson_ratio = 0.25", "poisson_ratio = 0.25\ncolour = 1"),
             "",

@@ -5,6 +5,7 @@
 //! under the same load.
 
 pub mod against;
+pub mod cases;
 pub mod figures;
 pub mod report;
 

@@ -80,7 +80,21 @@ fn deck_insertions(case: &Case) -> Result<String> {
                 ),
             });
         }
-        let seed = |j: u64| prime_at_least(10007 + 1000 * (k as u64) + 97 * j + ins.seed);
+        let templates = ins.radius.fractions().len();
+        if k >= 10 || templates > 98 {
+            return Err(Error::NotExpressible {
+                code: "liggghts",
+                reason: format!(
+                    "insert {k}: the deck writes at most 10 insertions of at most 98 radii \
+                     (their seeds must stay distinct primes below 2^31)"
+                ),
+            });
+        }
+        // Distinct primes for the distribution (j = 0), the templates and the insertion
+        // (j = 99): 200 apart before rounding up, more than any gap between primes there.
+        let seed = |j: u64| {
+            prime_at_least(10_007 + 200 * (j + 100 * (k as u64 + 10 * (ins.seed % 10_000))))
+        };
         let mut templates = Vec::new();
         for (j, (r, f)) in ins.radius.fractions().iter().enumerate() {
             let _ = writeln!(
@@ -974,4 +988,50 @@ pub fn read_time_split(path: &Path) -> Result<Vec<(String, Real)>> {
             Some((name.trim().to_string(), seconds))
         })
         .collect())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The seeds of a hopper's insertion: prime, above 10000, below 2^31, distinct within the
+    /// deck, and other ones for another insertion seed (LIGGGHTS would draw the same spheres).
+    #[test]
+    fn insertion_seeds_are_distinct_primes_that_follow_the_case_seed() {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("cases/hopper.toml");
+        let mut case = crate::case::load(&path).unwrap().remove(0);
+        let seeds = |case: &Case| -> Vec<u64> {
+            let deck = deck_insertions(case).unwrap();
+            let words: Vec<&str> = deck.split_whitespace().collect();
+            let mut seeds = Vec::new();
+            // The word after each style that takes a seed first, and after `seed`.
+            for (k, w) in words.iter().enumerate() {
+                let style = [
+                    "particletemplate/sphere",
+                    "particledistribution/discrete/numberbased",
+                ];
+                if style.contains(w) || *w == "seed" {
+                    seeds.push(words[k + 1].parse().unwrap());
+                }
+            }
+            seeds
+        };
+        let first = seeds(&case);
+        assert_eq!(first.len(), 3, "{first:?}");
+        for &s in &first {
+            assert!(s > 10_000 && s < 1 << 31 && prime_at_least(s) == s, "{s}");
+        }
+        let mut unique = first.clone();
+        unique.sort_unstable();
+        unique.dedup();
+        assert_eq!(unique.len(), first.len(), "{first:?}");
+        for other in [2, 3, 9999] {
+            case.insertions[0].seed = other;
+            let next = seeds(&case);
+            assert!(
+                first.iter().all(|s| !next.contains(s)),
+                "seed {other}: {next:?} {first:?}"
+            );
+        }
+    }
 }
