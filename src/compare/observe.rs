@@ -87,13 +87,16 @@ pub enum Quantity {
     PeakKineticEnergy,
     /// Dynamic angle of repose in a turning drum, degrees (see [`repose_angle`]).
     ReposeAngle,
+    /// Mean driving torque of a turning drum in the steady state, N m (see
+    /// [`driving_torque`]).
+    DrivingTorque,
     /// Steady discharge rate through the outlets, kg/s (see [`discharge_rate`]).
     DischargeRate,
     /// Wall nanoseconds per particle-step (reported).
     Speed,
 }
 
-const QUANTITIES: [(&str, Quantity); 25] = [
+const QUANTITIES: [(&str, Quantity); 26] = [
     ("position", Quantity::Position),
     ("velocity", Quantity::Velocity),
     ("spin", Quantity::Spin),
@@ -120,6 +123,7 @@ const QUANTITIES: [(&str, Quantity); 25] = [
     ("ke-decay-time", Quantity::KeDecayTime),
     ("peak-kinetic-energy", Quantity::PeakKineticEnergy),
     ("repose-angle", Quantity::ReposeAngle),
+    ("driving-torque", Quantity::DrivingTorque),
     ("discharge-rate", Quantity::DischargeRate),
     ("speed", Quantity::Speed),
 ];
@@ -454,6 +458,7 @@ pub fn value(q: Quantity, case: &Case, o: &Outputs) -> Result<Real, String> {
         }
         ReposeAngle => return repose_angle(case, o),
         DischargeRate => return discharge_rate(case, o),
+        DrivingTorque => return driving_torque(case, o),
         _ => {}
     }
     let (first, last) = match (o.frames.first(), o.frames.last()) {
@@ -617,6 +622,31 @@ fn repose_angle(case: &Case, o: &Outputs) -> Result<Real, String> {
         sum += d.dot(&across).atan2(d.dot(&down)).to_degrees();
     }
     Ok((sum / steady.len() as Real).abs())
+}
+
+/// The mean torque that keeps a drum (the first turning wall) turning, N m: minus the torque
+/// the spheres exert on it about its pivot, along its angular velocity, averaged over the
+/// thermo rows of the second half of the run (the steady state). Positive when the bed resists
+/// the turn, as a rolling bed does.
+pub fn driving_torque(case: &Case, o: &Outputs) -> Result<Real, String> {
+    let drum = (case.walls.iter())
+        .find(|w| w.motion.angular_velocity != Vec3::zeros())
+        .ok_or("`driving-torque` needs a turning wall (the drum)")?;
+    let axis = drum.motion.angular_velocity.normalize();
+    let steady: Vec<_> = (o.thermo.iter())
+        .filter(|t| 2 * t.step >= case.steps)
+        .collect();
+    let torques: Option<Vec<Real>> = (steady.iter())
+        .map(|t| t.turning_wall_torque.map(|m| -Vec3::from(m).dot(&axis)))
+        .collect();
+    match torques {
+        Some(t) if t.len() >= 2 => Ok(t.iter().sum::<Real>() / t.len() as Real),
+        _ => Err(format!(
+            "`driving-torque` needs the turning wall's torque in the thermo rows of the second \
+             half ({} rows there; a code that does not report it cannot be compared)",
+            steady.len()
+        )),
+    }
 }
 
 /// The fraction of the mass a run will have held between which its discharge is taken as

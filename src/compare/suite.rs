@@ -349,7 +349,12 @@ pub fn run_alone(case: &Case, dir: &Path, a: &Alone) -> Result<Vec<Row>> {
     // carried by its checkpoints).
     let recorded = std::sync::Mutex::new(frames);
     let start = sim.step;
+    // Counted step by step: a run with insertion or outlets changes its number of spheres.
+    let mut particle_steps = 0usize;
     let mut observe = |sim: &crate::simulation::Simulation| {
+        if sim.step > start {
+            particle_steps += sim.particles.len();
+        }
         // A resumed run's first state is its checkpoint's, whose frames are recorded already.
         let resumed_at = peak.is_some() && sim.step == start;
         if wants_closed_form && !resumed_at {
@@ -402,7 +407,8 @@ pub fn run_alone(case: &Case, dir: &Path, a: &Alone) -> Result<Vec<Row>> {
         "threads": threads,
         "wall_time_s": ran.wall_time_s,
         "resumed_from_step": peak.map(|_| start),
-        "ns_per_particle_step": (sim.step > start && !p.is_empty()).then(|| ran.wall_time_s * 1e9 / (p.len() as Real * (sim.step - start) as Real)),
+        "ns_per_particle_step": (particle_steps > 0).then(|| ran.wall_time_s * 1e9 / particle_steps as Real),
+        "flow": sim.flow,
         "final_kinetic_energy_j": p.kinetic_energy(),
         "peak_kinetic_energy_j": ran.peak_kinetic_energy_j,
         "shortest_contact_time_s": case.contact_time.0,

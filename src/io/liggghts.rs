@@ -443,6 +443,10 @@ fn deck(case: &Case, walls: &[DeckWall], inserts: &str) -> String {
         );
     }
     let mut meshes = Vec::new();
+    // The first turning wall, when it is a mesh: its load about the pivot through the mesh
+    // module `stress` (a global vector: force, torque, reference point).
+    let turning = (case.walls.iter()).position(|w| w.motion.angular_velocity != Vec3::zeros());
+    let mut torque_columns = String::new();
     for (k, (w, deck_wall)) in case.walls.iter().zip(walls).enumerate() {
         match deck_wall {
             DeckWall::Primitive(primitive) => {
@@ -451,6 +455,23 @@ fn deck(case: &Case, walls: &[DeckWall], inserts: &str) -> String {
                     "fix wall{k} all wall/gran {model} primitive type {} {primitive} {keywords}",
                     w.material + 1,
                 );
+            }
+            DeckWall::Mesh(_, moved) if turning == Some(k) => {
+                let c = w.motion.pivot;
+                let _ = writeln!(
+                    s,
+                    "fix m{k} all mesh/surface/stress file mesh{k}.stl type {} reference_point \
+                     {:.17e} {:.17e} {:.17e}",
+                    w.material + 1,
+                    c.x,
+                    c.y,
+                    c.z
+                );
+                torque_columns = format!(" f_m{k}[4] f_m{k}[5] f_m{k}[6]");
+                if let Some(style) = moved {
+                    let _ = writeln!(s, "fix move{k} all move/mesh mesh m{k} {style}");
+                }
+                meshes.push(format!("m{k}"));
             }
             DeckWall::Mesh(_, moved) => {
                 let _ = writeln!(
@@ -489,15 +510,15 @@ fn deck(case: &Case, walls: &[DeckWall], inserts: &str) -> String {
         let _ = writeln!(
             s,
             "variable discharged equal {initial:.17e}{inserted}-mass(all)\n\
-             thermo_style custom step atoms c_ket c_rke v_discharged\n\
+             thermo_style custom step atoms c_ket c_rke v_discharged{torque_columns}\n\
              thermo_modify norm no lost ignore format float %.16e\nthermo {}",
             case.dump_every
         );
     } else {
         let _ = writeln!(
             s,
-            "thermo_style custom step atoms c_ket c_rke\nthermo_modify norm no format float \
-             %.16e\nthermo {}",
+            "thermo_style custom step atoms c_ket c_rke{torque_columns}\nthermo_modify norm no \
+             format float %.16e\nthermo {}",
             case.dump_every
         );
     }
@@ -895,6 +916,10 @@ pub struct Thermo {
     /// outlets).
     #[serde(default)]
     pub discharged_mass_kg: Real,
+    /// The torque the spheres exert on the first turning wall about its pivot, N m, where the
+    /// code reports it (a drum's driving torque is its opposite).
+    #[serde(default)]
+    pub turning_wall_torque: Option<[Real; 3]>,
 }
 
 /// The thermo table (`step atoms c_ket c_rke`, headed `Step Atoms ket rke`) and the loop time
@@ -913,12 +938,28 @@ pub fn read_log(path: &Path) -> Result<(Vec<Thermo>, Real)> {
     let mut rows: Vec<Thermo> = Vec::new();
     let mut in_table = false;
     let mut loop_time = None;
+    // Where the optional columns sit, from the table's header: LIGGGHTS prints the names
+    // without their `c_`, `v_`, `f_` prefix, a variable's cut to 8 characters (`discharg`).
+    let mut header: Vec<String> = Vec::new();
+    let column = |header: &[String], name: &str| {
+        header
+            .iter()
+            .position(|h| name.starts_with(h.as_str()) && h.len() >= 8.min(name.len()))
+    };
     for (n, line) in text.lines().enumerate() {
         let n = n + 1;
         let fields: Vec<&str> = line.split_whitespace().collect();
         if fields.first() == Some(&"Step") && (fields.contains(&"c_ket") || fields.contains(&"ket"))
         {
             in_table = true;
+            let bare = |f: &str| {
+                let f = ["c_", "v_", "f_"]
+                    .iter()
+                    .find_map(|p| f.strip_prefix(p))
+                    .unwrap_or(f);
+                f.to_string()
+            };
+            header = fields.iter().map(|f| bare(f)).collect();
         } else if let Some(rest) = line.strip_prefix("Loop time of ") {
             in_table = false;
             let t = rest.split_whitespace().next().unwrap_or("");
@@ -931,25 +972,35 @@ pub fn read_log(path: &Path) -> Result<(Vec<Thermo>, Real)> {
                 ));
             }
         } else if in_table && let Some(step) = fields.first().and_then(|f| f.parse::<u64>().ok()) {
-            let (atoms, ke, rke, discharged) = match fields[..] {
-                [_, atoms, ke, rke] => (atoms, ke, rke, None),
-                [_, atoms, ke, rke, discharged] => (atoms, ke, rke, Some(discharged)),
-                _ => {
-                    return Err(at(
-                        path,
-                        n,
-                        format!(
-                            "thermo row of {} fields, expected 4 or 5 (step atoms ket rke \
-                             [discharged]): truncated?",
-                            fields.len()
-                        ),
-                    ));
-                }
-            };
+            if fields.len() != header.len() || header.len() < 4 {
+                return Err(at(
+                    path,
+                    n,
+                    format!(
+                        "thermo row of {} fields under a header of {} (step atoms ket rke \
+                         [v_discharged] [f_mK[4..6]]): truncated?",
+                        fields.len(),
+                        header.len()
+                    ),
+                ));
+            }
+            let (atoms, ke, rke) = (fields[1], fields[2], fields[3]);
             let atoms = integer(path, n, "atom count", atoms)?;
-            let discharged = match discharged {
-                Some(d) => finite(path, n, "discharged", d)?,
+            let discharged = match column(&header, "discharged") {
+                Some(k) => finite(path, n, "discharged", fields[k])?,
                 None => 0.0,
+            };
+            // The torque columns of the first turning mesh, `f_mK[4]` to `f_mK[6]`.
+            let torque_at = header
+                .iter()
+                .position(|h| h.starts_with('m') && h.ends_with("[4]"));
+            let turning_wall_torque = match torque_at {
+                Some(k) if k + 2 < fields.len() => Some([
+                    finite(path, n, "torque x", fields[k])?,
+                    finite(path, n, "torque y", fields[k + 1])?,
+                    finite(path, n, "torque z", fields[k + 2])?,
+                ]),
+                _ => None,
             };
             if let Some(prev) = rows.last().map(|t| t.step)
                 && step <= prev
@@ -966,6 +1017,7 @@ pub fn read_log(path: &Path) -> Result<(Vec<Thermo>, Real)> {
                 rotational_energy: finite(path, n, "rke", rke)?,
                 atoms,
                 discharged_mass_kg: discharged,
+                turning_wall_torque,
             });
         }
     }

@@ -334,7 +334,12 @@ fn script(case: &Case, yade: &[YadeMaterial]) -> String {
     let mut bodies = 0;
     // The kinematic engines of the moving facets, run before NewtonIntegrator moves them.
     let mut engines = String::new();
-    for (w, yade_wall) in case.walls.iter().zip(yade_walls(case).unwrap_or_default()) {
+    // The facets of the first turning wall and its pivot, whose torque the export writes.
+    let turning = (case.walls.iter()).position(|w| w.motion.angular_velocity != Vec3::zeros());
+    let mut torque_of = None;
+    for (k, (w, yade_wall)) in
+        (case.walls.iter().zip(yade_walls(case).unwrap_or_default())).enumerate()
+    {
         match yade_wall {
             YadeWall::Plane(position, axis) => {
                 let _ = writeln!(
@@ -358,6 +363,9 @@ fn script(case: &Case, yade: &[YadeMaterial]) -> String {
                 }
                 let ids = format!("list(range({first}, {bodies}))");
                 let vec = |v: Vec3| format!("Vector3({:.17e}, {:.17e}, {:.17e})", v.x, v.y, v.z);
+                if turning == Some(k) {
+                    torque_of = Some(format!("TURNING = ({ids}, {})", vec(w.motion.pivot)));
+                }
                 match motion {
                     Some(m) if m.angular_velocity != Vec3::zeros() => {
                         let omega = m.angular_velocity;
@@ -384,6 +392,17 @@ fn script(case: &Case, yade: &[YadeMaterial]) -> String {
     }
     // Wall bodies (planes and facets) come first; the spheres' YADE ids start here.
     let _ = writeln!(s, "NW = {bodies}");
+    // A turning mesh's torque about its pivot, from its facets' forces and torques (each
+    // about the facet's centroid), after the spheres' `ke rke` on each thermo row.
+    let torque = match &torque_of {
+        Some(line) => format!(
+            "{line}\ndef torque():\n    t = Vector3(0, 0, 0)\n    for i in TURNING[0]:\n        \
+             t += O.forces.t(i) + (O.bodies[i].state.pos - TURNING[1]).cross(O.forces.f(i))\n    \
+             return ' %r %r %r' % (t[0], t[1], t[2])\n"
+        ),
+        None => "def torque():\n    return ''\n".into(),
+    };
+    s.push_str(&torque);
     s.push_str(
         r#"ids = []
 for line in open('initial.txt'):
@@ -412,7 +431,7 @@ def export():
         rke += 0.5 * s.inertia[0] * w.dot(w)
         if frame:
             rows.append('%d %r %r %r %r %r %r %r %r %r %r' % (k, s.pos[0], s.pos[1], s.pos[2], v[0], v[1], v[2], w[0], w[1], w[2], O.bodies[b].shape.radius))
-    thermo.write('%d %r %r\n' % (n, ke, rke))
+    thermo.write('%d %r %r%s\n' % (n, ke, rke, torque()))
     if frame:
         frames.write('frame %d %d\n' % (n, len(rows)))
         frames.write('\n'.join(rows) + '\n')
@@ -622,8 +641,21 @@ pub fn read_outputs(case: &Case, dir: &Path) -> Result<Outputs> {
     let text = read_output(&path, "kinetic energy")?;
     for (line, row) in text.lines().enumerate() {
         let line = line + 1;
-        let [s, ke, rke] = row.split_whitespace().collect::<Vec<_>>()[..] else {
-            return Err(at(&path, line, "expected `step ke rke`"));
+        let fields = row.split_whitespace().collect::<Vec<_>>();
+        let (s, ke, rke, torque) = match fields[..] {
+            [s, ke, rke] => (s, ke, rke, None),
+            [s, ke, rke, x, y, z] => (s, ke, rke, Some([x, y, z])),
+            _ => return Err(at(&path, line, "expected `step ke rke [tx ty tz]`")),
+        };
+        let turning_wall_torque = match torque {
+            Some(t) => {
+                let mut m = [0.0; 3];
+                for (c, v) in m.iter_mut().zip(t) {
+                    *c = finite(&path, line, "torque", v)?;
+                }
+                Some(m)
+            }
+            None => None,
         };
         let step = integer(&path, line, "step", s)? as u64;
         if let Some(prev) = out.thermo.last().map(|t| t.step)
@@ -641,6 +673,7 @@ pub fn read_outputs(case: &Case, dir: &Path) -> Result<Outputs> {
             rotational_energy: finite(&path, line, "rke", rke)?,
             atoms: 0,
             discharged_mass_kg: 0.0,
+            turning_wall_torque,
         });
     }
     ends_with_newline(&path, &text)?;
