@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The runs behind the README's "Results" section, in one go (about an hour on 2 cores).
+# The runs behind docs/results.md (the README's speed table), in one go (about an hour on 2 cores).
 # Usage: scripts/bench-results.sh [OUT]   (default out/results)
 # A: the chapter's figures 7.6-7.8 (every structure, Gear-5, one thread) against LIGGGHTS and
 #    YADE; brute force capped at 4000 steps (O(N^2): a full fill at 11350 takes ~40 min).

@@ -532,7 +532,7 @@ fn liggghts() -> Vec<Corruption> {
             "log thermo row cut",
             l,
             set_line(t200, "     200        2 1.6943653623175856e-06"),
-            &[leak(t200), "thermo row of 3 fields, expected 4"],
+            &[leak(t200), "thermo row of 3 fields under a header of 4"],
         ),
         c(
             "log thermo row removed",
@@ -847,7 +847,7 @@ fn yade() -> Vec<Corruption> {
             "thermo row cut",
             t,
             set_line(t200, "200 1.694365362317584e-06"),
-            &["line 3:", "expected `step ke rke`"],
+            &["line 3:", "expected `step ke rke [tx ty tz]`"],
         ),
         c(
             "thermo step 2.5",

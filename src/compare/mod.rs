@@ -407,7 +407,7 @@ pub struct Metric {
     pub reference: Real,
     /// |gbpm - reference|.
     pub abs_error: Real,
-    /// abs_error over the metric's scale (stated in its name or the README).
+    /// abs_error over the metric's scale (stated in its name or docs/validation.md).
     pub rel_error: Real,
     /// Largest admissible rel_error; `None` for rows that are reported, not tested.
     pub tolerance: Option<Real>,

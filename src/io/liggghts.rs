@@ -9,7 +9,7 @@
 //! - the normal force is clamped at zero only with `limitForce on`, which the deck sets from
 //!   the case's `limit_force`;
 //! - LIGGGHTS keeps a pair's shear history after separation until the next neighbour-list
-//!   rebuild; gbpm forgets it at once (see the README);
+//!   rebuild; gbpm forgets it at once (see docs/physics.md);
 //! - `dump local` prints with `%g` (6 significant digits): good for ids, not for values.
 
 use crate::case::Case;

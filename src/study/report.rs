@@ -1,5 +1,5 @@
 //! The study's files: one CSV per case, the gas energy histories, stability and cost, and
-//! `summary.md`, the Markdown table the README quotes.
+//! `summary.md`, the Markdown table docs/integrators.md quotes.
 
 use super::cases::Variant;
 use super::driver::{CaseSweep, Study};
