@@ -126,7 +126,7 @@ fn check(code: Code, name: &str, source: Source, print: bool) {
 }
 
 /// The comparisons of the validation cases: code, case file, and whether it runs live too.
-const CHECKS: [(Code, &str, bool); 34] = [
+const CHECKS: [(Code, &str, bool); 35] = [
     // The 4060 fill takes minutes in YADE: recorded only here, live through `gbpm compare`.
     (Code::Liggghts, "sandfill-4060", false),
     (Code::Yade, "sandfill-4060", false),
@@ -176,10 +176,12 @@ const CHECKS: [(Code, &str, bool); 34] = [
     (Code::Liggghts, "rotating-drum", true),
     (Code::Yade, "rotating-drum", false),
     // Insertion and an outlet: a conical hopper and a flat silo filled by `fix
-    // insert/rate/region` and discharging (YADE: not written), the steady discharge rate
-    // within the hopper's seed spread; Beverloo's correlation reported (docs/flow.md).
+    // insert/rate/region` (YADE: a BoxFactory, a DomainLimiter) and discharging, the steady
+    // discharge rate within the hopper's seed spread; Beverloo's correlation reported
+    // (docs/flow.md). YADE's hopper is recorded only (minutes a run).
     (Code::Liggghts, "hopper", true),
     (Code::Liggghts, "silo", true),
+    (Code::Yade, "hopper", false),
 ];
 
 /// The trial `name (source)`, comparing with `code`'s outputs from `source`. A live trial

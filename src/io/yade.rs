@@ -76,13 +76,10 @@ pub fn write_script(case: &Case, dir: &Path) -> Result<()> {
             ),
         });
     }
-    if case.has_flow() {
+    if let Some(k) = (case.insertions.iter()).position(|i| i.radius.fractions().is_empty()) {
         return Err(Error::NotExpressible {
             code: "yade",
-            reason: format!(
-                "{}: insertion during the run and outlets are not written for YADE yet",
-                case.name
-            ),
+            reason: format!("insert {k}: a uniform radius draw is not written for YADE"),
         });
     }
     std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
@@ -390,6 +387,9 @@ fn script(case: &Case, yade: &[YadeMaterial]) -> String {
             }
         }
     }
+    if case.has_flow() {
+        flow_engines(case, &mut engines);
+    }
     // Wall bodies (planes and facets) come first; the spheres' YADE ids start here.
     let _ = writeln!(s, "NW = {bodies}");
     // A turning mesh's torque about its pivot, from its facets' forces and torques (each
@@ -400,7 +400,9 @@ fn script(case: &Case, yade: &[YadeMaterial]) -> String {
              t += O.forces.t(i) + (O.bodies[i].state.pos - TURNING[1]).cross(O.forces.f(i))\n    \
              return ' %r %r %r' % (t[0], t[1], t[2])\n"
         ),
-        None => "def torque():\n    return ''\n".into(),
+        // Without one, the script is as it was before torques were written (its recordings
+        // stay valid).
+        None => String::new(),
     };
     s.push_str(&torque);
     s.push_str(
@@ -431,7 +433,7 @@ def export():
         rke += 0.5 * s.inertia[0] * w.dot(w)
         if frame:
             rows.append('%d %r %r %r %r %r %r %r %r %r %r' % (k, s.pos[0], s.pos[1], s.pos[2], v[0], v[1], v[2], w[0], w[1], w[2], O.bodies[b].shape.radius))
-    thermo.write('%d %r %r%s\n' % (n, ke, rke, torque()))
+    thermo.write('%d %r %r\n' % (n, ke, rke))
     if frame:
         frames.write('frame %d %d\n' % (n, len(rows)))
         frames.write('\n'.join(rows) + '\n')
@@ -464,9 +466,97 @@ open('timing.txt', 'w').write('%r\n' % elapsed)
         true => (", Bo1_Facet_Aabb()", ", Ig2_Facet_Sphere_ScGeom()"),
         false => ("", ""),
     };
+    let s = match torque_of {
+        Some(_) => s.replace(
+            "thermo.write('%d %r %r\\n' % (n, ke, rke))",
+            "thermo.write('%d %r %r%s\\n' % (n, ke, rke, torque()))",
+        ),
+        None => s,
+    };
+    // Spheres that come and go: the energies over every sphere in the run, then its count
+    // and the mass the limiter removed, after `ke rke` (the frames are not read).
+    let s = match case.has_flow() {
+        true => s
+            .replace(
+                "    for k, b in enumerate(ids):",
+                "    spheres = [b.id for b in O.bodies if isinstance(b.shape, Sphere)]\n    \
+                 for k, b in enumerate(spheres):",
+            )
+            .replace("thermo.write('%d %r %r", "thermo.write('%d %r %r %d %r")
+            .replace(
+                "% (n, ke, rke",
+                "% (n, ke, rke, len(spheres), limiter.mDeleted",
+            )
+            // With no sphere at the start, YADE would set the collider's Verlet distance to 0
+            // (a sort every step): the decks' skin instead.
+            .replace(
+                "Bo1_Wall_Aabb()FACET_BOUND])",
+                &format!(
+                    "Bo1_Wall_Aabb()FACET_BOUND], verletDist={:.17e})",
+                    case.skin()
+                ),
+            ),
+        false => s,
+    };
     s.replace("FACET_BOUND", bound)
         .replace("FACET_GEOM", geom)
         .replace("KINEMATIC", &engines)
+}
+
+/// A `BoxFactory` per insertion (the same box, mass rate, count, speed along the velocity's
+/// direction and radii; YADE draws its own positions and inserts every step the mass due:
+/// statistics only) and a `DomainLimiter` on the domain, which erases a sphere past any face
+/// (as LIGGGHTS loses it) and counts the mass it removed.
+fn flow_engines(case: &Case, engines: &mut String) {
+    let vec = |v: Vec3| format!("Vector3({:.17e}, {:.17e}, {:.17e})", v.x, v.y, v.z);
+    for (k, ins) in case.insertions.iter().enumerate() {
+        let speed = ins.velocity.norm();
+        let normal = match speed > 0.0 {
+            true => ins.velocity / speed,
+            false => Vec3::new(0.0, 0.0, -1.0),
+        };
+        let fractions = ins.radius.fractions();
+        let radii = match &fractions[..] {
+            [(r, _)] => format!("rMin={r:.17e}, rMax={r:.17e}"),
+            _ => {
+                let mut below = 0.0;
+                let sizes: Vec<String> = fractions
+                    .iter()
+                    .map(|(r, _)| format!("{:.17e}", 2.0 * r))
+                    .collect();
+                let cum: Vec<String> = (fractions.iter())
+                    .map(|(_, f)| {
+                        below += f;
+                        format!("{below:.17e}")
+                    })
+                    .collect();
+                format!(
+                    "PSDsizes=[{}], PSDcum=[{}], PSDcalculateMass=False",
+                    sizes.join(", "),
+                    cum.join(", ")
+                )
+            }
+        };
+        let _ = writeln!(
+            engines,
+            "    BoxFactory(maxParticles={}, extents={}, center={}, vMin={speed:.17e}, \
+             vMax={speed:.17e}, vAngle=0, normal={}, massFlowRate={:.17e}, {radii}, \
+             materialId=MATS[{}], maxAttempt={}, silent=True, label='ins{k}'),",
+            ins.count,
+            vec(0.5 * (ins.max - ins.min)),
+            vec(0.5 * (ins.max + ins.min)),
+            vec(normal),
+            ins.rate * ins.mean_mass(),
+            ins.material,
+            ins.attempts,
+        );
+    }
+    let _ = writeln!(
+        engines,
+        "    DomainLimiter(lo={}, hi={}, iterPeriod=1, label='limiter'),",
+        vec(case.domain.min),
+        vec(case.domain.max)
+    );
 }
 
 /// Parses the export of a YADE run in `dir`: `frames.txt` (each frame's spheres, ids 0..n once
@@ -480,7 +570,8 @@ pub fn read_outputs(case: &Case, dir: &Path) -> Result<Outputs> {
     let bad = |line: usize, reason: String| at(&path, line, reason);
     let lines: Vec<&str> = text.lines().collect();
     let mut out = Outputs::default();
-    let mut k = 0;
+    // A case whose spheres come and go: its frames are not read (ids change).
+    let mut k = if case.has_flow() { lines.len() } else { 0 };
     let header = |k: usize, word: &str| -> Result<(u64, usize)> {
         let f: Vec<&str> = lines
             .get(k)
@@ -641,7 +732,26 @@ pub fn read_outputs(case: &Case, dir: &Path) -> Result<Outputs> {
     let text = read_output(&path, "kinetic energy")?;
     for (line, row) in text.lines().enumerate() {
         let line = line + 1;
-        let fields = row.split_whitespace().collect::<Vec<_>>();
+        let mut fields = row.split_whitespace().collect::<Vec<_>>();
+        // A case whose spheres come and go writes its count and the mass removed after rke.
+        let (atoms, discharged) = match (case.has_flow(), fields.len()) {
+            (true, 5 | 8) => {
+                let (a, d) = (fields[3], fields[4]);
+                fields.drain(3..5);
+                (
+                    integer(&path, line, "sphere count", a)?,
+                    finite(&path, line, "discharged", d)?,
+                )
+            }
+            (true, _) => {
+                return Err(at(
+                    &path,
+                    line,
+                    "expected `step ke rke atoms discharged [tx ty tz]`",
+                ));
+            }
+            (false, _) => (0, 0.0),
+        };
         let (s, ke, rke, torque) = match fields[..] {
             [s, ke, rke] => (s, ke, rke, None),
             [s, ke, rke, x, y, z] => (s, ke, rke, Some([x, y, z])),
@@ -671,8 +781,8 @@ pub fn read_outputs(case: &Case, dir: &Path) -> Result<Outputs> {
             step,
             kinetic_energy: finite(&path, line, "ke", ke)?,
             rotational_energy: finite(&path, line, "rke", rke)?,
-            atoms: 0,
-            discharged_mass_kg: 0.0,
+            atoms,
+            discharged_mass_kg: discharged,
             turning_wall_torque,
         });
     }

@@ -161,6 +161,12 @@ O.bodies.append(utils.facet([Vector3(3.88934500515460968e-2, -1.0000000474974513
 O.bodies.append(utils.wall(0.00000000000000000e0, axis=1, sense=0, material=MATS[0]))
 O.bodies.append(utils.wall(2.20000000000000022e-2, axis=1, sense=0, material=MATS[0]))
 NW = 146
+TURNING = (list(range(0, 144)), Vector3(1.09999999999999994e-2, 0.00000000000000000e0, 3.30000000000000016e-2))
+def torque():
+    t = Vector3(0, 0, 0)
+    for i in TURNING[0]:
+        t += O.forces.t(i) + (O.bodies[i].state.pos - TURNING[1]).cross(O.forces.f(i))
+    return ' %r %r %r' % (t[0], t[1], t[2])
 ids = []
 for line in open('initial.txt'):
     if line.startswith('#'): continue
@@ -188,7 +194,7 @@ def export():
         rke += 0.5 * s.inertia[0] * w.dot(w)
         if frame:
             rows.append('%d %r %r %r %r %r %r %r %r %r %r' % (k, s.pos[0], s.pos[1], s.pos[2], v[0], v[1], v[2], w[0], w[1], w[2], O.bodies[b].shape.radius))
-    thermo.write('%d %r %r\n' % (n, ke, rke))
+    thermo.write('%d %r %r%s\n' % (n, ke, rke, torque()))
     if frame:
         frames.write('frame %d %d\n' % (n, len(rows)))
         frames.write('\n'.join(rows) + '\n')

@@ -17,6 +17,12 @@ LAW2 = Law2_ScGeom_ViscElPhys_Basic()
 O.bodies.append(utils.facet([Vector3(-4.99999988824129105e-3, -4.99999988824129105e-3, 0.00000000000000000e0), Vector3(4.99999988824129105e-3, -4.99999988824129105e-3, 0.00000000000000000e0), Vector3(4.99999988824129105e-3, 4.99999988824129105e-3, 0.00000000000000000e0)], fixed=True, material=MATS[0]))
 O.bodies.append(utils.facet([Vector3(-4.99999988824129105e-3, -4.99999988824129105e-3, 0.00000000000000000e0), Vector3(4.99999988824129105e-3, 4.99999988824129105e-3, 0.00000000000000000e0), Vector3(-4.99999988824129105e-3, 4.99999988824129105e-3, 0.00000000000000000e0)], fixed=True, material=MATS[0]))
 NW = 2
+TURNING = (list(range(0, 2)), Vector3(0.00000000000000000e0, 0.00000000000000000e0, 0.00000000000000000e0))
+def torque():
+    t = Vector3(0, 0, 0)
+    for i in TURNING[0]:
+        t += O.forces.t(i) + (O.bodies[i].state.pos - TURNING[1]).cross(O.forces.f(i))
+    return ' %r %r %r' % (t[0], t[1], t[2])
 ids = []
 for line in open('initial.txt'):
     if line.startswith('#'): continue
@@ -44,7 +50,7 @@ def export():
         rke += 0.5 * s.inertia[0] * w.dot(w)
         if frame:
             rows.append('%d %r %r %r %r %r %r %r %r %r %r' % (k, s.pos[0], s.pos[1], s.pos[2], v[0], v[1], v[2], w[0], w[1], w[2], O.bodies[b].shape.radius))
-    thermo.write('%d %r %r\n' % (n, ke, rke))
+    thermo.write('%d %r %r%s\n' % (n, ke, rke, torque()))
     if frame:
         frames.write('frame %d %d\n' % (n, len(rows)))
         frames.write('\n'.join(rows) + '\n')
