@@ -541,7 +541,7 @@ fn flow_engines(case: &Case, engines: &mut String) {
             engines,
             "    BoxFactory(maxParticles={}, extents={}, center={}, vMin={speed:.17e}, \
              vMax={speed:.17e}, vAngle=0, normal={}, massFlowRate={:.17e}, {radii}, \
-             materialId=MATS[{}], maxAttempt={}, silent=True, label='ins{k}'),",
+             materialId=MATS[{}], maxAttempt={}, stopIfFailed=False, silent=True, label='ins{k}'),",
             ins.count,
             vec(0.5 * (ins.max - ins.min)),
             vec(0.5 * (ins.max + ins.min)),
