@@ -231,9 +231,4 @@ impl Renumbering {
         }
         map
     }
-
-    /// True when particles were only appended.
-    pub fn only_appends(&self) -> bool {
-        self.survivors.len() == self.before
-    }
 }

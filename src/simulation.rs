@@ -193,31 +193,31 @@ impl Simulation {
     /// Spheres past an outlet leave (counted), then the insertion batches due after this
     /// step add theirs; everything holding per-particle state is renumbered.
     fn exchange(&mut self) {
-        if !self.domain.has_outlets() && self.insertions.is_empty() {
+        let domain = self.domain;
+        let due = self
+            .insertions
+            .iter()
+            .any(|i| i.batch_after(self.step).is_some());
+        let leaving =
+            domain.has_outlets() && self.particles.position.iter().any(|x| domain.discharges(x));
+        if !due && !leaving {
             return;
         }
         let before = self.particles.len();
-        let domain = self.domain;
-        let leaving =
-            domain.has_outlets() && self.particles.position.iter().any(|x| domain.discharges(x));
-        let survivors: Vec<u32> = match leaving {
-            true => {
-                let p = &self.particles;
-                let (mut kept, mut mass) = (Vec::with_capacity(before), 0.0);
-                for i in 0..before {
-                    if domain.discharges(&p.position[i]) {
-                        self.flow.discharged += 1;
-                        mass += p.mass[i];
-                    } else {
-                        kept.push(i as u32);
-                    }
-                }
-                self.flow.discharged_mass_kg += mass;
-                self.particles.keep(&kept);
-                kept
+        let p = &self.particles;
+        let (mut survivors, mut mass) = (Vec::with_capacity(before), 0.0);
+        for i in 0..before {
+            if leaving && domain.discharges(&p.position[i]) {
+                self.flow.discharged += 1;
+                mass += p.mass[i];
+            } else {
+                survivors.push(i as u32);
             }
-            false => (0..before as u32).collect(),
-        };
+        }
+        if leaving {
+            self.flow.discharged_mass_kg += mass;
+            self.particles.keep(&survivors);
+        }
         let periodic = domain.periodic();
         for ins in &self.insertions {
             if let Some(batch) = ins.batch_after(self.step) {

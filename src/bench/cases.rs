@@ -63,14 +63,7 @@ pub fn time_case(case: &Case, against: &[Code], out: &Path) -> Result<Vec<CaseTi
         let dir = out.join(case.folder_name()).join(code.name());
         let outputs = compare::run_reference(code, case, &dir)?;
         // The thermo rows' sphere counts (every dump) stand for the steps between them.
-        let counted = outputs.thermo.iter().any(|r| r.atoms > 0);
-        let mean = match counted {
-            true => {
-                let rows = &outputs.thermo;
-                rows.iter().map(|r| r.atoms as Real).sum::<Real>() / rows.len() as Real
-            }
-            false => case.particles.len() as Real,
-        };
+        let mean = compare::observe::mean_spheres(case, &outputs);
         let split = match code {
             Code::Liggghts => liggghts::read_time_split(&dir.join(liggghts::LOG))?,
             Code::Yade => Vec::new(),

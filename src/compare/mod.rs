@@ -388,8 +388,7 @@ pub fn record(case: &Case, sim: &crate::simulation::Simulation, out: &mut Output
             rotational_energy: sim.particles.rotational_energy(),
             atoms: sim.particles.len(),
             discharged_mass_kg: sim.flow.discharged_mass_kg,
-            turning_wall_torque: (sim.forces.walls.iter())
-                .position(|w| w.motion.angular_velocity != crate::Vec3::zeros())
+            turning_wall_torque: crate::walls::first_turning(&sim.forces.walls)
                 .and_then(|k| sim.wall_loads.get(k))
                 .map(|l| l.torque.into()),
         });

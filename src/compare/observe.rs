@@ -587,8 +587,8 @@ fn pair_of(case: &Case) -> (usize, usize, Real, Real) {
 /// a circular segment, lies on the perpendicular bisector of its chord, so this is the slope of
 /// the surface; no fit of a surface that grains jump off, and every grain counts.
 fn repose_angle(case: &Case, o: &Outputs) -> Result<Real, String> {
-    let drum = (case.walls.iter())
-        .find(|w| w.motion.angular_velocity != Vec3::zeros())
+    let drum = crate::walls::first_turning(&case.walls)
+        .map(|k| &case.walls[k])
         .ok_or("`repose-angle` needs a turning wall (the drum)")?;
     let axis = drum.motion.angular_velocity.normalize();
     let g = case.gravity - axis * axis.dot(&case.gravity);
@@ -629,8 +629,8 @@ fn repose_angle(case: &Case, o: &Outputs) -> Result<Real, String> {
 /// thermo rows of the second half of the run (the steady state). Positive when the bed resists
 /// the turn, as a rolling bed does.
 pub fn driving_torque(case: &Case, o: &Outputs) -> Result<Real, String> {
-    let drum = (case.walls.iter())
-        .find(|w| w.motion.angular_velocity != Vec3::zeros())
+    let drum = crate::walls::first_turning(&case.walls)
+        .map(|k| &case.walls[k])
         .ok_or("`driving-torque` needs a turning wall (the drum)")?;
     let axis = drum.motion.angular_velocity.normalize();
     let steady: Vec<_> = (o.thermo.iter())
@@ -696,15 +696,18 @@ pub fn discharge_rate(case: &Case, o: &Outputs) -> Result<Real, String> {
     Ok(sxy / sxx)
 }
 
-/// Wall nanoseconds per particle-step: the particles counted from the thermo rows where the
-/// code reports them (their number changes in a run with insertions or outlets), the case's
-/// otherwise.
-fn speed(case: &Case, o: &Outputs) -> Result<Real, String> {
-    let reported = o.thermo.iter().any(|t| t.atoms > 0);
-    let n = match reported {
+/// The mean number of spheres in a run: from the thermo rows where the code reports them
+/// (it changes in a run with insertions or outlets), the case's initial number otherwise.
+pub fn mean_spheres(case: &Case, o: &Outputs) -> Real {
+    match o.thermo.iter().any(|t| t.atoms > 0) {
         true => o.thermo.iter().map(|t| t.atoms as Real).sum::<Real>() / o.thermo.len() as Real,
         false => case.particles.len() as Real,
-    };
+    }
+}
+
+/// Wall nanoseconds per particle-step, the particles counted by [`mean_spheres`].
+fn speed(case: &Case, o: &Outputs) -> Result<Real, String> {
+    let n = mean_spheres(case, o);
     if n == 0.0 {
         return Err("no particle-steps to time".into());
     }

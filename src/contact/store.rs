@@ -46,9 +46,6 @@ impl ContactStore {
     /// dropped, the others renumbered (the survivors keep their order, so the pairs stay
     /// sorted); wall springs are laid out again for blocks of `block` particles.
     pub fn renumber(&mut self, change: &Renumbering, block: usize) {
-        if change.only_appends() && change.before == change.after {
-            return;
-        }
         let new = change.new_index();
         let map = |((i, j), s): ((u32, u32), [Real; 3])| -> Option<((u32, u32), [Real; 3])> {
             Some(((new[i as usize]?, new[j as usize]?), s))

@@ -445,7 +445,7 @@ fn deck(case: &Case, walls: &[DeckWall], inserts: &str) -> String {
     let mut meshes = Vec::new();
     // The first turning wall, when it is a mesh: its load about the pivot through the mesh
     // module `stress` (a global vector: force, torque, reference point).
-    let turning = (case.walls.iter()).position(|w| w.motion.angular_velocity != Vec3::zeros());
+    let turning = crate::walls::first_turning(&case.walls);
     let mut torque_columns = String::new();
     for (k, (w, deck_wall)) in case.walls.iter().zip(walls).enumerate() {
         match deck_wall {

@@ -332,7 +332,7 @@ fn script(case: &Case, yade: &[YadeMaterial]) -> String {
     // The kinematic engines of the moving facets, run before NewtonIntegrator moves them.
     let mut engines = String::new();
     // The facets of the first turning wall and its pivot, whose torque the export writes.
-    let turning = (case.walls.iter()).position(|w| w.motion.angular_velocity != Vec3::zeros());
+    let turning = crate::walls::first_turning(&case.walls);
     let mut torque_of = None;
     for (k, (w, yade_wall)) in
         (case.walls.iter().zip(yade_walls(case).unwrap_or_default())).enumerate()

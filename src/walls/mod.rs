@@ -219,6 +219,14 @@ pub struct WallLoad {
     pub torque: Vec3,
 }
 
+/// The index of the first wall that turns (a drum, a turntable): the wall whose driving torque
+/// the runs and the decks report.
+pub fn first_turning(walls: &[Wall]) -> Option<usize> {
+    walls
+        .iter()
+        .position(|w| w.motion.angular_velocity != Vec3::zeros())
+}
+
 /// The sand-fill box: the floor z = 0 and the four side walls x = 0, W and y = 0, W.
 /// The top is open; the side planes are unbounded, so they also confine the falling column.
 pub fn open_box(width: Real) -> Vec<Wall> {
