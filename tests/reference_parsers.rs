@@ -139,3 +139,43 @@ fn yade_export_errors_name_the_problem() {
     let e = error_of(yade::read_outputs(&case, dir.path()));
     assert!(e.contains("did not finish"), "{e}");
 }
+
+/// The bench's clock: LIGGGHTS's `cpu` column and YADE's clock.txt reach each thermo row;
+/// YADE's clock must have a row per thermo row, at the same steps.
+#[test]
+fn reference_clocks_reach_every_thermo_row() {
+    let dir = tempfile::tempdir().unwrap();
+    let log = "    Step    Atoms            ket            rke            CPU \n       0      2 1.0e-05 0.0e+00 0 \n     100      2 5.0e-06 1.0e-07 0.125 \nLoop time of 0.25 on 1 procs for 100 steps with 2 atoms\n";
+    let (thermo, _) = liggghts::read_log(&write(dir.path(), "l", log)).unwrap();
+    let clocks: Vec<_> = thermo.iter().map(|t| t.wall_clock_s).collect();
+    assert_eq!(clocks, vec![Some(0.0), Some(0.125)]);
+    let plain = log.replace("            CPU ", "").replace(" 0 \n", " \n");
+    let plain = plain.replace(" 0.125 \n", " \n");
+    let (thermo, _) = liggghts::read_log(&write(dir.path(), "m", &plain)).unwrap();
+    assert_eq!(thermo[1].wall_clock_s, None);
+
+    let path = gbpm::compare::suite::find("two-sphere").unwrap();
+    let mut case = gbpm::case::load(&path).unwrap().remove(0);
+    case.clock = true;
+    let script = dir.path().join("deck");
+    std::fs::create_dir(&script).unwrap();
+    gbpm::compare::write_deck(gbpm::compare::Code::Yade, &case, &script).unwrap();
+    let text = std::fs::read_to_string(script.join(yade::SCRIPT)).unwrap();
+    assert!(text.contains("clock.write('%d %r\\n' % (n, time.time() - start))"));
+    assert!(text.contains("clock.close()"));
+    let frame =
+        "frame 0 2\n0 -1e-3 0 0 0.5 0 0 0 0 0 1e-3\n1 1e-3 0 0 -0.5 0 0 0 0 0 1e-3\npairs 0 0\n";
+    write(dir.path(), yade::THERMO, "0 1e-6 0.0\n10 1e-6 0.0\n");
+    write(dir.path(), yade::TIMING, "0.5\n");
+    write(dir.path(), yade::FRAMES, frame);
+    write(dir.path(), yade::CLOCK, "0 0.0\n10 0.25\n");
+    let out = yade::read_outputs(&case, dir.path()).unwrap();
+    let clocks: Vec<_> = out.thermo.iter().map(|t| t.wall_clock_s).collect();
+    assert_eq!(clocks, vec![Some(0.0), Some(0.25)]);
+    write(dir.path(), yade::CLOCK, "0 0.0\n");
+    let e = error_of(yade::read_outputs(&case, dir.path()));
+    assert!(e.contains("1 clock rows for 2 thermo rows"), "{e}");
+    write(dir.path(), yade::CLOCK, "0 0.0\n20 0.25\n");
+    let e = error_of(yade::read_outputs(&case, dir.path()));
+    assert!(e.contains("step 20 where thermo has 10"), "{e}");
+}

@@ -20,6 +20,8 @@ pub struct ReferenceRun {
     pub wall_time_s: Real,
     /// LIGGGHTS's own split of the loop time (Pair, Neigh, Comm, Outpt, Modfy, Other), s.
     pub time_split: Vec<(String, Real)>,
+    /// (step, wall seconds since the run's start) of every thermo row.
+    pub clock: Vec<(u64, Real)>,
 }
 
 impl ReferenceRun {
@@ -32,6 +34,14 @@ impl ReferenceRun {
     pub fn steps_per_s(&self) -> Real {
         self.steps as Real / self.wall_time_s
     }
+
+    /// Steps per wall second between successive thermo rows, at the later row's step.
+    pub fn steps_per_s_over_steps(&self) -> Vec<(u64, Real)> {
+        (self.clock.windows(2))
+            .filter(|w| w[1].1 > w[0].1)
+            .map(|w| (w[1].0, (w[1].0 - w[0].0) as Real / (w[1].1 - w[0].1)))
+            .collect()
+    }
 }
 
 /// Writes the deck of the bench's sand fill of `n` particles and runs `code` on it.
@@ -39,6 +49,8 @@ pub fn run(opts: &BenchOptions, code: Code, n: usize) -> Result<ReferenceRun> {
     let s = super::scenario(n);
     let mut case = Case::from_scenario(&s);
     case.steps = opts.steps.unwrap_or(case.steps);
+    case.dump_every = opts.trace_every;
+    case.clock = true;
     let dir = opts.run_dir(code.name(), n);
     let outputs = compare::run_reference(code, &case, &dir)?;
     let time_split = match code {
@@ -51,5 +63,8 @@ pub fn run(opts: &BenchOptions, code: Code, n: usize) -> Result<ReferenceRun> {
         steps: case.steps,
         wall_time_s: outputs.wall_time_s,
         time_split,
+        clock: (outputs.thermo.iter())
+            .filter_map(|t| Some((t.step, t.wall_clock_s?)))
+            .collect(),
     })
 }

@@ -2,7 +2,7 @@
 //! time (one panel per N, one line per structure), 7.8 memory per structure and N.
 
 use super::Bench;
-use crate::plot::{Chart, SeriesLabelPosition, write_figure};
+use crate::plot::{Axis, Chart, Series, write_figure};
 use crate::{Real, Result};
 
 /// Stems of the figure files (each written as `.png` and `.svg`).
@@ -16,6 +16,7 @@ pub const FIGURES: [&str; 3] = [
 fn over_time(
     b: &Bench,
     what: &str,
+    unit: &str,
     value: impl Fn(&crate::io::trace::TraceRow) -> Real,
 ) -> Vec<Chart> {
     b.options
@@ -23,40 +24,34 @@ fn over_time(
         .iter()
         .map(|&n| Chart {
             title: format!("{n} particles: {what}"),
-            x_label: "simulated time (s)".into(),
-            y_label: what.into(),
+            x: Axis::linear("simulated time (s)"),
+            y: Axis::linear(format!("{what} ({unit})")),
             series: b
                 .gbpm
                 .iter()
                 .filter(|g| g.particles == n)
                 .map(|g| {
                     let rows = &g.trace[1.min(g.trace.len())..];
-                    (
-                        g.search.clone(),
-                        rows.iter().map(|t| (t.time_s, value(t))).collect(),
-                    )
+                    let points = rows.iter().map(|t| (t.time_s, value(t))).collect();
+                    Series::new(g.search.clone(), points)
                 })
                 .collect(),
             markers: false,
-            legend: SeriesLabelPosition::UpperRight,
         })
         .collect()
 }
 
 fn speed(b: &Bench) -> Vec<Chart> {
-    let mut panels = over_time(b, "steps per wall second", |t| t.steps_per_s);
+    let mut panels = over_time(b, "speed", "steps per wall second", |t| t.steps_per_s);
     for (panel, &n) in panels.iter_mut().zip(&b.options.sizes) {
-        let end = panel
-            .series
-            .iter()
-            .flat_map(|(_, p)| p.last().map(|q| q.0))
-            .fold(0.0, Real::max);
+        let dt = super::scenario(n).time.dt;
         for r in b.references.iter().filter(|r| r.particles == n) {
-            let v = r.steps_per_s();
-            panel.series.push((
-                format!("{} (mean)", r.code.name()),
-                vec![(0.0, v), (end, v)],
-            ));
+            let points = (r.steps_per_s_over_steps().into_iter())
+                .map(|(step, v)| (step as Real * dt, v))
+                .collect();
+            panel
+                .series
+                .push(Series::new(r.code.name(), points).dashed());
         }
     }
     panels
@@ -72,28 +67,26 @@ fn memory(b: &Bench) -> Vec<Chart> {
                     .gbpm
                     .iter()
                     .filter(|g| &g.search == s)
-                    .map(|g| ((g.particles as Real).log10(), y(g)))
+                    .map(|g| (g.particles as Real, y(g)))
                     .collect();
-                (s.clone(), points)
+                Series::new(s.clone(), points)
             })
             .collect()
     };
     vec![
         Chart {
             title: "whole process: peak resident set".into(),
-            x_label: "log10(N)".into(),
-            y_label: "peak RSS (MB)".into(),
+            x: Axis::log("particles N (1)"),
+            y: Axis::log("peak resident set (MB)"),
             series: per_structure(&|g| g.summary.peak_rss_bytes as Real / 1e6),
             markers: true,
-            legend: SeriesLabelPosition::UpperLeft,
         },
         Chart {
             title: "search structure: heap bytes per particle".into(),
-            x_label: "log10(N)".into(),
-            y_label: "bytes per particle".into(),
+            x: Axis::log("particles N (1)"),
+            y: Axis::linear("search structure's heap (bytes per particle)"),
             series: per_structure(&|g| g.search_bytes_per_particle()),
             markers: true,
-            legend: SeriesLabelPosition::UpperLeft,
         },
     ]
 }
@@ -105,7 +98,7 @@ pub fn write_all(b: &Bench) -> Result<()> {
     write_figure(
         out,
         FIGURES[1],
-        &over_time(b, "false neighbours per step", |t| {
+        &over_time(b, "false neighbours", "pairs per step", |t| {
             t.false_neighbours as Real
         }),
     )?;

@@ -998,6 +998,7 @@ fn resolve(f: &CaseFile, src: &Source) -> Result<Case> {
         insertions,
         parameters: f.parameters.clone(),
         dt_fraction_raised: (fraction > DEFAULT_DT_FRACTION).then_some(fraction),
+        clock: false,
         contact_time: (tc, how),
     })
 }

@@ -68,6 +68,9 @@ pub struct Case {
     /// Set when the case raised the dt bound above 1/10 of the contact time: the bound used,
     /// as a fraction of the contact time.
     pub dt_fraction_raised: Option<Real>,
+    /// The reference codes write their wall clock on every thermo row (the bench's speed over
+    /// time); not a case-file field, so the recorded decks stay as they are.
+    pub clock: bool,
     /// The shortest contact time among the pairs that meet, s, and how it was estimated.
     pub contact_time: (Real, String),
 }
@@ -94,6 +97,7 @@ impl Case {
             insertions: Vec::new(),
             parameters: Default::default(),
             dt_fraction_raised: None,
+            clock: false,
             contact_time: s.collision_time(),
         }
     }

@@ -94,7 +94,8 @@ pub const STDOUT: &str = "stdout.txt";
 /// [`STDOUT`]), and nothing else: a file the program does not write this time must not stand
 /// in for one it did.
 pub fn remove_outputs(code: Code, dir: &Path) -> Result<()> {
-    for name in outputs(code).iter().chain([&STDOUT]) {
+    let clock = (code == Code::Yade).then_some(&crate::io::yade::CLOCK);
+    for name in outputs(code).iter().chain([&STDOUT]).chain(clock) {
         let path = dir.join(name);
         match std::fs::remove_file(&path) {
             Err(e) if e.kind() != std::io::ErrorKind::NotFound => return Err(Error::io(path, e)),
@@ -391,6 +392,7 @@ pub fn record(case: &Case, sim: &crate::simulation::Simulation, out: &mut Output
             turning_wall_torque: crate::walls::first_turning(&sim.forces.walls)
                 .and_then(|k| sim.wall_loads.get(k))
                 .map(|l| l.torque.into()),
+            wall_clock_s: None,
         });
     }
 }

@@ -153,6 +153,28 @@ impl Quantity {
             )
     }
 
+    /// The unit of the quantity's value, as an axis label writes it ("1" for a ratio).
+    pub fn unit(&self) -> &'static str {
+        use Quantity::*;
+        match self {
+            Position | WallNormalPosition | MaxPositionDifference => "/ R",
+            Velocity | WallNormalVelocity | WallTangentialVelocity => "/ v0",
+            Spin => "R / v0",
+            ContactSets => "dumps",
+            ChaosHorizon => "step",
+            Restitution | TangentialRestitution | PackingFraction | Coordination => "1",
+            ReboundAngle | ContactPointReboundAngle | ReposeAngle => "degrees",
+            FinalSpin => "rad/s",
+            ContactDuration | KeDecayTime => "s",
+            MaxOverlap | BedHeight => "m",
+            MaxNormalForce => "N",
+            PeakKineticEnergy => "J",
+            DrivingTorque => "N m",
+            DischargeRate => "kg/s",
+            Speed => "ns per particle-step",
+        }
+    }
+
     /// True when it is compared frame by frame between two codes (no single value per run).
     pub fn is_trajectory(&self) -> bool {
         use Quantity::*;

@@ -5,7 +5,7 @@
 use super::observe::Quantity;
 use super::{Code, Metric, Outputs};
 use crate::case::Case;
-use crate::plot::{Chart, SeriesLabelPosition, write_chart};
+use crate::plot::{Axis, Chart, Series, write_chart};
 use crate::{Error, Real, Result};
 use serde::{Deserialize, Serialize};
 use std::fmt::Write as _;
@@ -175,11 +175,15 @@ fn plots(out: &Path, rows: &[Row]) -> Result<()> {
         }
     }
     for q in quantities {
-        let mut series: Vec<(String, Vec<(Real, Real)>)> = Vec::new();
+        let mut series: Vec<Series> = Vec::new();
         let mut add =
-            |name: String, x: Real, y: Real| match series.iter_mut().find(|(n, _)| *n == name) {
-                Some((_, pts)) => pts.push((x, y)),
-                None => series.push((name, vec![(x, y)])),
+            |name: String, x: Real, y: Real| match series.iter_mut().find(|s| s.label == name) {
+                Some(s) => s.points.push((x, y)),
+                None => {
+                    // gbpm solid, the reference codes and the closed form dashed.
+                    let s = Series::new(name.clone(), vec![(x, y)]);
+                    series.push(if name == "gbpm" { s } else { s.dashed() })
+                }
             };
         for r in rows.iter().filter(|r| quantity_of(&r.metric.metric) == q) {
             let x = r.point[0].1;
@@ -198,27 +202,24 @@ fn plots(out: &Path, rows: &[Row]) -> Result<()> {
             }
         }
         // gbpm appears once per code: keep its first series.
+        let unit = Quantity::by_name(&q).map_or("", |q| q.unit());
         let chart = Chart {
-            title: q.clone(),
-            x_label: param.clone(),
-            y_label: q.clone(),
+            title: format!("{q} against {param}"),
+            x: Axis::linear(param.clone()),
+            y: Axis::linear(format!("{q} ({unit})")),
             series: dedup(series),
             markers: true,
-            legend: SeriesLabelPosition::UpperRight,
         };
         write_chart(out, &format!("plot-{q}"), &chart)?;
     }
     Ok(())
 }
 
-fn dedup(series: Vec<(String, Vec<(Real, Real)>)>) -> Vec<(String, Vec<(Real, Real)>)> {
+fn dedup(mut series: Vec<Series>) -> Vec<Series> {
+    for s in &mut series {
+        s.points.dedup_by(|a, b| a.0 == b.0);
+    }
     series
-        .into_iter()
-        .map(|(n, mut pts)| {
-            pts.dedup_by(|a, b| a.0 == b.0);
-            (n, pts)
-        })
-        .collect()
 }
 
 fn quantity_of(metric: &str) -> String {

@@ -500,6 +500,11 @@ fn deck(case: &Case, walls: &[DeckWall], inserts: &str) -> String {
     s.push_str(
         "compute ket all ke\ncompute rke all erotate/sphere\ncompute pgl all pair/gran/local id\n",
     );
+    // LIGGGHTS's `cpu`: wall seconds since the run's start.
+    let columns = match case.clock {
+        true => format!("{torque_columns} cpu"),
+        false => torque_columns,
+    };
     if case.has_flow() {
         // The mass that left: what was in the run and inserted, less what is in it now
         // (atoms past a face are lost and not an error: only the outlets let them out).
@@ -510,14 +515,14 @@ fn deck(case: &Case, walls: &[DeckWall], inserts: &str) -> String {
         let _ = writeln!(
             s,
             "variable discharged equal {initial:.17e}{inserted}-mass(all)\n\
-             thermo_style custom step atoms c_ket c_rke v_discharged{torque_columns}\n\
+             thermo_style custom step atoms c_ket c_rke v_discharged{columns}\n\
              thermo_modify norm no lost ignore format float %.16e\nthermo {}",
             case.dump_every
         );
     } else {
         let _ = writeln!(
             s,
-            "thermo_style custom step atoms c_ket c_rke{torque_columns}\nthermo_modify norm no \
+            "thermo_style custom step atoms c_ket c_rke{columns}\nthermo_modify norm no \
              format float %.16e\nthermo {}",
             case.dump_every
         );
@@ -920,6 +925,10 @@ pub struct Thermo {
     /// code reports it (a drum's driving torque is its opposite).
     #[serde(default)]
     pub turning_wall_torque: Option<[Real; 3]>,
+    /// Wall seconds since the run's start, where the case asked for the clock
+    /// ([`Case::clock`]).
+    #[serde(default)]
+    pub wall_clock_s: Option<Real>,
 }
 
 /// The thermo table (`step atoms c_ket c_rke`, headed `Step Atoms ket rke`) and the loop time
@@ -978,7 +987,7 @@ pub fn read_log(path: &Path) -> Result<(Vec<Thermo>, Real)> {
                     n,
                     format!(
                         "thermo row of {} fields under a header of {} (step atoms ket rke \
-                         [v_discharged] [f_mK[4..6]]): truncated?",
+                         [v_discharged] [f_mK[4..6]] [cpu]): truncated?",
                         fields.len(),
                         header.len()
                     ),
@@ -1018,6 +1027,10 @@ pub fn read_log(path: &Path) -> Result<(Vec<Thermo>, Real)> {
                 atoms,
                 discharged_mass_kg: discharged,
                 turning_wall_torque,
+                wall_clock_s: match column(&header, "CPU") {
+                    Some(k) => Some(finite(path, n, "cpu", fields[k])?),
+                    None => None,
+                },
             });
         }
     }

@@ -58,6 +58,8 @@ pub const FRAMES: &str = "frames.txt";
 pub const THERMO: &str = "thermo.txt";
 /// The stepping loop's wall time.
 pub const TIMING: &str = "timing.txt";
+/// `step seconds` of every thermo row, where the case asks for the clock ([`Case::clock`]).
+pub const CLOCK: &str = "clock.txt";
 
 /// Writes the script and its initial state into `dir`; a case whose pair values YADE cannot
 /// express (its materials combine per-material values) is an error that says which.
@@ -498,6 +500,20 @@ open('timing.txt', 'w').write('%r\n' % elapsed)
             ),
         false => s,
     };
+    // The wall clock of every thermo row, in a file of its own (the bench's speed over time).
+    let s = match case.clock {
+        true => s
+            .replace(
+                "thermo = open('thermo.txt', 'w')\n",
+                "thermo = open('thermo.txt', 'w')\nclock = open('clock.txt', 'w')\n",
+            )
+            .replace(
+                "    if frame:\n        frames.write",
+                "    clock.write('%d %r\\n' % (n, time.time() - start))\n    if frame:\n        frames.write",
+            )
+            .replace("thermo.close()\n", "thermo.close()\nclock.close()\n"),
+        false => s,
+    };
     s.replace("FACET_BOUND", bound)
         .replace("FACET_GEOM", geom)
         .replace("KINEMATIC", &engines)
@@ -784,9 +800,13 @@ pub fn read_outputs(case: &Case, dir: &Path) -> Result<Outputs> {
             atoms,
             discharged_mass_kg: discharged,
             turning_wall_torque,
+            wall_clock_s: None,
         });
     }
     ends_with_newline(&path, &text)?;
+    if case.clock {
+        read_clock(&dir.join(CLOCK), &mut out.thermo)?;
+    }
     let path = dir.join(TIMING);
     let text = read_utf8(&path)?;
     if text.trim().is_empty() {
@@ -801,4 +821,37 @@ pub fn read_outputs(case: &Case, dir: &Path) -> Result<Outputs> {
     }
     ends_with_newline(&path, &text)?;
     Ok(out)
+}
+
+/// Sets each thermo row's wall clock from `clock.txt` (`step seconds`, one line per row, in
+/// the same order).
+fn read_clock(path: &Path, thermo: &mut [Thermo]) -> Result<()> {
+    let text = read_output(path, "clock")?;
+    let lines: Vec<&str> = text.lines().collect();
+    if lines.len() != thermo.len() {
+        return Err(at(
+            path,
+            lines.len(),
+            format!(
+                "{} clock rows for {} thermo rows",
+                lines.len(),
+                thermo.len()
+            ),
+        ));
+    }
+    for (k, (row, t)) in lines.iter().zip(thermo.iter_mut()).enumerate() {
+        let (line, bad) = (k + 1, "expected `step seconds`");
+        let [step, s] = row.split_whitespace().collect::<Vec<_>>()[..] else {
+            return Err(at(path, line, bad));
+        };
+        if integer(path, line, "step", step)? as u64 != t.step {
+            return Err(at(
+                path,
+                line,
+                format!("step {step} where thermo has {}", t.step),
+            ));
+        }
+        t.wall_clock_s = Some(finite(path, line, "seconds", s)?);
+    }
+    ends_with_newline(path, &text)
 }

@@ -1,56 +1,44 @@
 //! The study's figures (see [`crate::plot`]).
 
 use super::driver::{CaseSweep, Study};
-use crate::plot::{Chart, SeriesLabelPosition, write_chart};
+use crate::plot::{Axis, Chart, Series, write_chart};
 use crate::{Real, Result};
 use std::path::Path;
 
 fn error_vs_dt(c: &CaseSweep) -> Chart {
     Chart {
         title: format!("{}: {} against dt", c.name, c.metrics[0]),
-        x_label: "log10(dt / t_c)".into(),
-        y_label: format!("log10({})", c.metrics[0]),
+        x: Axis::log("dt / t_c (1)"),
+        y: Axis::log(format!("{} (relative)", c.metrics[0])),
         series: c
             .variants
             .iter()
             .map(|v| {
-                (
-                    v.variant.label(),
-                    v.rows
-                        .iter()
-                        .filter(|(_, m)| m[0] > 0.0)
-                        .map(|(n, m)| ((1.0 / n).log10(), m[0].log10()))
-                        .collect(),
-                )
+                let points = v.rows.iter().map(|(n, m)| (1.0 / n, m[0])).collect();
+                Series::new(v.variant.label(), points)
             })
             .collect(),
         markers: true,
-        legend: SeriesLabelPosition::LowerRight,
     }
 }
 
 fn error_vs_cost(c: &CaseSweep, s: &Study) -> Chart {
     Chart {
         title: format!("{}: {} against cost", c.name, c.metrics[0]),
-        x_label: "log10(n x ns per particle-step), cost per contact time".into(),
-        y_label: format!("log10({})", c.metrics[0]),
+        x: Axis::log("cost per contact time (steps x ns per particle-step)"),
+        y: Axis::log(format!("{} (relative)", c.metrics[0])),
         series: c
             .variants
             .iter()
             .zip(&s.cost)
             .map(|(v, cost)| {
-                (
-                    v.variant.label(),
-                    v.rows
-                        .iter()
-                        .filter(|(_, m)| m[0] > 0.0)
-                        .map(|(n, m)| ((n * cost.step_ns).log10(), m[0].log10()))
-                        .collect(),
-                )
+                let points = (v.rows.iter())
+                    .map(|(n, m)| (n * cost.step_ns, m[0]))
+                    .collect();
+                Series::new(v.variant.label(), points)
             })
             .collect(),
         markers: true,
-        legend: SeriesLabelPosition::UpperRight,
     }
 }
 
@@ -74,24 +62,17 @@ pub fn write_all(s: &Study, dir: &Path) -> Result<()> {
 fn gas_chart(s: &Study, runs: &[super::cases::GasRun], dt: Real) -> Chart {
     Chart {
         title: format!("elastic gas, dt = {dt:.1e} s: energy against time"),
-        x_label: "time (s)".into(),
-        y_label: "(E - E0) / E0".into(),
+        x: Axis::linear("time (s)"),
+        y: Axis::linear("(E - E0) / E0 (1)"),
         series: s
             .variants
             .iter()
             .zip(runs)
             .map(|(v, g)| {
-                (
-                    v.label(),
-                    g.time
-                        .iter()
-                        .copied()
-                        .zip(g.relative_error.iter().copied())
-                        .collect(),
-                )
+                let points = g.time.iter().copied().zip(g.relative_error.iter().copied());
+                Series::new(v.label(), points.collect())
             })
             .collect(),
         markers: false,
-        legend: SeriesLabelPosition::LowerLeft,
     }
 }
