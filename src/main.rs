@@ -65,7 +65,7 @@ enum Command {
     Run {
         #[command(flatten)]
         case: CaseArgs,
-        /// A VTK snapshot every M steps (0: none).
+        /// A VTK snapshot every M steps (0: the case file's `[output]` `vtk_every`).
         #[arg(long, default_value_t = 0)]
         vtk_every: u64,
         /// Replace an earlier run's outputs (exactly the files its manifests list).

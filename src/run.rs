@@ -1,5 +1,5 @@
 //! The main job, `gbpm sandfill`: build the scenario, step it, and write trace, state, summary
-//! and VTK files. A run that fails mid-way still writes its last good state and a summary
+//! and snapshot files (VTK, LIGGGHTS dumps: [`io::snapshots`]). A run that fails mid-way still writes its last good state and a summary
 //! saying why it stopped.
 
 use crate::forces::ForceField;
@@ -292,7 +292,7 @@ fn fill(
     let output = Output {
         steps,
         trace_every: s.output.trace_every,
-        vtk_every: s.output.vtk_every,
+        snapshots: s.output.snapshots(),
         progress: opts.progress,
         checkpoint_every: opts.checkpoint_every,
         stop: opts.stop.clone(),
@@ -360,8 +360,8 @@ pub struct Output {
     pub steps: u64,
     /// A trace.csv row every this many steps (and at the last).
     pub trace_every: u64,
-    /// A VTK snapshot every this many steps; 0 is none.
-    pub vtk_every: u64,
+    /// The snapshot files and their cadence.
+    pub snapshots: io::snapshots::Snapshots,
     /// Show a progress bar (it hides itself anyway when stderr is not a terminal).
     pub progress: bool,
     /// A checkpoint every this many steps and at the end; 0 is only when interrupted.
@@ -385,10 +385,11 @@ pub struct Ran {
 /// Writes a checkpoint of a simulation, given the run's peak kinetic energy so far.
 pub type WriteCheckpoint<'a> = dyn FnMut(&Simulation, &mut OutDir, Real) -> Result<()> + 'a;
 
-/// Steps `sim` to step `o.steps` and writes `trace.csv`, VTK snapshots and the final
-/// `state.csv` into `out`: the outputs of `gbpm sandfill`, for any simulation. A simulation
-/// past step 0 (restored from a checkpoint) continues the trace `out` holds, cut to its step;
-/// `peak` is then the peak kinetic energy before it. `observe` sees the state at the start
+/// Steps `sim` to step `o.steps` and writes `trace.csv`, the snapshots (see
+/// [`io::snapshots`]) and the final `state.csv` into `out`: the outputs of `gbpm sandfill`,
+/// for any simulation. A simulation past step 0 (restored from a checkpoint) continues the
+/// trace `out` holds, cut to its step, and the snapshot series, without the stopped run's
+/// files past its step; `peak` is then the peak kinetic energy before it. `observe` sees the state at the start
 /// and after every step (the harness records its frames there, in the same run).
 /// `checkpoint`, when given, is called every `o.checkpoint_every` steps, at the end when that
 /// is not 0, and when a signal stops the run. An I/O error stops the run as a failed step
@@ -404,9 +405,7 @@ pub fn step_and_write(
     const TRACE: &str = "trace.csv";
     const WALLS: &str = "walls.csv";
     let steps = o.steps;
-    for name in stale_snapshots(out, sim.step) {
-        out.remove(&name)?;
-    }
+    let mut snapshots = io::snapshots::Writer::open(out, o.snapshots, sim.step, sim.dt)?;
     let (mut trace, fresh) = continued(out, TRACE, sim.step)?;
     let mut walls = match sim.forces.walls.is_empty() {
         true => None,
@@ -421,14 +420,8 @@ pub fn step_and_write(
         }
     }
     observe(sim);
-    let write_vtk = |sim: &Simulation, out: &mut OutDir| -> Result<()> {
-        let name = format!("state-{:08}.vtk", sim.step);
-        out.write(&name, |w| {
-            io::vtk::write_to(w, &sim.particles, sim.step, sim.time)
-        })
-    };
-    if o.vtk_every > 0 && fresh {
-        write_vtk(sim, out)?;
+    if fresh {
+        snapshots.write(out, sim)?;
     }
 
     let bar = if o.progress && steps >= 1000 {
@@ -471,8 +464,8 @@ pub fn step_and_write(
                 row.kinetic_energy_j, row.contacts
             ));
         }
-        if written.is_ok() && o.vtk_every > 0 && k.is_multiple_of(o.vtk_every) {
-            written = write_vtk(sim, out);
+        if written.is_ok() {
+            written = snapshots.write(out, sim);
         }
         let periodic = o.checkpoint_every > 0 && k.is_multiple_of(o.checkpoint_every);
         if let (Ok(()), true, Some(c)) = (&written, periodic && k < steps, checkpoint.as_mut()) {
@@ -515,20 +508,6 @@ pub fn step_and_write(
         wall_time_s,
         peak_kinetic_energy_j: peak_ke,
     })
-}
-
-/// The VTK snapshots `out` holds from past `step` (a stopped run's, which the resumed run
-/// writes again).
-fn stale_snapshots(out: &OutDir, step: u64) -> Vec<String> {
-    out.listed()
-        .filter(|name| {
-            name.strip_prefix("state-")
-                .and_then(|n| n.strip_suffix(".vtk"))
-                .and_then(|n| n.parse::<u64>().ok())
-                .is_some_and(|k| k > step)
-        })
-        .map(String::from)
-        .collect()
 }
 
 /// Default output directory of a sand fill of `n` particles.

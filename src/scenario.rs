@@ -127,8 +127,24 @@ pub struct RunSpec {
 pub struct OutputSpec {
     /// A trace.csv row every this many steps.
     pub trace_every: u64,
-    /// A VTK file every this many steps; 0 is off.
+    /// A VTK snapshot every this many steps; 0 is off.
     pub vtk_every: u64,
+    /// The VTK snapshots' format: `xml` (binary `.vtp` series with `.pvd` collections) or
+    /// `legacy` (ASCII `.vtk`).
+    pub vtk_format: crate::io::snapshots::VtkFormat,
+    /// LIGGGHTS dumps (`dump custom`, `dump local`) every this many steps; 0 is off.
+    pub liggghts_every: u64,
+}
+
+impl OutputSpec {
+    /// The snapshot files of this output.
+    pub fn snapshots(&self) -> crate::io::snapshots::Snapshots {
+        crate::io::snapshots::Snapshots {
+            vtk_every: self.vtk_every,
+            vtk_format: self.vtk_format,
+            liggghts_every: self.liggghts_every,
+        }
+    }
 }
 
 /// One documented field: (table, key, comment with unit).
@@ -220,7 +236,17 @@ pub const FIELD_DOCS: &[FieldDoc] = &[
     (
         "output",
         "vtk_every",
-        "steps between two VTK files; 0 = none",
+        "steps between two VTK snapshots; 0 = none",
+    ),
+    (
+        "output",
+        "vtk_format",
+        "xml (binary .vtp of spheres, walls, contacts, with .pvd series) | legacy (ASCII .vtk of the spheres)",
+    ),
+    (
+        "output",
+        "liggghts_every",
+        "steps between two LIGGGHTS dumps (dump custom + dump local); 0 = none",
     ),
 ];
 
@@ -284,6 +310,8 @@ impl Default for Scenario {
             output: OutputSpec {
                 trace_every: 100,
                 vtk_every: 0,
+                vtk_format: crate::io::snapshots::VtkFormat::Xml,
+                liggghts_every: 0,
             },
         }
     }

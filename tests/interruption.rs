@@ -210,7 +210,7 @@ fn a_reused_directory_is_refused_and_replace_removes_only_the_runs_files() {
     let config = config(root.path());
     let dir = root.path().join("out");
     ok(fill(&config, &dir, 200).args(["--vtk-every", "100"]));
-    assert!(dir.join("state-00000200.vtk").exists());
+    assert!(dir.join("particles-00000200.vtp").exists());
     std::fs::write(dir.join("notes.txt"), "mine").unwrap();
 
     let out = done(&mut fill(&config, &dir, 100));
@@ -238,9 +238,10 @@ fn a_reused_directory_is_refused_and_replace_removes_only_the_runs_files() {
         "mine"
     );
     for stale in [
-        "state-00000000.vtk",
-        "state-00000100.vtk",
-        "state-00000200.vtk",
+        "particles-00000000.vtp",
+        "particles-00000100.vtp",
+        "walls-00000200.vtp",
+        "contacts.pvd",
     ] {
         assert!(
             !dir.join(stale).exists(),
@@ -251,7 +252,7 @@ fn a_reused_directory_is_refused_and_replace_removes_only_the_runs_files() {
     for name in ["trace.csv", "state.csv", "summary.json"] {
         assert!(manifest.contains(name), "{manifest}");
     }
-    assert!(!manifest.contains("vtk"), "{manifest}");
+    assert!(!manifest.contains(".vtp"), "{manifest}");
 
     // Files of output names that no manifest lists: refused, even with --replace.
     let foreign = root.path().join("foreign");

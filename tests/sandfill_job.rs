@@ -104,18 +104,23 @@ fn sandfill_writes_every_output_file() {
     );
     assert_eq!(summary.scenario.particles.count, 120);
 
+    // The VTK XML snapshots (the default format; tests/outputs_open_in_real_readers.rs opens
+    // them in VTK): the spheres' header, and each series listed in its collection.
     for step in [0, 1500, 3000] {
-        let vtk = std::fs::read_to_string(out.join(format!("state-{step:08}.vtk"))).unwrap();
-        assert!(vtk.starts_with("# vtk DataFile Version 3.0"));
+        let vtp = std::fs::read(out.join(format!("particles-{step:08}.vtp"))).unwrap();
+        let vtp = String::from_utf8_lossy(&vtp);
         for section in [
-            "POINTS 120 double",
-            "VERTICES 120 240",
-            "POINT_DATA 120",
-            "SCALARS radius",
-            "VECTORS velocity",
-            "VECTORS omega",
+            "<VTKFile type=\"PolyData\"",
+            "NumberOfPoints=\"120\" NumberOfVerts=\"120\"",
+            "Name=\"radius\"",
+            "Name=\"velocity\"",
+            "Name=\"omega\"",
         ] {
-            assert!(vtk.contains(section), "VTK lacks {section}");
+            assert!(vtp.contains(section), "VTK lacks {section}");
+        }
+        for series in ["particles", "walls", "contacts"] {
+            let pvd = std::fs::read_to_string(out.join(format!("{series}.pvd"))).unwrap();
+            assert!(pvd.contains(&format!("file=\"{series}-{step:08}.vtp\"")), "{pvd}");
         }
     }
 }

@@ -407,6 +407,22 @@ impl Default for RunFile {
 pub struct OutputFile {
     /// Steps between two dumps (state and energies; step 0 included).
     pub dump_every: u64,
+    /// Steps between two VTK snapshots, step 0 included; 0 (the default) is none. `gbpm run
+    /// --vtk-every M` overrides it.
+    #[serde(default)]
+    pub vtk_every: u64,
+    /// `xml` (the default: binary `.vtp` series of the spheres, walls and contacts, with
+    /// `.pvd` collections) or `legacy` (ASCII `.vtk` of the spheres).
+    #[serde(default = "xml")]
+    pub vtk_format: String,
+    /// Steps between two LIGGGHTS dumps (`dump custom` of the spheres, `dump local` of the
+    /// contacts), step 0 included; 0 (the default) is none.
+    #[serde(default)]
+    pub liggghts_every: u64,
+}
+
+fn xml() -> String {
+    "xml".into()
 }
 
 /// `[sweep]`.

@@ -951,6 +951,11 @@ fn resolve(f: &CaseFile, src: &Source) -> Result<Case> {
             ),
         ));
     }
+    let snapshots = crate::io::snapshots::Snapshots {
+        vtk_every: f.output.vtk_every,
+        vtk_format: vtk_format(&f.output.vtk_format).map_err(|r| err("output.vtk_format", r))?,
+        liggghts_every: f.output.liggghts_every,
+    };
     crate::integrate::by_name(&f.run.integrator, Default::default())
         .map_err(|e| err("run.integrator", e.to_string()))?;
     crate::neighbour::by_name(&f.run.search, 1.0).map_err(|e| err("run.search", e.to_string()))?;
@@ -991,6 +996,7 @@ fn resolve(f: &CaseFile, src: &Source) -> Result<Case> {
         dt,
         steps,
         dump_every: f.output.dump_every,
+        snapshots,
         domain,
         integrator: f.run.integrator.clone(),
         search: f.run.search.clone(),
@@ -1130,4 +1136,17 @@ fn shortest_contact_time(
         }
     }
     best
+}
+
+/// The VTK format named `name` in `[output]` `vtk_format`.
+pub fn vtk_format(name: &str) -> std::result::Result<crate::io::snapshots::VtkFormat, String> {
+    use crate::io::snapshots::VtkFormat;
+    match name {
+        "xml" => Ok(VtkFormat::Xml),
+        "legacy" => Ok(VtkFormat::Legacy),
+        _ => Err(format!(
+            "unknown VTK format `{name}`: {}",
+            VtkFormat::NAMES.join(" or ")
+        )),
+    }
 }

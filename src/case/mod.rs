@@ -53,6 +53,9 @@ pub struct Case {
     pub steps: u64,
     /// A state dump every this many steps (and at step 0).
     pub dump_every: u64,
+    /// The snapshot files `gbpm run` writes (`[output]` `vtk_every`, `vtk_format`,
+    /// `liggghts_every`).
+    pub snapshots: crate::io::snapshots::Snapshots,
     /// The box particles must stay in; also the reference codes' simulation box.
     pub domain: Domain,
     /// gbpm's integrator.
@@ -87,6 +90,7 @@ impl Case {
             dt: s.time.dt,
             steps: s.steps(),
             dump_every: 100,
+            snapshots: s.output.snapshots(),
             domain: fill.domain,
             integrator: s.run.integrator.clone(),
             search: s.run.search.clone(),
@@ -269,7 +273,9 @@ pub fn to_scenario(f: &file::CaseFile) -> std::result::Result<Scenario, String> 
         },
         output: OutputSpec {
             trace_every: f.output.dump_every,
-            vtk_every: 0,
+            vtk_every: f.output.vtk_every,
+            vtk_format: load::vtk_format(&f.output.vtk_format)?,
+            liggghts_every: f.output.liggghts_every,
         },
     })
 }

@@ -269,7 +269,7 @@ pub fn table(rows: &[Row]) -> String {
 /// How `gbpm run` runs each point: its outputs, checkpoints and resumption.
 #[derive(Debug, Clone, Default)]
 pub struct Alone {
-    /// A VTK snapshot every this many steps (0: none).
+    /// A VTK snapshot every this many steps (0: the case file's `[output]` `vtk_every`).
     pub vtk_every: u64,
     /// Replace an earlier run's outputs in the point's directory.
     pub replace: bool,
@@ -297,7 +297,7 @@ pub struct CaseOrigin {
 }
 
 /// Runs `case` in gbpm alone into `dir`, with the outputs of `gbpm sandfill` (`trace.csv`
-/// every dump, VTK every `vtk_every` steps, `state.csv`, checkpoints) and a `summary.json`
+/// every dump, the case's snapshots (VTK every `vtk_every` steps when it is given), `state.csv`, checkpoints) and a `summary.json`
 /// (the run, its dt bound, its closed-form rows); returns those rows. A run stopped by an
 /// error or a signal writes its last good state and a summary saying why, then returns the
 /// error. `dir` is claimed as [`crate::io::out_dir::OutDir::claim`] does.
@@ -340,7 +340,13 @@ pub fn run_alone(case: &Case, dir: &Path, a: &Alone) -> Result<Vec<Row>> {
     let output = crate::run::Output {
         steps: case.steps,
         trace_every: case.dump_every,
-        vtk_every: a.vtk_every,
+        snapshots: crate::io::snapshots::Snapshots {
+            vtk_every: match a.vtk_every {
+                0 => case.snapshots.vtk_every,
+                m => m,
+            },
+            ..case.snapshots
+        },
         progress: true,
         checkpoint_every: a.checkpoint_every,
         stop: a.stop.clone(),

@@ -24,7 +24,8 @@ pub const FILE: &str = "checkpoint.gbpm";
 const MAGIC: &[u8] = b"gbpm checkpoint\n";
 const END: &[u8] = b"gbpm end";
 /// The layout described above; a change of it changes this number.
-const FORMAT: u32 = 3;
+/// (4: the scenario's `[output]` gained `vtk_format` and `liggghts_every`.)
+const FORMAT: u32 = 4;
 /// Trailer: length, CRC-32, end mark.
 const TRAILER: usize = 8 + 4 + 8;
 

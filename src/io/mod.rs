@@ -1,12 +1,17 @@
-//! gbpm's own output files: the trace, the final state, the summary and VTK snapshots.
+//! gbpm's own output files: the trace, the final state, the summary and the snapshots (VTK
+//! XML or legacy, LIGGGHTS dumps); LIGGGHTS's and YADE's decks and outputs.
 
 pub mod checkpoint;
+pub mod contacts;
+pub mod dump;
 pub mod liggghts;
 pub mod out_dir;
+pub mod snapshots;
 pub mod state;
 pub mod summary;
 pub mod trace;
 pub mod vtk;
+pub mod vtp;
 pub mod yade;
 
 use crate::{Error, Result};

@@ -13,7 +13,7 @@ use std::path::{Path, PathBuf};
 /// The manifest's file name.
 pub const MANIFEST: &str = "manifest.json";
 
-/// The names a run writes: the fixed ones and the VTK snapshots `state-STEP.vtk`.
+/// The names a run writes: the fixed ones and the snapshots of [`super::snapshots`].
 const OUTPUTS: [&str; 6] = [
     MANIFEST,
     "trace.csv",
@@ -29,11 +29,7 @@ fn is_output(name: &str) -> bool {
         .strip_prefix('.')
         .and_then(|n| n.strip_suffix(".partial"))
         .unwrap_or(name);
-    OUTPUTS.contains(&name)
-        || name
-            .strip_prefix("state-")
-            .and_then(|n| n.strip_suffix(".vtk"))
-            .is_some_and(|digits| !digits.is_empty() && digits.bytes().all(|b| b.is_ascii_digit()))
+    OUTPUTS.contains(&name) || super::snapshots::is_snapshot(name)
 }
 
 #[derive(Debug, Serialize, Deserialize)]
@@ -250,6 +246,9 @@ mod tests {
         for name in [
             "trace.csv",
             "state-00000100.vtk",
+            "particles-00000100.vtp",
+            "contacts.pvd",
+            "pairs-00000000.liggghts",
             ".state.csv.partial",
             MANIFEST,
         ] {
@@ -259,6 +258,8 @@ mod tests {
             "notes.txt",
             "state-.vtk",
             "state-1a.vtk",
+            "particles.vtp",
+            "dump.liggghts",
             "../trace.csv",
             "x/state.csv",
         ] {
