@@ -280,6 +280,24 @@ fn bad_case_files_name_file_line_field_and_reason() {
             "shorter than the 1.5000e-2 m a periodic axis needs",
             None,
         ),
+        (
+            ex.replace("vtk_format = \"xml\"", "vtk_format = \"vtu\""),
+            "output.vtk_format",
+            "unknown VTK format `vtu`: xml or legacy",
+            Some(line_of("vtk_format = \"xml\"")),
+        ),
+        (
+            ex.replace("vtk_every = 0", "vtk_every = -50"),
+            "",
+            "invalid value: integer `-50`",
+            Some(line_of("vtk_every = 0")),
+        ),
+        (
+            ex.replace("liggghts_every = 0", "liggghts_every = \"often\""),
+            "",
+            "invalid type: string \"often\"",
+            Some(line_of("liggghts_every = 0")),
+        ),
     ];
     for (text, field, reason, line) in cases {
         assert_ne!(text, ex, "the corpus entry for {reason} changed nothing");

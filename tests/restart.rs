@@ -274,3 +274,69 @@ fn a_case_stopped_and_resumed_gives_the_same_rows_and_states() {
     let e = run_case(&cases, &other, &changed).unwrap_err().to_string();
     assert!(e.contains("another case file"), "{e}");
 }
+
+/// The snapshot series of a resumed run are those of the run that went through, file for
+/// file and byte for byte (the `.pvd` collections included: no step listed twice), in
+/// either VTK format and with the LIGGGHTS dumps; also when the stopped run had written
+/// files past its last checkpoint (a kill between two checkpoints): those are removed and
+/// written again. 100 spheres of the fill, 300 steps, a snapshot every 50, stopped at 150.
+#[test]
+fn a_resumed_run_continues_its_snapshot_series_without_duplicates() {
+    use gbpm::io::snapshots::VtkFormat;
+    let root = tempfile::tempdir().unwrap();
+    let files = |dir: &Path| -> Vec<(String, Vec<u8>)> {
+        let mut names: Vec<String> = std::fs::read_dir(dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().to_string())
+            .filter(|n| gbpm::io::snapshots::is_snapshot(n))
+            .collect();
+        names.sort();
+        names
+            .into_iter()
+            .map(|n| (n.clone(), read(&dir.join(&n))))
+            .collect()
+    };
+    for format in [VtkFormat::Xml, VtkFormat::Legacy] {
+        let mut s = scenario("verlet", "verlet-list-cells");
+        s.particles.count = 100;
+        s.output.vtk_every = 50;
+        s.output.vtk_format = format;
+        s.output.liggghts_every = 100;
+        let through = root.path().join(format!("{format:?}-through"));
+        run::sandfill(&options(s.clone(), &through, 300, 1)).unwrap();
+        let want = files(&through);
+        let count = match format {
+            VtkFormat::Xml => 7 * 3 + 3 + 4 * 2,
+            VtkFormat::Legacy => 7 + 4 * 2,
+        };
+        assert_eq!(
+            want.len(),
+            count,
+            "{format:?}: {:?}",
+            want.iter().map(|f| &f.0).collect::<Vec<_>>()
+        );
+
+        // Stopped at 150 (its checkpoint kept), then run on to 300 as if never stopped, and
+        // the checkpoint of 150 put back: the directory of a run killed after step 300's
+        // files, resumed from its last checkpoint.
+        let dir = root.path().join(format!("{format:?}-resumed"));
+        run::sandfill(&options(s.clone(), &dir, 150, 1)).unwrap();
+        let at_150 = read(&dir.join(checkpoint::FILE));
+        let cp = dir.join(checkpoint::FILE);
+        run::restart(&options(s.clone(), &dir, 300, 1), &cp).unwrap();
+        std::fs::write(&cp, &at_150).unwrap();
+        run::restart(&options(s.clone(), &dir, 300, 1), &cp).unwrap();
+        let got = files(&dir);
+        assert_eq!(
+            got.iter().map(|f| &f.0).collect::<Vec<_>>(),
+            want.iter().map(|f| &f.0).collect::<Vec<_>>(),
+            "{format:?}"
+        );
+        for ((name, a), (_, b)) in got.iter().zip(&want) {
+            assert!(
+                a == b,
+                "{format:?}: {name} differs from the run that went through"
+            );
+        }
+    }
+}

@@ -120,7 +120,10 @@ fn sandfill_writes_every_output_file() {
         }
         for series in ["particles", "walls", "contacts"] {
             let pvd = std::fs::read_to_string(out.join(format!("{series}.pvd"))).unwrap();
-            assert!(pvd.contains(&format!("file=\"{series}-{step:08}.vtp\"")), "{pvd}");
+            assert!(
+                pvd.contains(&format!("file=\"{series}-{step:08}.vtp\"")),
+                "{pvd}"
+            );
         }
     }
 }

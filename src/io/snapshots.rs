@@ -242,6 +242,7 @@ mod tests {
         for name in [
             "particles-.vtp",
             "particles-1a.vtp",
+            "particles-+1.vtp",
             "particles-1.vtk",
             "particles1.vtp",
             "walls-00000001.vtp.partial",
