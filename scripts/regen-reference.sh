@@ -22,7 +22,7 @@ runs() {
     echo "sphere-moving-plate 1 sphere-moving-plate"
     # A box periodic along x and y (YADE's periodic cell not written).
     echo "periodic-box 1 periodic-box"
-    # Insertion and outlets (not written for YADE).
+    # Insertion and outlets (YADE's: CASES="hopper hopper-short rotating-drum-short").
     echo "hopper 1 hopper"
     echo "silo 1 silo"
     for case in two-sphere sphere-wall; do
