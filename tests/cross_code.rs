@@ -126,7 +126,7 @@ fn check(code: Code, name: &str, source: Source, print: bool) {
 }
 
 /// The comparisons of the validation cases: code, case file, and whether it runs live too.
-const CHECKS: [(Code, &str, bool); 35] = [
+const CHECKS: [(Code, &str, bool); 37] = [
     // The 4060 fill takes minutes in YADE: recorded only here, live through `gbpm compare`.
     (Code::Liggghts, "sandfill-4060", false),
     (Code::Yade, "sandfill-4060", false),
@@ -171,17 +171,20 @@ const CHECKS: [(Code, &str, bool); 35] = [
     // periodic cell is not written): statistics within the fill's own seed spread.
     (Code::Liggghts, "periodic-box", true),
     // A turning drum's dynamic angle of repose (a mesh turned by `fix move/mesh rotate` and
-    // by YADE's RotationEngine), within the drum's seed spread. YADE takes 12 minutes here:
-    // recorded only, live through `gbpm compare`.
+    // by YADE's RotationEngine), within the drum's seed spread. YADE takes 12 minutes on the
+    // full drum: recorded only there, live on the shortened drum (1000 spheres, 0.8 s).
     (Code::Liggghts, "rotating-drum", true),
     (Code::Yade, "rotating-drum", false),
+    (Code::Yade, "rotating-drum-short", true),
     // Insertion and an outlet: a conical hopper and a flat silo filled by `fix
     // insert/rate/region` (YADE: a BoxFactory, a DomainLimiter) and discharging, the steady
     // discharge rate within the hopper's seed spread; Beverloo's correlation reported
-    // (docs/flow.md). YADE's hopper is recorded only (minutes a run).
+    // (docs/flow.md). YADE's full hopper is recorded only (minutes a run), its shortened one
+    // (1500 spheres, 0.5 s) live.
     (Code::Liggghts, "hopper", true),
     (Code::Liggghts, "silo", true),
     (Code::Yade, "hopper", false),
+    (Code::Yade, "hopper-short", true),
 ];
 
 /// The trial `name (source)`, comparing with `code`'s outputs from `source`. A live trial
