@@ -309,7 +309,7 @@ fn split<T>(mut items: &mut [T], lens: impl Iterator<Item = usize>) -> Vec<&mut 
 
 /// Marks the spheres of a block that touch some wall, by [`Shape::touch`]'s test (a NaN
 /// centre counts as touching), in one branch-free pass per wall: most spheres touch none,
-/// and testing the five walls one by one, branch by branch, cost 1.4 ns a test.
+/// so a branch per wall and sphere mispredicts (docs/kernels.md).
 fn mark_near_walls(walls: &[Placed], x: &[Vec3], radius: &[Real], near: &mut [bool]) {
     /// One plane, its axis a constant so that the loop reads one coordinate of every centre.
     #[allow(clippy::neg_cmp_op_on_partial_ord)] // !(d >= r): NaN counts as touching.

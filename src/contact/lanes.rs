@@ -6,13 +6,8 @@
 //! the slide decision, the one branch of [`ContactLaw::respond`], taken as a select: every
 //! lane performs the scalar operations in the scalar order, and IEEE arithmetic gives the
 //! same bits in a vector lane. On a CPU with AVX-512 the lanes are eight doubles wide,
-//! elsewhere two ([`crate::vector`]). One thread, 4060 spheres settled: 28.6 -> 19.8 ns a
-//! contact, of which the divisions and square roots the bits require (delta / r, the Coulomb
-//! ratio, the truncated spring) are about 9. The cap's share (a square root, four divisions)
-//! is ~4.7 ns: leaving it out of the lanes' loop, and running again only the lanes not surely
-//! below the cap, moved to the front, cost more than it saved (force pass 237 -> 341 us on
-//! the settled pile, where many contacts sit at the cap; no gain over the fills: 7.6 % of the
-//! 706 fill's contacts are not surely below it).
+//! elsewhere two ([`crate::vector`]). The Coulomb cap stays in the lanes' loop: running it
+//! apart for the lanes near it cost more than it saved (docs/kernels.md).
 
 use super::geometry::overlapping;
 use super::law::{ContactLaw, Motion, NormalModel};

@@ -10,10 +10,8 @@
 //!
 //! The candidates come as a list of pairs or, from a structure that keeps them so, read in
 //! place ([`Candidates`]): two columns (the Verlet lists) or one list per particle (the
-//! neighbourhood grid). Copying 8 bytes a candidate into a list every step was a fifth of the
-//! search phase (11350 Verlet fill: 9.7 -> 7.7 ns a particle-step without it), and with the
-//! neighbourhood grid the list was 27 bytes a particle of the 1e6 fill's peak memory (3.4e6
-//! candidates a step).
+//! neighbourhood grid), because copying them into a list every step cost time and, at a
+//! million spheres, memory (docs/kernels.md).
 
 use crate::domain::Periodic;
 use crate::neighbour::{NeighbourSearch, ParticleLists};

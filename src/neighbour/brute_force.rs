@@ -88,8 +88,7 @@ impl NeighbourSearch for BruteForce {
         out.clear();
         let n = self.x.len();
         // The later particles as zipped slices: no bounds check left in the loop, however
-        // the compiler inlines it (indexed, a change elsewhere in the crate once made it keep
-        // them: 446 -> 590 ns a particle-step at 706).
+        // the compiler inlines it (indexed, it once kept them: docs/kernels.md).
         let scan = |i: usize, found: &mut Vec<(u32, u32)>| {
             let (xi, yi, zi) = (self.x[i], self.y[i], self.z[i]);
             let later = (self.x[i + 1..].iter())
