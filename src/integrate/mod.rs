@@ -148,9 +148,11 @@ mod tests {
             assert_ne!(kinematics(&p), before, "{name}: predict moved nothing");
             let kept_bytes = 4 * p.len() * std::mem::size_of::<Vec3>();
             let carried_bytes: usize = carried.iter().map(|c| c.len()).sum::<usize>() * 24;
+            // What it holds, and not more than twice that (capacities may run ahead).
             assert!(
-                a.heap_bytes() >= kept_bytes + carried_bytes,
-                "{name}: {} bytes",
+                (kept_bytes + carried_bytes..=2 * (kept_bytes + carried_bytes))
+                    .contains(&a.heap_bytes()),
+                "{name}: {} bytes for {kept_bytes} + {carried_bytes}",
                 a.heap_bytes()
             );
             let values = name.strip_prefix("gear").map_or(2, |q| q.parse().unwrap());
@@ -182,6 +184,14 @@ mod tests {
                 b.restore_carried(&wrong).is_err(),
                 "{name} took gear{other}'s state"
             );
+            // So is one whose rotational part alone does not fit.
+            if let [t, _] = &carried[..] {
+                let short = vec![t.clone(), vec![Vec3::zeros(); 1]];
+                assert!(
+                    b.restore_carried(&short).is_err(),
+                    "{name} took a short rotation"
+                );
+            }
         }
     }
 
