@@ -22,7 +22,7 @@ pub struct Domain {
     pub max: Vec3,
     /// Per axis (x, y, z), whether the box repeats along it.
     pub periodic: [bool; 3],
-    /// Per axis, whether its lower face ([0]) and upper face ([1]) are outlets: a centre past
+    /// Per axis, whether its lower face (`[0]`) and upper face (`[1]`) are outlets: a centre past
     /// an outlet leaves the run ([`crate::flow`]) instead of stopping it.
     pub outlets: [[bool; 2]; 3],
 }

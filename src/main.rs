@@ -1,8 +1,9 @@
 //! The `gbpm` command line: arguments and output only; the physics lives in the library.
 
 use clap::{Parser, Subcommand};
-use gbpm::compare;
-use gbpm::integrate::CorrectorSet;
+use gbpm::harness::compare::{self, Code};
+use gbpm::integrate::{CorrectorSet, IntegratorKind};
+use gbpm::neighbour::SearchKind;
 use gbpm::run::{self, RunOptions};
 use gbpm::scenario::Scenario;
 use gbpm::{Error, Real};
@@ -18,6 +19,13 @@ use std::process::ExitCode;
 struct Cli {
     #[command(subcommand)]
     command: Command,
+    /// Threads of a gbpm run; the results are bitwise the same for any count [default:
+    /// RAYON_NUM_THREADS or every core; bench: 1 per run; integrators: 1]
+    #[arg(long, global = true, value_name = "N", value_parser = clap::value_parser!(u16).range(1..))]
+    threads: Option<u16>,
+    /// No progress bars or progress lines (results, warnings and errors are still printed).
+    #[arg(long, short, global = true)]
+    quiet: bool,
 }
 
 /// A case file and where its outputs go.
@@ -35,7 +43,7 @@ struct CaseArgs {
 
 impl CaseArgs {
     fn load(&self, extra: &[(String, String)]) -> gbpm::Result<(Vec<gbpm::case::Case>, PathBuf)> {
-        let path = gbpm::compare::suite::find(&self.case)?;
+        let path = gbpm::harness::compare::suite::find(&self.case)?;
         let mut sets = Vec::new();
         for s in &self.set {
             let (k, v) = s
@@ -96,23 +104,28 @@ enum Command {
     Deck {
         #[command(flatten)]
         case: CaseArgs,
-        /// liggghts | yade
-        #[arg(long)]
-        code: String,
+        /// The reference code.
+        #[arg(long, value_enum)]
+        code: Code,
     },
     /// Run a case file in gbpm and in LIGGGHTS and/or YADE, and compare every observable.
     Compare {
         #[command(flatten)]
         case: CaseArgs,
-        /// Reference codes, comma-separated: liggghts, yade.
-        #[arg(long, default_value = "liggghts,yade")]
-        code: String,
+        /// Reference codes, comma-separated.
+        #[arg(
+            long,
+            value_enum,
+            value_delimiter = ',',
+            default_value = "liggghts,yade"
+        )]
+        code: Vec<Code>,
         /// gbpm's integrator [default: the case's].
-        #[arg(long)]
-        integrator: Option<String>,
+        #[arg(long, value_enum)]
+        integrator: Option<IntegratorKind>,
         /// gbpm's neighbour search [default: the case's; any structure gives the same bits].
-        #[arg(long)]
-        search: Option<String>,
+        #[arg(long, value_enum)]
+        search: Option<SearchKind>,
         /// Shorthand for `--set lattice.0.seed=N`: the jitter seed of a fill.
         #[arg(long)]
         seed: Option<u64>,
@@ -145,7 +158,7 @@ enum Command {
         #[arg(long)]
         print_default: bool,
     },
-    /// The integrator study (issue 6): accuracy, order, stability, drift and cost per variant.
+    /// The integrator study: accuracy, order, stability, drift and cost per variant.
     Integrators {
         /// The short version (the size the regression tests run).
         #[arg(long)]
@@ -161,16 +174,16 @@ struct SandfillArgs {
     /// Number of particles [default: 4060, or the config file's].
     #[arg(long)]
     particles: Option<usize>,
-    /// gear4 | gear5 | gear6 | verlet [default: gear5, or the config file's].
-    #[arg(long)]
-    integrator: Option<String>,
-    /// Gear corrector coefficients: velocity-dependent (chapter) or position-only.
+    /// Integrator [default: gear5, or the config file's].
     #[arg(long, value_enum)]
-    corrector: Option<Corrector>,
+    integrator: Option<IntegratorKind>,
+    /// Gear corrector coefficients [default: velocity-dependent, or the config file's].
+    #[arg(long, value_enum)]
+    corrector: Option<CorrectorSet>,
     /// Neighbour search structure [default: verlet-list-cells, the fastest measured; every
     /// structure gives the same bits].
-    #[arg(long)]
-    search: Option<String>,
+    #[arg(long, value_enum)]
+    search: Option<SearchKind>,
     /// Number of steps (instead of the scenario's duration).
     #[arg(long, conflicts_with = "time")]
     steps: Option<u64>,
@@ -210,24 +223,21 @@ struct BenchArgs {
     /// Particle counts, comma separated.
     #[arg(long, value_delimiter = ',', default_value = "706,4060,11350")]
     sizes: Vec<usize>,
-    /// `all` or structure names, comma separated.
-    #[arg(long, value_delimiter = ',', default_value = "all")]
-    search: Vec<String>,
+    /// Structures, comma separated, or `all`.
+    #[arg(long, value_enum, value_delimiter = ',', default_value = "all")]
+    search: Vec<BenchSearch>,
     /// Integrator of the gbpm runs.
-    #[arg(long, default_value = "gear5")]
-    integrator: String,
+    #[arg(long, value_enum, default_value = "gear5")]
+    integrator: IntegratorKind,
     /// Steps of every run [default: the full fill, 0.4 s].
     #[arg(long)]
     steps: Option<u64>,
     /// Cap the steps of the brute-force runs (O(N^2) per step) at this many.
     #[arg(long)]
     brute_force_steps: Option<u64>,
-    /// Reference codes run on the same deck: liggghts, yade (comma separated).
-    #[arg(long, value_delimiter = ',')]
-    against: Vec<String>,
-    /// Threads of each gbpm run (the reference codes run on one).
-    #[arg(long, default_value_t = 1)]
-    threads: usize,
+    /// Reference codes run on the same deck, comma separated (they run on one thread).
+    #[arg(long, value_enum, value_delimiter = ',')]
+    against: Vec<Code>,
     /// A speed sample every this many steps.
     #[arg(long, default_value_t = 200)]
     trace_every: u64,
@@ -241,42 +251,68 @@ struct BenchArgs {
     cases: Vec<String>,
 }
 
-fn bench(a: BenchArgs) -> gbpm::Result<()> {
-    use gbpm::bench::{self, BenchOptions};
-    if !a.cases.is_empty() {
-        let against = (a.against.iter())
-            .map(|c| compare::Code::by_name(c))
-            .collect::<gbpm::Result<Vec<_>>>()?;
-        if a.threads == 0 {
-            return Err(Error::field("--threads", "must be at least 1"));
+/// `--search` of `gbpm bench`: one structure, or all of them.
+#[derive(Clone, Copy, PartialEq)]
+enum BenchSearch {
+    All,
+    One(SearchKind),
+}
+
+impl clap::ValueEnum for BenchSearch {
+    fn value_variants<'a>() -> &'a [Self] {
+        use SearchKind::*;
+        &[
+            BenchSearch::All,
+            BenchSearch::One(BruteForce),
+            BenchSearch::One(VerletList),
+            BenchSearch::One(VerletListCells),
+            BenchSearch::One(LinkedCells),
+            BenchSearch::One(NeighbourhoodGrid),
+            BenchSearch::One(Auto),
+        ]
+    }
+
+    fn to_possible_value(&self) -> Option<clap::builder::PossibleValue> {
+        match self {
+            BenchSearch::All => {
+                Some(clap::builder::PossibleValue::new("all").help("every structure"))
+            }
+            BenchSearch::One(k) => k.to_possible_value(),
         }
-        let timings = bench::cases::run(&a.cases, &against, a.threads, &a.out)?;
+    }
+}
+
+fn bench(a: BenchArgs, threads: Option<usize>, quiet: bool) -> gbpm::Result<()> {
+    use gbpm::harness::bench::{self, BenchOptions};
+    let threads = threads.unwrap_or(1);
+    if !a.cases.is_empty() {
+        let timings = bench::cases::run(&a.cases, &a.against, threads, &a.out)?;
         print!("{}", bench::cases::markdown(&timings));
         println!("wrote {}", a.out.join("cases.md").display());
         return Ok(());
     }
-    let searches = if a.search.iter().any(|s| s == "all") {
+    let searches = if a.search.contains(&BenchSearch::All) {
         gbpm::neighbour::NAMES
             .iter()
             .map(|s| s.to_string())
             .collect()
     } else {
-        a.search
+        (a.search.iter())
+            .filter_map(|s| match s {
+                BenchSearch::One(k) => Some(k.name().to_string()),
+                BenchSearch::All => None,
+            })
+            .collect()
     };
-    let against = a
-        .against
-        .iter()
-        .map(|c| compare::Code::by_name(c))
-        .collect::<gbpm::Result<Vec<_>>>()?;
     let exe = std::env::current_exe().map_err(|e| Error::io("gbpm executable", e))?;
     let options = BenchOptions {
         sizes: a.sizes,
         searches,
-        integrator: a.integrator,
+        integrator: a.integrator.name().to_string(),
         steps: a.steps,
         brute_force_steps: a.brute_force_steps,
-        against,
-        threads: a.threads,
+        against: a.against,
+        threads,
         trace_every: a.trace_every,
         out: a.out,
         exe,
@@ -286,7 +322,11 @@ fn bench(a: BenchArgs) -> gbpm::Result<()> {
         .chain(std::env::args().skip(1))
         .collect::<Vec<_>>()
         .join(" ");
-    let bar = indicatif::ProgressBar::new(0);
+    let bar = if quiet {
+        indicatif::ProgressBar::hidden()
+    } else {
+        indicatif::ProgressBar::new(0)
+    };
     bar.set_style(
         indicatif::ProgressStyle::with_template(
             "{elapsed_precise} [{bar:30}] {pos}/{len} runs: {msg}",
@@ -300,7 +340,7 @@ fn bench(a: BenchArgs) -> gbpm::Result<()> {
         bar.set_length(total as u64);
         bar.set_position(done as u64);
         bar.set_message(what.to_string());
-        if bar.is_hidden() {
+        if bar.is_hidden() && !quiet {
             eprintln!(
                 "[{:7.1} s] {done}/{total} {what}",
                 start.elapsed().as_secs_f64()
@@ -321,47 +361,58 @@ fn bench(a: BenchArgs) -> gbpm::Result<()> {
     Ok(())
 }
 
-#[derive(Clone, Copy, clap::ValueEnum)]
-enum Corrector {
-    VelocityDependent,
-    PositionOnly,
+/// A scenario's error in a field that a flag set is reported under the flag: `flags` pairs
+/// each field with the flag that set it.
+fn under_flag(e: Error, flags: &[(&str, &str)]) -> Error {
+    match e {
+        Error::Field { field, reason } => match flags.iter().find(|(f, _)| *f == field) {
+            Some((f, flag)) => Error::Field {
+                field: format!("{flag} ({f})"),
+                reason,
+            },
+            None => Error::Field { field, reason },
+        },
+        e => e,
+    }
 }
 
-fn sandfill(a: SandfillArgs) -> gbpm::Result<()> {
+fn sandfill(a: SandfillArgs, g: &Global) -> gbpm::Result<()> {
     let mut s = match &a.config {
         Some(path) => Scenario::from_file(path)?,
         None => gbpm::case::sandfill_default()?,
     };
+    let mut flags = Vec::new();
     if let Some(n) = a.particles {
         s.particles.count = n;
+        flags.push(("particles.count", "--particles"));
     }
-    if let Some(name) = a.integrator {
-        s.run.integrator = name;
+    if let Some(k) = a.integrator {
+        s.run.integrator = k.name().to_string();
     }
     if let Some(c) = a.corrector {
-        s.run.corrector = match c {
-            Corrector::VelocityDependent => CorrectorSet::VelocityDependent,
-            Corrector::PositionOnly => CorrectorSet::PositionOnly,
-        };
+        s.run.corrector = c;
     }
-    if let Some(name) = a.search {
-        s.run.search = name;
+    if let Some(k) = a.search {
+        s.run.search = k.name().to_string();
     }
     if let Some(t) = a.time {
         s.time.duration = t;
+        flags.push(("time.duration", "--time"));
     }
     if let Some(k) = a.trace_every {
         s.output.trace_every = k;
+        flags.push(("output.trace_every", "--trace-every"));
     }
     if let Some(m) = a.vtk_every {
         s.output.vtk_every = m;
     }
-    s.validate()?;
+    s.validate().map_err(|e| under_flag(e, &flags))?;
     let out = a.out.unwrap_or_else(|| run::default_out(s.particles.count));
     let opts = RunOptions {
         steps: a.steps,
         check_search: a.check_search,
-        progress: true,
+        progress: !g.quiet,
+        threads: g.threads,
         checkpoint_every: a.checkpoint_every,
         replace: a.replace,
         stop: Some(stop_on_signals()?),
@@ -375,7 +426,7 @@ fn sandfill(a: SandfillArgs) -> gbpm::Result<()> {
 }
 
 /// Resumes the sand fill in `dir` from its checkpoint.
-fn resume(dir: PathBuf, steps: Option<u64>, checkpoint_every: u64) -> gbpm::Result<()> {
+fn resume(dir: PathBuf, steps: Option<u64>, checkpoint_every: u64, g: &Global) -> gbpm::Result<()> {
     let checkpoint = dir.join(gbpm::io::checkpoint::FILE);
     if gbpm::io::checkpoint::kind(&checkpoint)? == gbpm::io::checkpoint::CASE {
         return Err(Error::field(
@@ -390,7 +441,8 @@ fn resume(dir: PathBuf, steps: Option<u64>, checkpoint_every: u64) -> gbpm::Resu
     let c = run::read_checkpoint(&checkpoint)?;
     let opts = RunOptions {
         steps,
-        progress: true,
+        progress: !g.quiet,
+        threads: g.threads,
         checkpoint_every,
         stop: Some(stop_on_signals()?),
         ..RunOptions::new(c.origin, &dir)
@@ -453,12 +505,6 @@ fn finish(
     Ok(())
 }
 
-fn codes(list: &str) -> gbpm::Result<Vec<compare::Code>> {
-    list.split(',')
-        .map(|c| compare::Code::by_name(c.trim()))
-        .collect()
-}
-
 fn report(out: &std::path::Path, rows: &[compare::suite::Row]) -> gbpm::Result<bool> {
     print!("{}", compare::suite::table(rows));
     compare::suite::write(out, rows)?;
@@ -505,14 +551,13 @@ fn run_case(a: &CaseArgs, mut alone: compare::suite::Alone) -> gbpm::Result<bool
 #[allow(clippy::too_many_arguments)]
 fn compare(
     a: &CaseArgs,
-    code: &str,
-    integrator: Option<&str>,
-    search: Option<&str>,
+    codes: &[Code],
+    integrator: Option<IntegratorKind>,
+    search: Option<SearchKind>,
     seed: Option<u64>,
     dt_scale: u64,
     reference: Option<&std::path::Path>,
 ) -> gbpm::Result<bool> {
-    let codes = codes(code)?;
     let extra: Vec<(String, String)> = seed
         .map(|s| ("lattice.0.seed".to_string(), s.to_string()))
         .into_iter()
@@ -524,10 +569,10 @@ fn compare(
         .collect();
     let rows = compare::suite::run(
         &cases,
-        &codes,
+        codes,
         &out,
-        integrator,
-        search,
+        integrator.map(IntegratorKind::name),
+        search.map(SearchKind::name),
         &|code, case, dir| match reference {
             Some(root) => compare::recorded_reference(code, case, root, dir),
             None => compare::run_reference(code, case, dir),
@@ -536,16 +581,18 @@ fn compare(
     report(&out, &rows)
 }
 
-fn integrators(quick: bool, out: &std::path::Path) -> gbpm::Result<()> {
-    use gbpm::study::{driver, plots, report};
+fn integrators(quick: bool, out: &std::path::Path, g: &Global) -> gbpm::Result<()> {
+    use gbpm::harness::study::{driver, plots, report};
     let command = format!(
         "gbpm integrators{} --out {}",
         if quick { " --quick" } else { "" },
         out.display()
     );
     let start = std::time::Instant::now();
-    let study = driver::run(quick, |what| {
-        eprintln!("[{:6.1} s] {what}", start.elapsed().as_secs_f64())
+    let study = driver::run_on(g.threads.unwrap_or(1), quick, |what| {
+        if !g.quiet {
+            eprintln!("[{:6.1} s] {what}", start.elapsed().as_secs_f64())
+        }
     })?;
     report::write_all(&study, out, &command)?;
     plots::write_all(&study, out)?;
@@ -558,15 +605,31 @@ fn integrators(quick: bool, out: &std::path::Path) -> gbpm::Result<()> {
     Ok(())
 }
 
+/// The options every command takes.
+struct Global {
+    /// `--threads`.
+    threads: Option<usize>,
+    /// `--quiet`.
+    quiet: bool,
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
+    let g = Global {
+        threads: cli.threads.map(usize::from),
+        quiet: cli.quiet,
+    };
+    // The pools of `run` and `compare` (and of every command that asks) get `--threads`.
+    if let Some(n) = g.threads {
+        gbpm::parallel::set_threads(n);
+    }
     let result = match cli.command {
-        Command::Sandfill(a) => sandfill(a),
+        Command::Sandfill(a) => sandfill(a, &g),
         Command::Resume {
             dir,
             steps,
             checkpoint_every,
-        } => resume(dir, steps, checkpoint_every),
+        } => resume(dir, steps, checkpoint_every, &g),
         Command::Run {
             case,
             vtk_every,
@@ -580,6 +643,7 @@ fn main() -> ExitCode {
                 replace,
                 checkpoint_every,
                 resume,
+                quiet: g.quiet,
                 ..Default::default()
             },
         ) {
@@ -588,7 +652,6 @@ fn main() -> ExitCode {
             Err(e) => Err(e),
         },
         Command::Deck { case, code } => (|| {
-            let code = compare::Code::by_name(&code)?;
             let (cases, out) = case.load(&[])?;
             for c in &cases {
                 let dir = if cases.len() == 1 {
@@ -617,8 +680,8 @@ fn main() -> ExitCode {
         } => match compare(
             &case,
             &code,
-            integrator.as_deref(),
-            search.as_deref(),
+            integrator,
+            search,
             seed,
             dt_scale,
             reference.as_deref(),
@@ -658,8 +721,8 @@ fn main() -> ExitCode {
             }
             Ok(())
         })(),
-        Command::Integrators { quick, out } => integrators(quick, &out),
-        Command::Bench(a) => bench(a),
+        Command::Integrators { quick, out } => integrators(quick, &out, &g),
+        Command::Bench(a) => bench(a, g.threads, g.quiet),
         Command::Scenario { print_default } => {
             if print_default {
                 print!("{}", Scenario::default().to_commented_toml());

@@ -18,12 +18,26 @@
 //! force pass's pair sums are the exception: one part a thread, of as many pairs each (every
 //! further cut adds pairs evaluated twice: see [`crate::forces`]).
 
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 
-/// Number of threads a pool gets: `RAYON_NUM_THREADS` (or all cores) with the `parallel`
-/// feature, one without it.
+/// The count [`set_threads`] gave, 0 for none.
+static THREADS: AtomicUsize = AtomicUsize::new(0);
+
+/// Sets the number of threads [`threads`] gives from now on, in place of `RAYON_NUM_THREADS`
+/// (the command line's `--threads`); 0 goes back to the environment. The results do not
+/// depend on it, only the wall time.
+pub fn set_threads(n: usize) {
+    THREADS.store(n, Ordering::Relaxed);
+}
+
+/// Number of threads a pool gets: the count of [`set_threads`], else `RAYON_NUM_THREADS`
+/// (or all cores), with the `parallel` feature; one without it.
 pub fn threads() -> usize {
     if cfg!(feature = "parallel") {
+        let set = THREADS.load(Ordering::Relaxed);
+        if set > 0 {
+            return set;
+        }
         std::env::var("RAYON_NUM_THREADS")
             .ok()
             .and_then(|v| v.parse().ok())

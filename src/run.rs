@@ -10,7 +10,6 @@ use crate::io::trace::{TraceRow, TraceWriter};
 use crate::scenario::Scenario;
 use crate::simulation::Simulation;
 use crate::{Error, Real, Result, Vec3, integrate, io, metrics, neighbour, sandfill};
-use indicatif::{ProgressBar, ProgressStyle};
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -431,19 +430,7 @@ pub fn step_and_write(
         write_vtk(sim, out)?;
     }
 
-    let bar = if o.progress && steps >= 1000 {
-        ProgressBar::new(steps)
-    } else {
-        ProgressBar::hidden()
-    };
-    bar.set_style(
-        ProgressStyle::with_template(
-            "{elapsed_precise} [{bar:40}] {pos}/{len} steps ({per_sec}, eta {eta}) {msg}",
-        )
-        .expect("valid template")
-        .progress_chars("=> "),
-    );
-    bar.set_position(sim.step);
+    let bar = Progress::new(o.progress && steps >= 1000, steps, sim.step);
     let (mut last_step, mut last_wall) = (sim.step, 0.0);
     let mut outcome = Ok(());
     while sim.step < steps {
@@ -465,11 +452,12 @@ pub fn step_and_write(
                 written = w.write_rows(&wall_rows(sim));
             }
             (last_step, last_wall) = (k, wall);
-            bar.set_position(k);
-            bar.set_message(format!(
-                "KE {:.3e} J, {} contacts",
-                row.kinetic_energy_j, row.contacts
-            ));
+            bar.set(k, || {
+                format!(
+                    "KE {:.3e} J, {} contacts",
+                    row.kinetic_energy_j, row.contacts
+                )
+            });
         }
         if written.is_ok() && o.vtk_every > 0 && k.is_multiple_of(o.vtk_every) {
             written = write_vtk(sim, out);
@@ -515,6 +503,55 @@ pub fn step_and_write(
         wall_time_s,
         peak_kinetic_energy_j: peak_ke,
     })
+}
+
+/// A run's progress bar on stderr (with the feature `cli`; without it, nothing is shown).
+struct Progress {
+    #[cfg(feature = "cli")]
+    bar: indicatif::ProgressBar,
+}
+
+impl Progress {
+    /// A bar over `steps` steps at `at`, hidden unless `show` (and a terminal).
+    #[cfg_attr(not(feature = "cli"), allow(unused_variables))]
+    fn new(show: bool, steps: u64, at: u64) -> Progress {
+        #[cfg(feature = "cli")]
+        {
+            use indicatif::{ProgressBar, ProgressStyle};
+            let bar = if show {
+                ProgressBar::new(steps)
+            } else {
+                ProgressBar::hidden()
+            };
+            bar.set_style(
+                ProgressStyle::with_template(
+                    "{elapsed_precise} [{bar:40}] {pos}/{len} steps ({per_sec}, eta {eta}) {msg}",
+                )
+                .expect("valid template")
+                .progress_chars("=> "),
+            );
+            bar.set_position(at);
+            Progress { bar }
+        }
+        #[cfg(not(feature = "cli"))]
+        Progress {}
+    }
+
+    /// Moves the bar to step `k` with the message `message()`.
+    #[cfg_attr(not(feature = "cli"), allow(unused_variables))]
+    fn set(&self, k: u64, message: impl FnOnce() -> String) {
+        #[cfg(feature = "cli")]
+        {
+            self.bar.set_position(k);
+            self.bar.set_message(message());
+        }
+    }
+
+    /// Removes the bar.
+    fn finish_and_clear(&self) {
+        #[cfg(feature = "cli")]
+        self.bar.finish_and_clear();
+    }
 }
 
 /// The VTK snapshots `out` holds from past `step` (a stopped run's, which the resumed run

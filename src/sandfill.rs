@@ -65,9 +65,7 @@ pub fn build(s: &Scenario) -> SandFill {
 }
 
 /// Columns per side of the lattice of `count` spheres: round((N/2)^(1/3)), at least 1.
-pub fn columns(count: usize) -> usize {
-    ((count as Real / 2.0).cbrt().round() as usize).max(1)
-}
+pub use crate::scenario::lattice_columns as columns;
 
 /// The sand fill's jittered lattice: `count` centres on n x n layers (n = [`columns`]), layer
 /// k at z = W/2 + S/2 + k S (W = n S), the last layer partly filled in x-fastest order. Each

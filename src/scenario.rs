@@ -359,7 +359,7 @@ impl Scenario {
 
     /// Lattice columns per side n = round((N/2)^(1/3)), at least 1.
     pub fn columns(&self) -> usize {
-        crate::sandfill::columns(self.particles.count)
+        lattice_columns(self.particles.count)
     }
 
     /// Box width W = n S, m.
@@ -556,4 +556,9 @@ impl Scenario {
         }
         Ok(())
     }
+}
+
+/// Columns per side of the lattice of `count` spheres: round((N/2)^(1/3)), at least 1.
+pub fn lattice_columns(count: usize) -> usize {
+    ((count as Real / 2.0).cbrt().round() as usize).max(1)
 }

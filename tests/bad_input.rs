@@ -129,12 +129,30 @@ fn time_step_above_the_stability_limit_is_rejected() {
     );
 }
 
+/// A bad choice on the command line names the flag (not the scenario field it sets) and
+/// lists the choices, from the one list of each kind.
 #[test]
-fn unknown_integrator_and_search_are_named() {
+fn unknown_integrator_and_search_name_the_flag_and_list_the_choices() {
     let dir = tempfile::tempdir().unwrap();
-    for (flag, value, kind) in [
-        ("--integrator", "rk4", "integrator"),
-        ("--search", "octree", "neighbour search"),
+    for (flag, value, field, names) in [
+        (
+            "--integrator",
+            "rk4",
+            "run.integrator",
+            &gbpm::integrate::NAMES[..],
+        ),
+        (
+            "--search",
+            "octree",
+            "run.search",
+            &gbpm::neighbour::NAMES[..],
+        ),
+        (
+            "--corrector",
+            "chapter",
+            "run.corrector",
+            &["velocity-dependent", "position-only"],
+        ),
     ] {
         let out = gbpm()
             .args(["sandfill", "--steps", "1", flag, value, "--out"])
@@ -144,7 +162,11 @@ fn unknown_integrator_and_search_are_named() {
         let err = String::from_utf8_lossy(&out.stderr);
         assert_eq!(out.status.code(), Some(2));
         assert!(
-            err.contains(&format!("unknown {kind} `{value}`")) && err.contains("expected one of"),
+            err.contains(&format!("invalid value '{value}' for '{flag}")) && !err.contains(field),
+            "{err}"
+        );
+        assert!(
+            err.contains(&format!("[possible values: {}]", names.join(", "))),
             "{err}"
         );
     }
@@ -300,14 +322,20 @@ fn bench_options_are_checked_before_running() {
             &["--sizes", "0"][..],
             "option `--sizes`: 0: scenario field `particles.count`",
         ),
-        (&["--search", "octree"], "unknown search `octree`"),
-        (&["--steps", "0"], "option `--steps`: must be at least 1"),
         (
-            &["--threads", "0"],
-            "option `--threads`: must be at least 1",
+            &["--search", "octree"],
+            "invalid value 'octree' for '--search",
         ),
-        (&["--against", "lammps"], "unknown code `lammps`"),
-        (&["--integrator", "rk4"], "unknown integrator `rk4`"),
+        (&["--steps", "0"], "option `--steps`: must be at least 1"),
+        (&["--threads", "0"], "invalid value '0' for '--threads <N>'"),
+        (
+            &["--against", "lammps"],
+            "invalid value 'lammps' for '--against",
+        ),
+        (
+            &["--integrator", "rk4"],
+            "invalid value 'rk4' for '--integrator",
+        ),
     ] {
         let dir = tempfile::tempdir().unwrap();
         let out = gbpm()

@@ -7,8 +7,8 @@
 //! are on PATH, and the trial `bench_runs_<code>` is reported as ignored, with the reason,
 //! when one is not; GBPM_REQUIRE_REFERENCE_CODES=1 (as in CI) makes it fail instead.
 
-use gbpm::bench::{self, BenchOptions, figures::FIGURES};
-use gbpm::compare::Code;
+use gbpm::harness::bench::{self, BenchOptions, figures::FIGURES};
+use gbpm::harness::compare::Code;
 use gbpm::neighbour::NAMES;
 use gbpm::run::build_simulation;
 use libtest_mimic::{Arguments, Completion, Trial};

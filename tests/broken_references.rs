@@ -11,7 +11,7 @@
 //! corruption's error is the corruption's, not the fixture's.
 
 use gbpm::case::Case;
-use gbpm::compare::{self, Code};
+use gbpm::harness::compare::{self, Code};
 use std::path::{Path, PathBuf};
 
 fn recording(code: Code) -> PathBuf {

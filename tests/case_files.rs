@@ -4,7 +4,7 @@
 
 use gbpm::Error;
 use gbpm::case::load::load_str;
-use gbpm::compare::{self, suite};
+use gbpm::harness::compare::{self, suite};
 use std::path::Path;
 
 fn example() -> String {

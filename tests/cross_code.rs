@@ -1,5 +1,5 @@
 //! gbpm against the real LIGGGHTS and YADE on every validation case (SPEC section 5), each
-//! compared on what is physically meaningful for it (see `gbpm::compare`):
+//! compared on what is physically meaningful for it (see `gbpm::harness::compare`):
 //! - collisions of one or two bodies: exact trajectories. gbpm-verlet is LIGGGHTS's scheme and
 //!   law, so they must agree to 1e-9 (measured: 0 to 3e-16); YADE is leapfrog with its own
 //!   tangential conventions, bound 1e-6 (measured 1e-14 head-on, 3e-7 oblique), and against a
@@ -19,7 +19,8 @@
 //! `--nocapture` and in the message of a failure.
 
 use gbpm::case::Case;
-use gbpm::compare::{self, Code, Outputs, suite};
+use gbpm::harness::codes::Outputs;
+use gbpm::harness::compare::{self, Code, suite};
 use libtest_mimic::{Arguments, Completion, Trial};
 use std::collections::BTreeMap;
 use std::path::PathBuf;
@@ -495,8 +496,8 @@ fn tangential_law_branches_against_liggghts(source: Source) {
 /// x 2^(1/5)) to the bound gbpm meets with r, 1e-4: this holds YADE's script to its known
 /// convention, and the YADE rows of sphere-wall Hertz cases are reported, not tested.
 fn yade_hertz_against_a_wall_takes_half_the_radius(source: Source) {
-    use gbpm::compare::observe::{self, Quantity};
     use gbpm::contact::{NormalModel, closed_form};
+    use gbpm::harness::compare::observe::{self, Quantity};
     for name in ["chung-ooi/test2", "chung-ooi/test2-mg"] {
         let case = case(name);
         let yade = reference(Code::Yade, &case, source);

@@ -25,9 +25,9 @@
 //! with `cargo test --release`. The measured values quoted come from the quick study
 //! (`gbpm integrators --quick`, 2026-12-14).
 
-use gbpm::study::cases::{self, Gas, HertzSqueeze, StartUp, VARIANTS, Variant};
-use gbpm::study::driver::{self, CaseSweep};
-use gbpm::study::sweep;
+use gbpm::harness::study::driver::{self, CaseSweep};
+use gbpm::harness::study::problems::{self, Gas, HertzSqueeze, StartUp, VARIANTS, Variant};
+use gbpm::harness::study::sweep;
 use std::f64::consts::PI;
 use std::process::Command;
 use std::sync::OnceLock;
@@ -193,7 +193,7 @@ fn oscillator_error_at_one_step_size_is_pinned() {
     // oscillator-exact-start.csv).
     let measured = MEASURED_OSCILLATOR_ERRORS;
     for (v, (chapter, exact)) in VARIANTS.iter().zip(measured) {
-        let e = cases::oscillator_error(*v, 125.0, StartUp::Chapter);
+        let e = problems::oscillator_error(*v, 125.0, StartUp::Chapter);
         check_band(
             "oscillator error (chapter)",
             *v,
@@ -201,7 +201,7 @@ fn oscillator_error_at_one_step_size_is_pinned() {
             0.9 * chapter,
             1.1 * chapter,
         );
-        let e = cases::oscillator_error(*v, 125.0, StartUp::Exact);
+        let e = problems::oscillator_error(*v, 125.0, StartUp::Exact);
         check_band("oscillator error (exact)", *v, e, 0.9 * exact, 1.1 * exact);
     }
 }
@@ -220,8 +220,8 @@ const MEASURED_OSCILLATOR_ERRORS: [(f64, f64); 6] = [
 ];
 
 /// Quick gas runs, once.
-fn gas() -> &'static Vec<cases::GasRun> {
-    static G: OnceLock<Vec<cases::GasRun>> = OnceLock::new();
+fn gas() -> &'static Vec<problems::GasRun> {
+    static G: OnceLock<Vec<problems::GasRun>> = OnceLock::new();
     G.get_or_init(|| {
         let o = driver::StudyOptions::quick();
         let gas = Gas {

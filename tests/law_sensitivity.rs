@@ -9,7 +9,7 @@
 //! vibrating and 5 % lower); under velocity Verlet the same change moves only the coordination,
 //! by about 1 %: docs/fill-sensitivity.md has the measurements.
 
-use gbpm::compare::{self, Code};
+use gbpm::harness::compare::{self, Code};
 use std::path::PathBuf;
 
 #[test]

@@ -2,7 +2,7 @@
 //! ones (truncated file, missing column, wrong atom count, unfinished run) with an error that
 //! names the file and says what is wrong, never a panic.
 
-use gbpm::io::{liggghts, yade};
+use gbpm::harness::codes::{liggghts, yade};
 use std::path::Path;
 
 const DUMP: &str = "ITEM: TIMESTEP
@@ -96,7 +96,7 @@ fn liggghts_pairs_and_log() {
 
 #[test]
 fn yade_export_errors_name_the_problem() {
-    let path = gbpm::compare::suite::find("two-sphere").unwrap();
+    let path = gbpm::harness::compare::suite::find("two-sphere").unwrap();
     let case = gbpm::case::load(&path).unwrap().remove(0);
     let dir = tempfile::tempdir().unwrap();
     let frame =

@@ -7,8 +7,8 @@
 //! Case counts: 300 per property, about 2 s in release on one core of the 2-core machine.
 
 use gbpm::case::Case;
-use gbpm::compare::suite;
-use gbpm::io::{liggghts, yade};
+use gbpm::harness::codes::{liggghts, yade};
+use gbpm::harness::compare::suite;
 use proptest::prelude::*;
 use std::path::PathBuf;
 
@@ -157,7 +157,7 @@ fn check_error(e: &gbpm::Error, file: &str) -> Result<(), TestCaseError> {
 }
 
 /// The well-formed frames `Ok` promises: `n` atoms with ids 0..n, finite values.
-fn check_frames(frames: &[liggghts::Frame], n: usize) -> Result<(), TestCaseError> {
+fn check_frames(frames: &[gbpm::harness::codes::Frame], n: usize) -> Result<(), TestCaseError> {
     for w in frames.windows(2) {
         prop_assert!(w[0].step < w[1].step);
     }
@@ -172,7 +172,7 @@ fn check_frames(frames: &[liggghts::Frame], n: usize) -> Result<(), TestCaseErro
     Ok(())
 }
 
-fn check_pairs(frames: &[liggghts::PairFrame], n: usize) -> Result<(), TestCaseError> {
+fn check_pairs(frames: &[gbpm::harness::codes::PairFrame], n: usize) -> Result<(), TestCaseError> {
     for f in frames {
         for w in f.pairs.windows(2) {
             prop_assert!(w[0] < w[1], "pairs sorted and distinct");

@@ -178,11 +178,11 @@ fn a_checkpoint_that_is_not_this_runs_is_refused_with_the_reason() {
 fn run_case(
     cases: &[gbpm::case::Case],
     out: &Path,
-    alone: &gbpm::compare::suite::Alone,
+    alone: &gbpm::harness::compare::suite::Alone,
 ) -> gbpm::Result<(String, Vec<Vec<u8>>)> {
     let mut rows = Vec::new();
     for case in cases {
-        rows.extend(gbpm::compare::suite::run_alone(
+        rows.extend(gbpm::harness::compare::suite::run_alone(
             case,
             &out.join(case.folder_name()),
             alone,
@@ -195,7 +195,7 @@ fn run_case(
             let dir = out.join(c.folder_name());
             let mut state = read(&dir.join("state.csv"));
             let file = dir.join(gbpm::io::checkpoint::FILE);
-            let end: gbpm::io::checkpoint::Checkpoint<gbpm::compare::suite::CaseOrigin> =
+            let end: gbpm::io::checkpoint::Checkpoint<gbpm::harness::compare::suite::CaseOrigin> =
                 gbpm::io::checkpoint::read(&file, gbpm::io::checkpoint::CASE).unwrap();
             let f = &end.origin.frames;
             state.extend(format!("{:?} {:?} {:?}", f.frames, f.pairs, f.thermo).bytes());
@@ -207,11 +207,11 @@ fn run_case(
 
 #[test]
 fn a_case_stopped_and_resumed_gives_the_same_rows_and_states() {
-    use gbpm::compare::suite::Alone;
+    use gbpm::harness::compare::suite::Alone;
     use std::sync::Arc;
     use std::sync::atomic::AtomicUsize;
     let root = tempfile::tempdir().unwrap();
-    let path = gbpm::compare::suite::find("chung-ooi/test4").unwrap();
+    let path = gbpm::harness::compare::suite::find("chung-ooi/test4").unwrap();
     let cases = gbpm::case::load(&path).unwrap();
     assert!(cases.len() > 1, "a sweep");
     // A checkpoint at the end of every point, whose frames are compared too.

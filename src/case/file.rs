@@ -1,6 +1,6 @@
 //! The case file as written: TOML read through serde, every table closed to unknown keys.
 //! SI units throughout; `cases/example.toml` (printed by `gbpm case --example`) comments
-//! every field. [`super::load`] turns it into runnable [`super::Case`]s.
+//! every field. [`super::load()`] turns it into runnable [`super::Case`]s.
 
 use crate::Real;
 use serde::{Deserialize, Serialize};
@@ -437,7 +437,7 @@ pub enum SweepMode {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ObservableFile {
-    /// What is measured (see [`super::observe::Quantity`]).
+    /// What is measured (see [`super::observables::Quantity`]).
     pub quantity: String,
     /// Largest relative difference per reference code (`liggghts`, `yade`) or closed form
     /// (`closed-form`); a code left out is reported, not tested.

@@ -9,7 +9,7 @@ use super::Case;
 use super::file::{CaseFile, NormalKind, SweepFile, SweepMode};
 use super::materials::{Material, Materials, PairValues};
 use super::particles::{self, Sphere};
-use crate::compare::observe::Observable;
+use crate::case::observables::Observable;
 use crate::particles::Particles;
 use crate::simulation::Domain;
 use crate::walls::Wall;
@@ -960,7 +960,7 @@ fn resolve(f: &CaseFile, src: &Source) -> Result<Case> {
     for (k, o) in f.observables.iter().enumerate() {
         let field = format!("observe.{k}");
         let o = Observable::from_file(o).map_err(|(x, r)| err(&format!("{field}{x}"), r))?;
-        use crate::compare::observe::Quantity;
+        use crate::case::observables::Quantity;
         let reads_counts = matches!(o.quantity, Quantity::DischargeRate | Quantity::Speed);
         if flow && !reads_counts {
             return Err(err(

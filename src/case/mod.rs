@@ -3,22 +3,24 @@
 //! all start from the same bits (SPEC section 5). A file with a `[sweep]` expands into one
 //! case per point.
 //!
-//! - [`file`]: the file's schema;
-//! - [`load`]: reading, sweeping and checking it (errors name file, line and field);
+//! - [`mod@file`]: the file's schema;
+//! - [`mod@load`]: reading, sweeping and checking it (errors name file, line and field);
 //! - [`materials`]: the materials and pair values, and the contact law of every pair;
-//! - [`particles`]: the spheres from lists, files and generators.
+//! - [`particles`]: the spheres from lists, files and generators;
+//! - [`observables`]: the `[[observe]]` tables, checked: quantities and their bounds.
 
 pub mod file;
 mod insert;
 pub mod load;
 pub mod materials;
+pub mod observables;
 pub mod particles;
 mod walls;
 
 pub use load::{load, load_str};
 pub use materials::Materials;
 
-use crate::compare::observe::Observable;
+use crate::case::observables::Observable;
 use crate::flow::Insertion;
 use crate::forces::ForceField;
 use crate::integrate::{self, CorrectorSet};

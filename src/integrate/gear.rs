@@ -25,6 +25,7 @@ pub const NEGLIGIBLE: Real = 1e-200;
 
 /// Which corrector coefficients c0 to use for 5 and 6 values (c1..c5 are shared).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
 #[serde(rename_all = "kebab-case")]
 pub enum CorrectorSet {
     /// The chapter's set, recommended for velocity-dependent forces: c0 = 19/90 (5), 3/16 (6).

@@ -54,24 +54,82 @@ pub trait Integrator: Send {
     fn heap_bytes(&self) -> usize;
 }
 
+/// The integrators, by the names the command line (`--integrator`), scenario files and case
+/// files (`run.integrator`) give them: the one list of them (serde and clap spell each the
+/// same as [`IntegratorKind::name`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
+#[serde(rename_all = "kebab-case")]
+pub enum IntegratorKind {
+    /// Gear predictor-corrector of 4 values.
+    Gear4,
+    /// Gear predictor-corrector of 5 values (the chapter's choice).
+    Gear5,
+    /// Gear predictor-corrector of 6 values.
+    Gear6,
+    /// Velocity Verlet.
+    Verlet,
+}
+
+impl IntegratorKind {
+    /// Every integrator, in the order of [`NAMES`].
+    pub const ALL: [IntegratorKind; 4] = [
+        IntegratorKind::Gear4,
+        IntegratorKind::Gear5,
+        IntegratorKind::Gear6,
+        IntegratorKind::Verlet,
+    ];
+
+    /// Its name.
+    pub const fn name(self) -> &'static str {
+        match self {
+            IntegratorKind::Gear4 => "gear4",
+            IntegratorKind::Gear5 => "gear5",
+            IntegratorKind::Gear6 => "gear6",
+            IntegratorKind::Verlet => "verlet",
+        }
+    }
+
+    /// The integrator called `name`; the error lists the names.
+    pub fn by_name(name: &str) -> Result<IntegratorKind> {
+        (Self::ALL.into_iter().find(|k| k.name() == name)).ok_or_else(|| Error::UnknownName {
+            kind: "integrator",
+            name: name.into(),
+            expected: NAMES.join(", "),
+        })
+    }
+
+    /// A new integrator of this kind (`corrector` chooses a Gear scheme's coefficients).
+    pub fn build(self, corrector: CorrectorSet) -> Box<dyn Integrator> {
+        match self {
+            IntegratorKind::Gear4 => Box::new(Gear::new(4, corrector)),
+            IntegratorKind::Gear5 => Box::new(Gear::new(5, corrector)),
+            IntegratorKind::Gear6 => Box::new(Gear::new(6, corrector)),
+            IntegratorKind::Verlet => Box::new(VelocityVerlet::default()),
+        }
+    }
+}
+
+impl std::fmt::Display for IntegratorKind {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
 /// The integrator names accepted on the command line and in scenario files.
-pub const NAMES: [&str; 4] = ["gear4", "gear5", "gear6", "verlet"];
+pub const NAMES: [&str; 4] = {
+    let mut names = [""; 4];
+    let mut k = 0;
+    while k < names.len() {
+        names[k] = IntegratorKind::ALL[k].name();
+        k += 1;
+    }
+    names
+};
 
 /// Builds an integrator from its name.
 pub fn by_name(name: &str, corrector: CorrectorSet) -> Result<Box<dyn Integrator>> {
-    Ok(match name {
-        "gear4" => Box::new(Gear::new(4, corrector)),
-        "gear5" => Box::new(Gear::new(5, corrector)),
-        "gear6" => Box::new(Gear::new(6, corrector)),
-        "verlet" => Box::new(VelocityVerlet::default()),
-        _ => {
-            return Err(Error::UnknownName {
-                kind: "integrator",
-                name: name.into(),
-                expected: NAMES.join(", "),
-            });
-        }
-    })
+    Ok(IntegratorKind::by_name(name)?.build(corrector))
 }
 
 #[cfg(test)]

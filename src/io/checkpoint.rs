@@ -19,7 +19,7 @@ use std::io::Write;
 use std::path::Path;
 
 /// The file name in a run's directory.
-pub const FILE: &str = "checkpoint.gbpm";
+pub use super::out_dir::CHECKPOINT as FILE;
 
 const MAGIC: &[u8] = b"gbpm checkpoint\n";
 const END: &[u8] = b"gbpm end";
@@ -32,7 +32,7 @@ const TRAILER: usize = 8 + 4 + 8;
 /// [`crate::scenario::Scenario`].
 pub const SANDFILL: &str = "sandfill";
 /// The kind of one point of a `gbpm run CASE`, whose origin is
-/// [`crate::compare::suite::CaseOrigin`].
+/// [`crate::harness::compare::suite::CaseOrigin`].
 pub const CASE: &str = "case";
 
 /// A run as it stood after a step: what built it, how far it goes, and its state.

@@ -1,13 +1,13 @@
-//! gbpm's own output files: the trace, the final state, the summary and VTK snapshots.
+//! gbpm's own files: the trace, the final state, the summary, VTK snapshots, checkpoints and
+//! the output directory that holds them. The reference codes' decks, scripts and outputs are
+//! the harness's ([`crate::harness::codes`]).
 
 pub mod checkpoint;
-pub mod liggghts;
 pub mod out_dir;
 pub mod state;
 pub mod summary;
 pub mod trace;
 pub mod vtk;
-pub mod yade;
 
 use crate::{Error, Result};
 use std::fs::File;

@@ -13,6 +13,9 @@ use std::path::{Path, PathBuf};
 /// The manifest's file name.
 pub const MANIFEST: &str = "manifest.json";
 
+/// The checkpoint's file name (`io::checkpoint::FILE`).
+pub const CHECKPOINT: &str = "checkpoint.gbpm";
+
 /// The names a run writes: the fixed ones and the VTK snapshots `state-STEP.vtk`.
 const OUTPUTS: [&str; 6] = [
     MANIFEST,
@@ -20,7 +23,7 @@ const OUTPUTS: [&str; 6] = [
     "walls.csv",
     "state.csv",
     "summary.json",
-    super::checkpoint::FILE,
+    CHECKPOINT,
 ];
 
 /// True when `name` is one of the files a run writes (or the temporary file of one).

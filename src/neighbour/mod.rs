@@ -98,15 +98,76 @@ pub trait ParticleLists: Sync + std::fmt::Debug {
     fn list_of(&self, i: u32) -> &[u32];
 }
 
-/// The structure names accepted by `--search`.
-pub const NAMES: [&str; 6] = [
-    "brute-force",
-    "verlet-list",
-    "verlet-list-cells",
-    "linked-cells",
-    "neighbourhood-grid",
-    "auto",
-];
+/// The neighbour-search structures, by the names the command line (`--search`), scenario
+/// files and case files (`run.search`) give them: the one list of them (serde and clap spell
+/// each the same as [`SearchKind::name`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
+#[serde(rename_all = "kebab-case")]
+pub enum SearchKind {
+    /// Every pair, with a per-axis reject before the distance.
+    BruteForce,
+    /// Verlet lists rebuilt by brute force.
+    VerletList,
+    /// Verlet lists rebuilt through a cell grid (the fastest measured).
+    VerletListCells,
+    /// Linked cells.
+    LinkedCells,
+    /// The chapter's neighbourhood grid.
+    NeighbourhoodGrid,
+    /// Verlet lists with cells or the neighbourhood grid, whichever this machine times faster.
+    Auto,
+}
+
+impl SearchKind {
+    /// Every structure, in the order of [`NAMES`].
+    pub const ALL: [SearchKind; 6] = [
+        SearchKind::BruteForce,
+        SearchKind::VerletList,
+        SearchKind::VerletListCells,
+        SearchKind::LinkedCells,
+        SearchKind::NeighbourhoodGrid,
+        SearchKind::Auto,
+    ];
+
+    /// Its name.
+    pub const fn name(self) -> &'static str {
+        match self {
+            SearchKind::BruteForce => "brute-force",
+            SearchKind::VerletList => "verlet-list",
+            SearchKind::VerletListCells => "verlet-list-cells",
+            SearchKind::LinkedCells => "linked-cells",
+            SearchKind::NeighbourhoodGrid => "neighbourhood-grid",
+            SearchKind::Auto => "auto",
+        }
+    }
+
+    /// The structure called `name`; the error lists the names.
+    pub fn by_name(name: &str) -> Result<SearchKind> {
+        (Self::ALL.into_iter().find(|k| k.name() == name)).ok_or_else(|| Error::UnknownName {
+            kind: "neighbour search",
+            name: name.into(),
+            expected: NAMES.join(", "),
+        })
+    }
+}
+
+impl std::fmt::Display for SearchKind {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// The structure names accepted on the command line and in scenario files.
+pub const NAMES: [&str; 6] = {
+    let mut names = [""; 6];
+    let mut k = 0;
+    while k < names.len() {
+        names[k] = SearchKind::ALL[k].name();
+        k += 1;
+    }
+    names
+};
 
 /// Builds a search structure by name for search radius `radius` (m), with the default Verlet
 /// skin ([`DEFAULT_SKIN_FRACTION`] x `radius`).
@@ -212,30 +273,25 @@ pub fn by_name_in(
         }
     };
     let periodic = *periodic;
-    match name {
-        "brute-force" => Ok(Box::new(BruteForce::new(radius).in_box(periodic))),
-        "verlet-list" => Ok(Box::new(VerletList::new(radius, skin).in_box(periodic))),
-        "verlet-list-cells" => Ok(Box::new(
+    match SearchKind::by_name(name)? {
+        SearchKind::BruteForce => Ok(Box::new(BruteForce::new(radius).in_box(periodic))),
+        SearchKind::VerletList => Ok(Box::new(VerletList::new(radius, skin).in_box(periodic))),
+        SearchKind::VerletListCells => Ok(Box::new(
             VerletList::with_cells(radius, skin).in_box(periodic),
         )),
-        "linked-cells" => Ok(Box::new(match grid {
+        SearchKind::LinkedCells => Ok(Box::new(match grid {
             Some(g) => LinkedCells::with_grid(radius, g),
             None => LinkedCells::new(radius),
         })),
-        "neighbourhood-grid" => Ok(Box::new(match grid {
+        SearchKind::NeighbourhoodGrid => Ok(Box::new(match grid {
             Some(g) => NeighbourhoodGrid::with_grid(radius, g),
             None => NeighbourhoodGrid::new(radius),
         })),
-        "auto" => Ok(Box::new(Auto::new(
+        SearchKind::Auto => Ok(Box::new(Auto::new(
             auto::CHOICES
                 .iter()
                 .map(|name| by_name_in(name, radius, Some(skin), grid, &periodic))
                 .collect::<Result<_>>()?,
         ))),
-        _ => Err(Error::UnknownName {
-            kind: "neighbour search",
-            name: name.into(),
-            expected: NAMES.join(", "),
-        }),
     }
 }

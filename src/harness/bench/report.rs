@@ -2,7 +2,7 @@
 //! resolved parameters of every run, and the summary table as CSV and Markdown.
 
 use super::Bench;
-use crate::compare::Code;
+use crate::harness::compare::Code;
 use crate::{Error, Real, Result};
 use serde::Serialize;
 use std::fmt::Write as _;

@@ -6,10 +6,11 @@
 
 pub mod against;
 pub mod cases;
+#[cfg(feature = "cli")]
 pub mod figures;
 pub mod report;
 
-use crate::compare::Code;
+use crate::harness::compare::Code;
 use crate::io::summary::Summary;
 use crate::io::trace::{self, TraceRow};
 use crate::scenario::Scenario;
@@ -243,6 +244,7 @@ pub fn run(
     }
     progress(done, total, "report");
     report::write_all(&bench)?;
+    #[cfg(feature = "cli")]
     figures::write_all(&bench)?;
     Ok(bench)
 }

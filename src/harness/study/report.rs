@@ -1,8 +1,8 @@
 //! The study's files: one CSV per case, the gas energy histories, stability and cost, and
 //! `summary.md`, the Markdown table docs/integrators.md quotes.
 
-use super::cases::Variant;
 use super::driver::{CaseSweep, Study};
+use super::problems::Variant;
 use crate::{Error, Real, Result};
 use std::fmt::Write as _;
 use std::path::Path;
@@ -136,7 +136,7 @@ pub fn summary_markdown(s: &Study, command: &str) -> String {
         "\nGas: {} spheres, dt = {:.1e} s (t_c / {:.1}), {} steps ({:.2} s simulated). Cost: sand fill of {} spheres, {} steps, brute-force search, min of {} interleaved rounds; integrator-only: {} predict+correct steps with the forces held fixed.\n",
         o.gas_side.pow(3),
         o.gas_dt,
-        super::cases::Gas::pair_contact_time() / o.gas_dt,
+        super::problems::Gas::pair_contact_time() / o.gas_dt,
         o.gas_steps,
         o.gas_steps as Real * o.gas_dt,
         o.cost.particles,
@@ -156,8 +156,8 @@ pub fn summary_markdown(s: &Study, command: &str) -> String {
             md,
             "| variant | drift per s at dt = {:.1e} s (n = {:.1}) | max abs dE/E | drift per s at dt = {dt:.1e} s (n = {:.1}) | max abs dE/E |\n|---|---|---|---|---|",
             o.gas_dt,
-            super::cases::Gas::pair_contact_time() / o.gas_dt,
-            super::cases::Gas::pair_contact_time() / dt,
+            super::problems::Gas::pair_contact_time() / o.gas_dt,
+            super::problems::Gas::pair_contact_time() / dt,
         );
         for (i, l) in labels.iter().enumerate() {
             let (a, b) = (&s.gas[i], &s.gas_fine[i]);

@@ -6,7 +6,8 @@ pub mod observe;
 pub mod suite;
 
 use crate::case::Case;
-use crate::io::liggghts::{self, DumpAtom, Frame, PairFrame, Thermo};
+use crate::harness::codes::liggghts;
+use crate::harness::codes::{DumpAtom, Frame, Outputs, PairFrame, Thermo};
 use crate::particles::Particles;
 use crate::{Error, Real, Result};
 use observe::{Quantity, Target};
@@ -14,8 +15,11 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::time::{Instant, SystemTime};
 
-/// A reference DEM code.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+/// A reference DEM code, by the name `--code` and `--against` give it (serde and clap spell
+/// each as [`Code::name`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
+#[serde(rename_all = "lowercase")]
 pub enum Code {
     /// LIGGGHTS 3.8 (`liggghts`).
     Liggghts,
@@ -53,24 +57,11 @@ impl Code {
     }
 }
 
-/// What a code produced for a case: state frames, contact-pair frames, energies, wall time.
-#[derive(Debug, Clone, Default, serde::Serialize, serde::Deserialize)]
-pub struct Outputs {
-    /// State frames.
-    pub frames: Vec<Frame>,
-    /// Contacting pairs per frame.
-    pub pairs: Vec<PairFrame>,
-    /// Kinetic energies over time.
-    pub thermo: Vec<Thermo>,
-    /// Wall time of the stepping loop, s.
-    pub wall_time_s: Real,
-}
-
 /// Writes the deck of `case` for `code` into `dir`.
 pub fn write_deck(code: Code, case: &Case, dir: &Path) -> Result<()> {
     match code {
         Code::Liggghts => liggghts::write_deck(case, dir),
-        Code::Yade => crate::io::yade::write_script(case, dir),
+        Code::Yade => crate::harness::codes::yade::write_script(case, dir),
     }
 }
 
@@ -80,9 +71,9 @@ pub fn outputs(code: Code) -> &'static [&'static str] {
     match code {
         Code::Liggghts => &[liggghts::DUMP, liggghts::PAIRS, liggghts::LOG],
         Code::Yade => &[
-            crate::io::yade::FRAMES,
-            crate::io::yade::THERMO,
-            crate::io::yade::TIMING,
+            crate::harness::codes::yade::FRAMES,
+            crate::harness::codes::yade::THERMO,
+            crate::harness::codes::yade::TIMING,
         ],
     }
 }
@@ -157,7 +148,7 @@ pub fn run_reference_with(
     remove_outputs(code, dir)?;
     let deck = dir.join(match code {
         Code::Liggghts => liggghts::DECK,
-        Code::Yade => crate::io::yade::SCRIPT,
+        Code::Yade => crate::harness::codes::yade::SCRIPT,
     });
     let since = std::fs::metadata(&deck)
         .and_then(|m| m.modified())
@@ -175,7 +166,7 @@ pub fn run_reference_with(
     let mut cmd = Command::new(program);
     match code {
         Code::Liggghts => cmd.args(["-in", liggghts::DECK, "-log", liggghts::LOG]),
-        Code::Yade => cmd.args(["-n", "-j1", "-x", crate::io::yade::SCRIPT]),
+        Code::Yade => cmd.args(["-n", "-j1", "-x", crate::harness::codes::yade::SCRIPT]),
     };
     let output = cmd
         .current_dir(dir)
@@ -248,7 +239,7 @@ pub fn load_reference(code: Code, case: &Case, dir: &Path) -> Result<Outputs> {
             (out, [liggghts::DUMP, liggghts::PAIRS, liggghts::LOG])
         }
         Code::Yade => {
-            use crate::io::yade::{FRAMES, THERMO, read_outputs};
+            use crate::harness::codes::yade::{FRAMES, THERMO, read_outputs};
             (read_outputs(case, dir)?, [FRAMES, FRAMES, THERMO])
         }
     };

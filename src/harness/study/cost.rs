@@ -7,7 +7,7 @@
 //! the minimum over rounds is kept, the usual estimator of the undisturbed time on a shared
 //! machine.
 
-use super::cases::Variant;
+use super::problems::Variant;
 use crate::run::build_simulation;
 use crate::scenario::Scenario;
 use crate::{Real, Result};

@@ -1,11 +1,11 @@
 //! The whole study: every case swept over the time step for every variant, the stability
 //! limits, the gas runs and the costs, gathered into one [`Study`].
 
-use super::cases::{
+use super::cost::{self, Cost, CostOptions};
+use super::problems::{
     self, FrictionalImpact, Gas, GasRun, HertzSqueeze, SpringDashpotCollision, StartUp, VARIANTS,
     Variant,
 };
-use super::cost::{self, Cost, CostOptions};
 use super::sweep::{self, Point};
 use crate::{Real, Result};
 
@@ -208,7 +208,7 @@ pub fn oscillator_case(grid: &[Real], limits: &[Real], start: StartUp) -> CaseSw
         ),
         grid,
         limits,
-        |v, n| vec![cases::oscillator_error(v, n, start)],
+        |v, n| vec![problems::oscillator_error(v, n, start)],
     )
 }
 
@@ -285,11 +285,16 @@ pub fn impact_case(grid: &[Real], limits: &[Real], phases: usize) -> CaseSweep {
     )
 }
 
-/// Runs the whole study. `progress` is told what is being done.
+/// Runs the whole study on one thread. `progress` is told what is being done.
 pub fn run(quick: bool, progress: impl FnMut(&str) + Send) -> Result<Study> {
     // One thread: the study's costs are per-core costs, and its small systems would only
     // measure the threads' hand-offs.
-    crate::parallel::run_in_pool(1, || run_in_pool(quick, progress))
+    run_on(1, quick, progress)
+}
+
+/// Runs the whole study on `threads` threads (the same results; only the costs change).
+pub fn run_on(threads: usize, quick: bool, progress: impl FnMut(&str) + Send) -> Result<Study> {
+    crate::parallel::run_in_pool(threads.max(1), || run_in_pool(quick, progress))
 }
 
 fn run_in_pool(quick: bool, mut progress: impl FnMut(&str)) -> Result<Study> {

@@ -1,7 +1,7 @@
-//! The study's figures (see [`crate::plot`]).
+//! The study's figures (see [`crate::harness::plot`]).
 
 use super::driver::{CaseSweep, Study};
-use crate::plot::{Chart, SeriesLabelPosition, write_chart};
+use crate::harness::plot::{Chart, SeriesLabelPosition, write_chart};
 use crate::{Real, Result};
 use std::path::Path;
 
@@ -71,7 +71,7 @@ pub fn write_all(s: &Study, dir: &Path) -> Result<()> {
     Ok(())
 }
 
-fn gas_chart(s: &Study, runs: &[super::cases::GasRun], dt: Real) -> Chart {
+fn gas_chart(s: &Study, runs: &[super::problems::GasRun], dt: Real) -> Chart {
     Chart {
         title: format!("elastic gas, dt = {dt:.1e} s: energy against time"),
         x_label: "time (s)".into(),

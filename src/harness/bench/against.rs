@@ -3,8 +3,8 @@
 
 use super::BenchOptions;
 use crate::case::Case;
-use crate::compare::{self, Code};
-use crate::io::liggghts;
+use crate::harness::codes::liggghts;
+use crate::harness::compare::{self, Code};
 use crate::{Real, Result};
 
 /// One reference-code run and its timing.

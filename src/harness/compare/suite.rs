@@ -2,10 +2,13 @@
 //! code, one `compare.csv` row per run and observable, a summary table, and for a sweep of
 //! one parameter a plot of each observable against it, one line per code and the closed form.
 
+#[cfg(feature = "cli")]
 use super::observe::Quantity;
-use super::{Code, Metric, Outputs};
+use super::{Code, Metric};
 use crate::case::Case;
-use crate::plot::{Chart, SeriesLabelPosition, write_chart};
+use crate::harness::codes::Outputs;
+#[cfg(feature = "cli")]
+use crate::harness::plot::{Chart, SeriesLabelPosition, write_chart};
 use crate::{Error, Real, Result};
 use serde::{Deserialize, Serialize};
 use std::fmt::Write as _;
@@ -132,7 +135,8 @@ fn row(case: &Case, metric: Metric) -> Row {
 }
 
 /// Writes `compare.csv` (`run,metric,gbpm,reference,abs_error,rel_error,tolerance,pass`) and,
-/// for a sweep of one parameter, a plot per observable (`plot-QUANTITY.png/svg`).
+/// for a sweep of one parameter, a plot per observable (`plot-QUANTITY.png/svg`, with the
+/// feature `cli`).
 pub fn write(out: &Path, rows: &[Row]) -> Result<()> {
     std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
     let mut s = String::from("run,metric,gbpm,reference,abs_error,rel_error,tolerance,pass\n");
@@ -155,10 +159,13 @@ pub fn write(out: &Path, rows: &[Row]) -> Result<()> {
     }
     let path = out.join("compare.csv");
     crate::io::write_atomic(&path, s.as_bytes())?;
-    plots(out, rows)
+    #[cfg(feature = "cli")]
+    plots(out, rows)?;
+    Ok(())
 }
 
 /// Per observable, its value against the swept parameter: gbpm, each code, the closed form.
+#[cfg(feature = "cli")]
 fn plots(out: &Path, rows: &[Row]) -> Result<()> {
     let Some(first) = rows.first() else {
         return Ok(());
@@ -211,6 +218,7 @@ fn plots(out: &Path, rows: &[Row]) -> Result<()> {
     Ok(())
 }
 
+#[cfg(feature = "cli")]
 fn dedup(series: Vec<(String, Vec<(Real, Real)>)>) -> Vec<(String, Vec<(Real, Real)>)> {
     series
         .into_iter()
@@ -221,6 +229,7 @@ fn dedup(series: Vec<(String, Vec<(Real, Real)>)>) -> Vec<(String, Vec<(Real, Re
         .collect()
 }
 
+#[cfg(feature = "cli")]
 fn quantity_of(metric: &str) -> String {
     metric.split(" vs ").next().unwrap_or(metric).to_string()
 }
@@ -283,6 +292,8 @@ pub struct Alone {
     /// What the cases were loaded from (the file's text, the `--set` overrides): a resumed
     /// point must come from the same.
     pub identity: String,
+    /// No progress bar.
+    pub quiet: bool,
 }
 
 /// What a case point's checkpoint holds besides the simulation's state.
@@ -341,7 +352,7 @@ pub fn run_alone(case: &Case, dir: &Path, a: &Alone) -> Result<Vec<Row>> {
         steps: case.steps,
         trace_every: case.dump_every,
         vtk_every: a.vtk_every,
-        progress: true,
+        progress: !a.quiet,
         checkpoint_every: a.checkpoint_every,
         stop: a.stop.clone(),
     };

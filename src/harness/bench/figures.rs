@@ -2,7 +2,7 @@
 //! time (one panel per N, one line per structure), 7.8 memory per structure and N.
 
 use super::Bench;
-use crate::plot::{Chart, SeriesLabelPosition, write_figure};
+use crate::harness::plot::{Chart, SeriesLabelPosition, write_figure};
 use crate::{Real, Result};
 
 /// Stems of the figure files (each written as `.png` and `.svg`).

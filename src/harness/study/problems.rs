@@ -640,11 +640,23 @@ impl Gas {
             }
         }
         out.wall_s = start.elapsed().as_secs_f64();
-        out.drift_per_s = super::sweep::slope(&out.time, &out.relative_error);
+        out.drift_per_s = slope(&out.time, &out.relative_error);
         out.max_error = out
             .relative_error
             .iter()
             .fold(0.0, |a: Real, e| a.max(e.abs()));
         Ok(out)
     }
+}
+
+/// Least-squares slope of `ys` against `xs` (0 for fewer than two points).
+pub fn slope(xs: &[Real], ys: &[Real]) -> Real {
+    let n = xs.len() as Real;
+    if xs.len() < 2 {
+        return 0.0;
+    }
+    let (mx, my) = (xs.iter().sum::<Real>() / n, ys.iter().sum::<Real>() / n);
+    let sxy: Real = xs.iter().zip(ys).map(|(x, y)| (x - mx) * (y - my)).sum();
+    let sxx: Real = xs.iter().map(|x| (x - mx) * (x - mx)).sum();
+    if sxx == 0.0 { 0.0 } else { sxy / sxx }
 }

@@ -36,13 +36,12 @@
 //!   shared by several facets is pushed once per facet (gbpm and LIGGGHTS: once).
 //! - Body ids: walls (planes, facets) come first in YADE; the export gives gbpm's sphere ids.
 
+use super::outputs::{
+    DumpAtom, Frame, Outputs, PairFrame, Thermo, at, ends_with_newline, finite, integer,
+    read_output, read_utf8,
+};
 use crate::case::Case;
 use crate::case::file::NormalKind;
-use crate::compare::Outputs;
-use crate::io::liggghts::{
-    DumpAtom, Frame, PairFrame, Thermo, at, ends_with_newline, finite, integer, read_output,
-    read_utf8,
-};
 use crate::walls::Shape;
 use crate::{Error, Real, Result, Vec3};
 use std::fmt::Write as _;

@@ -1,23 +1,11 @@
 //! Sweeps over the time step: the grid of steps per contact time, the stability limit by
 //! bisection, and the observed order as a least-squares log-log slope over a fit window.
 
-use super::cases::{self, Variant};
+use super::problems::{self, Variant};
 use crate::integrate::{Gear, Integrator};
 use crate::particles::Particles;
 use crate::{Real, Vec3};
 use std::f64::consts::PI;
-
-/// Least-squares slope of `ys` against `xs` (0 for fewer than two points).
-pub fn slope(xs: &[Real], ys: &[Real]) -> Real {
-    let n = xs.len() as Real;
-    if xs.len() < 2 {
-        return 0.0;
-    }
-    let (mx, my) = (xs.iter().sum::<Real>() / n, ys.iter().sum::<Real>() / n);
-    let sxy: Real = xs.iter().zip(ys).map(|(x, y)| (x - mx) * (y - my)).sum();
-    let sxx: Real = xs.iter().map(|x| (x - mx) * (x - mx)).sum();
-    if sxx == 0.0 { 0.0 } else { sxy / sxx }
-}
 
 /// One point of a sweep: `n = t_c / dt` and the error there (infinite or NaN if unstable).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -37,7 +25,7 @@ pub fn observed_order(points: &[Point], n_lo: Real, n_hi: Real, floor: Real) -> 
         .filter(|p| p.n >= n_lo && p.n <= n_hi && p.error.is_finite() && p.error > floor)
         .map(|p| ((1.0 / p.n).ln(), p.error.ln()))
         .unzip();
-    (xs.len() >= 3).then(|| slope(&xs, &ys))
+    (xs.len() >= 3).then(|| problems::slope(&xs, &ys))
 }
 
 /// Steps per contact time from `n_max` down to `n_min`, geometric with `per_octave` points
@@ -54,18 +42,18 @@ pub fn grid(n_max: Real, n_min: Real, per_octave: usize) -> Vec<Real> {
 }
 
 /// Largest stable omega dt on the undamped oscillator, by bisection on energy blow-up
-/// (energy above twice its start within 20 000 steps, [`cases::oscillator_is_stable`]), to
+/// (energy above twice its start within 20 000 steps, [`problems::oscillator_is_stable`]), to
 /// relative precision 1e-4. For a linear contact spring, t_c = pi / omega, so the limit in
 /// steps per contact is `pi / omega_dt`.
 pub fn stability_limit(v: Variant) -> Real {
     let (mut lo, mut hi) = (0.05, 4.0);
-    assert!(cases::oscillator_is_stable(v, lo));
-    if cases::oscillator_is_stable(v, hi) {
+    assert!(problems::oscillator_is_stable(v, lo));
+    if problems::oscillator_is_stable(v, hi) {
         return hi;
     }
     while (hi - lo) > 1e-4 * lo {
         let mid = 0.5 * (lo + hi);
-        if cases::oscillator_is_stable(v, mid) {
+        if problems::oscillator_is_stable(v, mid) {
             lo = mid;
         } else {
             hi = mid;

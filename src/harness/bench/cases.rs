@@ -4,8 +4,8 @@
 //! fixes). Particle-steps are counted step by step (a hopper's spheres come and go).
 
 use crate::case::Case;
-use crate::compare::{self, Code};
-use crate::io::liggghts;
+use crate::harness::codes::liggghts;
+use crate::harness::compare::{self, Code};
 use crate::{Error, Real, Result};
 use std::fmt::Write as _;
 use std::path::Path;

@@ -1,0 +1,260 @@
+//! The `[[observe]]` tables of a case file, checked: what is measured (a [`Quantity`]) and
+//! its bound against each target (a reference code or the closed form). How each quantity is
+//! measured on a code's outputs is the harness's (`harness::compare::observe`).
+
+use super::Case;
+use super::file::{Bound, ObservableFile};
+use crate::Real;
+use crate::contact::NormalModel;
+
+/// What an observable is compared with.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+pub enum Target {
+    /// LIGGGHTS 3.8.
+    Liggghts,
+    /// YADE 2023.02a.
+    Yade,
+    /// The observable's closed form, for gbpm (and reported for the codes).
+    ClosedForm,
+}
+
+impl Target {
+    /// The key in a case file's `tolerance` table.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Target::Liggghts => "liggghts",
+            Target::Yade => "yade",
+            Target::ClosedForm => "closed-form",
+        }
+    }
+}
+
+/// Every quantity, by its case-file name.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Quantity {
+    /// Largest |x_gbpm - x_ref| / R over every dump and sphere.
+    Position,
+    /// Largest |v_gbpm - v_ref| / v0.
+    Velocity,
+    /// Largest |w_gbpm - w_ref| R / v0.
+    Spin,
+    /// Position along the first wall's normal, / R.
+    WallNormalPosition,
+    /// Velocity along the first wall's normal, / v0.
+    WallNormalVelocity,
+    /// Velocity parallel to the first wall, / v0.
+    WallTangentialVelocity,
+    /// Dumps whose sets of touching pairs differ (must be 0 where the laws are the same).
+    ContactSets,
+    /// First dump step where positions differ by more than 1e-6 R (reported).
+    ChaosHorizon,
+    /// Largest position difference / R over the run (reported).
+    MaxPositionDifference,
+    /// Normal restitution -u_n' / u_n of sphere 0 against its target.
+    Restitution,
+    /// Tangential restitution of the centre, u_t' / u_t along the initial slip direction.
+    TangentialRestitution,
+    /// Rebound angle of the centre, atan(u_t' / u_n'), degrees.
+    ReboundAngle,
+    /// Rebound angle of the contact point, atan(c_t' / u_n'), degrees.
+    ContactPointReboundAngle,
+    /// Final spin of sphere 0 about n x t, rad/s.
+    FinalSpin,
+    /// Time the two bodies overlap, s (crossings interpolated between dumps).
+    ContactDuration,
+    /// Largest overlap over the dumps, m.
+    MaxOverlap,
+    /// Largest normal force over the dumps, N (the case's law at each dump's state).
+    MaxNormalForce,
+    /// Twice the mean centre height, m.
+    BedHeight,
+    /// Packing fraction of the core region.
+    PackingFraction,
+    /// Mean coordination number 2 C / N at the end.
+    Coordination,
+    /// Time for the kinetic energy to fall to 1e-3 of its peak, s.
+    KeDecayTime,
+    /// Peak kinetic energy, J.
+    PeakKineticEnergy,
+    /// Dynamic angle of repose in a turning drum, degrees (see
+    /// `repose_angle` in `harness::compare::observe`).
+    ReposeAngle,
+    /// Mean driving torque of a turning drum in the steady state, N m (see
+    /// [`crate::harness::compare::observe::driving_torque`]).
+    DrivingTorque,
+    /// Steady discharge rate through the outlets, kg/s (see
+    /// [`crate::harness::compare::observe::discharge_rate`]).
+    DischargeRate,
+    /// Wall nanoseconds per particle-step (reported).
+    Speed,
+}
+
+const QUANTITIES: [(&str, Quantity); 26] = [
+    ("position", Quantity::Position),
+    ("velocity", Quantity::Velocity),
+    ("spin", Quantity::Spin),
+    ("wall-normal-position", Quantity::WallNormalPosition),
+    ("wall-normal-velocity", Quantity::WallNormalVelocity),
+    ("wall-tangential-velocity", Quantity::WallTangentialVelocity),
+    ("contact-sets", Quantity::ContactSets),
+    ("chaos-horizon", Quantity::ChaosHorizon),
+    ("max-position-difference", Quantity::MaxPositionDifference),
+    ("restitution", Quantity::Restitution),
+    ("tangential-restitution", Quantity::TangentialRestitution),
+    ("rebound-angle", Quantity::ReboundAngle),
+    (
+        "contact-point-rebound-angle",
+        Quantity::ContactPointReboundAngle,
+    ),
+    ("final-spin", Quantity::FinalSpin),
+    ("contact-duration", Quantity::ContactDuration),
+    ("max-overlap", Quantity::MaxOverlap),
+    ("max-normal-force", Quantity::MaxNormalForce),
+    ("bed-height", Quantity::BedHeight),
+    ("packing-fraction", Quantity::PackingFraction),
+    ("coordination", Quantity::Coordination),
+    ("ke-decay-time", Quantity::KeDecayTime),
+    ("peak-kinetic-energy", Quantity::PeakKineticEnergy),
+    ("repose-angle", Quantity::ReposeAngle),
+    ("driving-torque", Quantity::DrivingTorque),
+    ("discharge-rate", Quantity::DischargeRate),
+    ("speed", Quantity::Speed),
+];
+
+impl Quantity {
+    /// The quantity called `name`.
+    pub fn by_name(name: &str) -> Option<Quantity> {
+        QUANTITIES.iter().find(|(n, _)| *n == name).map(|(_, q)| *q)
+    }
+
+    /// Its case-file name.
+    pub fn name(&self) -> &'static str {
+        QUANTITIES
+            .iter()
+            .find(|(_, q)| q == self)
+            .map_or("?", |(n, _)| n)
+    }
+
+    /// True when it reads every dump's state, not only the first and last (trajectories, and
+    /// what happens during a contact).
+    pub fn every_frame(&self) -> bool {
+        use Quantity::*;
+        self.is_trajectory()
+            || matches!(
+                self,
+                ContactDuration | MaxOverlap | MaxNormalForce | ReposeAngle
+            )
+    }
+
+    /// True when it is compared frame by frame between two codes (no single value per run).
+    pub fn is_trajectory(&self) -> bool {
+        use Quantity::*;
+        matches!(
+            self,
+            Position
+                | Velocity
+                | Spin
+                | WallNormalPosition
+                | WallNormalVelocity
+                | WallTangentialVelocity
+                | ContactSets
+                | ChaosHorizon
+                | MaxPositionDifference
+        )
+    }
+}
+
+/// An observable and its bounds.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Observable {
+    /// What is measured.
+    pub quantity: Quantity,
+    /// Bound per target; a target left out is reported, not tested.
+    pub tolerance: Vec<(Target, Bound)>,
+}
+
+impl Observable {
+    /// Checks a `[[observe]]` table; the error is (the field below it, the reason).
+    pub fn from_file(o: &ObservableFile) -> Result<Observable, (String, String)> {
+        let quantity = Quantity::by_name(&o.quantity).ok_or_else(|| {
+            let names: Vec<&str> = QUANTITIES.iter().map(|(n, _)| *n).collect();
+            (
+                ".quantity".to_string(),
+                format!(
+                    "unknown quantity `{}`; expected one of: {}",
+                    o.quantity,
+                    names.join(", ")
+                ),
+            )
+        })?;
+        let mut tolerance = Vec::new();
+        for (key, bound) in &o.tolerance {
+            let field = format!(".tolerance.{key}");
+            let target = match key.as_str() {
+                "liggghts" => Target::Liggghts,
+                "yade" => Target::Yade,
+                "closed-form" => Target::ClosedForm,
+                _ => {
+                    return Err((
+                        field,
+                        format!("unknown target `{key}`; expected liggghts, yade, closed-form"),
+                    ));
+                }
+            };
+            if target == Target::ClosedForm && quantity.is_trajectory() {
+                return Err((field, format!("`{}` has no closed form", quantity.name())));
+            }
+            match bound {
+                Bound::Value(v) if !(v.is_finite() && *v >= 0.0) => {
+                    return Err((field, format!("must be a number >= 0, got {v}")));
+                }
+                Bound::Named(n) if n != "lever-arm" && n != "report" => {
+                    return Err((
+                        field,
+                        format!("unknown bound `{n}`; a bound is a number or \"lever-arm\""),
+                    ));
+                }
+                _ => {}
+            }
+            tolerance.push((target, bound.clone()));
+        }
+        Ok(Observable {
+            quantity,
+            tolerance,
+        })
+    }
+
+    /// The bound for `target`, resolved on `case`; `None` where it is reported only.
+    pub fn bound(&self, target: Target, case: &Case) -> Option<Real> {
+        self.tolerance
+            .iter()
+            .find(|(t, _)| *t == target)
+            .and_then(|(_, b)| match b {
+                Bound::Value(v) => Some(*v),
+                Bound::Named(n) if n == "report" => None,
+                Bound::Named(_) => Some(lever_arm_bound(case)),
+            })
+    }
+
+    /// True when the case names `target` for this observable (tested or reported).
+    pub fn names(&self, target: Target) -> bool {
+        self.tolerance.iter().any(|(t, _)| *t == target)
+    }
+}
+
+/// delta_max / 2R of sphere 0 hitting wall 0 under its pair's Hooke law: the relative size of
+/// YADE's lever r - delta against gbpm's and LIGGGHTS's r - delta/2.
+fn lever_arm_bound(case: &Case) -> Real {
+    let p = &case.particles;
+    let (Some(w), true) = (case.walls.first(), !p.is_empty()) else {
+        return Real::NAN;
+    };
+    let law = case
+        .materials
+        .law(p.material[0] as usize, w.material as usize);
+    let NormalModel::HookeStiffness { kn, .. } = law.normal else {
+        return Real::NAN;
+    };
+    let v_n = p.velocity[0].dot(&w.shape.normal_at(&p.position[0])).abs();
+    v_n * (p.mass[0] / kn).sqrt() / (2.0 * p.radius[0])
+}

@@ -1,0 +1,167 @@
+//! The command line lists its choices and takes the same options everywhere: every command's
+//! `--help` lists the integrators, correctors, searches and codes from the library's one list
+//! of each (the names case files use, spelled the same by serde), takes `--threads` and
+//! `--quiet`, and carries no internal labels; `--threads` changes no bit of a result and
+//! `--quiet` silences the progress lines.
+
+use gbpm::harness::compare::Code;
+use gbpm::integrate::{CorrectorSet, IntegratorKind};
+use gbpm::neighbour::SearchKind;
+use std::process::{Command, Output};
+
+fn gbpm(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_gbpm"))
+        .args(args)
+        .output()
+        .unwrap()
+}
+
+fn help(command: &str) -> String {
+    let out = gbpm(&[command, "--help"]);
+    assert!(out.status.success(), "gbpm {command} --help");
+    String::from_utf8(out.stdout).unwrap()
+}
+
+const COMMANDS: [&str; 9] = [
+    "sandfill",
+    "run",
+    "resume",
+    "deck",
+    "compare",
+    "case",
+    "bench",
+    "scenario",
+    "integrators",
+];
+
+/// The name serde writes for `value` (a TOML file reads the same string).
+fn serde_name(value: impl serde::Serialize) -> String {
+    serde_json::to_value(value)
+        .unwrap()
+        .as_str()
+        .unwrap()
+        .to_string()
+}
+
+#[test]
+fn each_kind_has_one_spelling_for_serde_clap_and_its_name() {
+    use clap::ValueEnum;
+    let clap_name = |v: Option<clap::builder::PossibleValue>| v.unwrap().get_name().to_string();
+    for (k, name) in IntegratorKind::ALL.iter().zip(gbpm::integrate::NAMES) {
+        assert_eq!((k.name(), serde_name(k)), (name, name.to_string()));
+        assert_eq!(clap_name(k.to_possible_value()), name);
+        assert_eq!(IntegratorKind::by_name(name).unwrap(), *k);
+    }
+    for (k, name) in SearchKind::ALL.iter().zip(gbpm::neighbour::NAMES) {
+        assert_eq!((k.name(), serde_name(k)), (name, name.to_string()));
+        assert_eq!(clap_name(k.to_possible_value()), name);
+        assert_eq!(SearchKind::by_name(name).unwrap(), *k);
+    }
+    for c in Code::value_variants() {
+        assert_eq!(clap_name(c.to_possible_value()), c.name());
+        assert_eq!(serde_name(c), c.name());
+        assert_eq!(Code::by_name(c.name()).unwrap(), *c);
+    }
+    for c in CorrectorSet::value_variants() {
+        assert_eq!(clap_name(c.to_possible_value()), serde_name(c));
+    }
+}
+
+#[test]
+fn help_lists_the_choices_of_each_flag() {
+    let names = |list: &[&str]| list.iter().map(|n| format!("- {n}:")).collect::<Vec<_>>();
+    let sandfill = help("sandfill");
+    let mut wanted = names(&gbpm::integrate::NAMES);
+    wanted.extend(names(&gbpm::neighbour::NAMES));
+    wanted.extend(names(&["velocity-dependent", "position-only"]));
+    for w in &wanted {
+        assert!(
+            sandfill.contains(w.as_str()),
+            "sandfill --help lacks {w}:\n{sandfill}"
+        );
+    }
+    let compare = help("compare");
+    for w in names(&["liggghts", "yade"])
+        .iter()
+        .chain(&names(&gbpm::integrate::NAMES))
+    {
+        assert!(
+            compare.contains(w.as_str()),
+            "compare --help lacks {w}:\n{compare}"
+        );
+    }
+    let bench = help("bench");
+    assert!(bench.contains("- all:"), "{bench}");
+    assert!(help("deck").contains("- yade:"));
+}
+
+#[test]
+fn every_command_takes_threads_and_quiet_and_no_help_names_an_issue() {
+    for command in COMMANDS {
+        let text = help(command);
+        assert!(text.contains("--threads <N>"), "{command}: {text}");
+        assert!(text.contains("--quiet"), "{command}: {text}");
+        assert!(!text.to_lowercase().contains("issue"), "{command}: {text}");
+    }
+    let top = String::from_utf8(gbpm(&["--help"]).stdout).unwrap();
+    assert!(!top.to_lowercase().contains("issue"), "{top}");
+}
+
+/// `--threads` changes the wall time only: a case run on one and on two threads writes the
+/// same final state, byte for byte.
+#[test]
+fn threads_leave_a_runs_bits_unchanged() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut states = Vec::new();
+    for threads in ["1", "2"] {
+        let out_dir = dir.path().join(threads);
+        let out = gbpm(&[
+            "run",
+            "two-sphere",
+            "--threads",
+            threads,
+            "--quiet",
+            "--out",
+            out_dir.to_str().unwrap(),
+        ]);
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        states.push(std::fs::read(out_dir.join("two-sphere/state.csv")).unwrap());
+    }
+    assert!(!states[0].is_empty());
+    assert_eq!(states[0], states[1]);
+}
+
+/// `gbpm bench` prints a progress line per run when its bar is hidden (not a terminal);
+/// `--quiet` prints none, and the report still goes to stdout.
+#[test]
+fn quiet_silences_the_progress_lines() {
+    let dir = tempfile::tempdir().unwrap();
+    let bench = |out: &str, quiet: bool| {
+        let out_dir = dir.path().join(out);
+        let mut args = vec!["bench", "--sizes", "20", "--search", "brute-force"];
+        args.extend(["--steps", "200", "--out", out_dir.to_str().unwrap()]);
+        if quiet {
+            args.push("--quiet");
+        }
+        let out = gbpm(&args);
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        (
+            String::from_utf8(out.stdout).unwrap(),
+            String::from_utf8(out.stderr).unwrap(),
+        )
+    };
+    let (stdout, stderr) = bench("loud", false);
+    assert!(stderr.contains("1/1"), "{stderr}");
+    assert!(stdout.contains("brute-force"), "{stdout}");
+    let (stdout, stderr) = bench("quiet", true);
+    assert_eq!(stderr, "");
+    assert!(stdout.contains("brute-force"), "{stdout}");
+}
