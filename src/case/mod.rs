@@ -55,6 +55,9 @@ pub struct Case {
     pub steps: u64,
     /// A state dump every this many steps (and at step 0).
     pub dump_every: u64,
+    /// The snapshot files `gbpm run` writes (`[output]` `vtk_every`, `vtk_format`,
+    /// `liggghts_every`).
+    pub snapshots: crate::io::snapshots::Snapshots,
     /// The box particles must stay in; also the reference codes' simulation box.
     pub domain: Domain,
     /// gbpm's integrator.
@@ -70,6 +73,9 @@ pub struct Case {
     /// Set when the case raised the dt bound above 1/10 of the contact time: the bound used,
     /// as a fraction of the contact time.
     pub dt_fraction_raised: Option<Real>,
+    /// The reference codes write their wall clock on every thermo row (the bench's speed over
+    /// time); not a case-file field, so the recorded decks stay as they are.
+    pub clock: bool,
     /// The shortest contact time among the pairs that meet, s, and how it was estimated.
     pub contact_time: (Real, String),
 }
@@ -89,6 +95,7 @@ impl Case {
             dt: s.time.dt,
             steps: s.steps(),
             dump_every: 100,
+            snapshots: s.output.snapshots(),
             domain: fill.domain,
             integrator: s.run.integrator.clone(),
             search: s.run.search.clone(),
@@ -96,6 +103,7 @@ impl Case {
             insertions: Vec::new(),
             parameters: Default::default(),
             dt_fraction_raised: None,
+            clock: false,
             contact_time: s.collision_time(),
         }
     }
@@ -271,7 +279,9 @@ pub fn to_scenario(f: &file::CaseFile) -> std::result::Result<Scenario, String> 
         },
         output: OutputSpec {
             trace_every: f.output.dump_every,
-            vtk_every: 0,
+            vtk_every: f.output.vtk_every,
+            vtk_format: load::vtk_format(&f.output.vtk_format)?,
+            liggghts_every: f.output.liggghts_every,
         },
     })
 }

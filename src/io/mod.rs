@@ -1,13 +1,17 @@
-//! gbpm's own files: the trace, the final state, the summary, VTK snapshots, checkpoints and
-//! the output directory that holds them. The reference codes' decks, scripts and outputs are
-//! the harness's ([`crate::harness::codes`]).
+//! gbpm's own files: the trace, the final state, the summary, the snapshots (VTK XML or
+//! legacy, LIGGGHTS dumps), checkpoints and the output directory that holds them. The
+//! reference codes' decks, scripts and outputs are the harness's ([`crate::harness::codes`]).
 
 pub mod checkpoint;
+pub mod contacts;
+pub mod dump;
 pub mod out_dir;
+pub mod snapshots;
 pub mod state;
 pub mod summary;
 pub mod trace;
 pub mod vtk;
+pub mod vtp;
 
 use crate::{Error, Result};
 use std::fs::File;

@@ -16,7 +16,7 @@ pub const MANIFEST: &str = "manifest.json";
 /// The checkpoint's file name (`io::checkpoint::FILE`).
 pub const CHECKPOINT: &str = "checkpoint.gbpm";
 
-/// The names a run writes: the fixed ones and the VTK snapshots `state-STEP.vtk`.
+/// The names a run writes: the fixed ones and the snapshots of [`super::snapshots`].
 const OUTPUTS: [&str; 6] = [
     MANIFEST,
     "trace.csv",
@@ -32,11 +32,7 @@ fn is_output(name: &str) -> bool {
         .strip_prefix('.')
         .and_then(|n| n.strip_suffix(".partial"))
         .unwrap_or(name);
-    OUTPUTS.contains(&name)
-        || name
-            .strip_prefix("state-")
-            .and_then(|n| n.strip_suffix(".vtk"))
-            .is_some_and(|digits| !digits.is_empty() && digits.bytes().all(|b| b.is_ascii_digit()))
+    OUTPUTS.contains(&name) || super::snapshots::is_snapshot(name)
 }
 
 #[derive(Debug, Serialize, Deserialize)]
@@ -253,6 +249,9 @@ mod tests {
         for name in [
             "trace.csv",
             "state-00000100.vtk",
+            "particles-00000100.vtp",
+            "contacts.pvd",
+            "pairs-00000000.liggghts",
             ".state.csv.partial",
             MANIFEST,
         ] {
@@ -262,6 +261,8 @@ mod tests {
             "notes.txt",
             "state-.vtk",
             "state-1a.vtk",
+            "particles.vtp",
+            "dump.liggghts",
             "../trace.csv",
             "x/state.csv",
         ] {

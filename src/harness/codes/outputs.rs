@@ -72,6 +72,10 @@ pub struct Thermo {
     /// code reports it (a drum's driving torque is its opposite).
     #[serde(default)]
     pub turning_wall_torque: Option<[Real; 3]>,
+    /// Wall seconds since the run's start, where the case asked for the clock
+    /// ([`Case::clock`](crate::case::Case::clock)).
+    #[serde(default)]
+    pub wall_clock_s: Option<Real>,
 }
 
 /// A format error at `line` (1-based) of `path`.

@@ -8,7 +8,7 @@ use super::{Code, Metric};
 use crate::case::Case;
 use crate::harness::codes::Outputs;
 #[cfg(feature = "cli")]
-use crate::harness::plot::{Chart, SeriesLabelPosition, write_chart};
+use crate::harness::plot::{Axis, Chart, Series, write_chart};
 use crate::{Error, Real, Result};
 use serde::{Deserialize, Serialize};
 use std::fmt::Write as _;
@@ -182,11 +182,15 @@ fn plots(out: &Path, rows: &[Row]) -> Result<()> {
         }
     }
     for q in quantities {
-        let mut series: Vec<(String, Vec<(Real, Real)>)> = Vec::new();
+        let mut series: Vec<Series> = Vec::new();
         let mut add =
-            |name: String, x: Real, y: Real| match series.iter_mut().find(|(n, _)| *n == name) {
-                Some((_, pts)) => pts.push((x, y)),
-                None => series.push((name, vec![(x, y)])),
+            |name: String, x: Real, y: Real| match series.iter_mut().find(|s| s.label == name) {
+                Some(s) => s.points.push((x, y)),
+                None => {
+                    // gbpm solid, the reference codes and the closed form dashed.
+                    let s = Series::new(name.clone(), vec![(x, y)]);
+                    series.push(if name == "gbpm" { s } else { s.dashed() })
+                }
             };
         for r in rows.iter().filter(|r| quantity_of(&r.metric.metric) == q) {
             let x = r.point[0].1;
@@ -205,13 +209,13 @@ fn plots(out: &Path, rows: &[Row]) -> Result<()> {
             }
         }
         // gbpm appears once per code: keep its first series.
+        let unit = Quantity::by_name(&q).map_or("", |q| q.unit());
         let chart = Chart {
-            title: q.clone(),
-            x_label: param.clone(),
-            y_label: q.clone(),
+            title: format!("{q} against {param}"),
+            x: Axis::linear(param.clone()),
+            y: Axis::linear(format!("{q} ({unit})")),
             series: dedup(series),
             markers: true,
-            legend: SeriesLabelPosition::UpperRight,
         };
         write_chart(out, &format!("plot-{q}"), &chart)?;
     }
@@ -219,14 +223,11 @@ fn plots(out: &Path, rows: &[Row]) -> Result<()> {
 }
 
 #[cfg(feature = "cli")]
-fn dedup(series: Vec<(String, Vec<(Real, Real)>)>) -> Vec<(String, Vec<(Real, Real)>)> {
+fn dedup(mut series: Vec<Series>) -> Vec<Series> {
+    for s in &mut series {
+        s.points.dedup_by(|a, b| a.0 == b.0);
+    }
     series
-        .into_iter()
-        .map(|(n, mut pts)| {
-            pts.dedup_by(|a, b| a.0 == b.0);
-            (n, pts)
-        })
-        .collect()
 }
 
 #[cfg(feature = "cli")]
@@ -278,7 +279,7 @@ pub fn table(rows: &[Row]) -> String {
 /// How `gbpm run` runs each point: its outputs, checkpoints and resumption.
 #[derive(Debug, Clone, Default)]
 pub struct Alone {
-    /// A VTK snapshot every this many steps (0: none).
+    /// A VTK snapshot every this many steps (0: the case file's `[output]` `vtk_every`).
     pub vtk_every: u64,
     /// Replace an earlier run's outputs in the point's directory.
     pub replace: bool,
@@ -308,7 +309,7 @@ pub struct CaseOrigin {
 }
 
 /// Runs `case` in gbpm alone into `dir`, with the outputs of `gbpm sandfill` (`trace.csv`
-/// every dump, VTK every `vtk_every` steps, `state.csv`, checkpoints) and a `summary.json`
+/// every dump, the case's snapshots (VTK every `vtk_every` steps when it is given), `state.csv`, checkpoints) and a `summary.json`
 /// (the run, its dt bound, its closed-form rows); returns those rows. A run stopped by an
 /// error or a signal writes its last good state and a summary saying why, then returns the
 /// error. `dir` is claimed as [`crate::io::out_dir::OutDir::claim`] does.
@@ -351,7 +352,13 @@ pub fn run_alone(case: &Case, dir: &Path, a: &Alone) -> Result<Vec<Row>> {
     let output = crate::run::Output {
         steps: case.steps,
         trace_every: case.dump_every,
-        vtk_every: a.vtk_every,
+        snapshots: crate::io::snapshots::Snapshots {
+            vtk_every: match a.vtk_every {
+                0 => case.snapshots.vtk_every,
+                m => m,
+            },
+            ..case.snapshots
+        },
         progress: !a.quiet,
         checkpoint_every: a.checkpoint_every,
         stop: a.stop.clone(),
