@@ -6,6 +6,7 @@ pub mod checkpoint;
 pub mod contacts;
 pub mod dump;
 pub mod out_dir;
+pub mod series;
 pub mod snapshots;
 pub mod state;
 pub mod summary;

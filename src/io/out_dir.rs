@@ -32,7 +32,7 @@ fn is_output(name: &str) -> bool {
         .strip_prefix('.')
         .and_then(|n| n.strip_suffix(".partial"))
         .unwrap_or(name);
-    OUTPUTS.contains(&name) || super::snapshots::is_snapshot(name)
+    OUTPUTS.contains(&name) || super::series::is_snapshot(name)
 }
 
 #[derive(Debug, Serialize, Deserialize)]
