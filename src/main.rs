@@ -130,7 +130,7 @@ enum Command {
         #[arg(long)]
         seed: Option<u64>,
         /// Run the case with a K times larger time step (K times fewer steps).
-        #[arg(long, default_value_t = 1)]
+        #[arg(long, value_name = "K", default_value_t = 1, value_parser = clap::value_parser!(u64).range(1..))]
         dt_scale: u64,
         /// Read each code's outputs recorded under DIR/CODE/RUN (as in `reference/`) instead
         /// of running the program; every check but the freshness of a live run applies.

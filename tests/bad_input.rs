@@ -375,3 +375,42 @@ fn a_step_count_past_the_bound_is_refused_before_running() {
     );
     assert!(!dir.path().join("run").exists(), "nothing is written");
 }
+
+/// A bad option of `gbpm compare` is reported as that option, before any code runs: the
+/// integrator as `--integrator` (not as the case's field), a time-step factor of 0 as
+/// `--dt-scale`.
+#[test]
+fn compare_options_are_named_and_checked_before_running() {
+    for (args, expect) in [
+        (
+            &["--integrator", "rk4"][..],
+            "invalid value 'rk4' for '--integrator",
+        ),
+        (
+            &["--dt-scale", "0"],
+            "invalid value '0' for '--dt-scale <K>'",
+        ),
+        (
+            &["--search", "octree"],
+            "invalid value 'octree' for '--search",
+        ),
+        (&["--code", "lammps"], "invalid value 'lammps' for '--code"),
+    ] {
+        let dir = tempfile::tempdir().unwrap();
+        let out = gbpm()
+            .args(["compare", "two-sphere"])
+            .args(args)
+            .arg("--out")
+            .arg(dir.path())
+            .output()
+            .unwrap();
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {stderr}");
+        assert!(stderr.contains(expect), "{args:?}: {stderr}");
+        assert!(!stderr.contains("run.integrator"), "{args:?}: {stderr}");
+        assert!(
+            std::fs::read_dir(dir.path()).unwrap().next().is_none(),
+            "{args:?} wrote outputs"
+        );
+    }
+}

@@ -104,7 +104,7 @@ fn style(i: usize, s: &Series) -> (RGBColor, bool) {
 }
 
 /// A tick label as a reader writes the value: "35000", "0.25", "1e-5", never "35000.0".
-pub fn tick_label(v: Real) -> String {
+pub(crate) fn tick_label(v: Real) -> String {
     if v == 0.0 || !v.is_finite() {
         return if v.is_finite() {
             "0".into()

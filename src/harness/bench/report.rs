@@ -107,7 +107,7 @@ pub fn summary_rows(b: &Bench) -> Vec<SummaryRow> {
 }
 
 /// The resolved parameters of every run.
-pub fn run_rows(b: &Bench) -> Vec<RunRow> {
+pub(crate) fn run_rows(b: &Bench) -> Vec<RunRow> {
     let o = &b.options;
     let mut rows: Vec<RunRow> = b
         .gbpm

@@ -908,7 +908,7 @@ pub fn read_log(path: &Path) -> Result<(Vec<Thermo>, Real)> {
 }
 
 /// The time split LIGGGHTS prints after a run (`Pair  time (%) = 3.6 (76.1)`): (section, s).
-pub fn read_time_split(path: &Path) -> Result<Vec<(String, Real)>> {
+pub(crate) fn read_time_split(path: &Path) -> Result<Vec<(String, Real)>> {
     let text = read_text(path)?;
     Ok(text
         .lines()

@@ -70,7 +70,7 @@ impl Variant {
 }
 
 /// Mass of a study sphere, kg.
-pub fn sphere_mass() -> Real {
+pub(crate) fn sphere_mass() -> Real {
     4.0 / 3.0 * PI * RADIUS.powi(3) * DENSITY
 }
 
@@ -118,7 +118,7 @@ pub fn oscillator_error(v: Variant, n: Real, start: StartUp) -> Real {
 /// Runs the unit oscillator for `steps` steps of `dt`, calling `observe(step, energy)`;
 /// returns (x, v, max energy / initial energy) and stops early once the energy exceeds 1e6
 /// times its start (blow-up).
-pub fn oscillator_run(
+pub(crate) fn oscillator_run(
     v: Variant,
     dt: Real,
     steps: u64,
@@ -179,7 +179,7 @@ pub fn oscillator_run(
 
 /// True when the oscillator's energy stays below twice its start over 20 000 steps of
 /// omega dt = `omega_dt` (the blow-up criterion of the stability bisection).
-pub fn oscillator_is_stable(v: Variant, omega_dt: Real) -> bool {
+pub(crate) fn oscillator_is_stable(v: Variant, omega_dt: Real) -> bool {
     let (_, _, e_max) = oscillator_run(v, omega_dt, 20_000, StartUp::Chapter, |_, _| {});
     e_max < 2.0
 }
@@ -380,7 +380,7 @@ impl SpringDashpotCollision {
 /// matter: at an integer n the exit falls at the entry's phase and the errors of the two force
 /// jumps cancel for Gear; Verlet, time-symmetric, cancels at other fractions of n. The worst
 /// over both is the envelope whose slope is the order.
-pub fn onsets(t_c: Real, n: Real, phases: usize) -> Vec<(Real, Real)> {
+pub(crate) fn onsets(t_c: Real, n: Real, phases: usize) -> Vec<(Real, Real)> {
     let p = phases as Real;
     let mut out = Vec::with_capacity(phases * phases);
     for j in 0..phases {

@@ -65,7 +65,7 @@ fn ratio(xs: &[Real], i: usize) -> Real {
 
 /// Largest dt (smallest n) of the sweep at which metric `k` is at or below `target`, and
 /// the cost per contact time n * step_ns there.
-pub fn cheapest(c: &CaseSweep, k: usize, variant: usize, target: Real) -> Option<Real> {
+pub(crate) fn cheapest(c: &CaseSweep, k: usize, variant: usize, target: Real) -> Option<Real> {
     c.variants[variant]
         .rows
         .iter()

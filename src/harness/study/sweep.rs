@@ -19,7 +19,12 @@ pub struct Point {
 /// The observed order: minus the slope of log(error) against log(n), i.e. the slope against
 /// log(dt), over the points with `n_lo <= n <= n_hi` whose error is finite and above `floor`
 /// (round-off). `None` with fewer than three such points.
-pub fn observed_order(points: &[Point], n_lo: Real, n_hi: Real, floor: Real) -> Option<Real> {
+pub(crate) fn observed_order(
+    points: &[Point],
+    n_lo: Real,
+    n_hi: Real,
+    floor: Real,
+) -> Option<Real> {
     let (xs, ys): (Vec<Real>, Vec<Real>) = points
         .iter()
         .filter(|p| p.n >= n_lo && p.n <= n_hi && p.error.is_finite() && p.error > floor)
