@@ -202,7 +202,7 @@ pub fn read_checkpoint(path: &Path) -> Result<FillCheckpoint> {
 /// The first field of `b` that differs from `a` and changes a result, with both values: the
 /// output cadence, the duration and the search structure (every one gives the same bits) may
 /// differ.
-pub(crate) fn differing_field(a: &Scenario, b: &Scenario) -> Option<(String, String, String)> {
+pub fn differing_field(a: &Scenario, b: &Scenario) -> Option<(String, String, String)> {
     let free = |s: &Scenario| {
         let mut s = s.clone();
         s.output = Scenario::default().output;

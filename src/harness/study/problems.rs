@@ -179,7 +179,7 @@ pub(crate) fn oscillator_run(
 
 /// True when the oscillator's energy stays below twice its start over 20 000 steps of
 /// omega dt = `omega_dt` (the blow-up criterion of the stability bisection).
-pub(crate) fn oscillator_is_stable(v: Variant, omega_dt: Real) -> bool {
+pub fn oscillator_is_stable(v: Variant, omega_dt: Real) -> bool {
     let (_, _, e_max) = oscillator_run(v, omega_dt, 20_000, StartUp::Chapter, |_, _| {});
     e_max < 2.0
 }
@@ -380,7 +380,7 @@ impl SpringDashpotCollision {
 /// matter: at an integer n the exit falls at the entry's phase and the errors of the two force
 /// jumps cancel for Gear; Verlet, time-symmetric, cancels at other fractions of n. The worst
 /// over both is the envelope whose slope is the order.
-pub(crate) fn onsets(t_c: Real, n: Real, phases: usize) -> Vec<(Real, Real)> {
+pub fn onsets(t_c: Real, n: Real, phases: usize) -> Vec<(Real, Real)> {
     let p = phases as Real;
     let mut out = Vec::with_capacity(phases * phases);
     for j in 0..phases {
