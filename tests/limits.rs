@@ -296,7 +296,11 @@ fn counts_above_u32_are_refused_before_allocating() {
         .unwrap();
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(2), "{stderr}");
-    assert!(stderr.contains("`particles.count`"), "{stderr}");
+    // The flag that was wrong, with the scenario field it sets.
+    assert!(
+        stderr.contains("option `--particles (particles.count)`"),
+        "{stderr}"
+    );
 }
 
 /// A count whose estimated memory exceeds the memory available is refused with the estimate,
