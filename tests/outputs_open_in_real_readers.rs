@@ -20,7 +20,7 @@
 //! A trial whose reader is missing is reported as ignored with the reason, unless
 //! GBPM_REQUIRE_REFERENCE_CODES=1 (as in CI): then it fails.
 
-use gbpm::compare::suite;
+use gbpm::harness::compare::suite;
 use libtest_mimic::{Arguments, Completion, Trial};
 use serde_json::Value;
 use std::path::{Path, PathBuf};
@@ -169,7 +169,8 @@ fn vtk_reads_the_xml_series(python: &str) {
     );
     let read: Value = serde_json::from_slice(&out.stdout).unwrap();
     let files = &read["files"];
-    let atoms = gbpm::io::liggghts::read_dump(&file("dump", TOUCHING, "liggghts"), 2).unwrap();
+    let atoms =
+        gbpm::harness::codes::liggghts::read_dump(&file("dump", TOUCHING, "liggghts"), 2).unwrap();
     let atoms = &atoms[0].atoms;
 
     // The spheres: two vertices, with the dump's bits.
@@ -342,8 +343,8 @@ fn liggghts_reads_the_dumps(liggghts: &str) {
     assert!(log.contains("2 atoms added"), "{log}");
 
     // What LIGGGHTS read, written back: gbpm's values to the bits.
-    let back = gbpm::io::liggghts::read_dump(&d.join("back.txt"), 2).unwrap();
-    let ours = gbpm::io::liggghts::read_dump(&dump, 2).unwrap();
+    let back = gbpm::harness::codes::liggghts::read_dump(&d.join("back.txt"), 2).unwrap();
+    let ours = gbpm::harness::codes::liggghts::read_dump(&dump, 2).unwrap();
     assert_eq!(back[0].step, TOUCHING);
     for (a, b) in back[0].atoms.iter().zip(&ours[0].atoms) {
         assert_eq!(
@@ -382,7 +383,8 @@ fn liggghts_reads_the_dumps(liggghts: &str) {
 /// `state.csv`, the contact pairs where the spheres touch.
 fn gbpm_reads_its_dumps_back() {
     let state = gbpm::io::state::read(&run().join("state.csv")).unwrap();
-    let last = gbpm::io::liggghts::read_dump(&file("dump", STEPS, "liggghts"), 2).unwrap();
+    let last =
+        gbpm::harness::codes::liggghts::read_dump(&file("dump", STEPS, "liggghts"), 2).unwrap();
     assert_eq!(last[0].step, STEPS);
     for (a, s) in last[0].atoms.iter().zip(&state) {
         assert_eq!(
@@ -393,9 +395,11 @@ fn gbpm_reads_its_dumps_back() {
         );
     }
     for k in (0..=STEPS).step_by(EVERY as usize) {
-        let frames = gbpm::io::liggghts::read_dump(&file("dump", k, "liggghts"), 2).unwrap();
+        let frames =
+            gbpm::harness::codes::liggghts::read_dump(&file("dump", k, "liggghts"), 2).unwrap();
         assert_eq!(frames.len(), 1);
-        let pairs = gbpm::io::liggghts::read_pairs(&file("pairs", k, "liggghts"), 2).unwrap();
+        let pairs =
+            gbpm::harness::codes::liggghts::read_pairs(&file("pairs", k, "liggghts"), 2).unwrap();
         assert_eq!(pairs[0].step, k);
         // The contact lasts 1640 steps from step 10.
         let touching = (400..=1600).contains(&k);

@@ -2,7 +2,7 @@
 //! ones (truncated file, missing column, wrong atom count, unfinished run) with an error that
 //! names the file and says what is wrong, never a panic.
 
-use gbpm::io::{liggghts, yade};
+use gbpm::harness::codes::{liggghts, yade};
 use std::path::Path;
 
 const DUMP: &str = "ITEM: TIMESTEP
@@ -96,7 +96,7 @@ fn liggghts_pairs_and_log() {
 
 #[test]
 fn yade_export_errors_name_the_problem() {
-    let path = gbpm::compare::suite::find("two-sphere").unwrap();
+    let path = gbpm::harness::compare::suite::find("two-sphere").unwrap();
     let case = gbpm::case::load(&path).unwrap().remove(0);
     let dir = tempfile::tempdir().unwrap();
     let frame =
@@ -154,12 +154,12 @@ fn reference_clocks_reach_every_thermo_row() {
     let (thermo, _) = liggghts::read_log(&write(dir.path(), "m", &plain)).unwrap();
     assert_eq!(thermo[1].wall_clock_s, None);
 
-    let path = gbpm::compare::suite::find("two-sphere").unwrap();
+    let path = gbpm::harness::compare::suite::find("two-sphere").unwrap();
     let mut case = gbpm::case::load(&path).unwrap().remove(0);
     case.clock = true;
     let script = dir.path().join("deck");
     std::fs::create_dir(&script).unwrap();
-    gbpm::compare::write_deck(gbpm::compare::Code::Yade, &case, &script).unwrap();
+    gbpm::harness::compare::write_deck(gbpm::harness::compare::Code::Yade, &case, &script).unwrap();
     let text = std::fs::read_to_string(script.join(yade::SCRIPT)).unwrap();
     assert!(text.contains("clock.write('%d %r\\n' % (n, time.time() - start))"));
     assert!(text.contains("clock.close()"));

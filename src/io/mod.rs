@@ -1,18 +1,18 @@
-//! gbpm's own output files: the trace, the final state, the summary and the snapshots (VTK
-//! XML or legacy, LIGGGHTS dumps); LIGGGHTS's and YADE's decks and outputs.
+//! gbpm's own files: the trace, the final state, the summary, the snapshots (VTK XML or
+//! legacy, LIGGGHTS dumps), checkpoints and the output directory that holds them. The
+//! reference codes' decks, scripts and outputs are the harness's ([`crate::harness::codes`]).
 
 pub mod checkpoint;
 pub mod contacts;
 pub mod dump;
-pub mod liggghts;
 pub mod out_dir;
+pub mod series;
 pub mod snapshots;
 pub mod state;
 pub mod summary;
 pub mod trace;
 pub mod vtk;
 pub mod vtp;
-pub mod yade;
 
 use crate::{Error, Result};
 use std::fs::File;

@@ -13,6 +13,9 @@ use std::path::{Path, PathBuf};
 /// The manifest's file name.
 pub const MANIFEST: &str = "manifest.json";
 
+/// The checkpoint's file name (`io::checkpoint::FILE`).
+pub const CHECKPOINT: &str = "checkpoint.gbpm";
+
 /// The names a run writes: the fixed ones and the snapshots of [`super::snapshots`].
 const OUTPUTS: [&str; 6] = [
     MANIFEST,
@@ -20,7 +23,7 @@ const OUTPUTS: [&str; 6] = [
     "walls.csv",
     "state.csv",
     "summary.json",
-    super::checkpoint::FILE,
+    CHECKPOINT,
 ];
 
 /// True when `name` is one of the files a run writes (or the temporary file of one).
@@ -29,7 +32,7 @@ fn is_output(name: &str) -> bool {
         .strip_prefix('.')
         .and_then(|n| n.strip_suffix(".partial"))
         .unwrap_or(name);
-    OUTPUTS.contains(&name) || super::snapshots::is_snapshot(name)
+    OUTPUTS.contains(&name) || super::series::is_snapshot(name)
 }
 
 #[derive(Debug, Serialize, Deserialize)]

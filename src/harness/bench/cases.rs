@@ -4,8 +4,8 @@
 //! fixes). Particle-steps are counted step by step (a hopper's spheres come and go).
 
 use crate::case::Case;
-use crate::compare::{self, Code};
-use crate::io::liggghts;
+use crate::harness::codes::liggghts;
+use crate::harness::compare::{self, Code};
 use crate::{Error, Real, Result};
 use std::fmt::Write as _;
 use std::path::Path;
@@ -35,7 +35,7 @@ impl CaseTiming {
 
 /// Runs `case` in gbpm (its own integrator and search) and in each code of `against`, into
 /// `out/CASE/CODE`.
-pub fn time_case(case: &Case, against: &[Code], out: &Path) -> Result<Vec<CaseTiming>> {
+pub(crate) fn time_case(case: &Case, against: &[Code], out: &Path) -> Result<Vec<CaseTiming>> {
     let mut sim = case.simulation(&case.integrator, &case.search)?;
     let mut particle_steps = 0.0;
     let start = Instant::now();

@@ -2,7 +2,7 @@
 //! resolved parameters of every run, and the summary table as CSV and Markdown.
 
 use super::Bench;
-use crate::compare::Code;
+use crate::harness::compare::Code;
 use crate::{Error, Real, Result};
 use serde::Serialize;
 use std::fmt::Write as _;
@@ -107,7 +107,7 @@ pub fn summary_rows(b: &Bench) -> Vec<SummaryRow> {
 }
 
 /// The resolved parameters of every run.
-pub fn run_rows(b: &Bench) -> Vec<RunRow> {
+pub(crate) fn run_rows(b: &Bench) -> Vec<RunRow> {
     let o = &b.options;
     let mut rows: Vec<RunRow> = b
         .gbpm
