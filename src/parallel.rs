@@ -14,8 +14,7 @@
 //! most one task. Rayon puts a worker that has found no work for some 30 rounds (~20 us here)
 //! to sleep, even while it waits for the other half of its own loop; with chunks of 30-40 us
 //! that happened in most loops, and waking it cost more than the loop's second thread saved
-//! (a 4060-candidate chunk of the narrow phase: 1.54x on two threads; 1024: 1.8x). The
-//! force pass's pair sums are the exception: one part a thread, of as many pairs each (every
+//! (docs/kernels.md). The force pass's pair sums are the exception: one part a thread, of as many pairs each (every
 //! further cut adds pairs evaluated twice: see [`crate::forces`]).
 
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};

@@ -34,9 +34,9 @@ pub trait Integrator: Send {
     /// After the force evaluation (forces at the predicted state in `p`): finish the step.
     fn correct(&mut self, p: &mut Particles, dt: Real);
     /// The kinematics the last `predict` started from: the state before the step, to undo a
-    /// step that failed. (Kept by the predictor while each block is at hand: a copy taken
-    /// after the step read the whole state a second time, 5.6 of 81 ns a particle-step at
-    /// 1e6.) The carried higher derivatives are not kept: a run whose step failed stops.
+    /// step that failed. (Kept by the predictor while each block is at hand, so that the
+    /// state is not read a second time: docs/kernels.md.) The carried higher derivatives
+    /// are not kept: a run whose step failed stops.
     fn started_from(&self) -> &Kinematics;
     /// The state the integrator carries from one step to the next besides the particles'
     /// (Gear: the higher derivatives of position and rotation, in its own layout), for a
