@@ -443,4 +443,64 @@ mod tests {
         }
         assert!(slid > 100 && stuck > 100, "slid {slid}, stuck {stuck}");
     }
+
+    /// A spring just below the Coulomb cap, within the round-off band where the law does not
+    /// take it as surely sticking: the lanes decide as the scalar law does (it sticks, its
+    /// force is -kt s to the bit), not by the band alone. Still spheres, so the spring is not
+    /// advanced and the normal force is kn delta.
+    #[test]
+    fn a_spring_at_the_edge_of_the_cap_sticks_as_in_the_scalar_law() {
+        let law = laws()[0];
+        let NormalModel::HookeStiffness { kn, kt, .. } = law.normal else {
+            unreachable!()
+        };
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
+        let (mut p, mut keys, mut springs) = (Particles::new(), Vec::new(), Vec::new());
+        for k in 0..5 {
+            let n = Vec3::new(rng.gen_range(-1.0..1.0), rng.gen_range(-1.0..1.0), 1.0).normalize();
+            let x = Vec3::new(0.01 * k as Real, 0.0, 0.0);
+            p.push(1e-3, 2500.0, x + 0.95e-3 * n, Vec3::zeros(), Vec3::zeros());
+            p.push(1e-3, 2500.0, x - 0.95e-3 * n, Vec3::zeros(), Vec3::zeros());
+            keys.push((2 * k, 2 * k + 1));
+            let delta = p.position[2 * k as usize] - p.position[2 * k as usize + 1];
+            let g = overlapping(&delta, delta.norm_squared(), 1e-3, 1e-3);
+            let tangent = Vec3::x() - Vec3::x().dot(&g.normal) * g.normal;
+            let cap = law.friction * kn * g.overlap;
+            springs.push(tangent.normalize() * (cap / kt) * (1.0 - 1e-10));
+        }
+        let mut batch = PairBatch::default();
+        batch.gather(&law, &p, &keys, &springs);
+        batch.respond_lanes(&law, 1e-5, false);
+        let n = keys.len();
+        let (mut s, mut f) = (vec![Vec3::zeros(); n], vec![Vec3::zeros(); n]);
+        let (mut ti, mut tj) = (vec![Vec3::zeros(); n], vec![Vec3::zeros(); n]);
+        batch.scatter(&mut s, &mut f, &mut ti, &mut tj);
+        let bits = |v: &Vec3| v.map(f64::to_bits);
+        for (c, &(i, j)) in keys.iter().enumerate() {
+            let (i, j) = (i as usize, j as usize);
+            let delta = p.position[i] - p.position[j];
+            let g = overlapping(&delta, delta.norm_squared(), 1e-3, 1e-3);
+            let motion = Motion {
+                relative_velocity: Vec3::zeros(),
+                omega_i: Vec3::zeros(),
+                omega_j: Vec3::zeros(),
+                mass_eff: p.mass[i] / 2.0,
+                radius_eff: 0.5e-3,
+            };
+            let mut spring = springs[c];
+            let r = law.respond(&g, &motion, &mut spring, 1e-5, false);
+            let tangential = r.force_i - r.normal_force * g.normal;
+            assert!(
+                tangential.norm() < law.friction * r.normal_force.abs(),
+                "contact {c} slid"
+            );
+            assert_eq!(
+                bits(&spring),
+                bits(&springs[c]),
+                "contact {c}: spring changed"
+            );
+            assert_eq!(bits(&s[c]), bits(&spring), "spring, contact {c}");
+            assert_eq!(bits(&f[c]), bits(&r.force_i), "force, contact {c}");
+        }
+    }
 }
