@@ -350,6 +350,29 @@ mod tests {
         out
     }
 
+    /// The candidates of a structure that keeps them are read where they are, never copied
+    /// into the list (a fifth of the search phase, and memory at 1e6: docs/kernels.md); a
+    /// structure that keeps none fills it.
+    #[test]
+    fn candidates_kept_by_the_structure_are_not_copied() {
+        use crate::neighbour::{BruteForce, NeighbourhoodGrid, VerletList};
+        let x: Vec<Vec3> = (0..50)
+            .map(|k| Vec3::new(k as Real * 1e-3, 0.0, 0.0))
+            .collect();
+        let searches: [(Box<dyn NeighbourSearch>, bool); 3] = [
+            (Box::new(VerletList::new(2e-3, 1e-3)), false),
+            (Box::new(NeighbourhoodGrid::new(2e-3)), false),
+            (Box::new(BruteForce::new(2e-3)), true),
+        ];
+        for (mut search, fills) in searches {
+            search.update(&x);
+            let mut list = Vec::new();
+            let found = Candidates::gather(search.as_ref(), &x, &mut list).to_vec();
+            assert!(found.len() >= 49, "{} candidates", found.len());
+            assert_eq!(list.is_empty(), !fills, "{}", search.name());
+        }
+    }
+
     #[test]
     fn keeps_every_candidate_when_all_overlap() {
         // More overlaps in a block than its write buffer holds.
