@@ -352,7 +352,7 @@ mod tests {
 
     /// The candidates of a structure that keeps them are read where they are, never copied
     /// into the list (a fifth of the search phase, and memory at 1e6: docs/kernels.md); a
-    /// structure that keeps none fills it.
+    /// structure that keeps none fills it. Read back as pairs, each form gives every pair once.
     #[test]
     fn candidates_kept_by_the_structure_are_not_copied() {
         use crate::neighbour::{BruteForce, NeighbourhoodGrid, VerletList};
@@ -368,8 +368,16 @@ mod tests {
             search.update(&x);
             let mut list = Vec::new();
             let found = Candidates::gather(search.as_ref(), &x, &mut list).to_vec();
-            assert!(found.len() >= 49, "{} candidates", found.len());
             assert_eq!(list.is_empty(), !fills, "{}", search.name());
+            // As pairs (i, j), i < j, each once, the nearest neighbours among them.
+            let name = search.name();
+            assert!(found.iter().all(|&(i, j)| i < j), "{name}: {found:?}");
+            let unique: std::collections::BTreeSet<_> = found.iter().collect();
+            assert_eq!(unique.len(), found.len(), "{name}: a pair twice");
+            assert!(
+                (0..49).all(|k| unique.contains(&(k, k + 1))),
+                "{name}: {found:?}"
+            );
         }
     }
 
