@@ -381,6 +381,82 @@ mod tests {
         }
     }
 
+    /// A particle's list longer than the write buffer, every entry touching, in buffers
+    /// filled to the brim and one entry past (the neighbourhood grid's lists).
+    #[test]
+    fn a_list_longer_than_the_buffer_keeps_every_overlap() {
+        use crate::neighbour::NeighbourhoodGrid;
+        let n = BUFFER + 2;
+        let x: Vec<Vec3> = (0..n)
+            .map(|k| Vec3::new(k as Real * 1e-7, 0.0, 0.0))
+            .collect();
+        let radius = vec![1e-3; n];
+        let mut grid = NeighbourhoodGrid::new(2.1e-3);
+        grid.update(&x);
+        let mut list = Vec::new();
+        let candidates = Candidates::gather(&grid, &x, &mut list);
+        let mut touching = Vec::new();
+        NarrowPhase::default().run(
+            candidates,
+            &x,
+            &radius,
+            2.1e-3,
+            &Periodic::NONE,
+            &mut touching,
+        );
+        let all: Vec<(u32, u32)> = (0..n as u32)
+            .flat_map(|i| (i + 1..n as u32).map(move |j| (i, j)))
+            .collect();
+        assert_eq!(touching, all);
+    }
+
+    /// In a periodic box a pair touches across the faces by its nearest image, and one that
+    /// touches only through a face's far side in the plain separation does not: the phase
+    /// gives the serial definition with `Periodic::image`, from pairs and from columns.
+    #[test]
+    fn touching_across_periodic_faces_is_by_the_nearest_image() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+        let periodic = Periodic {
+            axes: [true, true, false],
+            min: Vec3::new(-0.05, -0.05, 0.0),
+            length: Vec3::new(0.1, 0.1, 0.1),
+        };
+        let n = 1500;
+        let x: Vec<Vec3> = (0..n)
+            .map(|_| {
+                let u = Vec3::new(rng.r#gen(), rng.r#gen(), rng.r#gen());
+                periodic.min + u.component_mul(&periodic.length)
+            })
+            .collect();
+        let radius: Vec<Real> = (0..n).map(|_| rng.gen_range(0.003..0.006)).collect();
+        let mut pairs = Vec::new();
+        for i in 0..n as u32 {
+            for j in i + 1..n as u32 {
+                pairs.push((i, j));
+            }
+        }
+        let touch = |&(i, j): &(u32, u32)| {
+            let d = periodic.image(x[i as usize] - x[j as usize]);
+            let r = radius[i as usize] + radius[j as usize];
+            d.norm_squared() < r * r
+        };
+        let expected: Vec<_> = pairs.iter().copied().filter(touch).collect();
+        let across = expected
+            .iter()
+            .filter(|&&(i, j)| (x[i as usize] - x[j as usize]).x.abs() > 0.05)
+            .count();
+        assert!(across > 10, "{across} pairs touch across a face");
+        let (ci, cj): (Vec<u32>, Vec<u32>) = pairs.iter().copied().unzip();
+        for candidates in [
+            Candidates::Pairs(&pairs),
+            Candidates::Columns { i: &ci, j: &cj },
+        ] {
+            let mut touching = Vec::new();
+            NarrowPhase::default().run(candidates, &x, &radius, 1.0, &periodic, &mut touching);
+            assert_eq!(touching, expected);
+        }
+    }
+
     #[test]
     fn keeps_every_candidate_when_all_overlap() {
         // More overlaps in a block than its write buffer holds.
