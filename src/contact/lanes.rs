@@ -245,14 +245,7 @@ impl PairBatch {
             let (i, j) = (i as usize, j as usize);
             let delta = self.separation(p, i, j);
             let g = overlapping(&delta, delta.norm_squared(), p.radius[i], p.radius[j]);
-            let (mi, mj, ri, rj) = (p.mass[i], p.mass[j], p.radius[i], p.radius[j]);
-            let motion = Motion {
-                relative_velocity: p.velocity[i] - p.velocity[j],
-                omega_i: p.omega[i],
-                omega_j: p.omega[j],
-                mass_eff: mi * mj / (mi + mj),
-                radius_eff: ri * rj / (ri + rj),
-            };
+            let motion = Motion::of_pair(p, i, j);
             let mut spring = *s;
             let law = laws.get(p.material[i], p.material[j]);
             let r = law.respond(&g, &motion, &mut spring, dt, shear_update);

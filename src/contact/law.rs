@@ -86,6 +86,21 @@ pub struct Motion {
     pub radius_eff: Real,
 }
 
+impl Motion {
+    /// The motion at a contact between spheres i and j of `p`.
+    #[inline(always)]
+    pub fn of_pair(p: &crate::particles::Particles, i: usize, j: usize) -> Motion {
+        let (mi, mj, ri, rj) = (p.mass[i], p.mass[j], p.radius[i], p.radius[j]);
+        Motion {
+            relative_velocity: p.velocity[i] - p.velocity[j],
+            omega_i: p.omega[i],
+            omega_j: p.omega[j],
+            mass_eff: mi * mj / (mi + mj),
+            radius_eff: ri * rj / (ri + rj),
+        }
+    }
+}
+
 /// What a contact does to its bodies. j receives `-force_i` and `torque_j`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ContactResponse {

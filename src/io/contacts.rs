@@ -76,14 +76,7 @@ pub fn pair_force(sim: &Simulation, k: usize) -> PairForce {
         return pair;
     }
     let g = overlapping(&delta, rsq, ri, rj);
-    let (mi, mj) = (p.mass[i], p.mass[j]);
-    let motion = Motion {
-        relative_velocity: p.velocity[i] - p.velocity[j],
-        omega_i: p.omega[i],
-        omega_j: p.omega[j],
-        mass_eff: mi * mj / (mi + mj),
-        radius_eff: ri * rj / (ri + rj),
-    };
+    let motion = Motion::of_pair(p, i, j);
     let mut spring = sim.contacts.pairs.shear.get(k).copied().unwrap_or_default();
     let law = sim.forces.laws.get(p.material[i], p.material[j]);
     let r = law.respond(&g, &motion, &mut spring, sim.dt, false);
