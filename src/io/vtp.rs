@@ -41,18 +41,8 @@ impl<'a> Array<'a> {
         tuples: usize,
         values: impl Fn() -> I + 'a,
     ) -> Self {
-        Array {
-            name,
-            kind: Kind::Float64,
-            components,
-            tuples,
-            fill: Box::new(move |w| {
-                for v in values() {
-                    w.write_all(&v.to_le_bytes())?;
-                }
-                Ok(())
-            }),
-        }
+        let bytes = move || values().map(Real::to_le_bytes);
+        Array::eight_bytes(name, Kind::Float64, components, tuples, bytes)
     }
 
     fn i64s<I: Iterator<Item = i64>>(
@@ -61,14 +51,26 @@ impl<'a> Array<'a> {
         tuples: usize,
         values: impl Fn() -> I + 'a,
     ) -> Self {
+        let bytes = move || values().map(i64::to_le_bytes);
+        Array::eight_bytes(name, Kind::Int64, components, tuples, bytes)
+    }
+
+    /// An array of 8-byte numbers, each given as its little-endian bytes.
+    fn eight_bytes<I: Iterator<Item = [u8; 8]>>(
+        name: &'static str,
+        kind: Kind,
+        components: usize,
+        tuples: usize,
+        values: impl Fn() -> I + 'a,
+    ) -> Self {
         Array {
             name,
-            kind: Kind::Int64,
+            kind,
             components,
             tuples,
             fill: Box::new(move |w| {
                 for v in values() {
-                    w.write_all(&v.to_le_bytes())?;
+                    w.write_all(&v)?;
                 }
                 Ok(())
             }),
