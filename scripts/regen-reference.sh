@@ -1,19 +1,26 @@
 #!/usr/bin/env bash
 # Re-records every cross-code reference under reference/<code>/<case>/: the deck gbpm writes,
 # the real program's outputs and a PROVENANCE file (program and version, exact command, date,
-# gbpm commit). Needs liggghts and yade on PATH (apt-get install -y liggghts yade).
-# Usage: scripts/regen-reference.sh [CODE...]   (default: liggghts yade)
+# gbpm commit). Needs liggghts, yade and lmp on PATH (apt-get install -y liggghts yade lammps).
+# Usage: scripts/regen-reference.sh [CODE...]   (default: liggghts yade lammps)
 #        CASES="chung-ooi/test3 ..." scripts/regen-reference.sh liggghts   (other cases)
 # A case file with a sweep records one folder per point, named as the run (case.folder_name()).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-codes=${*:-liggghts yade}
+codes=${*:-liggghts yade lammps}
 cases=${CASES:-two-sphere two-sphere-oblique sphere-wall sphere-wall-oblique cluster two-sphere-hertz sandfill-706 sandfill-4060 sphere-mesh-face sphere-mesh-edge sphere-mesh-vertex sphere-mesh-roll rotating-drum sphere-turntable}
 cargo build --release --quiet
 commit=$(git rev-parse HEAD)
 dirty=$(git status --porcelain --untracked-files=no | grep -q . && echo " (with uncommitted changes)" || true)
 # The Gear-versus-Verlet convergence test also needs LIGGGHTS at 2x and 4x the time step.
 runs() {
+  if [ "$1" = lammps ] && [ -z "${CASES:-}" ]; then
+    # LAMMPS has no mesh walls and gbpm writes no LAMMPS insertion: the other cases.
+    for case in two-sphere two-sphere-oblique sphere-wall sphere-wall-oblique cluster \
+      two-sphere-hertz two-materials sphere-cylinder sphere-moving-plate periodic-box \
+      sandfill-706 sandfill-4060; do echo "$case 1 $case"; done
+    return
+  fi
   for case in $cases; do echo "$case 1 $case"; done
   if [ "$1" = liggghts ] && [ -z "${CASES:-}" ]; then
     # A cylinder (YADE has no cylinder wall) and a moving plate (YADE: moving planes not
@@ -45,6 +52,7 @@ for code in $codes; do
       case $code in
         liggghts) cmd="liggghts -in deck.in -log log.liggghts" ;;
         yade) cmd="yade -n -j1 -x script.py" ;;
+        lammps) cmd="lmp -in deck.in -log log.lammps -screen none" ;;
       esac
       cat > "$dest/PROVENANCE" <<TXT
 program: $version

@@ -21,10 +21,7 @@ const STEPS: u64 = 600;
 
 /// The reference codes on PATH, which the bench runs.
 fn codes() -> Vec<Code> {
-    [Code::Liggghts, Code::Yade]
-        .into_iter()
-        .filter(Code::installed)
-        .collect()
+    Code::ALL.into_iter().filter(Code::installed).collect()
 }
 
 /// The bench, run once for all tests of this file.
@@ -231,7 +228,7 @@ fn main() {
     ];
     // A missing program: ignored with the reason, failed under GBPM_REQUIRE_REFERENCE_CODES=1,
     // run (and failed) by `--ignored`.
-    for code in [Code::Liggghts, Code::Yade] {
+    for code in Code::ALL {
         let missing = !code.installed();
         let name = format!("bench_runs_{}", code.name());
         let trial = Trial::ignorable_test(name, move || {

@@ -161,11 +161,16 @@ fn c(name: &'static str, file: &'static str, edit: Edit, expect: &[&str]) -> Cor
     }
 }
 
-/// Every corruption of LIGGGHTS's recording. The dump holds 41 frames of 11 lines (frame k
-/// from line 11 k + 1, its atoms at 11 k + 10 and 11 k + 11); step 200 is frame 2.
-fn liggghts() -> Vec<Corruption> {
-    let (d, p, l) = ("dump.txt", "pairs.txt", "log.liggghts");
-    let code = Code::Liggghts;
+/// Every corruption of the recording of LIGGGHTS or LAMMPS, whose dumps and logs share their
+/// format. The dump holds 41 frames of 11 lines (frame k from line 11 k + 1, its atoms at
+/// 11 k + 10 and 11 k + 11); step 200 is frame 2.
+fn lammps_family(code: Code) -> Vec<Corruption> {
+    let (d, p) = ("dump.txt", "pairs.txt");
+    let (l, program) = match code {
+        Code::Liggghts => ("log.liggghts", "LIGGGHTS"),
+        Code::Lammps => ("log.lammps", "LAMMPS"),
+        Code::Yade => unreachable!("YADE writes its own formats"),
+    };
     // The pairs file: step 200's block, its one row (atoms 1 and 2), the last block.
     let p200 = line_of(code, p, "200") - 1;
     let p200_row = p200 + 9;
@@ -189,6 +194,16 @@ fn liggghts() -> Vec<Corruption> {
         .position(|x| x.starts_with("Loop time"))
         .unwrap()
         + 1;
+    let loop_time: &'static str = String::leak(
+        log.lines().nth(loop_line - 1).unwrap()["Loop time of ".len()..]
+            .split_whitespace()
+            .next()
+            .unwrap()
+            .to_string(),
+    );
+    // The log's first line, where an ERROR line is appended.
+    let first: &'static str = String::leak(log.lines().next().unwrap().to_string());
+    let stopped: &'static str = String::leak(format!("{program} stopped with `ERROR: Lost atoms"));
     let leak = |n: usize| -> &'static str { String::leak(format!("line {n}:")) };
     vec![
         c("empty dump", d, empty(), &["empty file"]),
@@ -569,7 +584,7 @@ fn liggghts() -> Vec<Corruption> {
             l,
             Box::new(move |t| {
                 let mut x = lines(t);
-                x[loop_line - 1] = x[loop_line - 1].replacen("0.00220887", "nan", 1);
+                x[loop_line - 1] = x[loop_line - 1].replacen(loop_time, "nan", 1);
                 join(&x)
             }),
             &[leak(loop_line), "loop time `nan` is not a finite number"],
@@ -577,13 +592,8 @@ fn liggghts() -> Vec<Corruption> {
         c(
             "log with an ERROR",
             l,
-            append(
-                1,
-                1,
-                "LIGGGHTS (Version",
-                "ERROR: Lost atoms: original 2 current 1 (",
-            ),
-            &["LIGGGHTS stopped with `ERROR: Lost atoms"],
+            append(1, 1, first, "ERROR: Lost atoms: original 2 current 1 ("),
+            &[stopped],
         ),
     ]
 }
@@ -940,7 +950,12 @@ fn check_corpus(code: Code, corpus: Vec<Corruption>) {
 
 #[test]
 fn every_corruption_of_a_liggghts_recording_is_an_error_at_its_line() {
-    check_corpus(Code::Liggghts, liggghts());
+    check_corpus(Code::Liggghts, lammps_family(Code::Liggghts));
+}
+
+#[test]
+fn every_corruption_of_a_lammps_recording_is_an_error_at_its_line() {
+    check_corpus(Code::Lammps, lammps_family(Code::Lammps));
 }
 
 #[test]
@@ -952,12 +967,13 @@ fn every_corruption_of_a_yade_recording_is_an_error_at_its_line() {
 /// case's end) or shorter (the case's last dumps missing), in every file it wrote.
 #[test]
 fn a_reference_of_another_run_length_is_an_error() {
-    for code in [Code::Liggghts, Code::Yade] {
+    for code in Code::ALL {
         let root = tempfile::tempdir().unwrap();
         let dir = copy(code, root.path());
         let (dump, thermo) = match code {
             Code::Liggghts => ("dump.txt", "log.liggghts"),
             Code::Yade => ("frames.txt", "thermo.txt"),
+            Code::Lammps => ("dump.txt", "log.lammps"),
         };
         let e = outcome(code, &case(&[("time.steps", "3000")]), &dir).unwrap_err();
         assert!(
@@ -1025,7 +1041,7 @@ fn remove_outputs_removes_what_a_run_writes_and_nothing_else() {
         "notes.txt",
         "script.py",
     ];
-    for code in [Code::Liggghts, Code::Yade] {
+    for code in Code::ALL {
         let mut owned: Vec<&str> = compare::outputs(code).to_vec();
         owned.push(compare::STDOUT);
         for name in owned.iter().chain(&keep) {
@@ -1053,7 +1069,7 @@ fn remove_outputs_removes_what_a_run_writes_and_nothing_else() {
 
 #[test]
 fn check_written_refuses_outputs_missing_or_older_than_the_run() {
-    for code in [Code::Liggghts, Code::Yade] {
+    for code in Code::ALL {
         let dir = tempfile::tempdir().unwrap();
         let first = compare::outputs(code)[0];
         let e = compare::check_written(code, dir.path(), std::time::UNIX_EPOCH)
@@ -1083,7 +1099,7 @@ fn check_written_refuses_outputs_missing_or_older_than_the_run() {
 fn a_live_run_must_write_every_output_itself() {
     let _spawn = SPAWN.lock().unwrap_or_else(|e| e.into_inner());
     let case = case(&[]);
-    for code in [Code::Liggghts, Code::Yade] {
+    for code in Code::ALL {
         let bin = tempfile::tempdir().unwrap();
         let stage = bin.path().join("old");
         old_outputs(code, &stage);
@@ -1233,7 +1249,7 @@ fn every_recorded_reference_passes_the_checks() {
         cases.push(wall[0].clone().with_dt_scale(k));
     }
     let mut loaded = 0;
-    for code in [Code::Liggghts, Code::Yade] {
+    for code in Code::ALL {
         for case in &cases {
             let dir = compare::recorded_dir(&root, code, case);
             if dir.is_dir() {
@@ -1243,7 +1259,7 @@ fn every_recorded_reference_passes_the_checks() {
             }
         }
     }
-    let folders = ["liggghts", "yade"]
+    let folders = ["liggghts", "yade", "lammps"]
         .iter()
         .map(|c| std::fs::read_dir(root.join(c)).unwrap().count())
         .sum::<usize>();

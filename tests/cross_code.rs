@@ -127,7 +127,7 @@ fn check(code: Code, name: &str, source: Source, print: bool) {
 }
 
 /// The comparisons of the validation cases: code, case file, and whether it runs live too.
-const CHECKS: [(Code, &str, bool); 37] = [
+const CHECKS: [(Code, &str, bool); 49] = [
     // The 4060 fill takes minutes in YADE: recorded only here, live through `gbpm compare`.
     (Code::Liggghts, "sandfill-4060", false),
     (Code::Yade, "sandfill-4060", false),
@@ -186,6 +186,22 @@ const CHECKS: [(Code, &str, bool); 37] = [
     (Code::Liggghts, "silo", true),
     (Code::Yade, "hopper", false),
     (Code::Yade, "hopper-short", true),
+    // LAMMPS's `pair_style granular`: every case without a mesh wall or an insertion (it has
+    // no mesh walls; gbpm writes no LAMMPS insertion). Bitwise where the laws are the same
+    // (head-on Hooke); elsewhere its lever arms (r in a pair's surface velocity and against
+    // a wall) bound the difference (see src/harness/codes/lammps.rs, docs/lammps.md).
+    (Code::Lammps, "sandfill-4060", true),
+    (Code::Lammps, "sandfill-706", true),
+    (Code::Lammps, "cluster", true),
+    (Code::Lammps, "two-sphere", true),
+    (Code::Lammps, "two-sphere-oblique", true),
+    (Code::Lammps, "sphere-wall", true),
+    (Code::Lammps, "sphere-wall-oblique", true),
+    (Code::Lammps, "two-sphere-hertz", true),
+    (Code::Lammps, "two-materials", true),
+    (Code::Lammps, "sphere-cylinder", true),
+    (Code::Lammps, "sphere-moving-plate", true),
+    (Code::Lammps, "periodic-box", true),
 ];
 
 /// The trial `name (source)`, comparing with `code`'s outputs from `source`. A live trial
@@ -233,6 +249,13 @@ fn main() {
             Code::Liggghts,
             source,
             chung_ooi_against_liggghts,
+        ));
+        trials.push(trial(
+            &args,
+            "chung_ooi_against_lammps",
+            Code::Lammps,
+            source,
+            chung_ooi_against_lammps,
         ));
     }
     for (code, name, live) in CHECKS {
@@ -289,7 +312,7 @@ fn main() {
 fn recorded_references_carry_their_provenance() {
     let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("reference");
     let mut seen = 0;
-    for code in [Code::Liggghts, Code::Yade] {
+    for code in Code::ALL {
         for name in NAMES {
             assert!(
                 recorded(code, &case(name)).is_dir(),
@@ -314,7 +337,7 @@ fn recorded_references_carry_their_provenance() {
                 dir.display()
             );
             assert!(
-                field("command:").contains(code.name()),
+                field("command:").starts_with(code.executable()),
                 "{}: command",
                 dir.display()
             );
@@ -376,9 +399,9 @@ fn gear5_minus_liggghts_verlet_shrinks_first_order_in_dt(source: Source) {
 fn recorded_decks_are_the_decks_written_today() {
     let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("reference");
     let mut checked = 0;
-    for code in [Code::Liggghts, Code::Yade] {
+    for code in Code::ALL {
         let files: &[&str] = match code {
-            Code::Liggghts => &["deck.in", "data.lmp"],
+            Code::Liggghts | Code::Lammps => &["deck.in", "data.lmp"],
             Code::Yade => &["script.py", "initial.txt"],
         };
         let mut cases = Vec::new();
@@ -434,21 +457,16 @@ fn recorded_decks_are_the_decks_written_today() {
     assert!(checked >= 100, "{checked} recordings checked");
 }
 
-/// Every point of each case file `names` against LIGGGHTS (live, or recorded): every row
-/// the files bound must pass; returns the number of tested rows.
-fn against_liggghts(names: &[String], source: Source) -> usize {
+/// Every point of each case file `names` against `code` (live, or recorded): every row the
+/// files bound must pass; returns the number of tested rows.
+fn against(code: Code, names: &[String], source: Source) -> usize {
     let mut tested = 0;
     for name in names {
         let cases = gbpm::case::load(&suite::find(name).unwrap()).unwrap();
         let dir = tempfile::tempdir().unwrap();
-        let rows = suite::run(
-            &cases,
-            &[Code::Liggghts],
-            dir.path(),
-            None,
-            None,
-            &|code, case, _| Ok(reference(code, case, source)),
-        )
+        let rows = suite::run(&cases, &[code], dir.path(), None, None, &|code, case, _| {
+            Ok(reference(code, case, source))
+        })
         .unwrap();
         for r in &rows {
             assert!(
@@ -473,7 +491,21 @@ fn chung_ooi_against_liggghts(source: Source) {
         .filter(|n| n.starts_with("chung-ooi/"))
         .collect();
     assert_eq!(names.len(), 15, "{names:?}");
-    let tested = against_liggghts(&names, source);
+    let tested = against(Code::Liggghts, &names, source);
+    assert!(tested >= 650, "only {tested} rows tested");
+}
+
+/// Every Chung & Ooi file against LAMMPS's `pair_style granular` (`hertz`, `mindlin`, Tsuji
+/// damping set to LIGGGHTS's): the normal quantities to rounding, the tangential ones within
+/// the lever arm's delta_max / 2R (LAMMPS's r against a wall, gbpm's r - delta/2); live, and
+/// recorded (reference/lammps/chung-ooi-*).
+fn chung_ooi_against_lammps(source: Source) {
+    let names: Vec<String> = suite::list()
+        .into_iter()
+        .filter(|n| n.starts_with("chung-ooi/"))
+        .collect();
+    assert_eq!(names.len(), 15, "{names:?}");
+    let tested = against(Code::Lammps, &names, source);
     assert!(tested >= 650, "only {tested} rows tested");
 }
 
@@ -488,7 +520,7 @@ fn tangential_law_branches_against_liggghts(source: Source) {
         "hertz-oblique-damped",
     ]
     .map(String::from);
-    let tested = against_liggghts(&names, source);
+    let tested = against(Code::Liggghts, &names, source);
     assert!(tested >= 48, "only {tested} rows tested");
 }
 

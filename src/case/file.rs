@@ -467,8 +467,8 @@ pub struct ObservableFile {
 pub enum Bound {
     /// A relative tolerance.
     Value(Real),
-    /// `lever-arm`: delta_max / 2R of the first sphere's impact on the first wall, the size of
-    /// YADE's r - delta lever against r - delta/2 (see `io::yade`); `report`: compared and
-    /// reported, not tested.
+    /// `lever-arm`: delta_max / 2R of the first impact (sphere 0 on the first wall, or on
+    /// sphere 1), the size of YADE's r - delta lever against a wall and LAMMPS's r (see
+    /// `harness::codes`) against r - delta/2; `report`: compared and reported, not tested.
     Named(String),
 }

@@ -14,6 +14,8 @@ pub enum Target {
     Liggghts,
     /// YADE 2023.02a.
     Yade,
+    /// LAMMPS 29Sep2021.
+    Lammps,
     /// The observable's closed form, for gbpm (and reported for the codes).
     ClosedForm,
 }
@@ -24,6 +26,7 @@ impl Target {
         match self {
             Target::Liggghts => "liggghts",
             Target::Yade => "yade",
+            Target::Lammps => "lammps",
             Target::ClosedForm => "closed-form",
         }
     }
@@ -215,11 +218,14 @@ impl Observable {
             let target = match key.as_str() {
                 "liggghts" => Target::Liggghts,
                 "yade" => Target::Yade,
+                "lammps" => Target::Lammps,
                 "closed-form" => Target::ClosedForm,
                 _ => {
                     return Err((
                         field,
-                        format!("unknown target `{key}`; expected liggghts, yade, closed-form"),
+                        format!(
+                            "unknown target `{key}`; expected liggghts, yade, lammps, closed-form"
+                        ),
                     ));
                 }
             };
@@ -264,19 +270,40 @@ impl Observable {
     }
 }
 
-/// delta_max / 2R of sphere 0 hitting wall 0 under its pair's Hooke law: the relative size of
-/// YADE's lever r - delta against gbpm's and LIGGGHTS's r - delta/2.
+/// delta_max / 2R of the case's first impact, sphere 0 on wall 0 (or on sphere 1 where there
+/// is no wall), undamped under its pair's law: the relative size of a lever arm that differs
+/// from gbpm's and LIGGGHTS's r - delta/2 by delta/2 (YADE's r - delta against a wall; LAMMPS's
+/// r in the surface velocity of a pair, and in both velocity and torque against a wall).
 fn lever_arm_bound(case: &Case) -> Real {
     let p = &case.particles;
-    let (Some(w), true) = (case.walls.first(), !p.is_empty()) else {
-        return Real::NAN;
+    let (v_n, m_eff, r_eff, law) = match (case.walls.first(), p.len()) {
+        (_, 0) => return Real::NAN,
+        (Some(w), _) => (
+            p.velocity[0].dot(&w.shape.normal_at(&p.position[0])).abs(),
+            p.mass[0],
+            p.radius[0],
+            case.materials
+                .law(p.material[0] as usize, w.material as usize),
+        ),
+        (None, 1) => return Real::NAN,
+        (None, _) => {
+            let n = (p.position[1] - p.position[0]).normalize();
+            let (m0, m1, r0, r1) = (p.mass[0], p.mass[1], p.radius[0], p.radius[1]);
+            (
+                (p.velocity[0] - p.velocity[1]).dot(&n).abs(),
+                m0 * m1 / (m0 + m1),
+                r0 * r1 / (r0 + r1),
+                case.materials
+                    .law(p.material[0] as usize, p.material[1] as usize),
+            )
+        }
     };
-    let law = case
-        .materials
-        .law(p.material[0] as usize, w.material as usize);
-    let NormalModel::HookeStiffness { kn, .. } = law.normal else {
-        return Real::NAN;
+    let delta_max = match law.normal {
+        NormalModel::HookeStiffness { kn, .. } => v_n * (m_eff / kn).sqrt(),
+        // Hertz: m v^2 / 2 = (8/15) Y* sqrt(R*) delta^(5/2).
+        NormalModel::Hertz { y_eff, .. } => {
+            (15.0 * m_eff * v_n * v_n / (16.0 * y_eff * r_eff.sqrt())).powf(0.4)
+        }
     };
-    let v_n = p.velocity[0].dot(&w.shape.normal_at(&p.position[0])).abs();
-    v_n * (p.mass[0] / kn).sqrt() / (2.0 * p.radius[0])
+    delta_max / (2.0 * p.radius[0])
 }

@@ -3,7 +3,7 @@
 
 use super::BenchOptions;
 use crate::case::Case;
-use crate::harness::codes::liggghts;
+use crate::harness::codes::{lammps, liggghts};
 use crate::harness::compare::{self, Code};
 use crate::{Real, Result};
 
@@ -56,6 +56,7 @@ pub fn run(opts: &BenchOptions, code: Code, n: usize) -> Result<ReferenceRun> {
     let time_split = match code {
         Code::Liggghts => liggghts::read_time_split(&dir.join(liggghts::LOG))?,
         Code::Yade => Vec::new(),
+        Code::Lammps => lammps::read_time_split(&dir.join(lammps::LOG))?,
     };
     Ok(ReferenceRun {
         code,

@@ -4,7 +4,7 @@
 //! fixes). Particle-steps are counted step by step (a hopper's spheres come and go).
 
 use crate::case::Case;
-use crate::harness::codes::liggghts;
+use crate::harness::codes::{lammps, liggghts};
 use crate::harness::compare::{self, Code};
 use crate::{Error, Real, Result};
 use std::fmt::Write as _;
@@ -67,6 +67,7 @@ pub(crate) fn time_case(case: &Case, against: &[Code], out: &Path) -> Result<Vec
         let split = match code {
             Code::Liggghts => liggghts::read_time_split(&dir.join(liggghts::LOG))?,
             Code::Yade => Vec::new(),
+            Code::Lammps => lammps::read_time_split(&dir.join(lammps::LOG))?,
         };
         timings.push(CaseTiming {
             case: case.name.clone(),

@@ -56,6 +56,8 @@ pub struct SummaryRow {
     pub time_over_liggghts: Option<Real>,
     /// This run's ns per particle-step over YADE's at the same N.
     pub time_over_yade: Option<Real>,
+    /// This run's ns per particle-step over LAMMPS's at the same N.
+    pub time_over_lammps: Option<Real>,
 }
 
 fn ratio(b: &Bench, code: Code, n: usize, ns: Real) -> Option<Real> {
@@ -80,6 +82,7 @@ pub fn summary_rows(b: &Bench) -> Vec<SummaryRow> {
                 particles_per_gb: Some(g.particles_per_gb()),
                 time_over_liggghts: ratio(b, Code::Liggghts, n, ns),
                 time_over_yade: ratio(b, Code::Yade, n, ns),
+                time_over_lammps: ratio(b, Code::Lammps, n, ns),
             });
         }
         for r in b.references.iter().filter(|r| r.particles == n) {
@@ -91,6 +94,7 @@ pub fn summary_rows(b: &Bench) -> Vec<SummaryRow> {
                 search: match r.code {
                     Code::Liggghts => "bin + Verlet list".into(),
                     Code::Yade => "InsertionSortCollider".into(),
+                    Code::Lammps => "bin + half Verlet list".into(),
                 },
                 steps: r.steps,
                 ns_per_particle_step: ns,
@@ -100,6 +104,7 @@ pub fn summary_rows(b: &Bench) -> Vec<SummaryRow> {
                 particles_per_gb: None,
                 time_over_liggghts: ratio(b, Code::Liggghts, n, ns),
                 time_over_yade: ratio(b, Code::Yade, n, ns),
+                time_over_lammps: ratio(b, Code::Lammps, n, ns),
             });
         }
     }
@@ -133,6 +138,7 @@ pub(crate) fn run_rows(b: &Bench) -> Vec<RunRow> {
             integrator: match r.code {
                 Code::Liggghts => "fix nve/sphere (velocity Verlet)".into(),
                 Code::Yade => "NewtonIntegrator (leapfrog)".into(),
+                Code::Lammps => "fix nve/sphere (velocity Verlet)".into(),
             },
             steps: r.steps,
             dt_s: s.time.dt,
@@ -281,13 +287,13 @@ pub fn markdown(b: &Bench, rows: &[SummaryRow]) -> String {
         b.options.threads, b.options.integrator
     );
     s.push_str(
-        "| N | code | search | steps | ns / particle-step | search share | false neighbours / step | search B / particle | particles / GB peak RSS | time / LIGGGHTS | time / YADE |\n",
+        "| N | code | search | steps | ns / particle-step | search share | false neighbours / step | search B / particle | particles / GB peak RSS | time / LIGGGHTS | time / YADE | time / LAMMPS |\n",
     );
-    s.push_str("|---:|---|---|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+    s.push_str("|---:|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
     for r in rows {
         let _ = writeln!(
             s,
-            "| {} | {} | {} | {} | {:.0} | {} | {} | {} | {} | {} | {} |",
+            "| {} | {} | {} | {} | {:.0} | {} | {} | {} | {} | {} | {} | {} |",
             r.particles,
             r.code,
             r.search,
@@ -299,6 +305,7 @@ pub fn markdown(b: &Bench, rows: &[SummaryRow]) -> String {
             cell(r.particles_per_gb, |v| format!("{:.2e}", v)),
             cell(r.time_over_liggghts, |v| format!("{v:.2}")),
             cell(r.time_over_yade, |v| format!("{v:.3}")),
+            cell(r.time_over_lammps, |v| format!("{v:.2}")),
         );
     }
     s

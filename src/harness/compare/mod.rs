@@ -1,4 +1,5 @@
-//! Cross-code comparison: run a case in gbpm and in a reference code (LIGGGHTS or YADE), and
+//! Cross-code comparison: run a case in gbpm and in a reference code (LIGGGHTS, YADE or
+//! LAMMPS), and
 //! compare the observables the case names ([`observe`]), each with its bound per code and
 //! against its closed form where one exists.
 
@@ -6,8 +7,8 @@ pub mod observe;
 pub mod suite;
 
 use crate::case::Case;
-use crate::harness::codes::liggghts;
 use crate::harness::codes::{DumpAtom, Frame, Outputs, PairFrame, Thermo};
+use crate::harness::codes::{lammps, liggghts};
 use crate::particles::Particles;
 use crate::{Error, Real, Result};
 use observe::{Quantity, Target};
@@ -25,34 +26,58 @@ pub enum Code {
     Liggghts,
     /// YADE 2023.02a (`yade`).
     Yade,
+    /// LAMMPS 29Sep2021 (`lmp`), its `pair_style granular`.
+    Lammps,
 }
 
 impl Code {
-    /// Parses `liggghts` or `yade`.
+    /// Every code, in the order reports list them.
+    pub const ALL: [Code; 3] = [Code::Liggghts, Code::Yade, Code::Lammps];
+
+    /// Parses `liggghts`, `yade` or `lammps`.
     pub fn by_name(name: &str) -> Result<Code> {
         match name {
             "liggghts" => Ok(Code::Liggghts),
             "yade" => Ok(Code::Yade),
+            "lammps" => Ok(Code::Lammps),
             _ => Err(Error::UnknownName {
                 kind: "code",
                 name: name.into(),
-                expected: "liggghts, yade".into(),
+                expected: "liggghts, yade, lammps".into(),
             }),
         }
     }
 
-    /// Its name and executable.
+    /// Its name (`--code`, the folder of its references, the Debian package).
     pub fn name(&self) -> &'static str {
         match self {
             Code::Liggghts => "liggghts",
             Code::Yade => "yade",
+            Code::Lammps => "lammps",
+        }
+    }
+
+    /// Its executable.
+    pub fn executable(&self) -> &'static str {
+        match self {
+            Code::Lammps => "lmp",
+            _ => self.name(),
+        }
+    }
+
+    /// The deck gbpm writes for it, relative to the run's folder.
+    pub fn deck(&self) -> &'static str {
+        match self {
+            Code::Liggghts => liggghts::DECK,
+            Code::Yade => crate::harness::codes::yade::SCRIPT,
+            Code::Lammps => lammps::DECK,
         }
     }
 
     /// True when the program is on PATH.
     pub fn installed(&self) -> bool {
         std::env::var_os("PATH")
-            .map(|paths| std::env::split_paths(&paths).any(|d| d.join(self.name()).is_file()))
+            .map(|paths| std::env::split_paths(&paths).any(|d| d.join(self.executable()).is_file()))
             .unwrap_or(false)
     }
 }
@@ -62,6 +87,7 @@ pub fn write_deck(code: Code, case: &Case, dir: &Path) -> Result<()> {
     match code {
         Code::Liggghts => liggghts::write_deck(case, dir),
         Code::Yade => crate::harness::codes::yade::write_script(case, dir),
+        Code::Lammps => lammps::write_deck(case, dir),
     }
 }
 
@@ -75,6 +101,7 @@ pub fn outputs(code: Code) -> &'static [&'static str] {
             crate::harness::codes::yade::THERMO,
             crate::harness::codes::yade::TIMING,
         ],
+        Code::Lammps => &[lammps::DUMP, lammps::PAIRS, lammps::LOG],
     }
 }
 
@@ -133,7 +160,7 @@ pub fn check_written(code: Code, dir: &Path, since: SystemTime) -> Result<()> {
 /// Writes the deck, runs the real program in `dir`, and parses its outputs, which the program
 /// must have written itself ([`run_reference_with`]).
 pub fn run_reference(code: Code, case: &Case, dir: &Path) -> Result<Outputs> {
-    run_reference_with(code, std::ffi::OsStr::new(code.name()), case, dir)
+    run_reference_with(code, std::ffi::OsStr::new(code.executable()), case, dir)
 }
 
 /// [`run_reference`] with `program` run in place of the code's own executable (same
@@ -147,19 +174,16 @@ pub fn run_reference_with(
 ) -> Result<Outputs> {
     write_deck(code, case, dir)?;
     remove_outputs(code, dir)?;
-    let deck = dir.join(match code {
-        Code::Liggghts => liggghts::DECK,
-        Code::Yade => crate::harness::codes::yade::SCRIPT,
-    });
+    let deck = dir.join(code.deck());
     let since = std::fs::metadata(&deck)
         .and_then(|m| m.modified())
         .map_err(|e| Error::io(&deck, e))?;
-    if program == code.name() && !code.installed() {
+    if program == code.executable() && !code.installed() {
         return Err(Error::Format {
-            path: PathBuf::from(code.name()),
+            path: PathBuf::from(code.executable()),
             reason: format!(
                 "`{}` is not on PATH; install it with `apt-get install -y {}` (as root)",
-                code.name(),
+                code.executable(),
                 code.name()
             ),
         });
@@ -168,6 +192,7 @@ pub fn run_reference_with(
     match code {
         Code::Liggghts => cmd.args(["-in", liggghts::DECK, "-log", liggghts::LOG]),
         Code::Yade => cmd.args(["-n", "-j1", "-x", crate::harness::codes::yade::SCRIPT]),
+        Code::Lammps => cmd.args(["-in", lammps::DECK, "-log", lammps::LOG, "-screen", "none"]),
     };
     let output = cmd
         .current_dir(dir)
@@ -239,6 +264,18 @@ pub fn load_reference(code: Code, case: &Case, dir: &Path) -> Result<Outputs> {
             };
             (out, [liggghts::DUMP, liggghts::PAIRS, liggghts::LOG])
         }
+        Code::Lammps => {
+            let frames = lammps::read_dump(&dir.join(lammps::DUMP), n)?;
+            let pairs = lammps::read_pairs(&dir.join(lammps::PAIRS), n)?;
+            let (thermo, wall_time_s) = lammps::read_log(&dir.join(lammps::LOG))?;
+            let out = Outputs {
+                frames,
+                pairs,
+                thermo,
+                wall_time_s,
+            };
+            (out, [lammps::DUMP, lammps::PAIRS, lammps::LOG])
+        }
         Code::Yade => {
             use crate::harness::codes::yade::{FRAMES, THERMO, read_outputs};
             (read_outputs(case, dir)?, [FRAMES, FRAMES, THERMO])
@@ -250,12 +287,13 @@ pub fn load_reference(code: Code, case: &Case, dir: &Path) -> Result<Outputs> {
     // case file, whose steps are a multiple of dump_every; not for a bench's `--steps`).
     let dumps: Vec<u64> = (0..=case.steps)
         .step_by(every as usize)
-        .filter(|s| code == Code::Liggghts || s.is_multiple_of(case.dump_every))
+        .filter(|s| code != Code::Yade || s.is_multiple_of(case.dump_every))
         .filter(|_| framed)
         .collect();
     let mut thermo: Vec<u64> = (0..=case.steps).step_by(case.dump_every as usize).collect();
-    // LIGGGHTS prints thermo at the last step of a run too; YADE's PyRunner and gbpm do not.
-    if code == Code::Liggghts && thermo.last() != Some(&case.steps) {
+    // LIGGGHTS and LAMMPS print thermo at the last step of a run too; YADE's PyRunner and
+    // gbpm do not.
+    if code != Code::Yade && thermo.last() != Some(&case.steps) {
         thermo.push(case.steps);
     }
     let check = |file: &str, what: &str, got: Vec<u64>, want: &[u64], every: u64| {
@@ -459,6 +497,7 @@ pub fn compare(
     let target = match code {
         Code::Liggghts => Target::Liggghts,
         Code::Yade => Target::Yade,
+        Code::Lammps => Target::Lammps,
     };
     let fail = |q: Quantity, reason: String| Error::Format {
         path: PathBuf::from(code.name()),

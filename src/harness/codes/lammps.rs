@@ -1,0 +1,409 @@
+//! LAMMPS (29Sep2021, Debian's `lammps`, binary `lmp`): the input deck and `read_data` file
+//! written from a [`Case`] with `pair_style granular`, and the parsers of what it writes (the
+//! dump and log formats it shares with LIGGGHTS, its descendant).
+//!
+//! How the deck expresses gbpm's laws (every pair of types set explicitly: LAMMPS's own mixing
+//! of Hertz moduli between two types drops the 4/3 of its `hertz/material`):
+//! - Hooke: `hooke kn gamma_n damping velocity` (absolute damping, LIGGGHTS's
+//!   `absolute_damping on`), `tangential linear_history kt xgammat mu` with
+//!   xgammat = gamma_t / gamma_n, the ratio LAMMPS multiplies the normal damping by;
+//! - Hertz: `hertz (4/3) Y* e' damping tsuji`, `tangential mindlin 8 G* xgammat mu`. LAMMPS's
+//!   Tsuji damping is alpha sqrt(m* k_n), alpha a polynomial of the restitution it is given;
+//!   LIGGGHTS's is sqrt(5) |beta(e)| in the same form, so the deck gives the e' whose alpha is
+//!   that ([`tsuji_restitution`]): the same law up to rounding. Tangential damping is
+//!   2 sqrt(G* / Y*) times the normal one in LIGGGHTS, so xgammat is that;
+//! - `limit_damping` is LIGGGHTS's `limitForce on` (a normal force clamped at zero);
+//! - walls: the spheres of each material meet each wall through their own fix (a group per
+//!   material), `fix wall/gran` for still axis-aligned planes and `fix wall/gran/region` for
+//!   cylinders, other planes and moving walls (a region moved by `move` or `rotate`).
+//!
+//! Conventions that differ from gbpm and LIGGGHTS, which the deck cannot change (measured in
+//! docs/lammps.md): the surface velocity of a pair uses the radius R as lever arm, its torque
+//! R - delta/2, and against a wall R for both (gbpm and LIGGGHTS: R - delta/2); the stored
+//! tangential displacement is projected onto the tangent plane and rescaled to its old length
+//! before v_t dt is added (LIGGGHTS adds, then projects without rescaling). Not expressible:
+//! mesh walls (this version reads no STL), insertions and outlets.
+
+use super::lammps_files;
+pub(crate) use super::lammps_files::read_time_split;
+pub use super::lammps_files::{read_dump, read_pairs};
+use super::outputs::Thermo;
+use crate::case::Case;
+use crate::contact::NormalModel;
+use crate::walls::Shape;
+use crate::{Error, Real, Result, Vec3};
+use std::fmt::Write as _;
+use std::path::Path;
+
+/// The deck's file names, relative to its directory.
+pub const DECK: &str = "deck.in";
+/// The `read_data` file.
+pub const DATA: &str = "data.lmp";
+/// The per-atom dump.
+pub const DUMP: &str = "dump.txt";
+/// The contacting-pairs dump.
+pub const PAIRS: &str = "pairs.txt";
+/// The log.
+pub const LOG: &str = "log.lammps";
+
+/// The thermo table and loop time of a LAMMPS log ([`lammps_files::read_log`]).
+pub fn read_log(path: &Path) -> Result<(Vec<Thermo>, Real)> {
+    lammps_files::read_log(path, "LAMMPS")
+}
+
+fn refuse(reason: String) -> Error {
+    Error::NotExpressible {
+        code: "lammps",
+        reason,
+    }
+}
+
+/// Writes `deck.in` and `data.lmp` for `case` into `dir`, or says why LAMMPS cannot run it.
+pub fn write_deck(case: &Case, dir: &Path) -> Result<()> {
+    let deck = deck(case)?;
+    std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
+    let data = lammps_files::data_file(case, "LAMMPS");
+    let write = |name: &str, text: &str| {
+        let path = dir.join(name);
+        std::fs::write(&path, text).map_err(|e| Error::io(path, e))
+    };
+    write(DATA, &data)?;
+    write(DECK, &deck)
+}
+
+/// LAMMPS's Tsuji polynomial: alpha of the restitution `e` (`pair_granular.cpp`).
+fn tsuji_alpha(e: Real) -> Real {
+    1.2728 - 4.2783 * e + 11.087 * e * e - 22.348 * e.powi(3) + 27.467 * e.powi(4)
+        - 18.022 * e.powi(5)
+        + 4.8218 * e.powi(6)
+}
+
+/// The restitution to give LAMMPS's `damping tsuji` so that its alpha is sqrt(5) |beta(e)|,
+/// LIGGGHTS's damping of restitution `e` in LAMMPS's form: the root of the polynomial by
+/// bisection on [0, 1.1], where it falls from 1.27 to -0.03 (through 0 at e = 1.00015).
+pub fn tsuji_restitution(e: Real) -> Result<Real> {
+    let ln_e = e.ln();
+    let beta = ln_e / (ln_e * ln_e + std::f64::consts::PI * std::f64::consts::PI).sqrt();
+    let target = 5.0_f64.sqrt() * beta.abs();
+    let (mut lo, mut hi) = (0.0, 1.1);
+    if !(tsuji_alpha(lo) >= target && tsuji_alpha(hi) <= target) {
+        return Err(refuse(format!(
+            "restitution {e}: LAMMPS's Tsuji damping cannot reach LIGGGHTS's (alpha {target})"
+        )));
+    }
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        if mid == lo || mid == hi {
+            break;
+        }
+        if tsuji_alpha(mid) > target {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    Ok(0.5 * (lo + hi))
+}
+
+/// The contact model between materials `a` and `b` as `pair_style granular` arguments
+/// (the same for `fix wall/gran granular`).
+fn model(case: &Case, a: usize, b: usize) -> Result<String> {
+    let c = &case.materials;
+    let law = c.law(a, b);
+    let v = c.pair(a, b);
+    let limit = if c.limit_force { " limit_damping" } else { "" };
+    let mu = law.friction;
+    match law.normal {
+        NormalModel::HookeStiffness {
+            kn,
+            kt,
+            gamma_n,
+            gamma_t,
+        } => {
+            let xgammat = match (c.tangential_damping, gamma_t) {
+                (false, _) | (true, 0.0) => 0.0,
+                (true, g) if gamma_n > 0.0 => g / gamma_n,
+                (true, _) => {
+                    return Err(refuse(format!(
+                        "materials {a} and {b}: LAMMPS's tangential damping is a multiple of \
+                         the normal one, which is 0 here"
+                    )));
+                }
+            };
+            Ok(format!(
+                "hooke {kn:.17e} {gamma_n:.17e} tangential linear_history {kt:.17e} \
+                 {xgammat:.17e} {mu:.17e} damping velocity{limit}"
+            ))
+        }
+        NormalModel::Hertz { y_eff, g_eff, .. } => {
+            let e = tsuji_restitution(v.restitution)?;
+            let xgammat = match c.tangential_damping {
+                true => 2.0 * (g_eff / y_eff).sqrt(),
+                false => 0.0,
+            };
+            Ok(format!(
+                "hertz {:.17e} {e:.17e} tangential mindlin {:.17e} {xgammat:.17e} {mu:.17e} \
+                 damping tsuji{limit}",
+                4.0 / 3.0 * y_eff,
+                8.0 * g_eff
+            ))
+        }
+    }
+}
+
+/// A material pair that cannot touch still needs coefficients: those of a pair that can.
+fn model_or_any(case: &Case, a: usize, b: usize) -> Result<String> {
+    let m = &case.materials;
+    if m.meets(a, b) {
+        return model(case, a, b);
+    }
+    let n = m.len();
+    match (0..n * n).find(|&k| m.meets(k / n, k % n)) {
+        Some(k) => model(case, k / n, k % n),
+        None => model(case, a, b),
+    }
+}
+
+/// A wall's surface as the arguments after `fix ... wall/gran granular MODEL` (`zplane lo NULL`
+/// for a still axis-aligned plane), or as a region (`region` lines written into `regions`).
+fn wall_style(case: &Case, k: usize, regions: &mut String) -> Result<String> {
+    let w = &case.walls[k];
+    let why = |reason: &str| refuse(format!("wall {k} ({}): {reason}", w.describe()));
+    let m = &w.motion;
+    // A region moved by `move` (displacement variables of the time) or `rotate` (an angle
+    // variable), its variables written before it.
+    let region = |body: String, regions: &mut String| -> Result<String> {
+        let mut line = format!("region wall{k} {body}");
+        if m.velocity != Vec3::zeros() && m.angular_velocity != Vec3::zeros() {
+            return Err(why(
+                "a wall both translating and turning is not written (a LAMMPS region turns \
+                 about a point that does not move)",
+            ));
+        }
+        if m.velocity != Vec3::zeros() {
+            for (axis, v) in ["x", "y", "z"].iter().zip(m.velocity.iter()) {
+                let _ = writeln!(regions, "variable wall{k}{axis} equal {v:.17e}*time");
+            }
+            let _ = write!(line, " move v_wall{k}x v_wall{k}y v_wall{k}z");
+        }
+        if m.angular_velocity != Vec3::zeros() {
+            let (omega, p) = (m.angular_velocity, m.pivot);
+            let axis = omega / omega.norm();
+            let _ = writeln!(
+                regions,
+                "variable wall{k}angle equal {:.17e}*time",
+                omega.norm()
+            );
+            let _ = write!(
+                line,
+                " rotate v_wall{k}angle {:.17e} {:.17e} {:.17e} {:.17e} {:.17e} {:.17e}",
+                p.x, p.y, p.z, axis.x, axis.y, axis.z
+            );
+        }
+        let _ = writeln!(regions, "{line} units box");
+        Ok(format!("region wall{k}"))
+    };
+    match w.shape {
+        Shape::AxisPlane {
+            axis,
+            position,
+            inward,
+        } if m.is_still() => {
+            let name = ["xplane", "yplane", "zplane"][axis];
+            // `xplane lo hi` is two planes of which the nearer acts: one of them NULL.
+            Ok(match inward > 0.0 {
+                true => format!("{name} {position:.17e} NULL"),
+                false => format!("{name} NULL {position:.17e}"),
+            })
+        }
+        Shape::AxisPlane {
+            axis,
+            position,
+            inward,
+        } => {
+            let mut n = Vec3::zeros();
+            n[axis] = inward;
+            let mut p = Vec3::zeros();
+            p[axis] = position;
+            region(
+                format!(
+                    "plane {:.17e} {:.17e} {:.17e} {:.17e} {:.17e} {:.17e} side in",
+                    p.x, p.y, p.z, n.x, n.y, n.z
+                ),
+                regions,
+            )
+        }
+        Shape::Plane {
+            point: p,
+            normal: n,
+        } => region(
+            format!(
+                "plane {:.17e} {:.17e} {:.17e} {:.17e} {:.17e} {:.17e} side in",
+                p.x, p.y, p.z, n.x, n.y, n.z
+            ),
+            regions,
+        ),
+        Shape::Cylinder {
+            axis,
+            centre,
+            radius,
+            inside,
+        } => {
+            let (a, b) = ((axis + 1) % 3, (axis + 2) % 3);
+            // LAMMPS's c1 c2 are the other two axes in x, y, z order.
+            let (c1, c2) = (centre[a.min(b)], centre[a.max(b)]);
+            let side = if inside { "in" } else { "out" };
+            region(
+                format!(
+                    "cylinder {} {c1:.17e} {c2:.17e} {radius:.17e} INF INF side {side}",
+                    ["x", "y", "z"][axis]
+                ),
+                regions,
+            )
+        }
+        Shape::Mesh(_) => Err(why(
+            "LAMMPS 29Sep2021 has no mesh walls (no STL reader in `fix wall/gran`)",
+        )),
+    }
+}
+
+fn deck(case: &Case) -> Result<String> {
+    if !case.insertions.is_empty() || case.has_flow() {
+        return Err(refuse(
+            "insertions and outlets are not written for LAMMPS (its `fix pour` and `fix \
+             deposit` insert otherwise than LIGGGHTS's `insert/rate/region`)"
+                .into(),
+        ));
+    }
+    let n = case.materials.len();
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "# LAMMPS 29Sep2021 deck written by gbpm for case {}; run: lmp -in {DECK} -log {LOG}",
+        case.name
+    );
+    let boundary = case.domain.periodic.map(|p| if p { "p" } else { "f" });
+    s.push_str("atom_style sphere\natom_modify map array\ncomm_modify vel yes\n");
+    let _ = writeln!(s, "boundary {}", boundary.join(" "));
+    // Newton's third law across processors on: a pair across a periodic face is then one entry
+    // of the half neighbour list, not one per side (the contact dump lists it once).
+    s.push_str("newton on\nunits si\nprocessors 1 1 1\n");
+    let _ = writeln!(s, "read_data {DATA}");
+    let _ = writeln!(s, "neighbor {:.17e} bin\nneigh_modify delay 0", case.skin());
+    s.push_str("pair_style granular\n");
+    for a in 0..n {
+        for b in a..n {
+            let _ = writeln!(
+                s,
+                "pair_coeff {} {} {}",
+                a + 1,
+                b + 1,
+                model_or_any(case, a, b)?
+            );
+        }
+    }
+    let _ = writeln!(s, "timestep {:.17e}", case.dt);
+    let g = case.gravity;
+    if g != Vec3::zeros() {
+        let u = g / g.norm();
+        let _ = writeln!(
+            s,
+            "fix gravi all gravity {:.17e} vector {:.17e} {:.17e} {:.17e}",
+            g.norm(),
+            u.x,
+            u.y,
+            u.z
+        );
+    }
+    // The sphere materials, each a group when there are several.
+    let spheres: Vec<usize> = {
+        let mut m: Vec<usize> = case
+            .particles
+            .material
+            .iter()
+            .map(|&m| m as usize)
+            .collect();
+        m.sort_unstable();
+        m.dedup();
+        m
+    };
+    let group = |m: usize| match spheres.len() {
+        1 => "all".to_string(),
+        _ => format!("type{}", m + 1),
+    };
+    if spheres.len() > 1 {
+        for &m in &spheres {
+            let _ = writeln!(s, "group type{} type {}", m + 1, m + 1);
+        }
+    }
+    let mut regions = String::new();
+    let mut fixes = String::new();
+    for (k, w) in case.walls.iter().enumerate() {
+        let style = wall_style(case, k, &mut regions)?;
+        let fix = if style.starts_with("region") {
+            "wall/gran/region"
+        } else {
+            "wall/gran"
+        };
+        for &m in &spheres {
+            let wm = w.material as usize;
+            if !case.materials.meets(m, wm) {
+                continue;
+            }
+            let _ = writeln!(
+                fixes,
+                "fix wall{k}m{} {} {fix} granular {} {style}",
+                m + 1,
+                group(m),
+                model(case, m, wm)?
+            );
+        }
+    }
+    s.push_str(&regions);
+    s.push_str(&fixes);
+    s.push_str("fix integr all nve/sphere\n");
+    s.push_str(
+        "compute ket all ke\ncompute rke all erotate/sphere\n\
+         compute pairs all property/local patom1 patom2 cutoff radius\n",
+    );
+    let cpu = if case.clock { " cpu" } else { "" };
+    let _ = writeln!(
+        s,
+        "thermo_style custom step atoms c_ket c_rke{cpu}\nthermo_modify norm no format float \
+         %.16e\nthermo {}",
+        case.dump_every
+    );
+    let every = case.frame_every();
+    let _ = writeln!(
+        s,
+        "dump d1 all custom {every} {DUMP} id radius x y z vx vy vz omegax omegay omegaz"
+    );
+    let _ = writeln!(
+        s,
+        "dump_modify d1 sort id format line \"%d{}\"",
+        " %.16e".repeat(10)
+    );
+    let _ = writeln!(s, "dump d2 all local {every} {PAIRS} c_pairs[1] c_pairs[2]");
+    let _ = writeln!(s, "run {}", case.steps);
+    Ok(s)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The Tsuji restitution gives LIGGGHTS's alpha to rounding, over the range of
+    /// restitutions cases use, a restitution of 1 an alpha of 0; below e = 0.11 LIGGGHTS's
+    /// damping is beyond the polynomial's reach (alpha(0) = 1.27), and refused.
+    #[test]
+    fn tsuji_restitution_reproduces_liggghts_damping() {
+        assert!(tsuji_restitution(0.1).is_err());
+        for e in [0.2, 0.3, 0.5, 0.551, 0.7, 0.9, 0.99, 1.0] {
+            let ln_e: Real = Real::ln(e);
+            let beta = ln_e / (ln_e * ln_e + std::f64::consts::PI.powi(2)).sqrt();
+            let alpha = tsuji_alpha(tsuji_restitution(e).unwrap());
+            let want = 5.0_f64.sqrt() * beta.abs();
+            assert!((alpha - want).abs() <= 1e-14, "e {e}: {alpha} vs {want}");
+        }
+    }
+}
