@@ -30,6 +30,7 @@ fn main() -> gbpm::Result<()> {
         friction: 0.5,
         limit_force: true,
         tangential_damping: false,
+        conventions: gbpm::contact::Conventions::Liggghts,
     };
     let forces = ForceField {
         laws: law.into(),

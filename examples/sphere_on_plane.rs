@@ -35,6 +35,7 @@ fn main() -> gbpm::Result<()> {
         friction: 0.5,
         limit_force: true,
         tangential_damping: false,
+        conventions: gbpm::contact::Conventions::Liggghts,
     };
     let g = 9.81;
     let forces = ForceField {

@@ -423,6 +423,7 @@ impl Scenario {
             friction: c.friction,
             limit_force: c.limit_force,
             tangential_damping: c.tangential_damping,
+            conventions: crate::contact::Conventions::Liggghts,
         }
     }
 

@@ -285,6 +285,7 @@ fn hertz_contact_duration_matches_hertz_theory() {
         friction: 0.5,
         limit_force: true,
         tangential_damping: false,
+        conventions: gbpm::contact::Conventions::Liggghts,
     };
     let v = 0.5;
     let tc = hertz_elastic_duration(mass() / 2.0, youngs / (2.0 * (1.0 - nu * nu)), R / 2.0, v);
@@ -316,6 +317,7 @@ fn damped_hertz_restitution_matches_the_integrated_equation_of_motion() {
         friction: 0.5,
         limit_force: true,
         tangential_damping: false,
+        conventions: gbpm::contact::Conventions::Liggghts,
     };
     let (m, y, r) = (mass() / 2.0, youngs / (2.0 * (1.0 - nu * nu)), R / 2.0);
     let beta = e.ln() / (e.ln().powi(2) + PI * PI).sqrt();

@@ -50,6 +50,7 @@ fn settling_sphere(name: &str, gamma_n: Real, dt: Real, steps: u64) -> (Real, Re
         friction: 0.5,
         limit_force: false,
         tangential_damping: false,
+        conventions: gbpm::contact::Conventions::Liggghts,
     };
     let floor = Wall::plane(2, 0.0, 1.0, 0);
     let mut sim = simulation(

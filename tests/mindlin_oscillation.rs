@@ -66,6 +66,7 @@ fn oscillation(
         friction: FRICTION,
         limit_force: true,
         tangential_damping,
+        conventions: gbpm::contact::Conventions::Liggghts,
     };
     let floor = Wall::plane(2, 0.0, 1.0, 0);
     let mut p = Particles::new();

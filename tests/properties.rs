@@ -237,13 +237,18 @@ fn law() -> impl Strategy<Value = ContactLaw> {
         0.0..1.0f64,
         any::<bool>(),
         any::<bool>(),
+        any::<bool>(),
     )
         .prop_map(
-            |(normal, friction, limit_force, tangential_damping)| ContactLaw {
+            |(normal, friction, limit_force, tangential_damping, lammps)| ContactLaw {
                 normal,
                 friction,
                 limit_force,
                 tangential_damping,
+                conventions: match lammps {
+                    true => gbpm::contact::Conventions::Lammps,
+                    false => gbpm::contact::Conventions::Liggghts,
+                },
             },
         )
 }
@@ -509,6 +514,7 @@ fn the_coulomb_cap_holds_just_above_it() {
         friction: 0.5,
         limit_force: true,
         tangential_damping: false,
+        conventions: gbpm::contact::Conventions::Liggghts,
     };
     let g = gbpm::contact::Geometry {
         normal: Vec3::z(),

@@ -92,6 +92,10 @@ pub struct ModelFile {
     pub limit_force: bool,
     /// Tangential damping while sticking (LIGGGHTS `tangential_damping on`).
     pub tangential_damping: bool,
+    /// `liggghts` (the default) or `lammps`: whose lever arms and spring frame the law
+    /// follows ([`crate::contact::Conventions`]).
+    #[serde(default)]
+    pub conventions: crate::contact::Conventions,
 }
 
 /// `[materials.NAME]`.

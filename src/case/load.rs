@@ -759,6 +759,7 @@ fn resolve(f: &CaseFile, src: &Source) -> Result<Case> {
         normal: f.model.normal,
         limit_force: f.model.limit_force,
         tangential_damping: f.model.tangential_damping,
+        conventions: f.model.conventions,
         list,
         pairs,
     };

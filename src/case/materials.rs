@@ -46,6 +46,8 @@ pub struct Materials {
     pub limit_force: bool,
     /// LIGGGHTS `tangential_damping`.
     pub tangential_damping: bool,
+    /// LIGGGHTS's lever arms and spring frame (the default), or LAMMPS's.
+    pub conventions: crate::contact::Conventions,
     /// The materials, in index order (the case file's, sorted by name).
     pub list: Vec<Material>,
     /// Row-major `list.len()` squared, symmetric.
@@ -68,6 +70,7 @@ impl Materials {
             },
             limit_force: c.limit_force,
             tangential_damping: c.tangential_damping,
+            conventions: crate::contact::Conventions::Liggghts,
             list: vec![Material {
                 name: "grain".into(),
                 density,
@@ -132,6 +135,7 @@ impl Materials {
             friction: v.friction,
             limit_force: self.limit_force,
             tangential_damping: self.tangential_damping,
+            conventions: self.conventions,
         }
     }
 

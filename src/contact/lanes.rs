@@ -210,12 +210,10 @@ impl PairBatch {
             let c = coefficients(self, l, g.overlap);
             let kt = c.2;
             let sticking = law.respond_sticking(&g, &motion, c, &mut shear, dt, SHEAR_UPDATE);
-            let (fn_, ft_friction) = (sticking.response.normal_force, sticking.ft_friction);
-            let ft_shear = kt * shear.norm();
+            let ft_shear = law.tangential_load(&sticking, kt, &shear);
             let mut capped = shear;
-            let sliding =
-                ContactLaw::respond_sliding(&g, fn_, kt, &mut capped, ft_friction, ft_shear);
-            let (r, spring) = if !sticking.surely && ft_shear > ft_friction {
+            let sliding = law.respond_sliding(&g, &sticking, kt, &mut capped, ft_shear);
+            let (r, spring) = if !sticking.surely && ft_shear > sticking.ft_friction {
                 (sliding, capped)
             } else {
                 (sticking.response, shear)
@@ -314,6 +312,7 @@ pub struct PairSums<'a> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::contact::Conventions;
     use rand::{Rng, SeedableRng};
 
     fn laws() -> Vec<ContactLaw> {
@@ -327,12 +326,15 @@ mod tests {
         let mut out = Vec::new();
         for normal in [hooke, hertz] {
             for (limit_force, tangential_damping) in [(true, true), (false, false)] {
-                out.push(ContactLaw {
-                    normal,
-                    friction: 0.5,
-                    limit_force,
-                    tangential_damping,
-                });
+                for conventions in [Conventions::Liggghts, Conventions::Lammps] {
+                    out.push(ContactLaw {
+                        normal,
+                        friction: 0.5,
+                        limit_force,
+                        tangential_damping,
+                        conventions,
+                    });
+                }
             }
         }
         out

@@ -58,6 +58,23 @@ impl NormalModel {
     }
 }
 
+/// Whose conventions a law follows where the DEM codes it is compared with differ.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Conventions {
+    /// LIGGGHTS's, gbpm's default: the lever arm r - delta/2 for the surface velocity and the
+    /// torque, of a pair and against a wall; the tangential spring advanced by v_t dt, then
+    /// projected on the tangent plane.
+    #[default]
+    Liggghts,
+    /// LAMMPS's `pair_style granular` and `fix wall/gran` (29Sep2021): a pair's surface
+    /// velocity with the radius r as lever (its torque with r - delta/2), a wall's velocity
+    /// and torque both with r; the spring projected on the tangent plane and rescaled to its
+    /// length before it is advanced. With them gbpm follows LAMMPS to round-off, which
+    /// validates the LAMMPS decks term by term (docs/lammps.md).
+    Lammps,
+}
+
 /// A whole contact law, the same for particle-particle and particle-wall contacts.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ContactLaw {
@@ -69,6 +86,8 @@ pub struct ContactLaw {
     pub limit_force: bool,
     /// Apply tangential damping while sticking (LIGGGHTS `tangential_damping on`).
     pub tangential_damping: bool,
+    /// LIGGGHTS's lever arms and spring frame, or LAMMPS's.
+    pub conventions: Conventions,
 }
 
 /// The motion of the two bodies at the contact, as the law needs it.
@@ -170,12 +189,21 @@ impl ContactLaw {
             return sticking.response;
         }
         let kt = coefficients.2;
-        let (fn_, ft_friction) = (sticking.response.normal_force, sticking.ft_friction);
-        let ft_shear = kt * shear.norm();
-        if ft_shear > ft_friction {
-            Self::respond_sliding(g, fn_, kt, shear, ft_friction, ft_shear)
+        let ft_shear = self.tangential_load(&sticking, kt, shear);
+        if ft_shear > sticking.ft_friction {
+            self.respond_sliding(g, &sticking, kt, shear, ft_shear)
         } else {
             sticking.response
+        }
+    }
+
+    /// What the Coulomb cap bounds: the spring's force kt |shear| (LIGGGHTS, which damps only
+    /// a sticking contact), or the spring's and the damping's together (LAMMPS).
+    #[inline(always)]
+    pub(crate) fn tangential_load(&self, sticking: &Sticking, kt: Real, shear: &Vec3) -> Real {
+        match self.conventions {
+            Conventions::Liggghts => kt * shear.norm(),
+            Conventions::Lammps => sticking.ft.norm(),
         }
     }
 
@@ -197,7 +225,14 @@ impl ContactLaw {
         let vr = m.relative_velocity;
         let vn = vr.dot(&en);
         let vt = vr - vn * en;
-        let wr = g.lever_i * m.omega_i + g.lever_j * m.omega_j;
+        let wr = match self.conventions {
+            Conventions::Liggghts => g.lever_i * m.omega_i + g.lever_j * m.omega_j,
+            // The radii, r - delta/2 + delta/2 (a wall's lever_j is 0 and its spin too).
+            Conventions::Lammps => {
+                let half = 0.5 * g.overlap;
+                (g.lever_i + half) * m.omega_i + (g.lever_j + half) * m.omega_j
+            }
+        };
         // Relative velocity of the contact points, tangential part.
         let vtr = vt + en.cross(&wr);
 
@@ -207,53 +242,98 @@ impl ContactLaw {
         }
 
         if shear_update {
-            *shear += vtr * dt;
-            // Keep the spring in the current tangent plane: LIGGGHTS projects it, without
-            // restoring its length.
-            let rsht = shear.dot(&en);
-            *shear -= rsht * en;
+            match self.conventions {
+                // Keep the spring in the current tangent plane: LIGGGHTS projects it, without
+                // restoring its length.
+                Conventions::Liggghts => {
+                    *shear += vtr * dt;
+                    let rsht = shear.dot(&en);
+                    *shear -= rsht * en;
+                }
+                Conventions::Lammps => {
+                    let rsht = shear.dot(&en);
+                    let length = shear.norm();
+                    *shear -= rsht * en;
+                    let projected = shear.norm();
+                    *shear *= if projected > 0.0 {
+                        length / projected
+                    } else {
+                        0.0
+                    };
+                    *shear += vtr * dt;
+                }
+            }
         }
         let ft_friction = self.friction * fn_.abs();
         // Most contacts stick far below the Coulomb cap. Decided on squares with a margin far
         // above their round-off, that needs no square root and agrees with the exact test,
         // which every other contact takes.
-        let surely = kt * kt * shear.norm_squared() < ft_friction * ft_friction * (1.0 - 1e-9);
-        let ft = -kt * *shear - gamma_t * vtr;
+        let damping = gamma_t * vtr;
+        let ft = -kt * *shear - damping;
+        let load = match self.conventions {
+            Conventions::Liggghts => kt * kt * shear.norm_squared(),
+            Conventions::Lammps => ft.norm_squared(),
+        };
+        let surely = load < ft_friction * ft_friction * (1.0 - 1e-9);
         Sticking {
-            response: Self::response(g, fn_, ft),
+            response: self.response(g, fn_, ft),
             ft_friction,
             surely,
+            ft,
+            damping,
         }
     }
 
-    /// The response of a sliding contact: the spring's force capped at Coulomb (`ft_friction`,
-    /// below `ft_shear` = kt |shear|) and the spring truncated to match.
+    /// The response of a sliding contact: the tangential force capped at Coulomb
+    /// (`sticking.ft_friction`, below `ft_shear`, the [`Self::tangential_load`]) and the spring
+    /// truncated to match. LIGGGHTS caps the spring's force, LAMMPS the spring's and the
+    /// damping's together, and keeps the spring that gives the capped force with the damping.
     #[inline(always)]
     pub(crate) fn respond_sliding(
+        &self,
         g: &Geometry,
-        fn_: Real,
+        sticking: &Sticking,
         kt: Real,
         shear: &mut Vec3,
-        ft_friction: Real,
         ft_shear: Real,
     ) -> ContactResponse {
-        let mut ft = -kt * *shear;
-        if ft_shear != 0.0 {
-            ft *= ft_friction / ft_shear;
-            *shear = -ft / kt;
-        } else {
-            ft = Vec3::zeros();
-        }
-        Self::response(g, fn_, ft)
+        let (fn_, ft_friction) = (sticking.response.normal_force, sticking.ft_friction);
+        let ft = match self.conventions {
+            Conventions::Liggghts => {
+                let mut ft = -kt * *shear;
+                if ft_shear != 0.0 {
+                    ft *= ft_friction / ft_shear;
+                    *shear = -ft / kt;
+                } else {
+                    ft = Vec3::zeros();
+                }
+                ft
+            }
+            Conventions::Lammps => {
+                if *shear != Vec3::zeros() {
+                    let ft = sticking.ft;
+                    *shear = (-1.0 / kt) * (ft * ft_friction / ft_shear + sticking.damping);
+                    ft * (ft_friction / ft_shear)
+                } else {
+                    Vec3::zeros()
+                }
+            }
+        };
+        self.response(g, fn_, ft)
     }
 
     /// What the normal force `fn_` and tangential force `ft` on i do to both bodies.
     #[inline(always)]
-    fn response(g: &Geometry, fn_: Real, ft: Vec3) -> ContactResponse {
+    fn response(&self, g: &Geometry, fn_: Real, ft: Vec3) -> ContactResponse {
         let tor = g.normal.cross(&ft);
+        // LAMMPS's torque lever against a wall (lever_j = 0) is the radius.
+        let lever_i = match self.conventions {
+            Conventions::Lammps if g.lever_j == 0.0 => g.lever_i + 0.5 * g.overlap,
+            _ => g.lever_i,
+        };
         ContactResponse {
             force_i: fn_ * g.normal + ft,
-            torque_i: -g.lever_i * tor,
+            torque_i: -lever_i * tor,
             torque_j: -g.lever_j * tor,
             normal_force: fn_,
         }
@@ -268,4 +348,8 @@ pub(crate) struct Sticking {
     pub ft_friction: Real,
     /// The spring is below the cap by more than round-off: the response is the contact's.
     pub surely: bool,
+    /// The tangential force on i while sticking, spring and damping, N.
+    pub ft: Vec3,
+    /// Its damping part gamma_t v_t, N.
+    pub damping: Vec3,
 }

@@ -16,6 +16,6 @@ pub mod store;
 pub mod table;
 
 pub use geometry::Geometry;
-pub use law::{ContactLaw, ContactResponse, NormalModel};
+pub use law::{ContactLaw, ContactResponse, Conventions, NormalModel};
 pub use store::ContactStore;
 pub use table::LawTable;

@@ -85,6 +85,7 @@ pub fn hooke_law(friction: Real) -> ContactLaw {
         friction,
         limit_force: true,
         tangential_damping: false,
+        conventions: gbpm::contact::Conventions::Liggghts,
     }
 }
 

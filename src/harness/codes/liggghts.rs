@@ -40,6 +40,12 @@ fn write_file(path: &Path, text: &str) -> Result<()> {
 
 /// Writes `deck.in`, `data.lmp` and each mesh wall's `meshK.stl` for `case` into `dir`.
 pub fn write_deck(case: &Case, dir: &Path) -> Result<()> {
+    if case.materials.conventions != crate::contact::Conventions::Liggghts {
+        return Err(Error::NotExpressible {
+            code: "liggghts",
+            reason: "the case follows LAMMPS's lever arms and spring ([model] conventions)".into(),
+        });
+    }
     let walls = deck_walls(case)?;
     let inserts = deck_insertions(case)?;
     std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;

@@ -63,6 +63,12 @@ pub const CLOCK: &str = "clock.txt";
 /// Writes the script and its initial state into `dir`; a case whose pair values YADE cannot
 /// express (its materials combine per-material values) is an error that says which.
 pub fn write_script(case: &Case, dir: &Path) -> Result<()> {
+    if case.materials.conventions != crate::contact::Conventions::Liggghts {
+        return Err(Error::NotExpressible {
+            code: "yade",
+            reason: "the case follows LAMMPS's lever arms and spring ([model] conventions)".into(),
+        });
+    }
     let materials = yade_materials(case)?;
     yade_walls(case)?;
     if case.domain.periodic.iter().any(|&p| p) {

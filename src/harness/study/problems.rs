@@ -86,6 +86,7 @@ pub fn hooke(gamma_n: Real, friction: Real, limit_force: bool) -> ContactLaw {
         friction,
         limit_force,
         tangential_damping: false,
+        conventions: crate::contact::Conventions::Liggghts,
     }
 }
 
@@ -219,6 +220,7 @@ impl HertzSqueeze {
             friction: 0.5,
             limit_force: true,
             tangential_damping: false,
+            conventions: crate::contact::Conventions::Liggghts,
         };
         let NormalModel::Hertz { y_eff, .. } = law.normal else {
             unreachable!()
