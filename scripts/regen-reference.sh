@@ -18,6 +18,7 @@ runs() {
     # LAMMPS has no mesh walls and gbpm writes no LAMMPS insertion: the other cases.
     for case in two-sphere two-sphere-oblique sphere-wall sphere-wall-oblique cluster \
       two-sphere-hertz two-materials sphere-cylinder sphere-moving-plate periodic-box \
+      hooke-damped-oblique hertz-oblique hertz-oblique-damped \
       sandfill-706 sandfill-4060; do echo "$case 1 $case"; done
     return
   fi

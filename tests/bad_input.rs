@@ -329,8 +329,8 @@ fn bench_options_are_checked_before_running() {
         (&["--steps", "0"], "option `--steps`: must be at least 1"),
         (&["--threads", "0"], "invalid value '0' for '--threads <N>'"),
         (
-            &["--against", "lammps"],
-            "invalid value 'lammps' for '--against",
+            &["--against", "ls-dyna"],
+            "invalid value 'ls-dyna' for '--against",
         ),
         (
             &["--integrator", "rk4"],
@@ -394,7 +394,10 @@ fn compare_options_are_named_and_checked_before_running() {
             &["--search", "octree"],
             "invalid value 'octree' for '--search",
         ),
-        (&["--code", "lammps"], "invalid value 'lammps' for '--code"),
+        (
+            &["--code", "ls-dyna"],
+            "invalid value 'ls-dyna' for '--code",
+        ),
     ] {
         let dir = tempfile::tempdir().unwrap();
         let out = gbpm()

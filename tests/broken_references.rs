@@ -223,7 +223,12 @@ fn lammps_family(code: Code) -> Vec<Corruption> {
             "dump cut mid-number",
             d,
             cut(4),
-            &["line 451:", "omegaz `0.0000000000000000e+` is not a number"],
+            // LIGGGHTS's last number cut to `...e+`, LAMMPS's (a trailing blank) to `...e`.
+            &[
+                "line 451:",
+                "omegaz `0.0000000000000000e",
+                "is not a number",
+            ],
         ),
         c(
             "dump cut mid-frame",
@@ -401,7 +406,7 @@ fn lammps_family(code: Code) -> Vec<Corruption> {
             "pairs cut mid-line",
             p,
             cut_last_line(),
-            &[leak(p_end), "expected two id columns, found [\"c_\"]"],
+            &[leak(p_end), "expected two id columns, found [\"c_"],
         ),
         c(
             "pairs cut inside a row",

@@ -1,5 +1,5 @@
 //! The README's validation table states the bounds the comparisons use: every bound printed in
-//! a LIGGGHTS, YADE or closed-form cell (a parenthesised group of numbers, "the bound in
+//! a LIGGGHTS, YADE, LAMMPS or closed-form cell (a parenthesised group of numbers, "the bound in
 //! parentheses") is a tolerance of that code in one of the row's case files, to the digits
 //! printed, and every numeric tolerance of that code in the row's case files is printed there.
 //! A tolerance changed in a case file without the README (or the reverse) fails here.
@@ -231,11 +231,16 @@ fn check(readme: &str) -> Vec<String> {
         rows.len()
     );
     for (line, cells) in rows {
-        assert_eq!(cells.len(), 5, "README.md:{line}: {} cells", cells.len());
+        assert_eq!(cells.len(), 6, "README.md:{line}: {} cells", cells.len());
         let files = cases_of(&cells[0]);
         assert!(!files.is_empty(), "README.md:{line} names no case");
         let mut columns: Vec<(Vec<Printed>, bool)> = Vec::new();
-        for (column, code) in [(2, "liggghts"), (3, "yade"), (4, "closed-form")] {
+        for (column, code) in [
+            (2, "liggghts"),
+            (3, "yade"),
+            (4, "lammps"),
+            (5, "closed-form"),
+        ] {
             let mut tol = tolerances(&files, code);
             for (row, c, bound, file, text) in SET_IN_TESTS {
                 if cells[0].contains(row) && *c == code {
@@ -251,7 +256,7 @@ fn check(readme: &str) -> Vec<String> {
             let mut lever = false;
             for group in groups(&cells[column]) {
                 // "(the same bounds)": the LIGGGHTS column's.
-                if group.trim() == "the same bounds" && column == 3 {
+                if group.trim() == "the same bounds" && (column == 3 || column == 4) {
                     let (liggghts, l) = &columns[0];
                     printed.extend(liggghts.iter().cloned());
                     lever |= l;
