@@ -100,7 +100,7 @@ enum Command {
         #[arg(long, value_name = "K", default_value_t = 0)]
         checkpoint_every: u64,
     },
-    /// Write the LIGGGHTS deck or YADE script of every point of a case file.
+    /// Write the LIGGGHTS or LAMMPS deck, or the YADE script, of every point of a case file.
     Deck {
         #[command(flatten)]
         case: CaseArgs,
@@ -150,7 +150,7 @@ enum Command {
         check: Option<String>,
     },
     /// The chapter's figures 7.6-7.8: every structure x size, each run in its own process,
-    /// optionally against LIGGGHTS and YADE on the same deck.
+    /// optionally against LIGGGHTS, YADE and LAMMPS on the same deck.
     Bench(BenchArgs),
     /// Scenario files.
     Scenario {

@@ -81,7 +81,8 @@ fn every_file_has_its_columns_and_every_series_is_filled() {
         (
             "summary.csv",
             "code,particles,search,steps,ns_per_particle_step,search_share,false_neighbours,\
-             search_bytes_per_particle,particles_per_gb,time_over_liggghts,time_over_yade",
+             search_bytes_per_particle,particles_per_gb,time_over_liggghts,time_over_yade,\
+             time_over_lammps",
         ),
     ];
     for (file, columns) in expect {

@@ -10,7 +10,7 @@
 //! apart for the lanes near it cost more than it saved (docs/kernels.md).
 
 use super::geometry::overlapping;
-use super::law::{ContactLaw, Motion, NormalModel};
+use super::law::{ContactLaw, Conventions, Motion, NormalModel};
 use super::table::LawTable;
 use crate::domain::Periodic;
 use crate::particles::Particles;
@@ -149,20 +149,38 @@ impl PairBatch {
     /// Every branch taken once for the whole batch, so that the lane loops have none.
     #[inline(always)]
     fn respond_lanes(&mut self, law: &ContactLaw, dt: Real, shear_update: bool) {
+        match law.conventions {
+            Conventions::Liggghts => self.respond_lanes_as::<false>(law, dt, shear_update),
+            Conventions::Lammps => self.respond_lanes_as::<true>(law, dt, shear_update),
+        }
+    }
+
+    /// [`Self::respond_lanes`] under LIGGGHTS's conventions or (`LAMMPS`) LAMMPS's.
+    #[inline(always)]
+    fn respond_lanes_as<const LAMMPS: bool>(
+        &mut self,
+        law: &ContactLaw,
+        dt: Real,
+        shear_update: bool,
+    ) {
         match (law.normal, shear_update) {
             (NormalModel::HookeStiffness { .. }, true) => {
                 let c = law.coefficients(0.0, Real::NAN, Real::NAN);
-                self.respond_with::<true>(law, dt, |_, _, _| c);
+                self.respond_with::<true, LAMMPS>(law, dt, |_, _, _| c);
             }
             (NormalModel::HookeStiffness { .. }, false) => {
                 let c = law.coefficients(0.0, Real::NAN, Real::NAN);
-                self.respond_with::<false>(law, dt, |_, _, _| c);
+                self.respond_with::<false, LAMMPS>(law, dt, |_, _, _| c);
             }
             (NormalModel::Hertz { .. }, true) => {
-                self.respond_with::<true>(law, dt, |b, l, o| b.hertz_coefficients(law, l, o))
+                self.respond_with::<true, LAMMPS>(law, dt, |b, l, o| {
+                    b.hertz_coefficients(law, l, o)
+                })
             }
             (NormalModel::Hertz { .. }, false) => {
-                self.respond_with::<false>(law, dt, |b, l, o| b.hertz_coefficients(law, l, o))
+                self.respond_with::<false, LAMMPS>(law, dt, |b, l, o| {
+                    b.hertz_coefficients(law, l, o)
+                })
             }
         }
     }
@@ -185,7 +203,7 @@ impl PairBatch {
     /// then the slide test and cap of [`ContactLaw::respond`], computed for every lane and
     /// selected (the unit test below holds the two to the same bits).
     #[inline(always)]
-    fn respond_with<const SHEAR_UPDATE: bool>(
+    fn respond_with<const SHEAR_UPDATE: bool, const LAMMPS: bool>(
         &mut self,
         law: &ContactLaw,
         dt: Real,
@@ -209,10 +227,12 @@ impl PairBatch {
             let mut shear = self.shear.get(l);
             let c = coefficients(self, l, g.overlap);
             let kt = c.2;
-            let sticking = law.respond_sticking(&g, &motion, c, &mut shear, dt, SHEAR_UPDATE);
-            let ft_shear = law.tangential_load(&sticking, kt, &shear);
+            let sticking =
+                law.respond_sticking::<LAMMPS>(&g, &motion, c, &mut shear, dt, SHEAR_UPDATE);
+            let ft_shear = ContactLaw::tangential_load::<LAMMPS>(&sticking, kt, &shear);
             let mut capped = shear;
-            let sliding = law.respond_sliding(&g, &sticking, kt, &mut capped, ft_shear);
+            let sliding =
+                ContactLaw::respond_sliding::<LAMMPS>(&g, &sticking, kt, &mut capped, ft_shear);
             let (r, spring) = if !sticking.surely && ft_shear > sticking.ft_friction {
                 (sliding, capped)
             } else {
@@ -312,7 +332,6 @@ pub struct PairSums<'a> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::contact::Conventions;
     use rand::{Rng, SeedableRng};
 
     fn laws() -> Vec<ContactLaw> {

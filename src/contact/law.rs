@@ -183,15 +183,32 @@ impl ContactLaw {
         dt: Real,
         shear_update: bool,
     ) -> ContactResponse {
+        match self.conventions {
+            Conventions::Liggghts => self.respond_as::<false>(g, m, shear, dt, shear_update),
+            Conventions::Lammps => self.respond_as::<true>(g, m, shear, dt, shear_update),
+        }
+    }
+
+    /// [`Self::respond`] under LIGGGHTS's conventions or (`LAMMPS`) LAMMPS's: a parameter of
+    /// the code, not a test per contact, so that the default's loops are the ones they were.
+    #[inline(always)]
+    fn respond_as<const LAMMPS: bool>(
+        &self,
+        g: &Geometry,
+        m: &Motion,
+        shear: &mut Vec3,
+        dt: Real,
+        shear_update: bool,
+    ) -> ContactResponse {
         let coefficients = self.coefficients(g.overlap, m.mass_eff, m.radius_eff);
-        let sticking = self.respond_sticking(g, m, coefficients, shear, dt, shear_update);
+        let sticking = self.respond_sticking::<LAMMPS>(g, m, coefficients, shear, dt, shear_update);
         if sticking.surely {
             return sticking.response;
         }
         let kt = coefficients.2;
-        let ft_shear = self.tangential_load(&sticking, kt, shear);
+        let ft_shear = Self::tangential_load::<LAMMPS>(&sticking, kt, shear);
         if ft_shear > sticking.ft_friction {
-            self.respond_sliding(g, &sticking, kt, shear, ft_shear)
+            Self::respond_sliding::<LAMMPS>(g, &sticking, kt, shear, ft_shear)
         } else {
             sticking.response
         }
@@ -200,10 +217,14 @@ impl ContactLaw {
     /// What the Coulomb cap bounds: the spring's force kt |shear| (LIGGGHTS, which damps only
     /// a sticking contact), or the spring's and the damping's together (LAMMPS).
     #[inline(always)]
-    pub(crate) fn tangential_load(&self, sticking: &Sticking, kt: Real, shear: &Vec3) -> Real {
-        match self.conventions {
-            Conventions::Liggghts => kt * shear.norm(),
-            Conventions::Lammps => sticking.ft.norm(),
+    pub(crate) fn tangential_load<const LAMMPS: bool>(
+        sticking: &Sticking,
+        kt: Real,
+        shear: &Vec3,
+    ) -> Real {
+        match LAMMPS {
+            false => kt * shear.norm(),
+            true => sticking.ft.norm(),
         }
     }
 
@@ -212,7 +233,7 @@ impl ContactLaw {
     /// free, so that [`super::lanes`] evaluates it for several contacts at once with the same
     /// operations, in the same order.
     #[inline(always)]
-    pub(crate) fn respond_sticking(
+    pub(crate) fn respond_sticking<const LAMMPS: bool>(
         &self,
         g: &Geometry,
         m: &Motion,
@@ -225,10 +246,10 @@ impl ContactLaw {
         let vr = m.relative_velocity;
         let vn = vr.dot(&en);
         let vt = vr - vn * en;
-        let wr = match self.conventions {
-            Conventions::Liggghts => g.lever_i * m.omega_i + g.lever_j * m.omega_j,
+        let wr = match LAMMPS {
+            false => g.lever_i * m.omega_i + g.lever_j * m.omega_j,
             // The radii, r - delta/2 + delta/2 (a wall's lever_j is 0 and its spin too).
-            Conventions::Lammps => {
+            true => {
                 let half = 0.5 * g.overlap;
                 (g.lever_i + half) * m.omega_i + (g.lever_j + half) * m.omega_j
             }
@@ -242,15 +263,15 @@ impl ContactLaw {
         }
 
         if shear_update {
-            match self.conventions {
+            match LAMMPS {
                 // Keep the spring in the current tangent plane: LIGGGHTS projects it, without
                 // restoring its length.
-                Conventions::Liggghts => {
+                false => {
                     *shear += vtr * dt;
                     let rsht = shear.dot(&en);
                     *shear -= rsht * en;
                 }
-                Conventions::Lammps => {
+                true => {
                     let rsht = shear.dot(&en);
                     let length = shear.norm();
                     *shear -= rsht * en;
@@ -270,13 +291,13 @@ impl ContactLaw {
         // which every other contact takes.
         let damping = gamma_t * vtr;
         let ft = -kt * *shear - damping;
-        let load = match self.conventions {
-            Conventions::Liggghts => kt * kt * shear.norm_squared(),
-            Conventions::Lammps => ft.norm_squared(),
+        let load = match LAMMPS {
+            false => kt * kt * shear.norm_squared(),
+            true => ft.norm_squared(),
         };
         let surely = load < ft_friction * ft_friction * (1.0 - 1e-9);
         Sticking {
-            response: self.response(g, fn_, ft),
+            response: Self::response::<LAMMPS>(g, fn_, ft),
             ft_friction,
             surely,
             ft,
@@ -289,8 +310,7 @@ impl ContactLaw {
     /// truncated to match. LIGGGHTS caps the spring's force, LAMMPS the spring's and the
     /// damping's together, and keeps the spring that gives the capped force with the damping.
     #[inline(always)]
-    pub(crate) fn respond_sliding(
-        &self,
+    pub(crate) fn respond_sliding<const LAMMPS: bool>(
         g: &Geometry,
         sticking: &Sticking,
         kt: Real,
@@ -298,8 +318,8 @@ impl ContactLaw {
         ft_shear: Real,
     ) -> ContactResponse {
         let (fn_, ft_friction) = (sticking.response.normal_force, sticking.ft_friction);
-        let ft = match self.conventions {
-            Conventions::Liggghts => {
+        let ft = match LAMMPS {
+            false => {
                 let mut ft = -kt * *shear;
                 if ft_shear != 0.0 {
                     ft *= ft_friction / ft_shear;
@@ -309,7 +329,7 @@ impl ContactLaw {
                 }
                 ft
             }
-            Conventions::Lammps => {
+            true => {
                 if *shear != Vec3::zeros() {
                     let ft = sticking.ft;
                     *shear = (-1.0 / kt) * (ft * ft_friction / ft_shear + sticking.damping);
@@ -319,17 +339,17 @@ impl ContactLaw {
                 }
             }
         };
-        self.response(g, fn_, ft)
+        Self::response::<LAMMPS>(g, fn_, ft)
     }
 
     /// What the normal force `fn_` and tangential force `ft` on i do to both bodies.
     #[inline(always)]
-    fn response(&self, g: &Geometry, fn_: Real, ft: Vec3) -> ContactResponse {
+    fn response<const LAMMPS: bool>(g: &Geometry, fn_: Real, ft: Vec3) -> ContactResponse {
         let tor = g.normal.cross(&ft);
         // LAMMPS's torque lever against a wall (lever_j = 0) is the radius.
-        let lever_i = match self.conventions {
-            Conventions::Lammps if g.lever_j == 0.0 => g.lever_i + 0.5 * g.overlap,
-            _ => g.lever_i,
+        let lever_i = match LAMMPS && g.lever_j == 0.0 {
+            true => g.lever_i + 0.5 * g.overlap,
+            false => g.lever_i,
         };
         ContactResponse {
             force_i: fn_ * g.normal + ft,

@@ -1,4 +1,4 @@
-//! The validation harness around the core: the same scene written for LIGGGHTS and YADE,
+//! The validation harness around the core: the same scene written for LIGGGHTS, YADE and LAMMPS,
 //! their programs run, their outputs read and compared with gbpm's, and the studies and
 //! benchmarks of the chapter. The harness depends on the core; the core never on the harness.
 //!

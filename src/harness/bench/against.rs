@@ -1,5 +1,5 @@
-//! The reference codes in the bench: LIGGGHTS or YADE run the deck gbpm writes for the same
-//! sand fill (same initial state to the last bit, same steps), one process, one thread.
+//! The reference codes in the bench: LIGGGHTS, YADE or LAMMPS run the deck gbpm writes for the
+//! same sand fill (same initial state to the last bit, same steps), one process, one thread.
 
 use super::BenchOptions;
 use crate::case::Case;
@@ -16,9 +16,9 @@ pub struct ReferenceRun {
     pub particles: usize,
     /// Steps run.
     pub steps: u64,
-    /// Wall time of the stepping loop (LIGGGHTS's `Loop time`, YADE's `O.run`), s.
+    /// Wall time of the stepping loop (LIGGGHTS's and LAMMPS's `Loop time`, YADE's `O.run`), s.
     pub wall_time_s: Real,
-    /// LIGGGHTS's own split of the loop time (Pair, Neigh, Comm, Outpt, Modfy, Other), s.
+    /// The code's own split of the loop time (LIGGGHTS's and LAMMPS's Pair, Neigh, Comm, ...), s.
     pub time_split: Vec<(String, Real)>,
     /// (step, wall seconds since the run's start) of every thermo row.
     pub clock: Vec<(u64, Real)>,

@@ -1,6 +1,6 @@
 //! `gbpm bench`: the chapter's figures 7.6-7.8 measured here. Every structure x size runs the
 //! same sand fill (same bits, from the neighbour-search contract) in a process of its own, so
-//! that its peak memory is its own; with `against`, LIGGGHTS and YADE run the deck written for
+//! that its peak memory is its own; with `against`, LIGGGHTS, YADE or LAMMPS run the deck written for
 //! the same scenario and N, in the same invocation, so that speeds compare as ratios taken
 //! under the same load.
 
