@@ -7,6 +7,7 @@
 # C: two threads against one: 11350 over the full fill, 1e5 over 20000 steps (0.2 s: the fall
 #    and the impact of the lower half of the column).
 # D: the cost curve from 706 to 1e6 particles (1000 steps), Gear-5, both list structures.
+# E: Gear-5 + verlet-list-cells, full fills, against LIGGGHTS and LAMMPS (one process each).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 out=${1:-out/results}
@@ -24,3 +25,5 @@ for t in 1 2; do
 done
 $gbpm bench --sizes 706,4060,11350,100000,1000000 --search verlet-list-cells,neighbourhood-grid \
   --integrator gear5 --steps 1000 --out "$out/D-scaling"
+$gbpm bench --sizes 706,4060,11350 --search verlet-list-cells --integrator gear5 \
+  --against liggghts,lammps --out "$out/E-lammps"
