@@ -46,7 +46,7 @@ pub const PAIRS: &str = "pairs.txt";
 /// The log.
 pub const LOG: &str = "log.lammps";
 
-/// The thermo table and loop time of a LAMMPS log ([`lammps_files::read_log`]).
+/// The thermo table and loop time of a LAMMPS log (the reader it shares with LIGGGHTS).
 pub fn read_log(path: &Path) -> Result<(Vec<Thermo>, Real)> {
     lammps_files::read_log(path, "LAMMPS")
 }

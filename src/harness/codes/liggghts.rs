@@ -500,7 +500,7 @@ fn deck(case: &Case, walls: &[DeckWall], inserts: &str) -> String {
     s
 }
 
-/// The thermo table and loop time of a LIGGGHTS log ([`super::lammps_files::read_log`]).
+/// The thermo table and loop time of a LIGGGHTS log (the reader it shares with LAMMPS).
 pub fn read_log(path: &Path) -> Result<(Vec<Thermo>, Real)> {
     super::lammps_files::read_log(path, "LIGGGHTS")
 }
