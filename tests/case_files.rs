@@ -452,3 +452,88 @@ fn a_fill_from_its_case_file_steps_as_the_scenario() {
     );
     assert_eq!(from_file.particles.omega, from_scenario.particles.omega);
 }
+
+/// An `[[observe]]` table of `quantity` with one named bound for `target`.
+fn lever_observable(
+    quantity: &str,
+    tolerance: &[(&str, gbpm::case::file::Bound)],
+) -> Result<gbpm::case::observables::Observable, String> {
+    let file = gbpm::case::file::ObservableFile {
+        quantity: quantity.into(),
+        tolerance: tolerance
+            .iter()
+            .map(|(k, b)| (k.to_string(), b.clone()))
+            .collect(),
+    };
+    gbpm::case::observables::Observable::from_file(&file).map_err(|(f, why)| format!("{f}: {why}"))
+}
+
+/// The lever-arm bound is delta_max / 2R of the first impact, from the closed forms: a
+/// Hooke sphere on a wall, a Hooke pair, a Hertz pair; `report` is no bound.
+#[test]
+fn the_lever_arm_bound_is_half_the_peak_overlap_over_the_radius() {
+    let lever = lever_observable(
+        "spin",
+        &[("lammps", gbpm::case::file::Bound::Named("lever-arm".into()))],
+    )
+    .unwrap();
+    let report = lever_observable(
+        "spin",
+        &[("lammps", gbpm::case::file::Bound::Named("report".into()))],
+    )
+    .unwrap();
+    let cases = ["sphere-wall-oblique", "two-sphere-oblique", "two-materials"];
+    for name in cases {
+        let case = gbpm::case::load(&suite::find(name).unwrap())
+            .unwrap()
+            .remove(0);
+        let p = &case.particles;
+        let (m, r) = (p.mass[0], p.radius[0]);
+        let delta_max = match name {
+            "sphere-wall-oblique" => {
+                let law = case
+                    .materials
+                    .law(p.material[0] as usize, case.walls[0].material as usize);
+                let gbpm::contact::NormalModel::HookeStiffness { kn, .. } = law.normal else {
+                    panic!()
+                };
+                p.velocity[0].z.abs() * (m / kn).sqrt()
+            }
+            _ => {
+                let n = (p.position[1] - p.position[0]).normalize();
+                let v = (p.velocity[0] - p.velocity[1]).dot(&n).abs();
+                let m_eff = m * p.mass[1] / (m + p.mass[1]);
+                let r_eff = r * p.radius[1] / (r + p.radius[1]);
+                match case
+                    .materials
+                    .law(p.material[0] as usize, p.material[1] as usize)
+                    .normal
+                {
+                    gbpm::contact::NormalModel::HookeStiffness { kn, .. } => {
+                        v * (m_eff / kn).sqrt()
+                    }
+                    gbpm::contact::NormalModel::Hertz { y_eff, .. } => {
+                        gbpm::contact::closed_form::hertz_elastic_peak(m_eff, y_eff, r_eff, v).0
+                    }
+                }
+            }
+        };
+        let want = delta_max / (2.0 * r);
+        let got = lever
+            .bound(gbpm::case::observables::Target::Lammps, &case)
+            .unwrap();
+        assert!(
+            (got - want).abs() <= 1e-12 * want,
+            "{name}: {got} vs {want}"
+        );
+        assert!(want > 1e-3 && want < 0.1, "{name}: {want}");
+        assert_eq!(
+            report.bound(gbpm::case::observables::Target::Lammps, &case),
+            None
+        );
+        assert_eq!(
+            lever.bound(gbpm::case::observables::Target::Yade, &case),
+            None
+        );
+    }
+}

@@ -311,7 +311,6 @@ fn lever_arm_bound(case: &Case) -> Real {
 mod tests {
     use super::*;
     use crate::case::file::{Bound, ObservableFile};
-    use crate::contact::closed_form;
 
     fn observable(quantity: &str, tolerance: &[(&str, Bound)]) -> Result<Observable, String> {
         let file = ObservableFile {
@@ -322,12 +321,6 @@ mod tests {
                 .collect(),
         };
         Observable::from_file(&file).map_err(|(field, why)| format!("{field}: {why}"))
-    }
-
-    fn shipped(name: &str) -> Case {
-        let path =
-            std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("cases/{name}.toml"));
-        crate::case::load(&path).unwrap().remove(0)
     }
 
     /// Each target reads back from its own name, and only the named targets are named.
@@ -394,56 +387,6 @@ mod tests {
         }
         for named in ["lever-arm", "report"] {
             observable("spin", &[("lammps", Bound::Named(named.into()))]).unwrap();
-        }
-    }
-
-    /// The lever-arm bound is delta_max / 2R of the first impact, from the closed forms: a
-    /// Hooke sphere on a wall, a Hooke pair, a Hertz pair; `report` is no bound.
-    #[test]
-    fn the_lever_arm_bound_is_half_the_peak_overlap_over_the_radius() {
-        let lever = observable("spin", &[("lammps", Bound::Named("lever-arm".into()))]).unwrap();
-        let report = observable("spin", &[("lammps", Bound::Named("report".into()))]).unwrap();
-        let cases = ["sphere-wall-oblique", "two-sphere-oblique", "two-materials"];
-        for name in cases {
-            let case = shipped(name);
-            let p = &case.particles;
-            let (m, r) = (p.mass[0], p.radius[0]);
-            let delta_max = match name {
-                "sphere-wall-oblique" => {
-                    let law = case
-                        .materials
-                        .law(p.material[0] as usize, case.walls[0].material as usize);
-                    let NormalModel::HookeStiffness { kn, .. } = law.normal else {
-                        panic!()
-                    };
-                    p.velocity[0].z.abs() * (m / kn).sqrt()
-                }
-                _ => {
-                    let n = (p.position[1] - p.position[0]).normalize();
-                    let v = (p.velocity[0] - p.velocity[1]).dot(&n).abs();
-                    let m_eff = m * p.mass[1] / (m + p.mass[1]);
-                    let r_eff = r * p.radius[1] / (r + p.radius[1]);
-                    match case
-                        .materials
-                        .law(p.material[0] as usize, p.material[1] as usize)
-                        .normal
-                    {
-                        NormalModel::HookeStiffness { kn, .. } => v * (m_eff / kn).sqrt(),
-                        NormalModel::Hertz { y_eff, .. } => {
-                            closed_form::hertz_elastic_peak(m_eff, y_eff, r_eff, v).0
-                        }
-                    }
-                }
-            };
-            let want = delta_max / (2.0 * r);
-            let got = lever.bound(Target::Lammps, &case).unwrap();
-            assert!(
-                (got - want).abs() <= 1e-12 * want,
-                "{name}: {got} vs {want}"
-            );
-            assert!(want > 1e-3 && want < 0.1, "{name}: {want}");
-            assert_eq!(report.bound(Target::Lammps, &case), None);
-            assert_eq!(lever.bound(Target::Yade, &case), None);
         }
     }
 }
