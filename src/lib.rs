@@ -27,6 +27,7 @@
 //!     friction: 0.5,
 //!     limit_force: true,
 //!     tangential_damping: false,
+//!     conventions: gbpm::contact::Conventions::Liggghts,
 //! };
 //! let forces = ForceField { laws: law.into(), walls: Vec::new(), gravity: Vec3::zeros() };
 //! let domain = Domain::new(Vec3::repeat(-0.01), Vec3::repeat(0.01));
