@@ -247,34 +247,30 @@ pub fn load_reference(code: Code, case: &Case, dir: &Path) -> Result<Outputs> {
     // A case whose spheres come and go has no frames of the same spheres to read.
     let framed = !case.has_flow();
     let (out, files) = match code {
-        Code::Liggghts => {
+        // The two share their formats: one reader, each code's file names and log.
+        Code::Liggghts | Code::Lammps => {
+            let files = match code {
+                Code::Liggghts => [liggghts::DUMP, liggghts::PAIRS, liggghts::LOG],
+                _ => [lammps::DUMP, lammps::PAIRS, lammps::LOG],
+            };
             let (frames, pairs) = match framed {
                 true => (
-                    liggghts::read_dump(&dir.join(liggghts::DUMP), n)?,
-                    liggghts::read_pairs(&dir.join(liggghts::PAIRS), n)?,
+                    liggghts::read_dump(&dir.join(files[0]), n)?,
+                    liggghts::read_pairs(&dir.join(files[1]), n)?,
                 ),
                 false => (Vec::new(), Vec::new()),
             };
-            let (thermo, wall_time_s) = liggghts::read_log(&dir.join(liggghts::LOG))?;
+            let (thermo, wall_time_s) = match code {
+                Code::Liggghts => liggghts::read_log(&dir.join(files[2]))?,
+                _ => lammps::read_log(&dir.join(files[2]))?,
+            };
             let out = Outputs {
                 frames,
                 pairs,
                 thermo,
                 wall_time_s,
             };
-            (out, [liggghts::DUMP, liggghts::PAIRS, liggghts::LOG])
-        }
-        Code::Lammps => {
-            let frames = lammps::read_dump(&dir.join(lammps::DUMP), n)?;
-            let pairs = lammps::read_pairs(&dir.join(lammps::PAIRS), n)?;
-            let (thermo, wall_time_s) = lammps::read_log(&dir.join(lammps::LOG))?;
-            let out = Outputs {
-                frames,
-                pairs,
-                thermo,
-                wall_time_s,
-            };
-            (out, [lammps::DUMP, lammps::PAIRS, lammps::LOG])
+            (out, files)
         }
         Code::Yade => {
             use crate::harness::codes::yade::{FRAMES, THERMO, read_outputs};
