@@ -493,13 +493,18 @@ fn against(code: Code, names: &[String], source: Source) -> usize {
 /// tangential history` gbpm follows term by term: every observable the files bound to 1e-9;
 /// live, and recorded (reference/liggghts/chung-ooi-*).
 fn chung_ooi_against_liggghts(source: Source) {
+    let tested = against(Code::Liggghts, &chung_ooi_files(), source);
+    assert!(tested >= 650, "only {tested} rows tested");
+}
+
+/// The 15 Chung & Ooi case files.
+fn chung_ooi_files() -> Vec<String> {
     let names: Vec<String> = suite::list()
         .into_iter()
         .filter(|n| n.starts_with("chung-ooi/"))
         .collect();
     assert_eq!(names.len(), 15, "{names:?}");
-    let tested = against(Code::Liggghts, &names, source);
-    assert!(tested >= 650, "only {tested} rows tested");
+    names
 }
 
 /// Every Chung & Ooi file against LAMMPS's `pair_style granular` (`hertz`, `mindlin`, Tsuji
@@ -507,13 +512,8 @@ fn chung_ooi_against_liggghts(source: Source) {
 /// the lever arm's delta_max / 2R (LAMMPS's r against a wall, gbpm's r - delta/2); live, and
 /// recorded (reference/lammps/chung-ooi-*).
 fn chung_ooi_against_lammps(source: Source) {
-    let names: Vec<String> = suite::list()
-        .into_iter()
-        .filter(|n| n.starts_with("chung-ooi/"))
-        .collect();
-    assert_eq!(names.len(), 15, "{names:?}");
     // 315 rows: the sticking rows are reported (see the files), the rest tested.
-    let tested = against(Code::Lammps, &names, source);
+    let tested = against(Code::Lammps, &chung_ooi_files(), source);
     assert!(tested >= 315, "only {tested} rows tested");
 }
 
