@@ -226,18 +226,23 @@ struct BenchArgs {
     /// Structures, comma separated, or `all`.
     #[arg(long, value_enum, value_delimiter = ',', default_value = "all")]
     search: Vec<BenchSearch>,
-    /// Integrator of the gbpm runs.
-    #[arg(long, value_enum, default_value = "gear5")]
-    integrator: IntegratorKind,
+    /// Integrators of the gbpm runs, comma separated (each structure runs with each).
+    #[arg(long, value_enum, value_delimiter = ',', default_value = "gear5")]
+    integrator: Vec<IntegratorKind>,
     /// Steps of every run [default: the full fill, 0.4 s].
     #[arg(long)]
     steps: Option<u64>,
     /// Cap the steps of the brute-force runs (O(N^2) per step) at this many.
     #[arg(long)]
     brute_force_steps: Option<u64>,
-    /// Reference codes run on the same deck, comma separated (they run on one thread).
+    /// Reference codes run on the same deck, comma separated (on as many MPI ranks as the
+    /// gbpm runs beside them have threads; YADE: threads).
     #[arg(long, value_enum, value_delimiter = ',')]
     against: Vec<Code>,
+    /// Thread counts, comma separated: every configuration runs with each, and every
+    /// reference code on as many ranks [default: --threads, or 1].
+    #[arg(long, value_delimiter = ',', value_name = "T,...", value_parser = clap::value_parser!(u16).range(1..))]
+    thread_counts: Vec<u16>,
     /// A speed sample every this many steps.
     #[arg(long, default_value_t = 200)]
     trace_every: u64,
@@ -284,7 +289,23 @@ impl clap::ValueEnum for BenchSearch {
 
 fn bench(a: BenchArgs, threads: Option<usize>, quiet: bool) -> gbpm::Result<()> {
     use gbpm::harness::bench::{self, BenchOptions};
-    let threads = threads.unwrap_or(1);
+    if threads.is_some() && !a.thread_counts.is_empty() {
+        return Err(Error::field(
+            "--thread-counts",
+            "give either --threads or --thread-counts, not both",
+        ));
+    }
+    let counts: Vec<usize> = match a.thread_counts.is_empty() {
+        true => vec![threads.unwrap_or(1)],
+        false => a.thread_counts.iter().map(|&t| usize::from(t)).collect(),
+    };
+    let threads = counts[0];
+    if !a.cases.is_empty() && counts.len() > 1 {
+        return Err(Error::field(
+            "--thread-counts",
+            "the case timings (--cases) run one thread count",
+        ));
+    }
     if !a.cases.is_empty() {
         let timings = bench::cases::run(&a.cases, &a.against, threads, &a.out)?;
         print!("{}", bench::cases::markdown(&timings));
@@ -308,11 +329,11 @@ fn bench(a: BenchArgs, threads: Option<usize>, quiet: bool) -> gbpm::Result<()> 
     let options = BenchOptions {
         sizes: a.sizes,
         searches,
-        integrator: a.integrator.name().to_string(),
+        integrators: a.integrator.iter().map(|k| k.name().to_string()).collect(),
         steps: a.steps,
         brute_force_steps: a.brute_force_steps,
         against: a.against,
-        threads,
+        threads: counts,
         trace_every: a.trace_every,
         out: a.out,
         exe,

@@ -336,6 +336,18 @@ fn bench_options_are_checked_before_running() {
             &["--integrator", "rk4"],
             "invalid value 'rk4' for '--integrator",
         ),
+        (
+            &["--thread-counts", "1,0"],
+            "invalid value '0' for '--thread-counts",
+        ),
+        (
+            &["--threads", "2", "--thread-counts", "1,2"],
+            "option `--thread-counts`: give either --threads or --thread-counts, not both",
+        ),
+        (
+            &["--thread-counts", "1,2", "--cases", "drum"],
+            "option `--thread-counts`: the case timings (--cases) run one thread count",
+        ),
     ] {
         let dir = tempfile::tempdir().unwrap();
         let out = gbpm()

@@ -18,6 +18,9 @@ use std::sync::OnceLock;
 
 const SIZES: [usize; 2] = [40, 120];
 const STEPS: u64 = 600;
+const INTEGRATORS: [&str; 2] = ["gear5", "verlet"];
+/// Thread counts; the reference codes run on as many ranks.
+const THREADS: [usize; 2] = [1, 2];
 
 /// The reference codes on PATH, which the bench runs.
 fn codes() -> Vec<Code> {
@@ -32,17 +35,26 @@ fn bench() -> &'static (tempfile::TempDir, bench::Bench) {
         let options = BenchOptions {
             sizes: SIZES.to_vec(),
             searches: NAMES.iter().map(|s| s.to_string()).collect(),
-            integrator: "gear5".into(),
+            integrators: INTEGRATORS.iter().map(|s| s.to_string()).collect(),
             steps: Some(STEPS),
             brute_force_steps: None,
             against: codes(),
-            threads: 1,
+            threads: THREADS.to_vec(),
             trace_every: 100,
             out: dir.path().to_path_buf(),
             exe: env!("CARGO_BIN_EXE_gbpm").into(),
         };
         let b = bench::run(&options, "test", |_, _, _| {}).unwrap();
         (dir, b)
+    })
+}
+
+/// Every gbpm configuration: (structure, integrator, threads).
+fn configs() -> impl Iterator<Item = (&'static str, &'static str, usize)> {
+    NAMES.iter().flat_map(|s| {
+        INTEGRATORS
+            .iter()
+            .flat_map(move |k| THREADS.iter().map(move |t| (*s, *k, *t)))
     })
 }
 
@@ -69,20 +81,24 @@ fn every_file_has_its_columns_and_every_series_is_filled() {
             "runs.csv",
             "code,particles,search,integrator,steps,dt_s,seed,threads,dir",
         ),
-        ("speed.csv", "code,particles,search,step,time_s,steps_per_s"),
+        (
+            "speed.csv",
+            "code,particles,search,integrator,threads,step,time_s,steps_per_s",
+        ),
         (
             "false_neighbours.csv",
-            "particles,search,step,time_s,candidates,false_neighbours,contacts",
+            "particles,search,integrator,threads,step,time_s,candidates,false_neighbours,\
+             contacts",
         ),
         (
             "memory.csv",
-            "particles,search,step,time_s,search_bytes,rss_bytes",
+            "particles,search,integrator,threads,step,time_s,search_bytes,rss_bytes",
         ),
         (
             "summary.csv",
-            "code,particles,search,steps,ns_per_particle_step,search_share,false_neighbours,\
-             search_bytes_per_particle,particles_per_gb,time_over_liggghts,time_over_yade,\
-             time_over_lammps",
+            "code,particles,search,integrator,threads,steps,ns_per_particle_step,search_share,\
+             false_neighbours,search_bytes_per_particle,particles_per_gb,time_over_liggghts,\
+             time_over_yade,time_over_lammps,speedup",
         ),
     ];
     for (file, columns) in expect {
@@ -92,18 +108,21 @@ fn every_file_has_its_columns_and_every_series_is_filled() {
     }
     let (_, speed) = read_csv(&dir.path().join("speed.csv"));
     for n in SIZES {
-        for s in NAMES {
+        for (s, k, t) in configs() {
             let series: Vec<f64> = speed
                 .iter()
                 .filter(|r| {
-                    r["code"] == "gbpm" && r["particles"] == n.to_string() && r["search"] == s
+                    let config = (&r["search"][..], &r["integrator"][..], &r["threads"][..]);
+                    r["code"] == "gbpm"
+                        && r["particles"] == n.to_string()
+                        && config == (s, k, &t.to_string()[..])
                 })
                 .map(|r| r["steps_per_s"].parse().unwrap())
                 .collect();
-            assert_eq!(series.len() as u64, STEPS / 100, "{n} {s}");
+            assert_eq!(series.len() as u64, STEPS / 100, "{n} {s} {k} {t}");
             assert!(
                 series.iter().all(|v| v.is_finite() && *v > 0.0),
-                "{n} {s}: {series:?}"
+                "{n} {s} {k} {t}: {series:?}"
             );
         }
         for r in &b.references {
@@ -111,10 +130,26 @@ fn every_file_has_its_columns_and_every_series_is_filled() {
         }
     }
     let (_, summary) = read_csv(&dir.path().join("summary.csv"));
-    assert_eq!(
-        summary.len(),
-        SIZES.len() * (NAMES.len() + b.options.against.len())
-    );
+    let per_size = NAMES.len() * INTEGRATORS.len() + b.options.against.len();
+    assert_eq!(summary.len(), SIZES.len() * THREADS.len() * per_size);
+    // Each row's speed-up is its configuration's time on one thread over its own.
+    for r in &summary {
+        let speedup: f64 = r["speedup"].parse().unwrap();
+        let (gbpm, one) = (r["code"] == "gbpm", r["threads"] == "1");
+        assert!(speedup.is_finite() && speedup > 0.0, "{r:?}");
+        assert!(!one || speedup == 1.0, "{r:?}");
+        if gbpm && !one {
+            let at_one = summary.iter().find(|o| {
+                let same = ["code", "particles", "search", "integrator"];
+                o["threads"] == "1" && same.iter().all(|k| o[*k] == r[*k])
+            });
+            let ns = |row: &BTreeMap<String, String>| -> f64 {
+                row["ns_per_particle_step"].parse().unwrap()
+            };
+            let expected = ns(at_one.expect("the one-thread run")) / ns(r);
+            assert!((speedup / expected - 1.0).abs() < 1e-12, "{r:?}");
+        }
+    }
     let md = std::fs::read_to_string(dir.path().join("summary.md")).unwrap();
     assert_eq!(md.matches("\n| ").count(), summary.len() + 1, "{md}");
 }
@@ -142,7 +177,7 @@ fn bytes_per_particle_are_the_structures_own_accounting() {
     for g in b.gbpm.iter().filter(|g| g.search != "auto") {
         let mut s = bench::scenario(g.particles);
         s.run.search = g.search.clone();
-        s.run.integrator = b.options.integrator.clone();
+        s.run.integrator = g.integrator.clone();
         let (mut sim, _) = build_simulation(&s).unwrap();
         for _ in 0..STEPS {
             sim.step().unwrap();
@@ -182,22 +217,54 @@ fn false_neighbours_are_zero_for_brute_force_and_equal_for_the_grids() {
     }
 }
 
-/// The bench ran `code` at every size, for the steps asked, in a measured wall time.
+/// The bench ran `code` at every size on every count of ranks, for the steps asked, in a
+/// measured wall time; LIGGGHTS and LAMMPS say in their logs that they ran on that many MPI
+/// ranks.
 fn bench_runs(code: Code) {
     let (dir, b) = bench();
     let runs: Vec<_> = b.references.iter().filter(|r| r.code == code).collect();
+    let expected: Vec<_> = (SIZES.iter())
+        .flat_map(|&n| THREADS.iter().map(move |&t| (n, t)))
+        .collect();
     assert_eq!(
-        runs.iter().map(|r| r.particles).collect::<Vec<_>>(),
-        SIZES,
+        runs.iter()
+            .map(|r| (r.particles, r.ranks))
+            .collect::<Vec<_>>(),
+        expected,
         "{} runs",
         code.name()
     );
     for r in runs {
         assert!(r.wall_time_s > 0.0 && r.steps == STEPS, "{r:?}");
+        let log = match code {
+            Code::Liggghts => gbpm::harness::codes::liggghts::LOG,
+            Code::Lammps => gbpm::harness::codes::lammps::LOG,
+            Code::Yade => continue,
+        };
+        let run_dir = b.options.reference_dir(r.particles, code, r.ranks);
+        let text = std::fs::read_to_string(run_dir.join(log)).unwrap();
+        let grid = format!("{} by 1 by 1 MPI processor grid", r.ranks);
+        assert!(text.contains(&grid), "{}: no `{grid}`", run_dir.display());
     }
     let (_, summary) = read_csv(&dir.path().join("summary.csv"));
     let rows = summary.iter().filter(|r| r["code"] == code.name()).count();
-    assert_eq!(rows, SIZES.len(), "{} rows in summary.csv", code.name());
+    assert_eq!(rows, expected.len(), "{} rows in summary.csv", code.name());
+}
+
+/// Every configuration ends in the same state, byte for byte, on every thread count.
+fn thread_counts_give_the_same_bits() {
+    let (_, b) = bench();
+    for g in &b.gbpm {
+        assert_eq!(g.summary.threads, g.threads, "{}", g.dir.display());
+        let one = b.one_thread(g).expect("the one-thread run");
+        let state = |dir: &Path| std::fs::read(dir.join("state.csv")).unwrap();
+        assert!(
+            state(&g.dir) == state(&one.dir),
+            "{}: {} threads",
+            g.dir.display(),
+            g.threads
+        );
+    }
 }
 
 fn main() {
@@ -225,6 +292,10 @@ fn main() {
         test(
             "false_neighbours_are_zero_for_brute_force_and_equal_for_the_grids",
             false_neighbours_are_zero_for_brute_force_and_equal_for_the_grids,
+        ),
+        test(
+            "thread_counts_give_the_same_bits",
+            thread_counts_give_the_same_bits,
         ),
     ];
     // A missing program: ignored with the reason, failed under GBPM_REQUIRE_REFERENCE_CODES=1,

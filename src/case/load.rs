@@ -1006,6 +1006,7 @@ fn resolve(f: &CaseFile, src: &Source) -> Result<Case> {
         parameters: f.parameters.clone(),
         dt_fraction_raised: (fraction > DEFAULT_DT_FRACTION).then_some(fraction),
         clock: false,
+        ranks: 1,
         contact_time: (tc, how),
     })
 }

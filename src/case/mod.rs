@@ -76,6 +76,9 @@ pub struct Case {
     /// The reference codes write their wall clock on every thermo row (the bench's speed over
     /// time); not a case-file field, so the recorded decks stay as they are.
     pub clock: bool,
+    /// MPI ranks of LIGGGHTS and LAMMPS (`processors R 1 1`, run by `mpirun -np R`) and
+    /// threads of YADE (`-jR`): 1 but in the bench; not a case-file field either.
+    pub ranks: usize,
     /// The shortest contact time among the pairs that meet, s, and how it was estimated.
     pub contact_time: (Real, String),
 }
@@ -104,6 +107,7 @@ impl Case {
             parameters: Default::default(),
             dt_fraction_raised: None,
             clock: false,
+            ranks: 1,
             contact_time: s.collision_time(),
         }
     }

@@ -1,5 +1,6 @@
 //! The reference codes in the bench: LIGGGHTS, YADE or LAMMPS run the deck gbpm writes for the
-//! same sand fill (same initial state to the last bit, same steps), one process, one thread.
+//! same sand fill (same initial state to the last bit, same steps), on as many MPI ranks
+//! (YADE: OpenMP threads) as the gbpm runs beside it have threads.
 
 use super::BenchOptions;
 use crate::case::Case;
@@ -14,6 +15,8 @@ pub struct ReferenceRun {
     pub code: Code,
     /// Particle count.
     pub particles: usize,
+    /// MPI ranks (LIGGGHTS, LAMMPS: `processors R 1 1`) or threads (YADE: `-jR`).
+    pub ranks: usize,
     /// Steps run.
     pub steps: u64,
     /// Wall time of the stepping loop (LIGGGHTS's and LAMMPS's `Loop time`, YADE's `O.run`), s.
@@ -44,14 +47,16 @@ impl ReferenceRun {
     }
 }
 
-/// Writes the deck of the bench's sand fill of `n` particles and runs `code` on it.
-pub fn run(opts: &BenchOptions, code: Code, n: usize) -> Result<ReferenceRun> {
+/// Writes the deck of the bench's sand fill of `n` particles and runs `code` on it, on
+/// `ranks` ranks.
+pub fn run(opts: &BenchOptions, code: Code, n: usize, ranks: usize) -> Result<ReferenceRun> {
     let s = super::scenario(n);
     let mut case = Case::from_scenario(&s);
     case.steps = opts.steps.unwrap_or(case.steps);
     case.dump_every = opts.trace_every;
     case.clock = true;
-    let dir = opts.run_dir(code.name(), n);
+    case.ranks = ranks;
+    let dir = opts.reference_dir(n, code, ranks);
     let outputs = compare::run_reference(code, &case, &dir)?;
     let time_split = match code {
         Code::Liggghts => liggghts::read_time_split(&dir.join(liggghts::LOG))?,
@@ -61,6 +66,7 @@ pub fn run(opts: &BenchOptions, code: Code, n: usize) -> Result<ReferenceRun> {
     Ok(ReferenceRun {
         code,
         particles: n,
+        ranks,
         steps: case.steps,
         wall_time_s: outputs.wall_time_s,
         time_split,

@@ -33,7 +33,7 @@ fn over_time(
                 .map(|g| {
                     let rows = &g.trace[1.min(g.trace.len())..];
                     let points = rows.iter().map(|t| (t.time_s, value(t))).collect();
-                    Series::new(g.search.clone(), points)
+                    Series::new(b.label(g), points)
                 })
                 .collect(),
             markers: false,
@@ -51,25 +51,27 @@ fn speed(b: &Bench) -> Vec<Chart> {
                 .collect();
             panel
                 .series
-                .push(Series::new(r.code.name(), points).dashed());
+                .push(Series::new(b.reference_label(r), points).dashed());
         }
     }
     panels
 }
 
 fn memory(b: &Bench) -> Vec<Chart> {
+    let mut labels: Vec<String> = Vec::new();
+    for g in &b.gbpm {
+        if !labels.contains(&b.label(g)) {
+            labels.push(b.label(g));
+        }
+    }
     let per_structure = |y: &dyn Fn(&super::GbpmRun) -> Real| {
-        b.options
-            .searches
-            .iter()
-            .map(|s| {
-                let points = b
-                    .gbpm
-                    .iter()
-                    .filter(|g| &g.search == s)
+        (labels.iter())
+            .map(|label| {
+                let points = (b.gbpm.iter())
+                    .filter(|g| &b.label(g) == label)
                     .map(|g| (g.particles as Real, y(g)))
                     .collect();
-                Series::new(s.clone(), points)
+                Series::new(label.clone(), points)
             })
             .collect()
     };

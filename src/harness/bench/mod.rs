@@ -1,8 +1,9 @@
-//! `gbpm bench`: the chapter's figures 7.6-7.8 measured here. Every structure x size runs the
-//! same sand fill (same bits, from the neighbour-search contract) in a process of its own, so
-//! that its peak memory is its own; with `against`, LIGGGHTS, YADE or LAMMPS run the deck written for
-//! the same scenario and N, in the same invocation, so that speeds compare as ratios taken
-//! under the same load.
+//! `gbpm bench`: the chapter's figures 7.6-7.8 measured here. Every size x structure x
+//! integrator x thread count runs the same sand fill (same bits, from the neighbour-search
+//! contract) in a process of its own, so that its peak memory is its own; with `against`,
+//! LIGGGHTS, YADE or LAMMPS run the deck written for the same scenario and N, on as many MPI
+//! ranks (YADE: threads) as each thread count, in the same invocation, so that speeds compare
+//! as ratios taken under the same load.
 
 pub mod against;
 pub mod cases;
@@ -27,16 +28,17 @@ pub struct BenchOptions {
     pub sizes: Vec<usize>,
     /// Search structures (names of [`neighbour::NAMES`]).
     pub searches: Vec<String>,
-    /// Integrator of every gbpm run.
-    pub integrator: String,
+    /// Integrators of the gbpm runs (each structure runs with each).
+    pub integrators: Vec<String>,
     /// Steps of every run; the scenario's full fill (0.4 s) when `None`.
     pub steps: Option<u64>,
     /// Cap on the steps of the brute-force runs (O(N^2) a step), `None` for no cap.
     pub brute_force_steps: Option<u64>,
     /// Reference codes run on the same deck.
     pub against: Vec<Code>,
-    /// Rayon threads of every gbpm run (the reference codes run one process, one thread).
-    pub threads: usize,
+    /// Thread counts: each gbpm configuration runs with each as its rayon threads, and each
+    /// reference code on as many MPI ranks (YADE: OpenMP threads).
+    pub threads: Vec<usize>,
     /// A speed sample every this many steps.
     pub trace_every: u64,
     /// Output directory.
@@ -68,13 +70,22 @@ impl BenchOptions {
                 });
             }
         }
-        integrate::by_name(&self.integrator, CorrectorSet::default())?;
-        for (field, value) in [
+        if self.integrators.is_empty() {
+            return Err(Error::field("--integrator", "at least one integrator"));
+        }
+        for name in &self.integrators {
+            integrate::by_name(name, CorrectorSet::default())?;
+        }
+        if self.threads.is_empty() {
+            return Err(Error::field("--threads", "at least one thread count"));
+        }
+        let threads = self.threads.iter().map(|&t| Some(t as u64));
+        let others = [
             ("--steps", self.steps),
             ("--brute-force-steps", self.brute_force_steps),
             ("--trace-every", Some(self.trace_every)),
-            ("--threads", Some(self.threads as u64)),
-        ] {
+        ];
+        for (field, value) in others.into_iter().chain(threads.map(|t| ("--threads", t))) {
             if value == Some(0) {
                 return Err(Error::field(field, "must be at least 1"));
             }
@@ -91,9 +102,27 @@ impl BenchOptions {
         }
     }
 
-    /// Directory of one run.
-    pub fn run_dir(&self, code: &str, n: usize) -> PathBuf {
-        self.out.join("runs").join(format!("{n}-{code}"))
+    /// Directory of one gbpm run: `runs/N-SEARCH`, with `-INTEGRATOR` when the bench runs
+    /// several and `-Tt` when it runs several thread counts.
+    pub fn gbpm_dir(&self, n: usize, search: &str, integrator: &str, threads: usize) -> PathBuf {
+        let mut name = format!("{n}-{search}");
+        if self.integrators.len() > 1 {
+            name = format!("{name}-{integrator}");
+        }
+        if self.threads.len() > 1 {
+            name = format!("{name}-{threads}t");
+        }
+        self.out.join("runs").join(name)
+    }
+
+    /// Directory of one reference run: `runs/N-CODE`, with `-Rr` when the bench runs several
+    /// thread counts (R ranks).
+    pub fn reference_dir(&self, n: usize, code: Code, ranks: usize) -> PathBuf {
+        let name = match self.threads.len() > 1 {
+            true => format!("{n}-{}-{ranks}r", code.name()),
+            false => format!("{n}-{}", code.name()),
+        };
+        self.out.join("runs").join(name)
     }
 }
 
@@ -111,6 +140,10 @@ pub struct GbpmRun {
     pub particles: usize,
     /// Search structure.
     pub search: String,
+    /// Integrator (the name given to `--integrator`).
+    pub integrator: String,
+    /// Rayon threads.
+    pub threads: usize,
     /// Where its files are.
     pub dir: PathBuf,
     /// Its `summary.json`.
@@ -165,31 +198,78 @@ pub struct Bench {
 }
 
 impl Bench {
-    /// The reference run of `code` at `n` particles.
-    pub fn reference(&self, code: Code, n: usize) -> Option<&ReferenceRun> {
-        self.references
-            .iter()
-            .find(|r| r.code == code && r.particles == n)
+    /// The reference run of `code` at `n` particles on `ranks` ranks.
+    pub fn reference(&self, code: Code, n: usize, ranks: usize) -> Option<&ReferenceRun> {
+        (self.references.iter()).find(|r| r.code == code && r.particles == n && r.ranks == ranks)
+    }
+
+    /// The name of `g`'s configuration in figures: its structure, then its integrator and
+    /// threads when the bench ran several.
+    pub fn label(&self, g: &GbpmRun) -> String {
+        let mut label = g.search.clone();
+        if self.options.integrators.len() > 1 {
+            label = format!("{label} {}", g.integrator);
+        }
+        if self.options.threads.len() > 1 {
+            label = format!("{label} {}t", g.threads);
+        }
+        label
+    }
+
+    /// The name of a reference run in figures: the code's, with its ranks when the bench
+    /// ran several thread counts.
+    pub fn reference_label(&self, r: &ReferenceRun) -> String {
+        match self.options.threads.len() > 1 {
+            true => format!("{} {}r", r.code.name(), r.ranks),
+            false => r.code.name().into(),
+        }
+    }
+
+    /// The gbpm run of the configuration of `g` on one thread, when the bench ran it.
+    pub fn one_thread(&self, g: &GbpmRun) -> Option<&GbpmRun> {
+        self.gbpm.iter().find(|o| {
+            (o.particles, &o.search, &o.integrator, o.threads)
+                == (g.particles, &g.search, &g.integrator, 1)
+        })
     }
 }
 
+/// One gbpm configuration of the bench.
+#[derive(Debug, Clone, Copy)]
+pub struct Config<'a> {
+    /// Particle count.
+    pub particles: usize,
+    /// Search structure.
+    pub search: &'a str,
+    /// Integrator.
+    pub integrator: &'a str,
+    /// Rayon threads.
+    pub threads: usize,
+}
+
 /// Runs one sand fill in its own process and reads back what it wrote.
-pub fn run_gbpm(opts: &BenchOptions, n: usize, search: &str) -> Result<GbpmRun> {
-    let dir = opts.run_dir(search, n);
+pub fn run_gbpm(opts: &BenchOptions, c: Config) -> Result<GbpmRun> {
+    let Config {
+        particles: n,
+        search,
+        integrator,
+        threads,
+    } = c;
+    let dir = opts.gbpm_dir(n, search, integrator, threads);
     std::fs::create_dir_all(&dir).map_err(|e| Error::io(&dir, e))?;
     let log = dir.join("stdout.txt");
     let output = Command::new(&opts.exe)
         .arg("sandfill")
         .args(["--particles", &n.to_string()])
         .args(["--search", search])
-        .args(["--integrator", &opts.integrator])
+        .args(["--integrator", integrator])
         .args(["--steps", &opts.steps_for(n, search).to_string()])
         .args(["--trace-every", &opts.trace_every.to_string()])
         // The bench owns its run directories: a second bench into them replaces its runs.
         .arg("--replace")
         .arg("--out")
         .arg(&dir)
-        .env("RAYON_NUM_THREADS", opts.threads.to_string())
+        .env("RAYON_NUM_THREADS", threads.to_string())
         .output()
         .map_err(|e| Error::io(&opts.exe, e))?;
     std::fs::write(&log, [&output.stdout[..], &output.stderr[..]].concat())
@@ -199,7 +279,8 @@ pub fn run_gbpm(opts: &BenchOptions, n: usize, search: &str) -> Result<GbpmRun> 
         return Err(Error::Format {
             path: log,
             reason: format!(
-                "the {search} run of {n} particles exited with {}: {}",
+                "the {search} {integrator} run of {n} particles on {threads} threads exited \
+                 with {}: {}",
                 output.status,
                 stderr.lines().last().unwrap_or("")
             ),
@@ -208,13 +289,16 @@ pub fn run_gbpm(opts: &BenchOptions, n: usize, search: &str) -> Result<GbpmRun> 
     Ok(GbpmRun {
         particles: n,
         search: search.into(),
+        integrator: integrator.into(),
+        threads,
         summary: Summary::read(&dir.join("summary.json"))?,
         trace: trace::read(&dir.join("trace.csv"))?,
         dir,
     })
 }
 
-/// Runs the whole bench: for every size, every structure, then every reference code.
+/// Runs the whole bench: for every size and thread count, every structure with every
+/// integrator, then every reference code on as many ranks.
 /// `progress(done, total, what)` is told of each run before it starts.
 pub fn run(
     options: &BenchOptions,
@@ -228,18 +312,32 @@ pub fn run(
         gbpm: Vec::new(),
         references: Vec::new(),
     };
-    let total = options.sizes.len() * (options.searches.len() + options.against.len());
+    let o = options;
+    let per_size = o.searches.len() * o.integrators.len() + o.against.len();
+    let total = o.sizes.len() * o.threads.len() * per_size;
     let mut done = 0;
-    for &n in &options.sizes {
-        for search in &options.searches {
-            progress(done, total, &format!("gbpm {search}, {n} particles"));
-            bench.gbpm.push(run_gbpm(options, n, search)?);
-            done += 1;
-        }
-        for &code in &options.against {
-            progress(done, total, &format!("{}, {n} particles", code.name()));
-            bench.references.push(against::run(options, code, n)?);
-            done += 1;
+    for &n in &o.sizes {
+        for &threads in &o.threads {
+            for search in &o.searches {
+                for integrator in &o.integrators {
+                    let what = format!("gbpm {search} {integrator}, {n} particles, {threads}t");
+                    progress(done, total, &what);
+                    let config = Config {
+                        particles: n,
+                        search,
+                        integrator,
+                        threads,
+                    };
+                    bench.gbpm.push(run_gbpm(o, config)?);
+                    done += 1;
+                }
+            }
+            for &code in &o.against {
+                let what = format!("{}, {n} particles, {threads} ranks", code.name());
+                progress(done, total, &what);
+                bench.references.push(against::run(o, code, n, threads)?);
+                done += 1;
+            }
         }
     }
     progress(done, total, "report");

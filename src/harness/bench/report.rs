@@ -40,6 +40,10 @@ pub struct SummaryRow {
     pub particles: usize,
     /// Search structure.
     pub search: String,
+    /// Integrator (gbpm: the name given to `--integrator`).
+    pub integrator: String,
+    /// Threads (gbpm) or MPI ranks (LIGGGHTS, LAMMPS) or threads (YADE).
+    pub threads: usize,
     /// Steps run.
     pub steps: u64,
     /// Wall nanoseconds per particle and step.
@@ -58,10 +62,23 @@ pub struct SummaryRow {
     pub time_over_yade: Option<Real>,
     /// This run's ns per particle-step over LAMMPS's at the same N.
     pub time_over_lammps: Option<Real>,
+    /// The same configuration's time on one thread (one rank) over this run's: how much the
+    /// threads gained.
+    pub speedup: Option<Real>,
 }
 
-fn ratio(b: &Bench, code: Code, n: usize, ns: Real) -> Option<Real> {
-    b.reference(code, n).map(|r| ns / r.ns_per_particle_step())
+/// `ns` over `code`'s ns per particle-step at `n` particles on `ranks` ranks.
+fn ratio(b: &Bench, code: Code, n: usize, ranks: usize, ns: Real) -> Option<Real> {
+    b.reference(code, n, ranks)
+        .map(|r| ns / r.ns_per_particle_step())
+}
+
+/// The integrator a reference code steps with.
+fn reference_integrator(code: Code) -> &'static str {
+    match code {
+        Code::Liggghts | Code::Lammps => "fix nve/sphere (velocity Verlet)",
+        Code::Yade => "NewtonIntegrator (leapfrog)",
+    }
 }
 
 /// The summary table: gbpm's structures then the reference codes, size by size.
@@ -70,23 +87,30 @@ pub fn summary_rows(b: &Bench) -> Vec<SummaryRow> {
     for &n in &b.options.sizes {
         for g in b.gbpm.iter().filter(|g| g.particles == n) {
             let ns = g.summary.ns_per_particle_step.unwrap_or(Real::NAN);
+            let t = g.threads;
+            let one = b.one_thread(g);
             rows.push(SummaryRow {
                 code: "gbpm".into(),
                 particles: n,
                 search: g.search.clone(),
+                integrator: g.integrator.clone(),
+                threads: t,
                 steps: g.summary.steps,
                 ns_per_particle_step: ns,
                 search_share: Some(g.search_share()),
                 false_neighbours: Some(g.mean_false_neighbours()),
                 search_bytes_per_particle: Some(g.search_bytes_per_particle()),
                 particles_per_gb: Some(g.particles_per_gb()),
-                time_over_liggghts: ratio(b, Code::Liggghts, n, ns),
-                time_over_yade: ratio(b, Code::Yade, n, ns),
-                time_over_lammps: ratio(b, Code::Lammps, n, ns),
+                time_over_liggghts: ratio(b, Code::Liggghts, n, t, ns),
+                time_over_yade: ratio(b, Code::Yade, n, t, ns),
+                time_over_lammps: ratio(b, Code::Lammps, n, t, ns),
+                speedup: one.and_then(|o| Some(o.summary.ns_per_particle_step? / ns)),
             });
         }
         for r in b.references.iter().filter(|r| r.particles == n) {
             let ns = r.ns_per_particle_step();
+            let t = r.ranks;
+            let one = b.reference(r.code, n, 1);
             let neigh = r.time_split.iter().find(|(k, _)| k == "Neigh");
             rows.push(SummaryRow {
                 code: r.code.name().into(),
@@ -96,15 +120,18 @@ pub fn summary_rows(b: &Bench) -> Vec<SummaryRow> {
                     Code::Yade => "InsertionSortCollider".into(),
                     Code::Lammps => "bin + half Verlet list".into(),
                 },
+                integrator: reference_integrator(r.code).into(),
+                threads: t,
                 steps: r.steps,
                 ns_per_particle_step: ns,
                 search_share: neigh.map(|(_, s)| s / r.wall_time_s),
                 false_neighbours: None,
                 search_bytes_per_particle: None,
                 particles_per_gb: None,
-                time_over_liggghts: ratio(b, Code::Liggghts, n, ns),
-                time_over_yade: ratio(b, Code::Yade, n, ns),
-                time_over_lammps: ratio(b, Code::Lammps, n, ns),
+                time_over_liggghts: ratio(b, Code::Liggghts, n, t, ns),
+                time_over_yade: ratio(b, Code::Yade, n, t, ns),
+                time_over_lammps: ratio(b, Code::Lammps, n, t, ns),
+                speedup: one.map(|o| o.ns_per_particle_step() / ns),
             });
         }
     }
@@ -125,7 +152,7 @@ pub(crate) fn run_rows(b: &Bench) -> Vec<RunRow> {
             steps: g.summary.steps,
             dt_s: g.summary.scenario.time.dt,
             seed: g.summary.scenario.fill.seed,
-            threads: o.threads,
+            threads: g.threads,
             dir: g.dir.display().to_string(),
         })
         .collect();
@@ -135,16 +162,14 @@ pub(crate) fn run_rows(b: &Bench) -> Vec<RunRow> {
             code: r.code.name().into(),
             particles: r.particles,
             search: String::new(),
-            integrator: match r.code {
-                Code::Liggghts => "fix nve/sphere (velocity Verlet)".into(),
-                Code::Yade => "NewtonIntegrator (leapfrog)".into(),
-                Code::Lammps => "fix nve/sphere (velocity Verlet)".into(),
-            },
+            integrator: reference_integrator(r.code).into(),
             steps: r.steps,
             dt_s: s.time.dt,
             seed: s.fill.seed,
-            threads: 1,
-            dir: o.run_dir(r.code.name(), r.particles).display().to_string(),
+            threads: r.ranks,
+            dir: (o.reference_dir(r.particles, r.code, r.ranks))
+                .display()
+                .to_string(),
         }
     }));
     rows
@@ -155,6 +180,8 @@ struct SpeedRow<'a> {
     code: &'a str,
     particles: usize,
     search: &'a str,
+    integrator: &'a str,
+    threads: usize,
     step: u64,
     time_s: Real,
     steps_per_s: Real,
@@ -164,6 +191,8 @@ struct SpeedRow<'a> {
 struct NeighbourRow<'a> {
     particles: usize,
     search: &'a str,
+    integrator: &'a str,
+    threads: usize,
     step: u64,
     time_s: Real,
     candidates: usize,
@@ -175,6 +204,8 @@ struct NeighbourRow<'a> {
 struct MemoryRow<'a> {
     particles: usize,
     search: &'a str,
+    integrator: &'a str,
+    threads: usize,
     step: u64,
     time_s: Real,
     search_bytes: usize,
@@ -203,6 +234,8 @@ pub fn write_all(b: &Bench) -> Result<()> {
             code: "gbpm",
             particles: g.particles,
             search: &g.search,
+            integrator: &g.integrator,
+            threads: g.threads,
             step: t.step,
             time_s: t.time_s,
             steps_per_s: t.steps_per_s,
@@ -212,6 +245,8 @@ pub fn write_all(b: &Bench) -> Result<()> {
         code: r.code.name(),
         particles: r.particles,
         search: "",
+        integrator: reference_integrator(r.code),
+        threads: r.ranks,
         step: r.steps,
         time_s: r.steps as Real * super::scenario(r.particles).time.dt,
         steps_per_s: r.steps_per_s(),
@@ -223,6 +258,8 @@ pub fn write_all(b: &Bench) -> Result<()> {
             g.stepped_trace().iter().map(|t| NeighbourRow {
                 particles: g.particles,
                 search: &g.search,
+                integrator: &g.integrator,
+                threads: g.threads,
                 step: t.step,
                 time_s: t.time_s,
                 candidates: t.candidates,
@@ -237,6 +274,8 @@ pub fn write_all(b: &Bench) -> Result<()> {
             g.trace.iter().map(|t| MemoryRow {
                 particles: g.particles,
                 search: &g.search,
+                integrator: &g.integrator,
+                threads: g.threads,
                 step: t.step,
                 time_s: t.time_s,
                 search_bytes: t.search_bytes,
@@ -281,22 +320,24 @@ pub fn markdown(b: &Bench, rows: &[SummaryRow]) -> String {
     let mut s = String::new();
     let _ = writeln!(s, "Command: `{}`  ", b.command);
     let _ = writeln!(s, "Machine: {}  ", machine());
-    let _ = writeln!(
-        s,
-        "gbpm: {} threads, integrator {}; reference codes: one process, one thread.\n",
-        b.options.threads, b.options.integrator
+    s.push_str(
+        "Threads: gbpm's rayon threads; LIGGGHTS and LAMMPS: MPI ranks (`processors T 1 1`); \
+         YADE: OpenMP threads. Each time ratio is against the reference code at the same N and \
+         T; speed-up: the same configuration's time at T = 1 over its time at T.\n\n",
     );
     s.push_str(
-        "| N | code | search | steps | ns / particle-step | search share | false neighbours / step | search B / particle | particles / GB peak RSS | time / LIGGGHTS | time / YADE | time / LAMMPS |\n",
+        "| N | code | search | integrator | T | steps | ns / particle-step | search share | false neighbours / step | search B / particle | particles / GB peak RSS | time / LIGGGHTS | time / YADE | time / LAMMPS | speed-up |\n",
     );
-    s.push_str("|---:|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+    s.push_str("|---:|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
     for r in rows {
         let _ = writeln!(
             s,
-            "| {} | {} | {} | {} | {:.0} | {} | {} | {} | {} | {} | {} | {} |",
+            "| {} | {} | {} | {} | {} | {} | {:.0} | {} | {} | {} | {} | {} | {} | {} | {} |",
             r.particles,
             r.code,
             r.search,
+            r.integrator,
+            r.threads,
             r.steps,
             r.ns_per_particle_step,
             cell(r.search_share, |v| format!("{:.0} %", 100.0 * v)),
@@ -306,6 +347,7 @@ pub fn markdown(b: &Bench, rows: &[SummaryRow]) -> String {
             cell(r.time_over_liggghts, |v| format!("{v:.2}")),
             cell(r.time_over_yade, |v| format!("{v:.3}")),
             cell(r.time_over_lammps, |v| format!("{v:.2}")),
+            cell(r.speedup, |v| format!("{v:.2}")),
         );
     }
     s

@@ -279,15 +279,17 @@ fn deck(case: &Case) -> Result<String> {
     let mut s = String::new();
     let _ = writeln!(
         s,
-        "# LAMMPS 29Sep2021 deck written by gbpm for case {}; run: lmp -in {DECK} -log {LOG}",
-        case.name
+        "# LAMMPS 29Sep2021 deck written by gbpm for case {}; run: {}lmp -in {DECK} -log {LOG}",
+        case.name,
+        super::mpirun(case.ranks)
     );
     let boundary = case.domain.periodic.map(|p| if p { "p" } else { "f" });
     s.push_str("atom_style sphere\natom_modify map array\ncomm_modify vel yes\n");
     let _ = writeln!(s, "boundary {}", boundary.join(" "));
     // Newton's third law across processors on: a pair across a periodic face is then one entry
     // of the half neighbour list, not one per side (the contact dump lists it once).
-    s.push_str("newton on\nunits si\nprocessors 1 1 1\n");
+    s.push_str("newton on\nunits si\n");
+    let _ = writeln!(s, "processors {} 1 1", case.ranks);
     let _ = writeln!(s, "read_data {DATA}");
     let _ = writeln!(s, "neighbor {:.17e} bin\nneigh_modify delay 0", case.skin());
     s.push_str("pair_style granular\n");

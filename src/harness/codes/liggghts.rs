@@ -364,13 +364,15 @@ fn deck(case: &Case, walls: &[DeckWall], inserts: &str) -> String {
     let mut s = String::new();
     let _ = writeln!(
         s,
-        "# LIGGGHTS 3.8 deck written by gbpm for case {}; run: liggghts -in {DECK}",
-        case.name
+        "# LIGGGHTS 3.8 deck written by gbpm for case {}; run: {}liggghts -in {DECK}",
+        case.name,
+        super::mpirun(case.ranks)
     );
     let boundary = case.domain.periodic.map(|p| if p { "p" } else { "f" });
     s.push_str("atom_style granular\natom_modify map array\ncommunicate single vel yes\n");
     let _ = writeln!(s, "boundary {}", boundary.join(" "));
-    s.push_str("newton off\nunits si\nprocessors 1 1 1\n");
+    s.push_str("newton off\nunits si\n");
+    let _ = writeln!(s, "processors {} 1 1", case.ranks);
     if case
         .materials
         .list

@@ -15,3 +15,11 @@ pub mod outputs;
 pub mod yade;
 
 pub use outputs::{DumpAtom, Frame, Outputs, PairFrame, Thermo};
+
+/// The launcher a deck's header names for `ranks` MPI ranks: none for one.
+fn mpirun(ranks: usize) -> String {
+    match ranks > 1 {
+        true => format!("mpirun -np {ranks} "),
+        false => String::new(),
+    }
+}

@@ -76,10 +76,15 @@ impl Code {
 
     /// True when the program is on PATH.
     pub fn installed(&self) -> bool {
-        std::env::var_os("PATH")
-            .map(|paths| std::env::split_paths(&paths).any(|d| d.join(self.executable()).is_file()))
-            .unwrap_or(false)
+        on_path(self.executable())
     }
+}
+
+/// Whether `program` is a file in a directory of PATH.
+fn on_path(program: &str) -> bool {
+    std::env::var_os("PATH")
+        .map(|paths| std::env::split_paths(&paths).any(|d| d.join(program).is_file()))
+        .unwrap_or(false)
 }
 
 /// Writes the deck of `case` for `code` into `dir`.
@@ -188,16 +193,44 @@ pub fn run_reference_with(
             ),
         });
     }
-    let mut cmd = Command::new(program);
+    let ranks = case.ranks.max(1);
+    // LIGGGHTS and LAMMPS on several ranks through Open MPI (the Debian packages' MPI), which
+    // runs as root only when told to; YADE's threads are its own `-j`.
+    let mpi = ranks > 1 && code != Code::Yade;
+    if mpi && !on_path("mpirun") {
+        return Err(Error::Format {
+            path: PathBuf::from("mpirun"),
+            reason: format!(
+                "{} on {ranks} ranks needs `mpirun` on PATH; install it with `apt-get install -y \
+                 openmpi-bin` (as root)",
+                code.name()
+            ),
+        });
+    }
+    let mut cmd = match mpi {
+        true => {
+            let mut c = Command::new("mpirun");
+            c.args(["-np", &ranks.to_string(), "--allow-run-as-root"]);
+            c.arg(program);
+            c
+        }
+        false => Command::new(program),
+    };
+    let yade_threads = format!("-j{ranks}");
     match code {
         Code::Liggghts => cmd.args(["-in", liggghts::DECK, "-log", liggghts::LOG]),
-        Code::Yade => cmd.args(["-n", "-j1", "-x", crate::harness::codes::yade::SCRIPT]),
+        Code::Yade => cmd.args([
+            "-n",
+            &yade_threads,
+            "-x",
+            crate::harness::codes::yade::SCRIPT,
+        ]),
         Code::Lammps => cmd.args(["-in", lammps::DECK, "-log", lammps::LOG, "-screen", "none"]),
     };
     let output = cmd
         .current_dir(dir)
         .output()
-        .map_err(|e| Error::io(code.name(), e))?;
+        .map_err(|e| Error::io(if mpi { "mpirun" } else { code.name() }, e))?;
     let log = dir.join(STDOUT);
     std::fs::write(&log, [&output.stdout[..], &output.stderr[..]].concat())
         .map_err(|e| Error::io(&log, e))?;
