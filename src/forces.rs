@@ -101,15 +101,20 @@ impl ForceField {
         periodic: &Periodic,
     ) {
         let (mut force, mut torque) = (std::mem::take(&mut p.force), std::mem::take(&mut p.torque));
-        let parts = Part::cut(touching, p.len(), rayon::current_num_threads());
+        let parts = Part::cut(
+            touching,
+            p.len(),
+            rayon::current_num_threads(),
+            &pairs.borrowed,
+        );
         let particles = || parts.iter().map(|part| part.particles.len());
         let forces = split(&mut force, particles());
         let torques = split(&mut torque, particles());
         let springs = split(&mut pairs.shear, parts.iter().map(|part| part.pairs.len()));
         let (state, found) = (&*p, &pairs.found[..]);
-        (parts.par_iter().zip(forces).zip(torques).zip(springs))
+        let borrowed = (parts.par_iter().zip(forces).zip(torques).zip(springs))
             .with_max_len(1)
-            .for_each(|(((part, force), torque), springs)| {
+            .map(|(((part, force), torque), springs)| {
                 force.fill(Vec3::zeros());
                 torque.fill(Vec3::zeros());
                 let mut sums = PairSums {
@@ -124,8 +129,10 @@ impl ForceField {
                     shear_update,
                     batch: PairBatch::in_box(*periodic),
                 };
-                part.sum(&mut law, touching, found, springs, &mut sums);
-            });
+                part.sum(&mut law, touching, found, springs, &mut sums)
+            })
+            .collect();
+        pairs.borrowed = borrowed;
         (p.force, p.torque) = (force, torque);
     }
 
@@ -212,16 +219,37 @@ struct Part {
 }
 
 impl Part {
-    /// `count` parts of about as many pairs each, cut between particles (so between runs of
-    /// pairs of the same i), covering all `particles` and all `touching` pairs.
-    fn cut(touching: &[(u32, u32)], particles: usize, count: usize) -> Vec<Part> {
+    /// `count` parts of about as much work each, cut between particles (so between runs of
+    /// pairs of the same i), covering all `particles` and all `touching` pairs. A part's work
+    /// is its own pairs and the earlier parts' pairs it evaluates again; `borrowed` holds
+    /// how many of those each part had at the last pass (ignored unless there are `count`),
+    /// the pairs that meet across a cut moving slowly from pass to pass.
+    fn cut(
+        touching: &[(u32, u32)],
+        particles: usize,
+        count: usize,
+        borrowed: &[usize],
+    ) -> Vec<Part> {
         let count = count.max(1);
+        let borrowed = match borrowed.len() == count {
+            true => borrowed,
+            false => &[][..],
+        };
+        let work = touching.len() + borrowed.iter().sum::<usize>();
+        // Part t starts where the work before it, its own pairs and those borrowed by the
+        // parts before it, is t / count of the whole.
+        let start = |t: usize| {
+            let before: usize = borrowed.iter().take(t).sum();
+            (t * work / count)
+                .saturating_sub(before)
+                .min(touching.len() - 1)
+        };
         let bounds: Vec<usize> = (0..=count)
             .map(|t| match t {
                 0 => 0,
                 t if t == count => particles,
                 t if touching.is_empty() => t * particles / count,
-                t => touching[t * touching.len() / count].0 as usize,
+                t => touching[start(t)].0 as usize,
             })
             .collect();
         let first_pair = |k: usize| touching.partition_point(|&(i, _)| (i as usize) < k);
@@ -238,6 +266,7 @@ impl Part {
     /// (evaluated again here, from the same inputs, hence to the same bits as in the part
     /// that owns them; their i are lower than all of this part's, so they come first in its
     /// particles' sums), then its own pairs, in order, their springs written to `springs`.
+    /// Returns how many earlier pairs it evaluated.
     fn sum(
         &self,
         law: &mut BatchLaw,
@@ -245,14 +274,15 @@ impl Part {
         found: &[Vec3],
         springs: &mut [Vec3],
         sums: &mut PairSums,
-    ) {
+    ) -> usize {
         let (mut keys, mut starts) = ([(0, 0); BATCH], [Vec3::zeros(); BATCH]);
-        let mut len = 0;
+        let (mut len, mut borrowed) = (0, 0);
         let earlier = touching[..self.pairs.start].iter().zip(found);
         for (&key, &start) in earlier.filter(|((_, j), _)| self.particles.contains(&(*j as usize)))
         {
             (keys[len], starts[len]) = (key, start);
             len += 1;
+            borrowed += 1;
             if len == BATCH {
                 law.respond(&keys, &starts).accumulate_on_j(&keys, sums);
                 len = 0;
@@ -268,6 +298,7 @@ impl Part {
         for ((keys, found), springs) in own {
             law.respond(keys, found).accumulate(keys, springs, sums);
         }
+        borrowed
     }
 }
 
@@ -361,7 +392,7 @@ mod tests {
         let one: Vec<(u32, u32)> = (1..30).map(|j| (0, j)).collect();
         for touching in [&spread[..], &one[..], &[]] {
             for count in 1..5 {
-                let parts = Part::cut(touching, 50, count);
+                let parts = Part::cut(touching, 50, count, &[]);
                 assert_eq!(parts.len(), count);
                 let (mut particle, mut pair) = (0, 0);
                 for part in &parts {
@@ -375,7 +406,14 @@ mod tests {
             }
         }
         // Balanced when the pairs spread: two parts of 40 pairs each.
-        let halves = Part::cut(&spread, 50, 2);
+        let halves = Part::cut(&spread, 50, 2, &[]);
         assert_eq!((halves[0].pairs.len(), halves[1].pairs.len()), (40, 40));
+        // The second part evaluated 20 of the first's pairs again at the last pass: the cut
+        // moves so that the first part's 50 pairs match its 30 own and 20 borrowed.
+        let moved = Part::cut(&spread, 50, 2, &[0, 20]);
+        assert_eq!((moved[0].pairs.len(), moved[1].pairs.len()), (50, 30));
+        // Counts of another number of parts are ignored.
+        let stale = Part::cut(&spread, 50, 2, &[0, 20, 5]);
+        assert_eq!((stale[0].pairs.len(), stale[1].pairs.len()), (40, 40));
     }
 }

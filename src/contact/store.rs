@@ -71,6 +71,9 @@ pub struct PairContacts {
     /// contact), aligned with its touching pairs; read only during the pass, so that a pair
     /// may be evaluated twice (see [`crate::forces`]) from the same spring.
     pub(crate) found: Vec<Vec3>,
+    /// Per part of the last pass's pair sums, how many pairs of earlier parts it evaluated
+    /// again: what [`crate::forces`] balances the next cut by (it moves no result).
+    pub(crate) borrowed: Vec<usize>,
 }
 
 impl PairContacts {
