@@ -8,6 +8,9 @@
 #    and the impact of the lower half of the column).
 # D: the cost curve from 706 to 1e6 particles (1000 steps), Gear-5, both list structures.
 # E: Gear-5 + verlet-list-cells, full fills, against LIGGGHTS and LAMMPS (one process each).
+# F: issue 23's yardstick in one invocation per size: Gear-5 and velocity Verlet on 1 and 2
+#    threads, LIGGGHTS and LAMMPS on 1 and 2 MPI ranks; 11350 over the full fill, 1e5 over
+#    4000 steps (threads only), 1e6 over 200 steps (Gear-5 + neighbourhood grid: memory).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 out=${1:-out/results}
@@ -27,3 +30,9 @@ $gbpm bench --sizes 706,4060,11350,100000,1000000 --search verlet-list-cells,nei
   --integrator gear5 --steps 1000 --out "$out/D-scaling"
 $gbpm bench --sizes 706,4060,11350 --search verlet-list-cells --integrator gear5 \
   --against liggghts,lammps --out "$out/E-lammps"
+$gbpm bench --sizes 11350 --search verlet-list-cells --integrator gear5,verlet \
+  --thread-counts 1,2 --against liggghts,lammps --out "$out/F-11350"
+$gbpm bench --sizes 100000 --search verlet-list-cells --integrator gear5,verlet \
+  --thread-counts 1,2 --steps 4000 --out "$out/F-100000"
+$gbpm bench --sizes 1000000 --search neighbourhood-grid --integrator gear5 --steps 200 \
+  --out "$out/F-1000000"

@@ -277,6 +277,15 @@ fn main() {
             source,
             lammps_conventions_reproduce_lammps,
         ));
+        if source == Source::Live {
+            trials.push(trial(
+                &args,
+                "classic_lammps_against_gbpm",
+                Code::Lammps,
+                source,
+                classic_lammps_against_gbpm,
+            ));
+        }
         trials.push(trial(
             &args,
             "tangential_law_branches_against_liggghts",
@@ -552,6 +561,57 @@ fn lammps_conventions_reproduce_lammps(source: Source) {
         }
     }
     assert!(tested >= 300, "only {tested} rows tested");
+}
+
+/// LAMMPS's classic `gran/hooke/history` deck, the bench's yardstick, against gbpm: head-on
+/// impacts of spheres and on a wall to 1e-12 (its dampings are per unit effective mass, m/2
+/// for a pair and m for a wall: a wrong m_eff fails here); oblique impacts, a cylinder and a
+/// moving plate within the case files' LAMMPS bounds (delta_max / 2R: its lever arms are
+/// LAMMPS's, and it adds the spring's increment before it projects, unlike `granular`).
+/// Live only: the classic deck is a speed yardstick, not recorded.
+fn classic_lammps_against_gbpm(_: Source) {
+    let mut tested = 0;
+    let head_on = ["two-sphere", "sphere-wall"];
+    let oblique = [
+        "two-sphere-oblique",
+        "sphere-wall-oblique",
+        "sphere-cylinder",
+        "sphere-moving-plate",
+        "hooke-damped-oblique",
+    ];
+    for name in head_on.into_iter().chain(oblique) {
+        for mut case in gbpm::case::load(&suite::find(name).unwrap()).unwrap() {
+            case.classic_lammps = true;
+            let theirs = reference(Code::Lammps, &case, Source::Live);
+            let ours = compare::run_gbpm(&case, "verlet", "neighbourhood-grid").unwrap();
+            for m in compare::compare(&case, Code::Lammps, &ours, &theirs).unwrap() {
+                let pass = match head_on.contains(&name) {
+                    true => m.rel_error <= 1e-12,
+                    false => m.pass(),
+                };
+                assert!(
+                    pass,
+                    "{}, classic LAMMPS deck: {} = {:e} (tolerance {:?}, head-on 1e-12)",
+                    case.name, m.metric, m.rel_error, m.tolerance
+                );
+                tested += 1;
+            }
+        }
+    }
+    assert!(tested >= 40, "only {tested} rows tested");
+    // Two materials (so two masses): one set of per-mass dampings cannot hold them.
+    let dir = tempfile::tempdir().unwrap();
+    let mut case = gbpm::case::load(&suite::find("two-materials").unwrap()).unwrap()[0].clone();
+    case.classic_lammps = true;
+    let refused = compare::write_deck(Code::Lammps, &case, dir.path()).unwrap_err();
+    assert!(
+        matches!(refused, gbpm::Error::NotExpressible { .. }),
+        "{refused}"
+    );
+    assert!(
+        refused.to_string().contains("differ in material or mass"),
+        "{refused}"
+    );
 }
 
 /// The cases LAMMPS runs with the law gbpm has under LAMMPS's conventions. Chung & Ooi's

@@ -1007,6 +1007,7 @@ fn resolve(f: &CaseFile, src: &Source) -> Result<Case> {
         dt_fraction_raised: (fraction > DEFAULT_DT_FRACTION).then_some(fraction),
         clock: false,
         ranks: 1,
+        classic_lammps: false,
         contact_time: (tc, how),
     })
 }

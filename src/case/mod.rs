@@ -79,6 +79,11 @@ pub struct Case {
     /// MPI ranks of LIGGGHTS and LAMMPS (`processors R 1 1`, run by `mpirun -np R`) and
     /// threads of YADE (`-jR`): 1 but in the bench; not a case-file field either.
     pub ranks: usize,
+    /// LAMMPS runs its classic `gran/hooke/history` style, its fastest for Hooke's law,
+    /// instead of `pair_style granular` (the bench's yardstick; one material and one mass).
+    /// Its laws are LIGGGHTS's, its lever arms and spring frame LAMMPS's (docs/lammps.md).
+    /// Not a case-file field.
+    pub classic_lammps: bool,
     /// The shortest contact time among the pairs that meet, s, and how it was estimated.
     pub contact_time: (Real, String),
 }
@@ -108,6 +113,7 @@ impl Case {
             dt_fraction_raised: None,
             clock: false,
             ranks: 1,
+            classic_lammps: false,
             contact_time: s.collision_time(),
         }
     }

@@ -56,6 +56,8 @@ pub fn run(opts: &BenchOptions, code: Code, n: usize, ranks: usize) -> Result<Re
     case.dump_every = opts.trace_every;
     case.clock = true;
     case.ranks = ranks;
+    // LAMMPS's fastest style for the fill's law, the yardstick of gbpm's speed.
+    case.classic_lammps = code == Code::Lammps;
     let dir = opts.reference_dir(n, code, ranks);
     let outputs = compare::run_reference(code, &case, &dir)?;
     let time_split = match code {

@@ -118,7 +118,7 @@ pub fn summary_rows(b: &Bench) -> Vec<SummaryRow> {
                 search: match r.code {
                     Code::Liggghts => "bin + Verlet list".into(),
                     Code::Yade => "InsertionSortCollider".into(),
-                    Code::Lammps => "bin + half Verlet list".into(),
+                    Code::Lammps => "bin + half Verlet list (gran/hooke/history)".into(),
                 },
                 integrator: reference_integrator(r.code).into(),
                 threads: t,

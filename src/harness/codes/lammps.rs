@@ -151,6 +151,52 @@ fn model(case: &Case, a: usize, b: usize) -> Result<String> {
     }
 }
 
+/// The contact model between materials `a` and `b` in LAMMPS's classic `hooke/history`
+/// arguments (`pair_style gran/hooke/history`, `fix wall/gran hooke/history`), for an
+/// effective mass `m_eff`: kn, kt, the dampings per unit effective mass (LIGGGHTS's absolute
+/// gamma over m_eff), friction, dampflag. The bench's yardstick, LAMMPS's fastest granular
+/// style (see [`crate::case::Case::classic_lammps`]).
+fn classic_model(case: &Case, a: usize, b: usize, m_eff: Real) -> Result<String> {
+    let c = &case.materials;
+    let law = c.law(a, b);
+    let NormalModel::HookeStiffness {
+        kn,
+        kt,
+        gamma_n,
+        gamma_t,
+    } = law.normal
+    else {
+        return Err(refuse(format!(
+            "materials {a} and {b}: the classic style gran/hooke/history is Hooke's law; this \
+             pair is Hertz's"
+        )));
+    };
+    let gamma_t = if c.tangential_damping { gamma_t } else { 0.0 };
+    let dampflag = u8::from(c.tangential_damping);
+    let limit = if c.limit_force { " limit_damping" } else { "" };
+    Ok(format!(
+        "{kn:.17e} {kt:.17e} {:.17e} {:.17e} {:.17e} {dampflag}{limit}",
+        gamma_n / m_eff,
+        gamma_t / m_eff,
+        law.friction
+    ))
+}
+
+/// The one mass of every sphere, or why the classic style cannot express the case: its
+/// dampings are per unit effective mass, one value for every pair.
+fn one_mass(case: &Case) -> Result<Real> {
+    let p = &case.particles;
+    let materials = p.material.iter().all(|&m| m == p.material[0]);
+    match p.mass.first() {
+        Some(&m) if materials && p.mass.iter().all(|&x| x == m) => Ok(m),
+        _ => Err(refuse(
+            "the classic style gran/hooke/history takes one material and one damping per unit \
+             effective mass: the spheres differ in material or mass"
+                .into(),
+        )),
+    }
+}
+
 /// A material pair that cannot touch still needs coefficients: those of a pair that can.
 fn model_or_any(case: &Case, a: usize, b: usize) -> Result<String> {
     let m = &case.materials;
@@ -292,16 +338,27 @@ fn deck(case: &Case) -> Result<String> {
     let _ = writeln!(s, "processors {} 1 1", case.ranks);
     let _ = writeln!(s, "read_data {DATA}");
     let _ = writeln!(s, "neighbor {:.17e} bin\nneigh_modify delay 0", case.skin());
-    s.push_str("pair_style granular\n");
-    for a in 0..n {
-        for b in a..n {
-            let _ = writeln!(
-                s,
-                "pair_coeff {} {} {}",
-                a + 1,
-                b + 1,
-                model_or_any(case, a, b)?
-            );
+    // The classic style: one mass, so one effective mass for every pair (m / 2) and wall (m).
+    let classic = match case.classic_lammps {
+        true => Some(one_mass(case)?),
+        false => None,
+    };
+    if let Some(m) = classic {
+        let sphere = case.particles.material[0] as usize;
+        let pair = classic_model(case, sphere, sphere, m / 2.0)?;
+        let _ = writeln!(s, "pair_style gran/hooke/history {pair}\npair_coeff * *");
+    } else {
+        s.push_str("pair_style granular\n");
+        for a in 0..n {
+            for b in a..n {
+                let _ = writeln!(
+                    s,
+                    "pair_coeff {} {} {}",
+                    a + 1,
+                    b + 1,
+                    model_or_any(case, a, b)?
+                );
+            }
         }
     }
     let _ = writeln!(s, "timestep {:.17e}", case.dt);
@@ -352,12 +409,15 @@ fn deck(case: &Case) -> Result<String> {
             if !case.materials.meets(m, wm) {
                 continue;
             }
+            let law = match classic {
+                Some(mass) => format!("hooke/history {}", classic_model(case, m, wm, mass)?),
+                None => format!("granular {}", model(case, m, wm)?),
+            };
             let _ = writeln!(
                 fixes,
-                "fix wall{k}m{} {} {fix} granular {} {style}",
+                "fix wall{k}m{} {} {fix} {law} {style}",
                 m + 1,
-                group(m),
-                model(case, m, wm)?
+                group(m)
             );
         }
     }
