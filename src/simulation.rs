@@ -5,8 +5,8 @@
 //! 3. narrow phase: keep touching pairs, sorted by (i, j) (the canonical order);
 //! 4. force pass: pair contacts, wall contacts, gravity;
 //! 5. integrator correct, and centres that left through a periodic face brought back;
-//! 6. check the new state (finite, inside the domain); on failure restore the last good one,
-//!    the state the predictor started from;
+//! 6. check the new state (finite, inside the domain), block by block as the corrector
+//!    leaves it; on failure restore the last good one, the state the predictor started from;
 //! 7. after a sound step, spheres past an outlet leave and insertion batches add theirs
 //!    ([`crate::flow`]).
 
@@ -63,7 +63,9 @@ pub struct PhaseTimes {
     /// (LIGGGHTS: the wall and gravity fixes, part of Modify).
     #[serde(default)]
     pub walls_s: Real,
-    /// State checks (the last good state is kept by the predictor, in `integrate_s`).
+    /// State checks after a failed one: the search for the particle to name. (The check
+    /// runs in the corrector's sweep, in `integrate_s`; the last good state is kept by the
+    /// predictor, in `integrate_s` too.)
     pub check_s: Real,
 }
 
@@ -426,12 +428,18 @@ impl Simulation {
         self.step += 1;
         let outcome = self.evaluate_forces(true).and_then(|_| {
             let mut clock = Instant::now();
-            self.integrator.correct(&mut self.particles, self.dt);
-            self.domain
-                .periodic()
-                .wrap_all(&mut self.particles.position);
+            // Each block is wrapped into a periodic box and checked as the corrector leaves
+            // it (the state is not read a second time); the slow search for the particle
+            // to name only after a failure.
+            let domain = self.domain;
+            let periodic = domain.periodic();
+            let sound = move |x: &mut [Vec3], v: &[Vec3], omega: &[Vec3]| {
+                periodic.wrap_all(x);
+                domain.holds_all(x) & all_finite(v) & all_finite(omega)
+            };
+            let sound = (self.integrator).correct_checked(&mut self.particles, self.dt, &sound);
             self.phase_times.integrate_s += lap(&mut clock);
-            let checked = self.check_state();
+            let checked = if sound { Ok(()) } else { self.check_state() };
             self.phase_times.check_s += lap(&mut clock);
             checked
         });

@@ -5,7 +5,7 @@
 //! after the one force evaluation, the prediction error of the acceleration
 //! Delta a = a_cor - a_pr (7-1) corrects the n-th derivative by c_n n!/dt^n dt^2/2 Delta a (7-2).
 
-use super::{CHUNK, Integrator};
+use super::{BlockCheck, CHUNK, Integrator};
 use crate::flow::Renumbering;
 use crate::particles::{Kinematics, Particles};
 use crate::{Real, Vec3};
@@ -162,20 +162,26 @@ impl Gear {
     /// Predicts (or, with `correct`, corrects with the accelerations F/m and M/I) both
     /// coordinates of every particle: position and rotation vector. Particles are
     /// independent: chunks run in parallel.
-    fn sweep(&mut self, p: &mut Particles, correct: bool) {
+    /// `sound` is run on each corrected block (see [`Integrator::correct_checked`]); the
+    /// returned flag is whether it held for all.
+    fn sweep(&mut self, p: &mut Particles, correct: bool, sound: &BlockCheck) -> bool {
         match (self.values, correct) {
-            (4, false) => self.sweep_carrying::<2, false>(p),
-            (4, true) => self.sweep_carrying::<2, true>(p),
-            (5, false) => self.sweep_carrying::<3, false>(p),
-            (5, true) => self.sweep_carrying::<3, true>(p),
-            (_, false) => self.sweep_carrying::<4, false>(p),
-            (_, true) => self.sweep_carrying::<4, true>(p),
+            (4, false) => self.sweep_carrying::<2, false>(p, sound),
+            (4, true) => self.sweep_carrying::<2, true>(p, sound),
+            (5, false) => self.sweep_carrying::<3, false>(p, sound),
+            (5, true) => self.sweep_carrying::<3, true>(p, sound),
+            (_, false) => self.sweep_carrying::<4, false>(p, sound),
+            (_, true) => self.sweep_carrying::<4, true>(p, sound),
         }
     }
 
     /// The sweep with `M` = q - 2 carried higher derivatives and the phase known at compile
     /// time, so that the Pascal-triangle loops unroll and the predictor divides nothing.
-    fn sweep_carrying<const M: usize, const CORRECT: bool>(&mut self, p: &mut Particles) {
+    fn sweep_carrying<const M: usize, const CORRECT: bool>(
+        &mut self,
+        p: &mut Particles,
+        sound: &BlockCheck,
+    ) -> bool {
         let (taylor, correction) = (&self.taylor, &self.correction);
         debug_assert_eq!(self.translation.higher.len(), p.len() * M, "start first");
         // Sized for both phases: the blocks below stop at the shortest of their columns.
@@ -195,7 +201,7 @@ impl Gear {
             .zip(p.inertia.par_chunks(CHUNK))
             .zip(self.kept.blocks_mut(CHUNK))
             .with_max_len(1);
-        chunks.for_each(
+        let sound_blocks = chunks.map(
             |((((((((((x, v), phi), omega), dx), dphi), force), torque), mass), inertia), kept)| {
                 if !CORRECT {
                     // The state the step starts from, copied while the block is at hand.
@@ -205,7 +211,10 @@ impl Gear {
                     kept_phi.copy_from_slice(phi);
                     kept_omega.copy_from_slice(omega);
                 }
-                let coordinates = [(x, v, dx, force, mass), (phi, omega, dphi, torque, inertia)];
+                let coordinates = [
+                    (&mut *x, &mut *v, dx, force, mass),
+                    (phi, &mut *omega, dphi, torque, inertia),
+                ];
                 for (value, first, higher, cause, resistance) in coordinates {
                     // Every component of every particle follows the same recurrence: the
                     // block as flat arrays of doubles, one per order.
@@ -233,8 +242,11 @@ impl Gear {
                         sweep_lanes::<M, CORRECT>(value, first, higher, a, taylor, correction);
                     }
                 }
+                !CORRECT || sound(x, v, omega)
             },
         );
+        // Not `all`: it would stop sweeping at the first unsound block.
+        sound_blocks.filter(|sound| !sound).count() == 0
     }
 }
 
@@ -360,11 +372,15 @@ impl Integrator for Gear {
     }
 
     fn predict(&mut self, p: &mut Particles, _dt: Real) {
-        self.sweep(p, false);
+        self.sweep(p, false, &|_, _, _| true);
     }
 
     fn correct(&mut self, p: &mut Particles, _dt: Real) {
-        self.sweep(p, true);
+        self.sweep(p, true, &|_, _, _| true);
+    }
+
+    fn correct_checked(&mut self, p: &mut Particles, _dt: Real, sound: &BlockCheck) -> bool {
+        self.sweep(p, true, sound)
     }
 
     fn renumber(&mut self, p: &Particles, change: &Renumbering) {

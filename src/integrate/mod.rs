@@ -19,6 +19,10 @@ use crate::{Error, Real, Result, Vec3};
 /// [`crate::parallel`]).
 pub const CHUNK: usize = 512;
 
+/// A test of a block of the state after a step: positions (it may wrap them into a periodic
+/// box), velocities, angular velocities of the same particles.
+pub type BlockCheck = dyn Fn(&mut [Vec3], &[Vec3], &[Vec3]) -> bool + Sync;
+
 /// One time-stepping scheme for translation and rotation of spheres.
 pub trait Integrator: Send {
     /// A name for reports, e.g. `gear5 (velocity-dependent corrector)`.
@@ -33,6 +37,15 @@ pub trait Integrator: Send {
     fn predict(&mut self, p: &mut Particles, dt: Real);
     /// After the force evaluation (forces at the predicted state in `p`): finish the step.
     fn correct(&mut self, p: &mut Particles, dt: Real);
+    /// [`correct`](Self::correct), then `sound` on each block of the finished state
+    /// (positions, which it may change: a periodic wrap; velocities; angular velocities)
+    /// while the block is at hand, so that the check reads nothing a second time. True when
+    /// `sound` is true for every block; every block is corrected either way. By default the
+    /// whole state is one block, after the correction.
+    fn correct_checked(&mut self, p: &mut Particles, dt: Real, sound: &BlockCheck) -> bool {
+        self.correct(p, dt);
+        sound(&mut p.position, &p.velocity, &p.omega)
+    }
     /// The kinematics the last `predict` started from: the state before the step, to undo a
     /// step that failed. (Kept by the predictor while each block is at hand, so that the
     /// state is not read a second time: docs/kernels.md.) The carried higher derivatives

@@ -2,7 +2,7 @@
 //! new positions with the half-step velocities, half kick. YADE's leapfrog is the same scheme
 //! with velocities stored at half steps.
 
-use super::{CHUNK, Integrator};
+use super::{BlockCheck, CHUNK, Integrator};
 use crate::flow::Renumbering;
 use crate::particles::{Kinematics, Particles};
 use crate::{Real, Vec3};
@@ -56,22 +56,30 @@ impl Integrator for VelocityVerlet {
     }
 
     fn correct(&mut self, p: &mut Particles, dt: Real) {
+        self.correct_checked(p, dt, &|_, _, _| true);
+    }
+
+    fn correct_checked(&mut self, p: &mut Particles, dt: Real, sound: &BlockCheck) -> bool {
         let half = 0.5 * dt;
         let chunks = p
             .velocity
             .par_chunks_mut(CHUNK)
             .zip(p.omega.par_chunks_mut(CHUNK))
+            .zip(p.position.par_chunks_mut(CHUNK))
             .zip(p.force.par_chunks(CHUNK))
             .zip(p.torque.par_chunks(CHUNK))
             .zip(p.mass.par_chunks(CHUNK))
             .zip(p.inertia.par_chunks(CHUNK))
             .with_max_len(1);
-        chunks.for_each(|(((((v, omega), force), torque), mass), inertia)| {
+        let sound_blocks = chunks.map(|((((((v, omega), x), force), torque), mass), inertia)| {
             for i in 0..v.len() {
                 v[i] += half / mass[i] * force[i];
                 omega[i] += half / inertia[i] * torque[i];
             }
+            sound(x, v, omega)
         });
+        // Not `all`: it would stop correcting at the first unsound block.
+        sound_blocks.filter(|sound| !sound).count() == 0
     }
 
     /// Nothing carried: the next half kick reads the forces in `p`.
