@@ -244,7 +244,7 @@ impl Part {
                 .saturating_sub(before)
                 .min(touching.len() - 1)
         };
-        let bounds: Vec<usize> = (0..=count)
+        let mut bounds: Vec<usize> = (0..=count)
             .map(|t| match t {
                 0 => 0,
                 t if t == count => particles,
@@ -252,6 +252,11 @@ impl Part {
                 t => touching[start(t)].0 as usize,
             })
             .collect();
+        // A part that borrowed more than its share would start before the one before it:
+        // the bounds never go back (a part may then be empty).
+        for t in 1..bounds.len() {
+            bounds[t] = bounds[t].max(bounds[t - 1]);
+        }
         let first_pair = |k: usize| touching.partition_point(|&(i, _)| (i as usize) < k);
         bounds
             .windows(2)
@@ -412,6 +417,18 @@ mod tests {
         // moves so that the first part's 50 pairs match its 30 own and 20 borrowed.
         let moved = Part::cut(&spread, 50, 2, &[0, 20]);
         assert_eq!((moved[0].pairs.len(), moved[1].pairs.len()), (50, 30));
+        // Counts that would put a part's start before the one before it (the third part
+        // borrowed half the pairs) leave the parts in order, tiling everything.
+        for borrowed in [[0, 0, 40, 0], [0, 80, 0, 80], [0, 0, 0, 500]] {
+            let parts = Part::cut(&spread, 50, 4, &borrowed);
+            let (mut particle, mut pair) = (0, 0);
+            for part in &parts {
+                assert_eq!((part.particles.start, part.pairs.start), (particle, pair));
+                assert!(part.particles.start <= part.particles.end, "{borrowed:?}");
+                (particle, pair) = (part.particles.end, part.pairs.end);
+            }
+            assert_eq!((particle, pair), (50, spread.len()), "{borrowed:?}");
+        }
         // Counts of another number of parts are ignored.
         let stale = Part::cut(&spread, 50, 2, &[0, 20, 5]);
         assert_eq!((stale[0].pairs.len(), stale[1].pairs.len()), (40, 40));

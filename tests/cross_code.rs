@@ -277,6 +277,15 @@ fn main() {
             source,
             lammps_conventions_reproduce_lammps,
         ));
+        if source == Source::Recorded {
+            trials.push(Trial::test(
+                "classic_lammps_deck_refuses_two_materials",
+                || {
+                    classic_lammps_deck_refuses_two_materials();
+                    Ok(())
+                },
+            ));
+        }
         if source == Source::Live {
             trials.push(trial(
                 &args,
@@ -568,6 +577,8 @@ fn lammps_conventions_reproduce_lammps(source: Source) {
 /// for a pair and m for a wall: a wrong m_eff fails here); oblique impacts, a cylinder and a
 /// moving plate within the case files' LAMMPS bounds (delta_max / 2R: its lever arms are
 /// LAMMPS's, and it adds the spring's increment before it projects, unlike `granular`).
+/// Only rows with a bound count. Not `hooke-damped-oblique`: its LAMMPS rows are reported,
+/// not bounded, so the classic tangential damping (dampflag 1) is not tested here.
 /// Live only: the classic deck is a speed yardstick, not recorded.
 fn classic_lammps_against_gbpm(_: Source) {
     let mut tested = 0;
@@ -577,7 +588,6 @@ fn classic_lammps_against_gbpm(_: Source) {
         "sphere-wall-oblique",
         "sphere-cylinder",
         "sphere-moving-plate",
-        "hooke-damped-oblique",
     ];
     for name in head_on.into_iter().chain(oblique) {
         for mut case in gbpm::case::load(&suite::find(name).unwrap()).unwrap() {
@@ -587,6 +597,7 @@ fn classic_lammps_against_gbpm(_: Source) {
             for m in compare::compare(&case, Code::Lammps, &ours, &theirs).unwrap() {
                 let pass = match head_on.contains(&name) {
                     true => m.rel_error <= 1e-12,
+                    false if m.tolerance.is_none() => continue,
                     false => m.pass(),
                 };
                 assert!(
@@ -598,8 +609,12 @@ fn classic_lammps_against_gbpm(_: Source) {
             }
         }
     }
-    assert!(tested >= 40, "only {tested} rows tested");
-    // Two materials (so two masses): one set of per-mass dampings cannot hold them.
+    assert!(tested >= 25, "only {tested} rows tested");
+}
+
+/// The classic deck refuses two materials (so two masses): one set of per-mass dampings
+/// cannot hold them. Needs no LAMMPS.
+fn classic_lammps_deck_refuses_two_materials() {
     let dir = tempfile::tempdir().unwrap();
     let mut case = gbpm::case::load(&suite::find("two-materials").unwrap()).unwrap()[0].clone();
     case.classic_lammps = true;

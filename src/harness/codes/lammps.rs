@@ -186,6 +186,13 @@ fn classic_model(case: &Case, a: usize, b: usize, m_eff: Real) -> Result<String>
 /// dampings are per unit effective mass, one value for every pair.
 fn one_mass(case: &Case) -> Result<Real> {
     let p = &case.particles;
+    if p.is_empty() {
+        return Err(refuse(
+            "the classic style gran/hooke/history takes its dampings per unit mass of the \
+             spheres, and the case has none"
+                .into(),
+        ));
+    }
     let materials = p.material.iter().all(|&m| m == p.material[0]);
     match p.mass.first() {
         Some(&m) if materials && p.mass.iter().all(|&x| x == m) => Ok(m),
