@@ -7,6 +7,9 @@
 //! are on PATH, and the trial `bench_runs_<code>` is reported as ignored, with the reason,
 //! when one is not; GBPM_REQUIRE_REFERENCE_CODES=1 (as in CI) makes it fail instead.
 
+mod common;
+
+use common::read_csv;
 use gbpm::harness::bench::{self, BenchOptions, figures::FIGURES};
 use gbpm::harness::compare::Code;
 use gbpm::neighbour::NAMES;
@@ -56,22 +59,6 @@ fn configs() -> impl Iterator<Item = (&'static str, &'static str, usize)> {
             .iter()
             .flat_map(move |k| THREADS.iter().map(move |t| (*s, *k, *t)))
     })
-}
-
-fn read_csv(path: &Path) -> (Vec<String>, Vec<BTreeMap<String, String>>) {
-    let mut r = csv::Reader::from_path(path).unwrap();
-    let header: Vec<String> = r.headers().unwrap().iter().map(String::from).collect();
-    let rows = r
-        .records()
-        .map(|rec| {
-            header
-                .iter()
-                .cloned()
-                .zip(rec.unwrap().iter().map(String::from))
-                .collect()
-        })
-        .collect();
-    (header, rows)
 }
 
 fn every_file_has_its_columns_and_every_series_is_filled() {

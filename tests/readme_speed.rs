@@ -3,6 +3,9 @@
 //! digits printed, is that file's, and every row of the file is printed. A number edited in
 //! the README, or a bench re-recorded without the README, fails here.
 
+mod common;
+
+use common::read_csv;
 use std::collections::BTreeMap;
 use std::path::Path;
 
@@ -10,18 +13,7 @@ const SUMMARY: &str = "reference/results/F-11350/summary.csv";
 
 /// The rows of `summary.csv`, each a map from column to text.
 fn summary() -> Vec<BTreeMap<String, String>> {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let mut r = csv::Reader::from_path(root.join(SUMMARY)).unwrap();
-    let header: Vec<String> = r.headers().unwrap().iter().map(String::from).collect();
-    r.records()
-        .map(|rec| {
-            header
-                .iter()
-                .cloned()
-                .zip(rec.unwrap().iter().map(String::from))
-                .collect()
-        })
-        .collect()
+    read_csv(&Path::new(env!("CARGO_MANIFEST_DIR")).join(SUMMARY)).1
 }
 
 /// The cells of the README's table whose header has "over LAMMPS", row by row.

@@ -118,3 +118,22 @@ pub fn log_slope(dts: &[Real], errs: &[Real]) -> Real {
     let sxx: Real = xs.iter().map(|x| (x - mx) * (x - mx)).sum();
     sxy / sxx
 }
+
+/// A CSV file as its header and its rows, each row a map from column to text.
+pub fn read_csv(
+    path: &std::path::Path,
+) -> (Vec<String>, Vec<std::collections::BTreeMap<String, String>>) {
+    let mut r = csv::Reader::from_path(path).unwrap();
+    let header: Vec<String> = r.headers().unwrap().iter().map(String::from).collect();
+    let rows = r
+        .records()
+        .map(|rec| {
+            header
+                .iter()
+                .cloned()
+                .zip(rec.unwrap().iter().map(String::from))
+                .collect()
+        })
+        .collect();
+    (header, rows)
+}
