@@ -63,7 +63,7 @@ pub enum Error {
         /// Overlap depth, m.
         overlap: Real,
     },
-    /// The state became non-physical during a run; the last good state is kept.
+    /// The state became non-physical during a run; a run's outputs hold the last good state.
     #[error("step {step}: particle {particle}: {reason}")]
     Run {
         /// The step at which the state went bad.
@@ -90,6 +90,18 @@ pub enum Error {
         distance: Real,
         /// The search radius.
         radius: Real,
+    },
+    /// A step failed (`first`) and so did the replay that gives the run's last good state
+    /// back (`replay`): the outputs hold the failed step's state.
+    #[error(
+        "{first}; replaying the run to its last good step failed too ({replay}), so state.csv \
+         holds the failed step's state"
+    )]
+    Replay {
+        /// Why the step failed.
+        first: Box<Error>,
+        /// Why the replay failed.
+        replay: Box<Error>,
     },
     /// A run was stopped by a signal after finishing its step; its state, a checkpoint and
     /// its summary are written.
@@ -156,7 +168,7 @@ impl Error {
     /// option, a path that does not exist).
     pub fn exit_code(&self) -> u8 {
         match self {
-            Error::Run { .. } | Error::MissedNeighbour { .. } => 1,
+            Error::Run { .. } | Error::MissedNeighbour { .. } | Error::Replay { .. } => 1,
             Error::Io { source, .. } if source.kind() != std::io::ErrorKind::NotFound => 74,
             // The shell's convention for a process ended by a signal.
             Error::Interrupted { signal, .. } => 128 + *signal as u8,

@@ -5,7 +5,6 @@
 
 use crate::contact::table::Material;
 use crate::{Real, Vec3};
-use rayon::prelude::*;
 
 /// Moment of inertia factor of a solid sphere, I = 2/5 m r^2.
 pub const SPHERE_INERTIA_FACTOR: Real = 0.4;
@@ -40,6 +39,23 @@ impl Particles {
     /// An empty set.
     pub fn new() -> Self {
         Self::default()
+    }
+
+    /// An empty set with room for `n` spheres (so that a set built sphere by sphere holds no
+    /// more than it needs).
+    pub fn with_capacity(n: usize) -> Self {
+        Particles {
+            radius: Vec::with_capacity(n),
+            mass: Vec::with_capacity(n),
+            inertia: Vec::with_capacity(n),
+            position: Vec::with_capacity(n),
+            velocity: Vec::with_capacity(n),
+            rotation: Vec::with_capacity(n),
+            omega: Vec::with_capacity(n),
+            force: Vec::with_capacity(n),
+            torque: Vec::with_capacity(n),
+            material: Vec::with_capacity(n),
+        }
     }
 
     /// Number of particles.
@@ -135,69 +151,5 @@ impl Particles {
             .zip(&self.omega)
             .map(|(i, w)| 0.5 * i * w.norm_squared())
             .sum()
-    }
-}
-
-/// A copy of the kinematic state: the state a step started from, kept by the integrator's
-/// predictor (see [`crate::integrate::Integrator::started_from`]) so that a failed step can
-/// be undone and the run's last good state reported.
-#[derive(Debug, Clone, Default)]
-pub struct Kinematics {
-    /// Positions, m.
-    pub position: Vec<Vec3>,
-    /// Velocities, m/s.
-    pub velocity: Vec<Vec3>,
-    /// Rotation vectors, rad.
-    pub rotation: Vec<Vec3>,
-    /// Angular velocities, rad/s.
-    pub omega: Vec<Vec3>,
-}
-
-/// One block of a [`Kinematics`]: position, velocity, rotation, angular velocity.
-pub type KinematicsBlock<'a> = (
-    &'a mut [Vec3],
-    &'a mut [Vec3],
-    &'a mut [Vec3],
-    &'a mut [Vec3],
-);
-
-impl Kinematics {
-    /// Room for `n` particles, whose values the predictor then overwrites (nothing to do
-    /// after the first step).
-    pub fn resize(&mut self, n: usize) {
-        for v in [
-            &mut self.position,
-            &mut self.velocity,
-            &mut self.rotation,
-            &mut self.omega,
-        ] {
-            v.resize(n, Vec3::zeros());
-        }
-    }
-
-    /// The state in blocks of `chunk` particles, for a sweep that writes it as it goes.
-    pub fn blocks_mut(
-        &mut self,
-        chunk: usize,
-    ) -> impl IndexedParallelIterator<Item = KinematicsBlock<'_>> {
-        (self.position.par_chunks_mut(chunk))
-            .zip(self.velocity.par_chunks_mut(chunk))
-            .zip(self.rotation.par_chunks_mut(chunk))
-            .zip(self.omega.par_chunks_mut(chunk))
-            .map(|(((x, v), phi), omega)| (x, v, phi, omega))
-    }
-
-    /// Puts this state back into `p`.
-    pub fn restore(&self, p: &mut Particles) {
-        p.position.clone_from(&self.position);
-        p.velocity.clone_from(&self.velocity);
-        p.rotation.clone_from(&self.rotation);
-        p.omega.clone_from(&self.omega);
-    }
-
-    /// Heap bytes of the copy.
-    pub fn heap_bytes(&self) -> usize {
-        let vectors = [&self.position, &self.velocity, &self.rotation, &self.omega];
-        vectors.iter().map(|v| v.capacity()).sum::<usize>() * std::mem::size_of::<Vec3>()
     }
 }

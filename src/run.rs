@@ -262,16 +262,28 @@ fn fill(
     steps: u64,
 ) -> Result<Summary> {
     let threads = rayon::current_num_threads();
-    let (mut sim, width) = build_simulation(s)?;
-    sim.check_search = opts.check_search;
-    let mut peak = None;
-    if let Some((c, path)) = from {
-        sim.restore(&c.snapshot).map_err(|reason| Error::Format {
-            path: path.into(),
-            reason: format!("does not fit its own scenario: {reason}"),
-        })?;
-        peak = Some(c.peak_kinetic_energy_j);
-    }
+    // The fill at its start: built afresh, or from a checkpoint (`at`, or the restart's).
+    let build = |at: Option<&Path>| -> Result<(Simulation, Real)> {
+        let (mut sim, width) = build_simulation(s)?;
+        sim.check_search = opts.check_search;
+        let read;
+        let checkpoint = match at {
+            Some(path) => {
+                read = read_checkpoint(path)?;
+                Some((&read, path))
+            }
+            None => from,
+        };
+        if let Some((c, path)) = checkpoint {
+            sim.restore(&c.snapshot).map_err(|reason| Error::Format {
+                path: path.into(),
+                reason: format!("does not fit its own scenario: {reason}"),
+            })?;
+        }
+        Ok((sim, width))
+    };
+    let (mut sim, width) = build(None)?;
+    let peak = from.map(|(c, _)| c.peak_kinetic_energy_j);
     let resumed_from_step = from.map(|(c, _)| c.snapshot.step);
     let integrator = sim.integrator.describe();
     if let Some((c, path)) = from
@@ -303,6 +315,7 @@ fn fill(
         peak,
         &mut |_| {},
         Some(&mut checkpoint),
+        &mut |at| build(at).map(|(sim, _)| sim),
     )?;
     let p = &sim.particles;
     let stepped = sim.step - resumed_from_step.unwrap_or(0);
@@ -384,6 +397,10 @@ pub struct Ran {
 /// Writes a checkpoint of a simulation, given the run's peak kinetic energy so far.
 pub type WriteCheckpoint<'a> = dyn FnMut(&Simulation, &mut OutDir, Real) -> Result<()> + 'a;
 
+/// Builds a run's simulation again, to replay it: as it stood when [`step_and_write`] was
+/// given it (`None`), or from the checkpoint at the path given (one the run wrote).
+pub type Rebuild<'a> = dyn FnMut(Option<&Path>) -> Result<Simulation> + 'a;
+
 /// Steps `sim` to step `o.steps` and writes `trace.csv`, the snapshots (see
 /// [`io::snapshots`]) and the final `state.csv` into `out`: the outputs of `gbpm sandfill`,
 /// for any simulation. A simulation past step 0 (restored from a checkpoint) continues the
@@ -393,6 +410,11 @@ pub type WriteCheckpoint<'a> = dyn FnMut(&Simulation, &mut OutDir, Real) -> Resu
 /// `checkpoint`, when given, is called every `o.checkpoint_every` steps, at the end when that
 /// is not 0, and when a signal stops the run. An I/O error stops the run as a failed step
 /// does: the last good state is still written, if it can be.
+///
+/// A failed step keeps nothing of the state before it ([`Simulation::step`]): `rebuild`
+/// gives the run again, from its last periodic checkpoint or its start, and it is stepped to
+/// the last good step, which gives that step's bits (a run's bits depend on nothing but its
+/// set-up). So a run pays for its last good state only when a step fails.
 pub fn step_and_write(
     sim: &mut Simulation,
     out: &mut OutDir,
@@ -400,6 +422,7 @@ pub fn step_and_write(
     peak: Option<Real>,
     observe: &mut dyn FnMut(&Simulation),
     mut checkpoint: Option<&mut WriteCheckpoint>,
+    rebuild: &mut Rebuild,
 ) -> Result<Ran> {
     const TRACE: &str = "trace.csv";
     const WALLS: &str = "walls.csv";
@@ -426,9 +449,10 @@ pub fn step_and_write(
     let bar = Progress::new(o.progress && steps >= 1000, steps, sim.step);
     let (mut last_step, mut last_wall) = (sim.step, 0.0);
     let mut outcome = Ok(());
+    let (mut failed, mut checkpointed) = (false, false);
     while sim.step < steps {
         if let Err(e) = sim.step() {
-            outcome = Err(e);
+            (outcome, failed) = (Err(e), true);
             break;
         }
         observe(sim);
@@ -458,6 +482,7 @@ pub fn step_and_write(
         let periodic = o.checkpoint_every > 0 && k.is_multiple_of(o.checkpoint_every);
         if let (Ok(()), true, Some(c)) = (&written, periodic && k < steps, checkpoint.as_mut()) {
             written = c(sim, out, peak_ke);
+            checkpointed = written.is_ok();
         }
         if written.is_err() {
             outcome = written;
@@ -473,6 +498,15 @@ pub fn step_and_write(
     }
     bar.finish_and_clear();
     let wall_time_s = start.elapsed().as_secs_f64();
+    if failed {
+        let from = checkpointed.then(|| out.file(io::checkpoint::FILE));
+        if let Err(e) = replay(sim, rebuild, from.as_deref()) {
+            outcome = outcome.map_err(|first| Error::Replay {
+                first: Box::new(first),
+                replay: Box::new(e),
+            });
+        }
+    }
     // The last good state, whatever stopped the run. The first error is the one reported,
     // unless the run was interrupted: then a file it could not write is the news.
     let keep = |outcome: &mut Result<()>, r: Result<()>| {
@@ -496,6 +530,19 @@ pub fn step_and_write(
         wall_time_s,
         peak_kinetic_energy_j: peak_ke,
     })
+}
+
+/// Puts into `sim`, whose step failed, its last good state: the run rebuilt from the
+/// checkpoint `from` (or its start) and stepped to `sim.step`. The phase times stay the
+/// failed run's.
+fn replay(sim: &mut Simulation, rebuild: &mut Rebuild, from: Option<&Path>) -> Result<()> {
+    let mut good = rebuild(from)?;
+    while good.step < sim.step {
+        good.step()?;
+    }
+    good.phase_times = sim.phase_times;
+    *sim = good;
+    Ok(())
 }
 
 /// A run's progress bar on stderr (with the feature `cli`; without it, nothing is shown).

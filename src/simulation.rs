@@ -6,7 +6,8 @@
 //! 4. force pass: pair contacts, wall contacts, gravity;
 //! 5. integrator correct, and centres that left through a periodic face brought back;
 //! 6. check the new state (finite, inside the domain), block by block as the corrector
-//!    leaves it; on failure restore the last good one, the state the predictor started from;
+//!    leaves it; on failure the step is not counted (nothing of the state before it is kept:
+//!    a run replays to it, [`crate::run::step_and_write`]);
 //! 7. after a sound step, spheres past an outlet leave and insertion batches add theirs
 //!    ([`crate::flow`]).
 
@@ -64,8 +65,7 @@ pub struct PhaseTimes {
     #[serde(default)]
     pub walls_s: Real,
     /// State checks after a failed one: the search for the particle to name. (The check
-    /// runs in the corrector's sweep, in `integrate_s`; the last good state is kept by the
-    /// predictor, in `integrate_s` too.)
+    /// runs in the corrector's sweep, in `integrate_s`.)
     pub check_s: Real,
 }
 
@@ -160,8 +160,8 @@ impl Simulation {
             flow: FlowCounts::default(),
         };
         sim.check_state()?;
-        sim.check_initial_overlaps()?;
         sim.evaluate_forces(false)?;
+        sim.check_initial_overlaps()?;
         sim.integrator.start(&sim.particles, dt);
         Ok(sim)
     }
@@ -249,25 +249,21 @@ impl Simulation {
         self.integrator.renumber(&self.particles, &change);
     }
 
-    /// Any overlap of the initial state, found through the simulation's own search (its
-    /// contract, never a miss, makes that exact) so that large N stays affordable.
-    fn check_initial_overlaps(&mut self) -> Result<()> {
+    /// Any overlap of the initial state: a touching pair of the set-up's force pass (the
+    /// search's contract, never a miss, makes that exact), or a sphere touching a wall.
+    fn check_initial_overlaps(&self) -> Result<()> {
         let p = &self.particles;
-        let periodic = self.domain.periodic();
-        let mut pairs = Vec::new();
-        self.search.update(&p.position);
-        self.search.candidate_pairs(&p.position, &mut pairs);
-        for &(a, b) in &pairs {
-            let (i, j) = (a.min(b) as usize, a.max(b) as usize);
+        // The touching pairs of the set-up's force pass, in canonical order: the first is
+        // reported. (Not a list of candidates of its own: at 1e6 spheres in a sparse lattice
+        // that list alone was 27 MB of the run's peak memory.)
+        if let Some(&(i, j)) = self.touching.first() {
+            let (i, j) = (i as usize, j as usize);
             // j's image nearest to i.
+            let periodic = self.domain.periodic();
             let xj = p.position[i] - periodic.image(p.position[i] - p.position[j]);
-            if let Some(g) = sphere_sphere(&p.position[i], p.radius[i], &xj, p.radius[j]) {
-                return Err(Error::InitialOverlap {
-                    i,
-                    j,
-                    overlap: g.overlap,
-                });
-            }
+            let overlap = sphere_sphere(&p.position[i], p.radius[i], &xj, p.radius[j])
+                .map_or(0.0, |g| g.overlap);
+            return Err(Error::InitialOverlap { i, j, overlap });
         }
         for i in 0..p.len() {
             for w in &self.forces.walls {
@@ -418,9 +414,11 @@ impl Simulation {
         Ok(())
     }
 
-    /// Advances one step. On error, `particles` (kinematics), `step` and `time` are those the
-    /// failing step started from: the last good state (the one the last step checked), unless
-    /// the caller changed the particles between steps.
+    /// Advances one step. On error, `step` and `time` are those the failing step started
+    /// from, and the particles and contacts are as the failed step left them (for a look at
+    /// what went wrong; stepping on from there is meaningless). The state before the step is
+    /// not kept, which saves a copy of the kinematics (96 B a particle) written every step: a
+    /// run gets its last good state back by replaying ([`crate::run::step_and_write`]).
     pub fn step(&mut self) -> Result<()> {
         let mut clock = Instant::now();
         self.integrator.predict(&mut self.particles, self.dt);
@@ -450,7 +448,6 @@ impl Simulation {
                 Ok(())
             }
             Err(e) => {
-                self.integrator.started_from().restore(&mut self.particles);
                 self.step -= 1;
                 Err(e)
             }

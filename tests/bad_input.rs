@@ -222,14 +222,13 @@ fn initial_overlap_and_particles_outside_the_domain_are_rejected() {
 }
 
 #[test]
-fn nan_during_a_run_stops_with_particle_and_step_and_keeps_the_last_good_state() {
-    // Each integrator's predictor keeps the state the step starts from.
+fn nan_during_a_run_stops_with_particle_and_step() {
     for name in ["gear5", "verlet"] {
-        nan_during_a_run_keeps_the_last_good_state(name);
+        nan_during_a_run_stops(name);
     }
 }
 
-fn nan_during_a_run_keeps_the_last_good_state(name: &str) {
+fn nan_during_a_run_stops(name: &str) {
     let mut p = Particles::new();
     for k in 0..4 {
         p.push(
@@ -251,7 +250,7 @@ fn nan_during_a_run_keeps_the_last_good_state(name: &str) {
     for _ in 0..10 {
         sim.step().unwrap();
     }
-    let good = sim.particles.position.clone();
+    let time = sim.time;
     sim.particles.velocity[2].y = f64::NAN;
     let err = sim.step().err().unwrap();
     assert!(
@@ -266,23 +265,17 @@ fn nan_during_a_run_keeps_the_last_good_state(name: &str) {
         "{name}: {err}"
     );
     assert!(err.to_string().contains("non-finite"), "{err}");
-    assert_eq!(sim.step, 10);
-    assert_eq!(
-        sim.particles.position, good,
-        "{name}: the last good state is restored"
-    );
+    assert_eq!(sim.step, 10, "{name}: the failed step is not counted");
+    assert_eq!(sim.time, time, "{name}");
 }
 
 #[test]
 fn a_particle_leaving_the_domain_stops_the_run_and_the_last_good_state_is_written() {
     // Gravity pointing up (a legal, finite value) lifts the column out of the domain.
     let dir = tempfile::tempdir().unwrap();
-    let mut s = Scenario::default();
-    s.particles.count = 30;
-    s.time.gravity = -9.81;
     let opts = RunOptions {
         steps: Some(40_000),
-        ..RunOptions::new(s, dir.path())
+        ..RunOptions::new(rising_column(), dir.path())
     };
     let err = run::sandfill(&opts).err().unwrap();
     let Error::Run {
@@ -312,6 +305,93 @@ fn a_particle_leaving_the_domain_stops_the_run_and_the_last_good_state_is_writte
         state[*particle].position.z <= top,
         "last good state is inside the domain"
     );
+}
+
+/// A column that gravity pointing up lifts out of the domain.
+fn rising_column() -> Scenario {
+    let mut s = Scenario::default();
+    s.particles.count = 30;
+    s.time.gravity = -9.81;
+    s
+}
+
+/// The state a failed run writes is replayed (nothing of it is kept while stepping): from
+/// the start, or from the last periodic checkpoint, it has the bits of a run that stopped
+/// at the step before the failure.
+#[test]
+fn the_last_good_state_is_replayed_to_the_bit() {
+    let failed = |checkpoint_every: u64| {
+        let dir = tempfile::tempdir().unwrap();
+        let opts = RunOptions {
+            steps: Some(40_000),
+            checkpoint_every,
+            ..RunOptions::new(rising_column(), dir.path())
+        };
+        let Err(Error::Run { step, .. }) = run::sandfill(&opts) else {
+            panic!("the column rises out of the domain")
+        };
+        let state = std::fs::read(dir.path().join("state.csv")).unwrap();
+        (step, state)
+    };
+    let (step, from_start) = failed(0);
+    let dir = tempfile::tempdir().unwrap();
+    let opts = RunOptions {
+        steps: Some(step - 1),
+        ..RunOptions::new(rising_column(), dir.path())
+    };
+    run::sandfill(&opts).unwrap();
+    let stopped = std::fs::read(dir.path().join("state.csv")).unwrap();
+    assert!(from_start == stopped, "replayed from the start");
+    let (again, from_checkpoint) = failed(step / 3);
+    assert_eq!(again, step);
+    assert!(from_checkpoint == stopped, "replayed from a checkpoint");
+}
+
+/// The replay starts from the last checkpoint the run wrote, else from the start; one that
+/// cannot be done (here, its set-up cannot be rebuilt) is reported with the failed step,
+/// and the state written is said to be the failed step's.
+#[test]
+fn a_failed_replay_is_reported_with_the_step() {
+    use gbpm::io::checkpoint;
+    for checkpoint_every in [0, 500] {
+        let dir = tempfile::tempdir().unwrap();
+        let scenario = rising_column();
+        let (mut sim, _) = run::build_simulation(&scenario).unwrap();
+        let mut out = gbpm::io::out_dir::OutDir::claim(dir.path(), false).unwrap();
+        let output = run::Output {
+            steps: 40_000,
+            trace_every: 1000,
+            checkpoint_every,
+            ..Default::default()
+        };
+        let mut save = |sim: &gbpm::simulation::Simulation, out: &mut _, peak| {
+            checkpoint::save(out, checkpoint::SANDFILL, &scenario, 40_000, sim, peak)
+        };
+        let mut asked = None;
+        let ran = run::step_and_write(
+            &mut sim,
+            &mut out,
+            &output,
+            None,
+            &mut |_| {},
+            Some(&mut save),
+            &mut |at| {
+                asked = Some(at.map(|p| p.to_path_buf()));
+                Err(Error::field("rebuild", "gone"))
+            },
+        )
+        .unwrap();
+        let expected = (checkpoint_every > 0).then(|| dir.path().join(checkpoint::FILE));
+        assert_eq!(asked, Some(expected), "every {checkpoint_every}");
+        let err = ran.outcome.unwrap_err();
+        let Error::Replay { first, replay } = &err else {
+            panic!("{err}")
+        };
+        assert!(matches!(**first, Error::Run { .. }), "{first}");
+        assert!(replay.to_string().contains("gone"), "{replay}");
+        assert!(err.to_string().contains("failed step's state"), "{err}");
+        assert_eq!(err.exit_code(), 1);
+    }
 }
 
 /// `gbpm bench` options: each bad one is named, exit 2, before any run starts.

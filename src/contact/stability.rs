@@ -66,7 +66,7 @@ impl Scheme {
             match self {
                 Scheme::Verlet => {
                     p.force[0] = x(e[2]);
-                    let mut v = VelocityVerlet::default();
+                    let mut v = VelocityVerlet;
                     v.start(&p, dt);
                     v.predict(&mut p, dt);
                     p.force[0] = force(&p);

@@ -7,7 +7,7 @@
 
 use super::{BlockCheck, CHUNK, Integrator};
 use crate::flow::Renumbering;
-use crate::particles::{Kinematics, Particles};
+use crate::particles::Particles;
 use crate::{Real, Vec3};
 use rayon::prelude::*;
 
@@ -95,8 +95,6 @@ pub struct Gear {
     taylor: [Real; MAX_VALUES],
     /// c_k k! / dt^k dt^2 / 2, for the corrector.
     correction: [Real; MAX_VALUES],
-    /// The kinematics the last predictor started from.
-    kept: Kinematics,
 }
 
 impl Gear {
@@ -114,7 +112,6 @@ impl Gear {
             rotation: Derivatives::default(),
             taylor: [0.0; MAX_VALUES],
             correction: [0.0; MAX_VALUES],
-            kept: Kinematics::default(),
         }
     }
 
@@ -184,8 +181,6 @@ impl Gear {
     ) -> bool {
         let (taylor, correction) = (&self.taylor, &self.correction);
         debug_assert_eq!(self.translation.higher.len(), p.len() * M, "start first");
-        // Sized for both phases: the blocks below stop at the shortest of their columns.
-        self.kept.resize(p.len());
         let wide = crate::vector::avx512();
         let chunks = p
             .position
@@ -199,18 +194,9 @@ impl Gear {
             .zip(p.torque.par_chunks(CHUNK))
             .zip(p.mass.par_chunks(CHUNK))
             .zip(p.inertia.par_chunks(CHUNK))
-            .zip(self.kept.blocks_mut(CHUNK))
             .with_max_len(1);
         let sound_blocks = chunks.map(
-            |((((((((((x, v), phi), omega), dx), dphi), force), torque), mass), inertia), kept)| {
-                if !CORRECT {
-                    // The state the step starts from, copied while the block is at hand.
-                    let (kept_x, kept_v, kept_phi, kept_omega) = kept;
-                    kept_x.copy_from_slice(x);
-                    kept_v.copy_from_slice(v);
-                    kept_phi.copy_from_slice(phi);
-                    kept_omega.copy_from_slice(omega);
-                }
+            |(((((((((x, v), phi), omega), dx), dphi), force), torque), mass), inertia)| {
                 let coordinates = [
                     (&mut *x, &mut *v, dx, force, mass),
                     (phi, &mut *omega, dphi, torque, inertia),
@@ -406,10 +392,6 @@ impl Integrator for Gear {
         }
     }
 
-    fn started_from(&self) -> &Kinematics {
-        &self.kept
-    }
-
     fn carried(&self) -> Vec<&[Vec3]> {
         vec![&self.translation.higher, &self.rotation.higher]
     }
@@ -433,6 +415,5 @@ impl Integrator for Gear {
     fn heap_bytes(&self) -> usize {
         (self.translation.higher.capacity() + self.rotation.higher.capacity())
             * std::mem::size_of::<Vec3>()
-            + self.kept.heap_bytes()
     }
 }

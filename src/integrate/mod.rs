@@ -12,7 +12,7 @@ pub use gear::{CorrectorSet, Gear};
 pub use verlet::VelocityVerlet;
 
 use crate::flow::Renumbering;
-use crate::particles::{Kinematics, Particles};
+use crate::particles::Particles;
 use crate::{Error, Real, Result, Vec3};
 
 /// Particles per parallel task of the integrators' sweeps (a few microseconds: see
@@ -32,8 +32,9 @@ pub trait Integrator: Send {
     /// coefficients are computed here).
     fn start(&mut self, p: &Particles, dt: Real);
     /// Before the force evaluation: move positions, velocities, rotations and angular
-    /// velocities to the point where the forces of the new step are evaluated, keeping the
-    /// values it started from ([`started_from`](Self::started_from)) in the same sweep.
+    /// velocities to the point where the forces of the new step are evaluated. Nothing of the
+    /// state it started from is kept: a failed step is undone by replaying the run to the
+    /// step before it ([`crate::run::step_and_write`]).
     fn predict(&mut self, p: &mut Particles, dt: Real);
     /// After the force evaluation (forces at the predicted state in `p`): finish the step.
     fn correct(&mut self, p: &mut Particles, dt: Real);
@@ -46,11 +47,6 @@ pub trait Integrator: Send {
         self.correct(p, dt);
         sound(&mut p.position, &p.velocity, &p.omega)
     }
-    /// The kinematics the last `predict` started from: the state before the step, to undo a
-    /// step that failed. (Kept by the predictor while each block is at hand, so that the
-    /// state is not read a second time: docs/kernels.md.) The carried higher derivatives
-    /// are not kept: a run whose step failed stops.
-    fn started_from(&self) -> &Kinematics;
     /// The state the integrator carries from one step to the next besides the particles'
     /// (Gear: the higher derivatives of position and rotation, in its own layout), for a
     /// checkpoint.
@@ -62,8 +58,7 @@ pub trait Integrator: Send {
     /// what is carried for them, under their new index; an appended particle starts as at
     /// [`start`](Self::start), from its force and torque in `p`.
     fn renumber(&mut self, p: &Particles, change: &Renumbering);
-    /// Heap bytes of the integrator's own state (the derivatives it carries, the kinematics
-    /// it started the step from).
+    /// Heap bytes of the integrator's own state (the derivatives it carries).
     fn heap_bytes(&self) -> usize;
 }
 
@@ -118,7 +113,7 @@ impl IntegratorKind {
             IntegratorKind::Gear4 => Box::new(Gear::new(4, corrector)),
             IntegratorKind::Gear5 => Box::new(Gear::new(5, corrector)),
             IntegratorKind::Gear6 => Box::new(Gear::new(6, corrector)),
-            IntegratorKind::Verlet => Box::new(VelocityVerlet::default()),
+            IntegratorKind::Verlet => Box::new(VelocityVerlet),
         }
     }
 }
@@ -191,11 +186,11 @@ mod tests {
         out
     }
 
-    /// Every integrator names itself, keeps the state a step started from, counts the memory
-    /// it holds, and its carried state round-trips (a checkpoint resumes to the same bits)
-    /// while another scheme's is refused.
+    /// Every integrator names itself, counts the memory it holds (what it carries, nothing
+    /// more), and its carried state round-trips (a checkpoint resumes to the same bits) while
+    /// another scheme's is refused.
     #[test]
-    fn every_integrator_keeps_its_start_and_round_trips_what_it_carries() {
+    fn every_integrator_counts_and_round_trips_what_it_carries() {
         let dt = 1e-4;
         for (k, name) in NAMES.iter().enumerate() {
             let mut a = all().remove(k);
@@ -211,19 +206,12 @@ mod tests {
             // What a checkpoint between steps holds.
             let carried: Vec<Vec<Vec3>> = a.carried().iter().map(|c| c.to_vec()).collect();
             a.predict(&mut p, dt);
-            let kept = a.started_from();
-            let kept = [&kept.position, &kept.velocity, &kept.rotation, &kept.omega];
-            for (b, k) in before.iter().zip(kept) {
-                assert_eq!(&b[..], &k[..p.len()], "{name}: the kept start");
-            }
             assert_ne!(kinematics(&p), before, "{name}: predict moved nothing");
-            let kept_bytes = 4 * p.len() * std::mem::size_of::<Vec3>();
             let carried_bytes: usize = carried.iter().map(|c| c.len()).sum::<usize>() * 24;
-            // What it holds, and not more than twice that (capacities may run ahead).
+            // What it carries, and not more than twice that (capacities may run ahead).
             assert!(
-                (kept_bytes + carried_bytes..=2 * (kept_bytes + carried_bytes))
-                    .contains(&a.heap_bytes()),
-                "{name}: {} bytes for {kept_bytes} + {carried_bytes}",
+                (carried_bytes..=2 * carried_bytes).contains(&a.heap_bytes()),
+                "{name}: {} bytes for {carried_bytes}",
                 a.heap_bytes()
             );
             let values = name.strip_prefix("gear").map_or(2, |q| q.parse().unwrap());
@@ -238,7 +226,7 @@ mod tests {
             a.correct(&mut p, dt);
             b.start(&q, dt);
             b.restore_carried(&carried).unwrap();
-            // Undo b's start-up: its step resumes from the state a kept.
+            // Undo b's start-up: its step resumes from the state a started from.
             [q.position, q.velocity, q.rotation, q.omega] = before.clone();
             b.predict(&mut q, dt);
             force(&mut q);

@@ -4,16 +4,13 @@
 
 use super::{BlockCheck, CHUNK, Integrator};
 use crate::flow::Renumbering;
-use crate::particles::{Kinematics, Particles};
+use crate::particles::Particles;
 use crate::{Real, Vec3};
 use rayon::prelude::*;
 
 /// Velocity Verlet for translation and rotation.
 #[derive(Debug, Clone, Default)]
-pub struct VelocityVerlet {
-    /// The state the last predictor started from.
-    kept: Kinematics,
-}
+pub struct VelocityVerlet;
 
 impl Integrator for VelocityVerlet {
     fn describe(&self) -> String {
@@ -23,7 +20,6 @@ impl Integrator for VelocityVerlet {
     fn start(&mut self, _p: &Particles, _dt: Real) {}
 
     fn predict(&mut self, p: &mut Particles, dt: Real) {
-        self.kept.resize(p.len());
         let half = 0.5 * dt;
         let chunks = p
             .velocity
@@ -35,16 +31,9 @@ impl Integrator for VelocityVerlet {
             .zip(p.torque.par_chunks(CHUNK))
             .zip(p.mass.par_chunks(CHUNK))
             .zip(p.inertia.par_chunks(CHUNK))
-            .zip(self.kept.blocks_mut(CHUNK))
             .with_max_len(1);
         chunks.for_each(
-            |((((((((v, x), omega), phi), force), torque), mass), inertia), kept)| {
-                // The state the step starts from, copied while the block is at hand.
-                let (kept_x, kept_v, kept_phi, kept_omega) = kept;
-                kept_x.copy_from_slice(x);
-                kept_v.copy_from_slice(v);
-                kept_phi.copy_from_slice(phi);
-                kept_omega.copy_from_slice(omega);
+            |(((((((v, x), omega), phi), force), torque), mass), inertia)| {
                 for i in 0..v.len() {
                     v[i] += half / mass[i] * force[i];
                     x[i] += dt * v[i];
@@ -85,10 +74,6 @@ impl Integrator for VelocityVerlet {
     /// Nothing carried: the next half kick reads the forces in `p`.
     fn renumber(&mut self, _p: &Particles, _change: &Renumbering) {}
 
-    fn started_from(&self) -> &Kinematics {
-        &self.kept
-    }
-
     fn carried(&self) -> Vec<&[Vec3]> {
         Vec::new()
     }
@@ -103,6 +88,6 @@ impl Integrator for VelocityVerlet {
     }
 
     fn heap_bytes(&self) -> usize {
-        self.kept.heap_bytes()
+        0
     }
 }

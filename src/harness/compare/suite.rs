@@ -327,11 +327,13 @@ pub fn run_alone(case: &Case, dir: &Path, a: &Alone) -> Result<Vec<Row>> {
     {
         return Ok(rows);
     }
-    let (mut out, frames, peak) = if a.resume && path.exists() {
-        let c: Checkpoint<CaseOrigin> = checkpoint::read(&path, checkpoint::CASE)?;
+    let resumed = a.resume && path.exists();
+    // Puts the point's checkpoint at `at` into `sim`, refusing another case's.
+    let restore = |sim: &mut crate::simulation::Simulation, at: &Path| {
+        let c: Checkpoint<CaseOrigin> = checkpoint::read(at, checkpoint::CASE)?;
         if c.origin.name != case.name || c.origin.identity != identity {
             return Err(Error::Format {
-                path,
+                path: at.into(),
                 reason: format!(
                     "the checkpoint of `{}` from another case file or --set: run without \
                      --resume (and with --replace) to start afresh",
@@ -340,9 +342,13 @@ pub fn run_alone(case: &Case, dir: &Path, a: &Alone) -> Result<Vec<Row>> {
             });
         }
         sim.restore(&c.snapshot).map_err(|reason| Error::Format {
-            path: path.clone(),
+            path: at.into(),
             reason: format!("does not fit the case: {reason}"),
         })?;
+        Ok(c)
+    };
+    let (mut out, frames, peak) = if resumed {
+        let c = restore(&mut sim, &path)?;
         let out = crate::io::out_dir::OutDir::reopen(dir)?;
         (out, c.origin.frames, Some(c.peak_kinetic_energy_j))
     } else {
@@ -388,6 +394,14 @@ pub fn run_alone(case: &Case, dir: &Path, a: &Alone) -> Result<Vec<Row>> {
             };
             checkpoint::save(out, checkpoint::CASE, origin, case.steps, sim, peak)
         };
+    // The point at its start (afresh, or at the checkpoint it resumed from), or at `at`.
+    let mut rebuild = |at: Option<&Path>| {
+        let mut sim = case.simulation(&case.integrator, &case.search)?;
+        if let Some(at) = at.or(resumed.then_some(path.as_path())) {
+            restore(&mut sim, at)?;
+        }
+        Ok(sim)
+    };
     let ran = crate::parallel::run_in_pool(threads, || {
         crate::run::step_and_write(
             &mut sim,
@@ -396,6 +410,7 @@ pub fn run_alone(case: &Case, dir: &Path, a: &Alone) -> Result<Vec<Row>> {
             peak,
             &mut observe,
             Some(&mut write_checkpoint),
+            &mut rebuild,
         )
     })?;
     let mut frames = recorded.into_inner().expect("not poisoned");
