@@ -634,7 +634,20 @@ struct Global {
     quiet: bool,
 }
 
+/// Blocks of 4 MB and more are mapped from the OS and given back when freed. glibc's default
+/// raises that threshold to the largest block freed so far (up to 32 MB); after the set-up
+/// frees a large temporary, the state's growing arrays then come from its heap, and the copies
+/// they leave behind stay resident (29 MB of a 1e6 fill's peak: docs/results.md).
+fn give_large_blocks_back() {
+    #[cfg(all(target_os = "linux", target_env = "gnu"))]
+    // SAFETY: mallopt only sets an allocator parameter; it is called before any thread starts.
+    unsafe {
+        libc::mallopt(libc::M_MMAP_THRESHOLD, 4 << 20);
+    }
+}
+
 fn main() -> ExitCode {
+    give_large_blocks_back();
     let cli = Cli::parse();
     let g = Global {
         threads: cli.threads.map(usize::from),

@@ -43,7 +43,7 @@ pub fn build(s: &Scenario) -> SandFill {
             }
         },
     );
-    let mut particles = Particles::new();
+    let mut particles = Particles::with_capacity(spheres.len());
     for (position, radius) in spheres {
         particles.push(
             radius,

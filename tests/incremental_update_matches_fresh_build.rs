@@ -190,7 +190,7 @@ fn neighbourhood_grid_survives_relocations_and_compactions() {
     assert_eq!(ng.builds(), 1);
     assert!(ng.compactions() > 0, "the drift should force compactions");
     // Entries are 27 per particle at most, 4 bytes each; the arena's slack and garbage are
-    // bounded (1/8 + 2 per block, garbage <= 1/4 of the arena, growth by 1/8).
+    // bounded (1/8 per block, garbage <= 1/4 of the arena, growth by 1/8).
     let entries = ng.total_entries();
     assert!(
         ng.heap_bytes() < 2 * bytes0.max(entries * 4) + 4096,

@@ -35,7 +35,7 @@ fn verlet_retraces_its_path_after_velocity_reversal() {
     p.mass[0] = 1.0;
     p.inertia[0] = 0.4;
     let start = p.clone();
-    let mut v = VelocityVerlet::default();
+    let mut v = VelocityVerlet;
     let dt = 1e-3;
     force(&mut p);
     v.start(&p, dt);
@@ -96,7 +96,7 @@ fn verlet_energy_is_bounded_over_a_million_steps() {
     let spring = |p: &mut Particles| p.force[0] = -omega * omega * p.position[0];
     let e0 = energy(&p);
     spring(&mut p);
-    let mut v = VelocityVerlet::default();
+    let mut v = VelocityVerlet;
     v.start(&p, dt);
     let steps = 1_000_000;
     let (mut first, mut last) = (0.0f64, 0.0f64);

@@ -14,9 +14,12 @@
 //! Each particle occupies 27 entries (fewer at the grid's edges) plus the key of its cell,
 //! `cell: Vec<u32>`. There is no heap block per cell.
 //!
-//! - A block is sized at build time to its count plus [`slack`] (1/8 + 2 entries), so most
-//!   insertions land in place; an insertion into a full block moves the block to the end of the
-//!   arena with 1/4 + 4 more room, leaving its old place as garbage.
+//! - A block is sized at build time to its count plus [`slack`] (1/8 of it, rounded down), so
+//!   that most insertions into a long list land in place; an insertion into a full block moves
+//!   the block to the end of the arena with 1/4 + 4 more room, leaving its old place as
+//!   garbage. (A short list gets no slack: in the sand fill's sparse lattice the lists average
+//!   7.6 entries, and 2 more entries of slack each were 28 bytes a particle; docs/kernels.md
+//!   has what that costs in time.)
 //! - When the garbage exceeds 1/4 of the arena, the blocks are compacted in place, in the
 //!   order of their starts (every block moves left, so no scratch arena is needed), each
 //!   trimmed back to its length plus slack. That reorganises memory only; no list changes.
@@ -29,10 +32,11 @@
 //! of its cell, read in place ([`ParticleLists`]).
 //!
 //! So the heap is about 27 x 4 x (1 + 1/8 + garbage <= 1/4) bytes per particle, plus 4 bytes
-//! per particle, and 12 bytes and 2 entries of slack per cell of the bricks in use;
+//! per particle, and 12 bytes per cell of the bricks in use;
 //! [`heap_bytes`](NeighbourSearch::heap_bytes) reports the exact capacities. (The sand fill's
-//! lattice at 1e6 particles, before the fall: 200 bytes a particle, of which 108 the entries,
-//! 38 their slack and 45 the records; with a record for every cell of the domain it was 256.)
+//! lattice at 1e6 particles, before the fall: 171 bytes a particle, of which 108 the entries,
+//! 11 their slack and 50 the records; with a record for every cell of the domain it was 256,
+//! with 2 more entries of slack a list 200.)
 //!
 //! # Extent
 //!
@@ -47,10 +51,11 @@ use super::linked_cells::fit_fixed_grid;
 use super::{NeighbourSearch, ParticleLists};
 use crate::{Real, Vec3};
 
-/// Free room given to a block holding `len` entries when it is laid out.
+/// Free room given to a block holding `len` entries when it is laid out (at the build and at
+/// a compaction): an eighth, rounded down, so a short list gets none.
 #[inline]
 pub fn slack(len: u32) -> u32 {
-    len / 8 + 2
+    len / 8
 }
 
 /// Neighbourhood-list grid.
@@ -374,5 +379,31 @@ impl NeighbourSearch for NeighbourhoodGrid {
     fn heap_bytes(&self) -> usize {
         self.cells.heap_bytes()
             + (self.entries.capacity() + self.cell.capacity()) * std::mem::size_of::<u32>()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{Rng, SeedableRng};
+
+    /// The build packs the lists: an eighth of room at most, so that a set-up's memory (often
+    /// the run's peak) is its entries and little more; the arena reserves no more than that.
+    #[test]
+    fn the_build_packs_the_lists() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+        let x: Vec<Vec3> = (0..2000)
+            .map(|_| Vec3::from_fn(|_, _| rng.gen_range(0.0..3.0)))
+            .collect();
+        let mut g = NeighbourhoodGrid::new(0.1);
+        g.update(&x);
+        let used = g.total_entries();
+        assert!(used > 20 * x.len(), "{used} entries: mostly inside cells");
+        assert!(
+            g.entries.len() <= used + used / 8,
+            "{} entries laid out for {used}",
+            g.entries.len()
+        );
+        assert_eq!(g.entries.capacity(), g.entries.len(), "reserved exactly");
     }
 }
