@@ -92,10 +92,10 @@ pub enum Error {
         radius: Real,
     },
     /// A step failed (`first`) and so did the replay that gives the run's last good state
-    /// back (`replay`): the outputs hold the failed step's state.
+    /// back (`replay`): no state is written.
     #[error(
-        "{first}; replaying the run to its last good step failed too ({replay}), so state.csv \
-         holds the failed step's state"
+        "{first}; replaying the run to its last good step failed too ({replay}), so no \
+         state.csv is written"
     )]
     Replay {
         /// Why the step failed.

@@ -58,6 +58,12 @@ impl RunOptions {
 /// Builds the simulation of a sand-fill scenario.
 pub fn build_simulation(s: &Scenario) -> Result<(Simulation, Real)> {
     s.validate()?;
+    build_validated(s)
+}
+
+/// [`build_simulation`] of a scenario already validated: a replay does not check the
+/// machine's free memory again while the failed run still holds its own.
+fn build_validated(s: &Scenario) -> Result<(Simulation, Real)> {
     let fill = sandfill::build(s);
     let forces = ForceField {
         laws: s.contact_law().into(),
@@ -263,8 +269,9 @@ fn fill(
 ) -> Result<Summary> {
     let threads = rayon::current_num_threads();
     // The fill at its start: built afresh, or from a checkpoint (`at`, or the restart's).
+    s.validate()?;
     let build = |at: Option<&Path>| -> Result<(Simulation, Real)> {
-        let (mut sim, width) = build_simulation(s)?;
+        let (mut sim, width) = build_validated(s)?;
         sim.check_search = opts.check_search;
         let read;
         let checkpoint = match at {
@@ -386,7 +393,8 @@ pub struct Output {
 #[derive(Debug)]
 pub struct Ran {
     /// `Ok` when every step was taken; the error that stopped it otherwise (the state written
-    /// is then the last good one), [`Error::Interrupted`] for a signal.
+    /// is then the last good one, except after an [`Error::Replay`]: none is written),
+    /// [`Error::Interrupted`] for a signal.
     pub outcome: Result<()>,
     /// Wall time of the stepping loop, s.
     pub wall_time_s: Real,
@@ -398,7 +406,8 @@ pub struct Ran {
 pub type WriteCheckpoint<'a> = dyn FnMut(&Simulation, &mut OutDir, Real) -> Result<()> + 'a;
 
 /// Builds a run's simulation again, to replay it: as it stood when [`step_and_write`] was
-/// given it (`None`), or from the checkpoint at the path given (one the run wrote).
+/// given it (`None`), or from the checkpoint at the path given: [`io::checkpoint::FILE`] in
+/// the run's directory, where the run's `checkpoint` closure wrote it.
 pub type Rebuild<'a> = dyn FnMut(Option<&Path>) -> Result<Simulation> + 'a;
 
 /// Steps `sim` to step `o.steps` and writes `trace.csv`, the snapshots (see
@@ -498,9 +507,19 @@ pub fn step_and_write(
     }
     bar.finish_and_clear();
     let wall_time_s = start.elapsed().as_secs_f64();
+    let mut replayed = true;
     if failed {
         let from = checkpointed.then(|| out.file(io::checkpoint::FILE));
-        if let Err(e) = replay(sim, rebuild, from.as_deref()) {
+        if o.progress {
+            eprintln!(
+                "step {} failed: replaying the run from {} to write its last good state",
+                sim.step + 1,
+                from.as_ref()
+                    .map_or("its start".into(), |p| p.display().to_string())
+            );
+        }
+        if let Err(e) = replay(sim, rebuild, from.as_deref(), o.stop.as_deref()) {
+            replayed = false;
             outcome = outcome.map_err(|first| Error::Replay {
                 first: Box::new(first),
                 replay: Box::new(e),
@@ -518,7 +537,11 @@ pub fn step_and_write(
     if let Some(w) = walls.as_mut() {
         keep(&mut outcome, w.flush());
     }
-    let state = out.write("state.csv", |w| io::state::write_to(w, &sim.particles));
+    // After a failed replay no state is at hand: an earlier run's file would mislead.
+    let state = match replayed {
+        true => out.write("state.csv", |w| io::state::write_to(w, &sim.particles)),
+        false => out.remove("state.csv"),
+    };
     keep(&mut outcome, state);
     let interrupted = matches!(outcome, Err(Error::Interrupted { .. }));
     let at_end = o.checkpoint_every > 0 && outcome.is_ok();
@@ -533,11 +556,24 @@ pub fn step_and_write(
 }
 
 /// Puts into `sim`, whose step failed, its last good state: the run rebuilt from the
-/// checkpoint `from` (or its start) and stepped to `sim.step`. The phase times stay the
-/// failed run's.
-fn replay(sim: &mut Simulation, rebuild: &mut Rebuild, from: Option<&Path>) -> Result<()> {
+/// checkpoint `from` (or its start) and stepped to `sim.step`, the failed state freed first.
+/// The phase times stay the failed run's. A signal (`stop`) stops the replay.
+fn replay(
+    sim: &mut Simulation,
+    rebuild: &mut Rebuild,
+    from: Option<&Path>,
+    stop: Option<&AtomicUsize>,
+) -> Result<()> {
+    sim.free_state();
     let mut good = rebuild(from)?;
     while good.step < sim.step {
+        let signal = stop.map_or(0, |s| s.load(Ordering::SeqCst));
+        if signal != 0 {
+            return Err(Error::Interrupted {
+                signal: signal as i32,
+                step: good.step,
+            });
+        }
         good.step()?;
     }
     good.phase_times = sim.phase_times;

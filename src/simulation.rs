@@ -454,6 +454,24 @@ impl Simulation {
         }
     }
 
+    /// Gives back the memory of a simulation whose step failed (spheres, contacts, search,
+    /// the integrator's carried state), keeping its counters and phase times, so that a replay
+    /// can be built beside it without two states held at once. It holds no sphere after.
+    pub fn free_state(&mut self) {
+        let before = self.particles.len();
+        self.particles = Particles::default();
+        let none = Renumbering {
+            survivors: Vec::new(),
+            before,
+            after: 0,
+        };
+        self.integrator.renumber(&self.particles, &none);
+        self.contacts = ContactStore::default();
+        self.search = Box::new(BruteForce::new(self.search.radius()));
+        (self.candidates, self.touching) = (Vec::new(), Vec::new());
+        self.narrow = NarrowPhase::default();
+    }
+
     /// Runs `steps` steps, calling `observe` after each.
     pub fn run(&mut self, steps: u64, mut observe: impl FnMut(&Simulation)) -> Result<()> {
         for _ in 0..steps {

@@ -97,7 +97,8 @@ impl Simulation {
     /// fit the integrator leaves the simulation unfit to step (the error says so).
     pub fn restore(&mut self, s: &Snapshot) -> Result<(), String> {
         let changing = self.domain.has_outlets() || !self.insertions().is_empty();
-        if changing && s.radius.len() != self.particles.len() {
+        // Even at the same count: the spheres that came and went need not be the same.
+        if changing {
             self.take_particle_set(s)?;
         }
         let p = &self.particles;
@@ -165,6 +166,12 @@ impl Simulation {
         self.step = s.step;
         self.time = s.time;
         self.flow = s.flow;
+        // The contacts of the last pass (the summary's coordination); the search's counts
+        // come with the next step.
+        self.stats = crate::simulation::StepStats {
+            contacts: s.pair_springs.len(),
+            ..Default::default()
+        };
         Ok(())
     }
 

@@ -348,8 +348,8 @@ fn the_last_good_state_is_replayed_to_the_bit() {
 }
 
 /// The replay starts from the last checkpoint the run wrote, else from the start; one that
-/// cannot be done (here, its set-up cannot be rebuilt) is reported with the failed step,
-/// and the state written is said to be the failed step's.
+/// cannot be done (here, its set-up cannot be rebuilt) is reported with the failed step, and
+/// no state is written.
 #[test]
 fn a_failed_replay_is_reported_with_the_step() {
     use gbpm::io::checkpoint;
@@ -389,7 +389,11 @@ fn a_failed_replay_is_reported_with_the_step() {
         };
         assert!(matches!(**first, Error::Run { .. }), "{first}");
         assert!(replay.to_string().contains("gone"), "{replay}");
-        assert!(err.to_string().contains("failed step's state"), "{err}");
+        assert!(err.to_string().contains("no state.csv"), "{err}");
+        assert!(
+            !dir.path().join("state.csv").exists(),
+            "a state was written"
+        );
         assert_eq!(err.exit_code(), 1);
     }
 }
@@ -508,4 +512,48 @@ fn compare_options_are_named_and_checked_before_running() {
             "{args:?} wrote outputs"
         );
     }
+}
+
+/// A signal during the replay stops it: the error says so, and no state is written.
+#[test]
+fn a_signal_stops_the_replay() {
+    use std::sync::Arc;
+    use std::sync::atomic::{AtomicUsize, Ordering};
+    let dir = tempfile::tempdir().unwrap();
+    let scenario = rising_column();
+    let (mut sim, _) = run::build_simulation(&scenario).unwrap();
+    let mut out = gbpm::io::out_dir::OutDir::claim(dir.path(), false).unwrap();
+    let stop = Arc::new(AtomicUsize::new(0));
+    let output = run::Output {
+        steps: 40_000,
+        trace_every: 1000,
+        stop: Some(stop.clone()),
+        ..Default::default()
+    };
+    let ran = run::step_and_write(
+        &mut sim,
+        &mut out,
+        &output,
+        None,
+        &mut |_| {},
+        None,
+        &mut |_| {
+            // Ctrl-C while the replay runs.
+            stop.store(2, Ordering::SeqCst);
+            Ok(run::build_simulation(&scenario).unwrap().0)
+        },
+    )
+    .unwrap();
+    let err = ran.outcome.unwrap_err();
+    let Error::Replay { replay, .. } = &err else {
+        panic!("{err}")
+    };
+    assert!(
+        matches!(**replay, Error::Interrupted { signal: 2, .. }),
+        "{replay}"
+    );
+    assert!(
+        !dir.path().join("state.csv").exists(),
+        "a state was written"
+    );
 }

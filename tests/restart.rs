@@ -91,6 +91,25 @@ fn a_resumed_fill_ends_bitwise_as_one_that_ran_through() {
     }
 }
 
+/// A restart that takes no step (to the checkpoint's own step) reports the checkpoint's
+/// contacts, not those of the lattice its set-up starts from.
+#[test]
+fn a_restart_to_its_own_step_reports_the_checkpoints_contacts() {
+    let dir = tempfile::tempdir().unwrap();
+    let s = scenario("gear5", "verlet-list-cells");
+    let stopped = run::sandfill(&options(s, dir.path(), STOP, 1)).unwrap();
+    assert!(
+        stopped.mean_coordination > 1.0,
+        "{}",
+        stopped.mean_coordination
+    );
+    let c = run::read_checkpoint(&dir.path().join(checkpoint::FILE)).unwrap();
+    let again = options(c.origin.clone(), dir.path(), STOP, 1);
+    let summary = run::restart(&again, &dir.path().join(checkpoint::FILE)).unwrap();
+    assert_eq!(summary.steps, STOP);
+    assert_eq!(summary.mean_coordination, stopped.mean_coordination);
+}
+
 /// Restarts `checkpoint` with `opts` and returns the error's text (asserting exit code 2).
 fn refused(opts: &RunOptions, checkpoint: &Path) -> String {
     let e = run::restart(opts, checkpoint).expect_err("a bad checkpoint was accepted");
