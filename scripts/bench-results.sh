@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The runs behind docs/results.md (the README's speed table), in one go (about an hour on 2 cores).
+# The runs behind docs/results.md (the README's speed table), in one go (about 1.5 hours on 2 cores).
 # Usage: scripts/bench-results.sh [OUT]   (default out/results)
 # A: the chapter's figures 7.6-7.8 (every structure, Gear-5, one thread) against LIGGGHTS and
 #    YADE; brute force capped at 4000 steps (O(N^2): a full fill at 11350 takes ~40 min).
@@ -8,9 +8,10 @@
 #    and the impact of the lower half of the column).
 # D: the cost curve from 706 to 1e6 particles (1000 steps), Gear-5, both list structures.
 # E: Gear-5 + verlet-list-cells, full fills, against LIGGGHTS and LAMMPS (one process each).
-# F: issue 23's yardstick in one invocation per size: Gear-5 and velocity Verlet on 1 and 2
+# F, G: issue 23's yardstick in one invocation per size: Gear-5 and velocity Verlet on 1 and 2
 #    threads, LIGGGHTS and LAMMPS on 1 and 2 MPI ranks; 11350 over the full fill, 1e5 over
-#    4000 steps (threads only), 1e6 over 200 steps (Gear-5 + neighbourhood grid: memory).
+#    20000 steps (threads only), 1e6 over 200 steps (Gear-5 + neighbourhood grid: memory).
+#    F (2026-12-18) and G (2026-12-22, the README's) are these three commands at two commits.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 out=${1:-out/results}
@@ -31,8 +32,8 @@ $gbpm bench --sizes 706,4060,11350,100000,1000000 --search verlet-list-cells,nei
 $gbpm bench --sizes 706,4060,11350 --search verlet-list-cells --integrator gear5 \
   --against liggghts,lammps --out "$out/E-lammps"
 $gbpm bench --sizes 11350 --search verlet-list-cells --integrator gear5,verlet \
-  --thread-counts 1,2 --against liggghts,lammps --out "$out/F-11350"
+  --thread-counts 1,2 --against liggghts,lammps --out "$out/G-11350"
 $gbpm bench --sizes 100000 --search verlet-list-cells --integrator gear5,verlet \
-  --thread-counts 1,2 --steps 4000 --out "$out/F-100000"
+  --thread-counts 1,2 --steps 20000 --out "$out/G-100000"
 $gbpm bench --sizes 1000000 --search neighbourhood-grid --integrator gear5 --steps 200 \
-  --out "$out/F-1000000"
+  --out "$out/G-1000000"
