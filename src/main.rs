@@ -477,13 +477,16 @@ fn resume(dir: PathBuf, steps: Option<u64>, checkpoint_every: u64, g: &Global) -
 fn stop_on_signals() -> gbpm::Result<std::sync::Arc<std::sync::atomic::AtomicUsize>> {
     use signal_hook::consts::{SIGINT, SIGTERM};
     let flag = std::sync::Arc::new(std::sync::atomic::AtomicUsize::new(0));
+    // Armed by the first signal (the handlers run in the order registered): the second one
+    // finds it set and exits.
+    let armed = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
     for signal in [SIGINT, SIGTERM] {
-        let registered = signal_hook::flag::register_conditional_shutdown(
-            signal,
-            128 + signal,
-            std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false)),
-        )
-        .and_then(|_| signal_hook::flag::register_usize(signal, flag.clone(), signal as usize));
+        let registered =
+            signal_hook::flag::register_conditional_shutdown(signal, 128 + signal, armed.clone())
+                .and_then(|_| signal_hook::flag::register(signal, armed.clone()))
+                .and_then(|_| {
+                    signal_hook::flag::register_usize(signal, flag.clone(), signal as usize)
+                });
         registered.map_err(|e| Error::io("signal handler", e))?;
     }
     Ok(flag)

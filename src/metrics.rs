@@ -17,8 +17,11 @@ pub fn bed_height(p: &Particles) -> Real {
 /// The core region of a bed in a box of width `width`: two diameters (of the largest sphere)
 /// away from the side walls and the floor, where wall ordering biases the packing, and one
 /// diameter below the free surface. `None` when the bed is too small for a core at least two
-/// diameters wide and high.
+/// diameters wide and high, or empty.
 pub fn core_region(p: &Particles, width: Real) -> Option<(Vec3, Vec3)> {
+    if p.is_empty() {
+        return None;
+    }
     let d = 2.0 * p.max_radius();
     let (lo, hi) = (
         Vec3::new(2.0 * d, 2.0 * d, 2.0 * d),
@@ -94,4 +97,18 @@ pub fn rss_bytes() -> (u64, u64) {
             .map_or(0, |kib| kib * 1024)
     };
     (field("VmRSS:"), field("VmHWM:"))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// No spheres (a run whose replay failed holds none): no core, a packing of 0, never
+    /// 0/0, which a summary would write as null and then fail to read.
+    #[test]
+    fn no_spheres_have_no_core_and_no_packing() {
+        let p = Particles::new();
+        assert_eq!(core_region(&p, 0.01), None);
+        assert_eq!(packing_fraction(&p, 0.01), 0.0);
+    }
 }

@@ -564,16 +564,19 @@ fn replay(
     from: Option<&Path>,
     stop: Option<&AtomicUsize>,
 ) -> Result<()> {
+    let stopped = |step| match stop.map_or(0, |s| s.load(Ordering::SeqCst)) {
+        0 => Ok(()),
+        signal => Err(Error::Interrupted {
+            signal: signal as i32,
+            step,
+        }),
+    };
+    // A signal that came with the failed step: no replay at all.
+    stopped(sim.step)?;
     sim.free_state();
     let mut good = rebuild(from)?;
     while good.step < sim.step {
-        let signal = stop.map_or(0, |s| s.load(Ordering::SeqCst));
-        if signal != 0 {
-            return Err(Error::Interrupted {
-                signal: signal as i32,
-                step: good.step,
-            });
-        }
+        stopped(good.step)?;
         good.step()?;
     }
     good.phase_times = sim.phase_times;

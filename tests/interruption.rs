@@ -152,6 +152,39 @@ fn sigint_and_sigterm_stop_after_the_step_and_the_run_resumes_to_the_same_bits()
     }
 }
 
+/// A second SIGINT while the first one's files are written ends the process at once: exit
+/// 130, no summary (it is written last), every file there whole. (50000 spheres: the first
+/// signal's state and checkpoint take about 0.7 s to write, the second comes 0.1 s after the
+/// first, late enough not to merge with it as a pending signal.)
+#[test]
+fn a_second_sigint_ends_the_process_at_once() {
+    let root = tempfile::tempdir().unwrap();
+    let mut s = Scenario::default();
+    s.particles.count = 50_000;
+    s.output.trace_every = 10;
+    let config = root.path().join("fill.toml");
+    std::fs::write(&config, s.to_commented_toml()).unwrap();
+    let dir = root.path().join("out");
+    let mut child = fill(&config, &dir, 1_000_000).spawn().unwrap();
+    wait_for(&dir.join("trace.csv"), 3);
+    let pid = child.id().to_string();
+    let sent = Command::new("sh")
+        .args([
+            "-c",
+            &format!("kill -s INT {pid}; sleep 0.1; kill -s INT {pid}"),
+        ])
+        .status()
+        .unwrap();
+    assert!(sent.success());
+    let status = child.wait().unwrap();
+    assert_eq!(status.code(), Some(130));
+    assert!(
+        !dir.join("summary.json").exists(),
+        "the run went on to write its summary after the second signal"
+    );
+    assert_complete(&dir);
+}
+
 #[test]
 fn sigkill_at_random_moments_then_resume_ends_with_the_same_bits() {
     let root = tempfile::tempdir().unwrap();
