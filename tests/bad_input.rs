@@ -315,6 +315,33 @@ fn rising_column() -> Scenario {
     s
 }
 
+/// Steps the rising column through `run::step_and_write` into `dir` (to 40000 steps, far past
+/// its failure) with `output`'s cadence, `save` for its checkpoints and `rebuild` for its replay.
+fn step_rising_column(
+    dir: &std::path::Path,
+    output: run::Output,
+    save: Option<&mut run::WriteCheckpoint>,
+    rebuild: &mut run::Rebuild,
+) -> run::Ran {
+    let (mut sim, _) = run::build_simulation(&rising_column()).unwrap();
+    let mut out = gbpm::io::out_dir::OutDir::claim(dir, false).unwrap();
+    let output = run::Output {
+        steps: 40_000,
+        trace_every: 1000,
+        ..output
+    };
+    run::step_and_write(
+        &mut sim,
+        &mut out,
+        &output,
+        None,
+        &mut |_| {},
+        save,
+        rebuild,
+    )
+    .unwrap()
+}
+
 /// The state a failed run writes is replayed (nothing of it is kept while stepping): from
 /// the start, or from the last periodic checkpoint, it has the bits of a run that stopped
 /// at the step before the failure.
@@ -356,11 +383,7 @@ fn a_failed_replay_is_reported_with_the_step() {
     for checkpoint_every in [0, 500] {
         let dir = tempfile::tempdir().unwrap();
         let scenario = rising_column();
-        let (mut sim, _) = run::build_simulation(&scenario).unwrap();
-        let mut out = gbpm::io::out_dir::OutDir::claim(dir.path(), false).unwrap();
         let output = run::Output {
-            steps: 40_000,
-            trace_every: 1000,
             checkpoint_every,
             ..Default::default()
         };
@@ -368,19 +391,10 @@ fn a_failed_replay_is_reported_with_the_step() {
             checkpoint::save(out, checkpoint::SANDFILL, &scenario, 40_000, sim, peak)
         };
         let mut asked = None;
-        let ran = run::step_and_write(
-            &mut sim,
-            &mut out,
-            &output,
-            None,
-            &mut |_| {},
-            Some(&mut save),
-            &mut |at| {
-                asked = Some(at.map(|p| p.to_path_buf()));
-                Err(Error::field("rebuild", "gone"))
-            },
-        )
-        .unwrap();
+        let ran = step_rising_column(dir.path(), output, Some(&mut save), &mut |at| {
+            asked = Some(at.map(|p| p.to_path_buf()));
+            Err(Error::field("rebuild", "gone"))
+        });
         let expected = (checkpoint_every > 0).then(|| dir.path().join(checkpoint::FILE));
         assert_eq!(asked, Some(expected), "every {checkpoint_every}");
         let err = ran.outcome.unwrap_err();
@@ -520,30 +534,16 @@ fn a_signal_stops_the_replay() {
     use std::sync::Arc;
     use std::sync::atomic::{AtomicUsize, Ordering};
     let dir = tempfile::tempdir().unwrap();
-    let scenario = rising_column();
-    let (mut sim, _) = run::build_simulation(&scenario).unwrap();
-    let mut out = gbpm::io::out_dir::OutDir::claim(dir.path(), false).unwrap();
     let stop = Arc::new(AtomicUsize::new(0));
     let output = run::Output {
-        steps: 40_000,
-        trace_every: 1000,
         stop: Some(stop.clone()),
         ..Default::default()
     };
-    let ran = run::step_and_write(
-        &mut sim,
-        &mut out,
-        &output,
-        None,
-        &mut |_| {},
-        None,
-        &mut |_| {
-            // Ctrl-C while the replay runs.
-            stop.store(2, Ordering::SeqCst);
-            Ok(run::build_simulation(&scenario).unwrap().0)
-        },
-    )
-    .unwrap();
+    let ran = step_rising_column(dir.path(), output, None, &mut |_| {
+        // Ctrl-C while the replay runs.
+        stop.store(2, Ordering::SeqCst);
+        Ok(run::build_simulation(&rising_column()).unwrap().0)
+    });
     let err = ran.outcome.unwrap_err();
     let Error::Replay { replay, .. } = &err else {
         panic!("{err}")
