@@ -466,9 +466,9 @@ pub fn step_and_write(
         }
         observe(sim);
         let k = sim.step;
-        let signal = o.stop.as_ref().map_or(0, |s| s.load(Ordering::SeqCst));
+        let signalled = stopped(o.stop.as_deref(), k);
         let mut written = Ok(());
-        if k.is_multiple_of(o.trace_every) || k == steps || signal != 0 {
+        if k.is_multiple_of(o.trace_every) || k == steps || signalled.is_err() {
             let wall = start.elapsed().as_secs_f64();
             let rate = (k - last_step) as Real / (wall - last_wall).max(1e-12);
             let row = trace_row(sim, wall, rate);
@@ -497,17 +497,13 @@ pub fn step_and_write(
             outcome = written;
             break;
         }
-        if signal != 0 {
-            outcome = Err(Error::Interrupted {
-                signal: signal as i32,
-                step: k,
-            });
+        if signalled.is_err() {
+            outcome = signalled;
             break;
         }
     }
     bar.finish_and_clear();
     let wall_time_s = start.elapsed().as_secs_f64();
-    let mut replayed = true;
     if failed {
         let from = checkpointed.then(|| out.file(io::checkpoint::FILE));
         if o.progress {
@@ -519,7 +515,6 @@ pub fn step_and_write(
             );
         }
         if let Err(e) = replay(sim, rebuild, from.as_deref(), o.stop.as_deref()) {
-            replayed = false;
             outcome = outcome.map_err(|first| Error::Replay {
                 first: Box::new(first),
                 replay: Box::new(e),
@@ -538,9 +533,9 @@ pub fn step_and_write(
         keep(&mut outcome, w.flush());
     }
     // After a failed replay no state is at hand: an earlier run's file would mislead.
-    let state = match replayed {
-        true => out.write("state.csv", |w| io::state::write_to(w, &sim.particles)),
-        false => out.remove("state.csv"),
+    let state = match outcome {
+        Err(Error::Replay { .. }) => out.remove("state.csv"),
+        _ => out.write("state.csv", |w| io::state::write_to(w, &sim.particles)),
     };
     keep(&mut outcome, state);
     let interrupted = matches!(outcome, Err(Error::Interrupted { .. }));
@@ -564,24 +559,28 @@ fn replay(
     from: Option<&Path>,
     stop: Option<&AtomicUsize>,
 ) -> Result<()> {
-    let stopped = |step| match stop.map_or(0, |s| s.load(Ordering::SeqCst)) {
-        0 => Ok(()),
-        signal => Err(Error::Interrupted {
-            signal: signal as i32,
-            step,
-        }),
-    };
     // A signal that came with the failed step: no replay at all.
-    stopped(sim.step)?;
+    stopped(stop, sim.step)?;
     sim.free_state();
     let mut good = rebuild(from)?;
     while good.step < sim.step {
-        stopped(good.step)?;
+        stopped(stop, good.step)?;
         good.step()?;
     }
     good.phase_times = sim.phase_times;
     *sim = good;
     Ok(())
+}
+
+/// [`Error::Interrupted`] at `step` once a signal has set `stop`.
+fn stopped(stop: Option<&AtomicUsize>, step: u64) -> Result<()> {
+    match stop.map_or(0, |s| s.load(Ordering::SeqCst)) {
+        0 => Ok(()),
+        signal => Err(Error::Interrupted {
+            signal: signal as i32,
+            step,
+        }),
+    }
 }
 
 /// A run's progress bar on stderr (with the feature `cli`; without it, nothing is shown).
