@@ -1115,7 +1115,11 @@ fn a_live_run_must_write_every_output_itself() {
             "stale",
             &format!("cd '{}' && cp -p {names} \"$OLDPWD\"", stage.display()),
         );
-        let fails = script(bin.path(), "fails", "echo boom; exit 3");
+        let fails = script(
+            bin.path(),
+            "fails",
+            "echo boom; echo; echo -----; echo ERROR: why >&2; exit 3",
+        );
         let fresh = script(
             bin.path(),
             "fresh",
@@ -1155,7 +1159,9 @@ fn a_live_run_must_write_every_output_itself() {
         );
         let e = run(&fails, dir.path()).unwrap_err().to_string();
         assert!(
-            e.contains("stdout.txt") && e.contains("exited with"),
+            e.contains("stdout.txt")
+                && e.contains("exited with")
+                && e.contains("ends:\n  boom\n  ERROR: why"),
             "{}: {e}",
             code.name()
         );

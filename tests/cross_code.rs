@@ -239,6 +239,7 @@ fn trial(
 
 fn main() {
     let args = Arguments::from_args();
+    let _shared = block_shared_mpi_session_dir();
     let print = args.nocapture;
     let mut trials = Vec::new();
     // The long ones first, so that the two cores finish together.
@@ -331,7 +332,31 @@ fn main() {
             Ok(())
         },
     ));
-    libtest_mimic::run(&args, trials).exit();
+    let conclusion = libtest_mimic::run(&args, trials);
+    drop(_shared);
+    conclusion.exit();
+}
+
+/// Points TMPDIR (read before any trial starts) at a fresh folder where Open MPI's shared
+/// session directory, `ompi.HOST.UID`, is a file. Two runs that share that directory race
+/// each other's clean-up (open-mpi/ompi#3818: LIGGGHTS exited 1 once in CI), so a live run
+/// of LIGGGHTS or LAMMPS must keep its own; one that used the shared one fails here.
+fn block_shared_mpi_session_dir() -> tempfile::TempDir {
+    let dir = tempfile::Builder::new()
+        .prefix("gbpm-cross-code")
+        .tempdir()
+        .unwrap();
+    let host = std::fs::read_to_string("/proc/sys/kernel/hostname").unwrap();
+    let host = host.trim();
+    // SAFETY: getuid has no preconditions.
+    let uid = unsafe { libc::getuid() };
+    let short = host.split('.').next().unwrap();
+    for name in [host, short] {
+        std::fs::write(dir.path().join(format!("ompi.{name}.{uid}")), "").unwrap();
+    }
+    // SAFETY: no other thread runs yet.
+    unsafe { std::env::set_var("TMPDIR", dir.path()) };
+    dir
 }
 
 fn recorded_references_carry_their_provenance() {

@@ -227,8 +227,13 @@ pub fn run_reference_with(
         ]),
         Code::Lammps => cmd.args(["-in", lammps::DECK, "-log", lammps::LOG, "-screen", "none"]),
     };
+    // Open MPI keeps its session directory under TMPDIR and removes the shared top level when
+    // a job ends, racing the mkdir of a job that starts beside it (open-mpi/ompi#3818): each
+    // run keeps its own, in its folder, so that concurrent runs cannot fail each other.
+    let session = std::path::absolute(dir).map_err(|e| Error::io(dir, e))?;
     let output = cmd
         .current_dir(dir)
+        .env("TMPDIR", &session)
         .output()
         .map_err(|e| Error::io(if mpi { "mpirun" } else { code.name() }, e))?;
     let log = dir.join(STDOUT);
@@ -237,11 +242,30 @@ pub fn run_reference_with(
     if !output.status.success() {
         return Err(Error::Format {
             path: log,
-            reason: format!("{} exited with {}", code.name(), output.status),
+            reason: format!(
+                "{} exited with {}; its console output ends:\n{}",
+                code.name(),
+                output.status,
+                last_lines(&output.stdout, &output.stderr, 12)
+            ),
         });
     }
     check_written(code, dir, since)?;
     load_reference(code, case, dir)
+}
+
+/// The last `n` lines of a program's console output (stdout, then stderr) that are not blank
+/// or rules, indented: enough to read why it failed without opening its log.
+fn last_lines(stdout: &[u8], stderr: &[u8], n: usize) -> String {
+    let text = String::from_utf8_lossy(&[stdout, stderr].concat()).into_owned();
+    let lines: Vec<&str> = (text.lines())
+        .filter(|l| !l.trim().is_empty() && !l.trim().chars().all(|c| c == '-'))
+        .collect();
+    let tail = &lines[lines.len().saturating_sub(n)..];
+    tail.iter()
+        .map(|l| format!("  {l}"))
+        .collect::<Vec<_>>()
+        .join("\n")
 }
 
 /// The folder of `code`'s recorded outputs for `case` under `root`, laid out as the
