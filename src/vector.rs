@@ -1,22 +1,55 @@
 //! Loops compiled for the widest vector unit the CPU has.
 //!
-//! The build targets the x86-64 baseline (two doubles a vector), so that the binary runs on
-//! any x86-64 machine; the loops written lane by lane (the contact law over a batch of
-//! contacts, the Gear sweep over a block of components) are compiled a second time for
-//! AVX-512 (eight doubles), in a `#[target_feature(enable = "avx512f")]` function into
-//! which the loop is inlined (`#[inline(always)]`), and chosen at run time by [`avx512`].
-//! Lane-wise IEEE operations give the same bits at any width (Rust fuses no multiply and add
-//! unasked), so the choice changes only the speed.
+//! A build from the repository targets its own machine (`.cargo/config.toml`); one that does
+//! not (`cargo install`, or RUSTFLAGS set) targets the x86-64 baseline, two doubles a
+//! vector, and runs on any x86-64 machine. For that build the loops written lane by lane
+//! (the contact law over a batch of contacts, the Gear sweep over a block of components) are
+//! compiled again for AVX2 (four doubles) and AVX-512 (eight), each in a `#[target_feature]`
+//! function into which the loop is inlined (`#[inline(always)]`), and the widest the CPU has
+//! is chosen at run time ([`width`]). Lane-wise IEEE operations give the same bits at any
+//! width (Rust fuses no multiply and add unasked), so the choice changes only the speed.
 
-/// True when the CPU has AVX-512F, so that the AVX-512 copies of the loops may run.
+/// A vector unit the lane loops have a copy for, narrowest first.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+pub enum Width {
+    /// The build's own target: SSE2 on x86-64, two doubles.
+    Baseline,
+    /// AVX2, four doubles.
+    Avx2,
+    /// AVX-512F, eight doubles.
+    Avx512,
+}
+
+/// Whether this CPU can run the loops' copy for `width`.
 #[inline]
-pub fn avx512() -> bool {
-    #[cfg(target_arch = "x86_64")]
-    {
-        std::arch::is_x86_feature_detected!("avx512f")
+pub fn has(width: Width) -> bool {
+    match width {
+        Width::Baseline => true,
+        #[cfg(target_arch = "x86_64")]
+        Width::Avx2 => std::arch::is_x86_feature_detected!("avx2"),
+        #[cfg(target_arch = "x86_64")]
+        Width::Avx512 => std::arch::is_x86_feature_detected!("avx512f"),
+        #[cfg(not(target_arch = "x86_64"))]
+        _ => false,
     }
-    #[cfg(not(target_arch = "x86_64"))]
-    {
-        false
+}
+
+/// The widest vector unit of this CPU that the lane loops have a copy for.
+#[inline]
+pub fn width() -> Width {
+    if has(Width::Avx512) {
+        Width::Avx512
+    } else if has(Width::Avx2) {
+        Width::Avx2
+    } else {
+        Width::Baseline
     }
+}
+
+/// Every width this CPU can run, narrowest first (for tests that compare them).
+pub fn available() -> Vec<Width> {
+    [Width::Baseline, Width::Avx2, Width::Avx512]
+        .into_iter()
+        .filter(|w| has(*w))
+        .collect()
 }

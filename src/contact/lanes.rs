@@ -5,8 +5,8 @@
 //! own code (`ContactLaw::respond_sticking`, then `ContactLaw::respond_sliding`), with
 //! the slide decision, the one branch of [`ContactLaw::respond`], taken as a select: every
 //! lane performs the scalar operations in the scalar order, and IEEE arithmetic gives the
-//! same bits in a vector lane. On a CPU with AVX-512 the lanes are eight doubles wide,
-//! elsewhere two ([`crate::vector`]). The Coulomb cap stays in the lanes' loop: running it
+//! same bits in a vector lane. The lanes are eight doubles wide on a CPU with AVX-512, four
+//! with AVX2, two elsewhere ([`crate::vector`]). The Coulomb cap stays in the lanes' loop: running it
 //! apart for the lanes near it cost more than it saved (docs/kernels.md).
 
 use super::geometry::overlapping;
@@ -14,6 +14,7 @@ use super::law::{ContactLaw, Conventions, Motion, NormalModel};
 use super::table::LawTable;
 use crate::domain::Periodic;
 use crate::particles::Particles;
+use crate::vector::Width;
 use crate::{Real, Vec3};
 
 /// Contacts a batch holds: several vectors' worth, few enough that a batch stays in L1.
@@ -130,19 +131,36 @@ impl PairBatch {
     /// Evaluates every contact of the batch; [`Self::accumulate`] and
     /// [`Self::accumulate_on_j`] add the responses into the particles.
     pub fn respond(&mut self, law: &ContactLaw, dt: Real, shear_update: bool) {
-        #[cfg(target_arch = "x86_64")]
-        if crate::vector::avx512() {
-            // SAFETY: the CPU has AVX-512F, checked just above.
-            unsafe { self.respond_avx512(law, dt, shear_update) };
-            return;
+        self.respond_at(crate::vector::width(), law, dt, shear_update);
+    }
+
+    /// [`Self::respond`] in the lanes of `width`, which the CPU must have.
+    fn respond_at(&mut self, width: Width, law: &ContactLaw, dt: Real, shear_update: bool) {
+        assert!(
+            crate::vector::has(width),
+            "{width:?} lanes on a CPU without them"
+        );
+        match width {
+            // SAFETY: the CPU has the width's instructions, asserted just above.
+            #[cfg(target_arch = "x86_64")]
+            Width::Avx512 => unsafe { self.respond_avx512(law, dt, shear_update) },
+            #[cfg(target_arch = "x86_64")]
+            Width::Avx2 => unsafe { self.respond_avx2(law, dt, shear_update) },
+            _ => self.respond_lanes(law, dt, shear_update),
         }
-        self.respond_lanes(law, dt, shear_update);
     }
 
     /// [`Self::respond_lanes`] compiled for AVX-512 (see [`crate::vector`]).
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx512f")]
     fn respond_avx512(&mut self, law: &ContactLaw, dt: Real, shear_update: bool) {
+        self.respond_lanes(law, dt, shear_update);
+    }
+
+    /// [`Self::respond_lanes`] compiled for AVX2 (see [`crate::vector`]).
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn respond_avx2(&mut self, law: &ContactLaw, dt: Real, shear_update: bool) {
         self.respond_lanes(law, dt, shear_update);
     }
 
@@ -395,7 +413,8 @@ mod tests {
         let dt = 1.0e-5;
         let (mut slid, mut stuck) = (0, 0);
         // Full batches and partial ones, through one batch (stale lanes from the last), at
-        // the baseline width and, where the CPU has it, AVX-512.
+        // every width the CPU has in turn.
+        let widths = crate::vector::available();
         let mut cuts = Vec::new();
         let mut start = 0;
         for size in [BATCH, 37, BATCH, 1, BATCH].iter().cycle() {
@@ -412,15 +431,7 @@ mod tests {
                 for (k, cut) in cuts.iter().enumerate() {
                     let (keys, springs) = (&keys[cut.clone()], &springs[cut.clone()]);
                     batch.gather(&law, &p, keys, springs);
-                    #[cfg(target_arch = "x86_64")]
-                    if k % 2 == 1 && crate::vector::avx512() {
-                        // SAFETY: the CPU has AVX-512F, checked just above.
-                        unsafe { batch.respond_avx512(&law, dt, shear_update) };
-                    } else {
-                        batch.respond_lanes(&law, dt, shear_update);
-                    }
-                    #[cfg(not(target_arch = "x86_64"))]
-                    batch.respond_lanes(&law, dt, shear_update);
+                    batch.respond_at(widths[k % widths.len()], &law, dt, shear_update);
                     let n = keys.len();
                     let (mut s, mut f) = (vec![Vec3::zeros(); n], vec![Vec3::zeros(); n]);
                     let (mut ti, mut tj) = (vec![Vec3::zeros(); n], vec![Vec3::zeros(); n]);

@@ -8,6 +8,7 @@
 use super::{BlockCheck, CHUNK, Integrator};
 use crate::flow::Renumbering;
 use crate::particles::Particles;
+use crate::vector::Width;
 use crate::{Real, Vec3};
 use rayon::prelude::*;
 
@@ -181,7 +182,7 @@ impl Gear {
     ) -> bool {
         let (taylor, correction) = (&self.taylor, &self.correction);
         debug_assert_eq!(self.translation.higher.len(), p.len() * M, "start first");
-        let wide = crate::vector::avx512();
+        let width = crate::vector::width();
         let chunks = p
             .position
             .par_chunks_mut(CHUNK)
@@ -218,15 +219,7 @@ impl Gear {
                     } else {
                         &[]
                     };
-                    if wide {
-                        #[cfg(target_arch = "x86_64")]
-                        // SAFETY: the CPU has AVX-512F (`wide`).
-                        unsafe {
-                            sweep_avx512::<M, CORRECT>(value, first, higher, a, taylor, correction)
-                        };
-                    } else {
-                        sweep_lanes::<M, CORRECT>(value, first, higher, a, taylor, correction);
-                    }
+                    sweep::<M, CORRECT>(width, value, first, higher, a, taylor, correction);
                 }
                 !CORRECT || sound(x, v, omega)
             },
@@ -241,10 +234,52 @@ fn flat_mut(v: &mut [Vec3]) -> &mut [Real] {
     bytemuck::cast_slice_mut(v)
 }
 
+/// [`sweep_lanes`] in the lanes of `width`, which the CPU must have.
+fn sweep<const M: usize, const CORRECT: bool>(
+    width: Width,
+    value: &mut [Real],
+    first: &mut [Real],
+    higher: [&mut [Real]; M],
+    acceleration: &[Real],
+    taylor: &[Real; MAX_VALUES],
+    correction: &[Real; MAX_VALUES],
+) {
+    assert!(
+        crate::vector::has(width),
+        "{width:?} lanes on a CPU without them"
+    );
+    match width {
+        // SAFETY: the CPU has the width's instructions, asserted just above.
+        #[cfg(target_arch = "x86_64")]
+        Width::Avx512 => unsafe {
+            sweep_avx512::<M, CORRECT>(value, first, higher, acceleration, taylor, correction)
+        },
+        #[cfg(target_arch = "x86_64")]
+        Width::Avx2 => unsafe {
+            sweep_avx2::<M, CORRECT>(value, first, higher, acceleration, taylor, correction)
+        },
+        _ => sweep_lanes::<M, CORRECT>(value, first, higher, acceleration, taylor, correction),
+    }
+}
+
 /// [`sweep_lanes`] compiled for AVX-512 (see [`crate::vector`]).
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f")]
 fn sweep_avx512<const M: usize, const CORRECT: bool>(
+    value: &mut [Real],
+    first: &mut [Real],
+    higher: [&mut [Real]; M],
+    acceleration: &[Real],
+    taylor: &[Real; MAX_VALUES],
+    correction: &[Real; MAX_VALUES],
+) {
+    sweep_lanes::<M, CORRECT>(value, first, higher, acceleration, taylor, correction);
+}
+
+/// [`sweep_lanes`] compiled for AVX2 (see [`crate::vector`]).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn sweep_avx2<const M: usize, const CORRECT: bool>(
     value: &mut [Real],
     first: &mut [Real],
     higher: [&mut [Real]; M],
@@ -415,5 +450,69 @@ impl Integrator for Gear {
     fn heap_bytes(&self) -> usize {
         (self.translation.higher.capacity() + self.rotation.higher.capacity())
             * std::mem::size_of::<Vec3>()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{Rng, SeedableRng};
+
+    /// Values, first and `M` higher derivatives of `n` components, from -1 to 1 with every
+    /// exponent from 1e-12 to 1e3 (some below NEGLIGIBLE, so that the flush runs too).
+    fn block<const M: usize>(rng: &mut rand_chacha::ChaCha8Rng, n: usize) -> Vec<Vec<Real>> {
+        (0..M + 3)
+            .map(|_| {
+                (0..n)
+                    .map(|_| rng.gen_range(-1.0..1.0) * 10f64.powf(rng.gen_range(-12.0..3.0)))
+                    .collect()
+            })
+            .collect()
+    }
+
+    /// The predictor and the corrector of every order give the same bits at every width the
+    /// CPU has as at the baseline's, on a block of odd length (a tail past the last vector).
+    fn same_bits_at_every_width<const M: usize>() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(M as u64);
+        let taylor =
+            std::array::from_fn(|k| 1e-5f64.powi(k as i32) / (1..=k).product::<usize>() as Real);
+        let correction = std::array::from_fn(|k| rng.gen_range(0.1..1.0) * 10f64.powi(-(k as i32)));
+        let start = block::<M>(&mut rng, 3 * 37);
+        let run = |width: Width, correct: bool| {
+            let mut d = start.clone();
+            let (head, acceleration) = d.split_at_mut(M + 2);
+            let (value, rest) = head.split_first_mut().unwrap();
+            let (first, higher) = rest.split_first_mut().unwrap();
+            let mut higher = higher.iter_mut();
+            let higher: [&mut [Real]; M] = std::array::from_fn(|_| &mut higher.next().unwrap()[..]);
+            let a = &acceleration[0];
+            match correct {
+                true => sweep::<M, true>(width, value, first, higher, a, &taylor, &correction),
+                false => sweep::<M, false>(width, value, first, higher, a, &taylor, &correction),
+            }
+            d
+        };
+        let widths = crate::vector::available();
+        for correct in [false, true] {
+            let baseline = run(Width::Baseline, correct);
+            assert_ne!(baseline, start, "the sweep changed nothing");
+            for &width in &widths {
+                let bits = |d: &Vec<Vec<Real>>| -> Vec<u64> {
+                    d.iter().flatten().map(|x| x.to_bits()).collect()
+                };
+                assert_eq!(
+                    bits(&run(width, correct)),
+                    bits(&baseline),
+                    "{width:?}, correct: {correct}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn gear_sweeps_give_the_same_bits_at_every_width() {
+        same_bits_at_every_width::<2>();
+        same_bits_at_every_width::<3>();
+        same_bits_at_every_width::<4>();
     }
 }
