@@ -650,6 +650,15 @@ fn give_large_blocks_back() {
 }
 
 fn main() -> ExitCode {
+    let missing = gbpm::vector::missing_features();
+    if !missing.is_empty() {
+        eprintln!(
+            "error: this gbpm was built for CPUs with {} and this one has not; build it for \
+             any x86-64 CPU with RUSTFLAGS=\"-C target-cpu=x86-64\" cargo build --release",
+            missing.join(", ")
+        );
+        return ExitCode::from(2);
+    }
     give_large_blocks_back();
     let cli = Cli::parse();
     let g = Global {

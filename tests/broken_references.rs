@@ -1036,6 +1036,50 @@ fn old_outputs(code: Code, dir: &Path) {
     }
 }
 
+/// Each reference program runs with a temporary folder of its own, given as TMPDIR and as
+/// Open MPI's session base, there while it runs and removed after it: two runs that shared
+/// Open MPI's session directory could fail each other (open-mpi/ompi#3818).
+#[test]
+fn a_reference_run_has_a_temporary_folder_of_its_own() {
+    let _spawn = SPAWN.lock().unwrap_or_else(|e| e.into_inner());
+    let case = case(&[]);
+    let bin = tempfile::tempdir().unwrap();
+    let program = script(
+        bin.path(),
+        "tells",
+        "test -d \"$TMPDIR\" && echo \"$TMPDIR\" > tmp.txt; \
+         echo \"$OMPI_MCA_orte_tmpdir_base\" > session.txt; exit 1",
+    );
+    let mut seen = Vec::new();
+    for code in Code::ALL {
+        let dir = tempfile::tempdir().unwrap();
+        assert!(compare::run_reference_with(code, program.as_os_str(), &case, dir.path()).is_err());
+        let read = |name: &str| std::fs::read_to_string(dir.path().join(name)).unwrap();
+        let tmp = PathBuf::from(read("tmp.txt").trim());
+        assert_eq!(
+            read("session.txt").trim(),
+            tmp.to_str().unwrap(),
+            "{}",
+            code.name()
+        );
+        assert_eq!(
+            tmp.parent().unwrap(),
+            std::env::temp_dir(),
+            "{}",
+            code.name()
+        );
+        assert!(
+            !tmp.exists(),
+            "{} left its folder {}",
+            code.name(),
+            tmp.display()
+        );
+        seen.push(tmp);
+    }
+    seen.dedup();
+    assert_eq!(seen.len(), Code::ALL.len(), "a folder shared: {seen:?}");
+}
+
 #[test]
 fn remove_outputs_removes_what_a_run_writes_and_nothing_else() {
     let dir = tempfile::tempdir().unwrap();

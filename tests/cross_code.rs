@@ -346,10 +346,19 @@ fn block_shared_mpi_session_dir() -> tempfile::TempDir {
         .prefix("gbpm-cross-code")
         .tempdir()
         .unwrap();
-    let host = std::fs::read_to_string("/proc/sys/kernel/hostname").unwrap();
-    let host = host.trim();
-    // SAFETY: getuid has no preconditions.
-    let uid = unsafe { libc::getuid() };
+    let mut name = [0u8; 256];
+    // SAFETY: gethostname writes at most the buffer's length; getuid has no preconditions.
+    let (named, uid) = unsafe {
+        (
+            libc::gethostname(name.as_mut_ptr().cast(), name.len()),
+            libc::getuid(),
+        )
+    };
+    assert_eq!(named, 0, "gethostname failed");
+    let host = std::ffi::CStr::from_bytes_until_nul(&name)
+        .unwrap()
+        .to_str()
+        .unwrap();
     let short = host.split('.').next().unwrap();
     for name in [host, short] {
         std::fs::write(dir.path().join(format!("ompi.{name}.{uid}")), "").unwrap();

@@ -459,15 +459,28 @@ mod tests {
     use rand::{Rng, SeedableRng};
 
     /// Values, first and `M` higher derivatives of `n` components, from -1 to 1 with every
-    /// exponent from 1e-12 to 1e3 (some below NEGLIGIBLE, so that the flush runs too).
+    /// exponent from 1e-12 to 1e3, and, one in eight, a higher derivative at or below
+    /// NEGLIGIBLE (a subnormal, a signed zero); then the accelerations.
     fn block<const M: usize>(rng: &mut rand_chacha::ChaCha8Rng, n: usize) -> Vec<Vec<Real>> {
-        (0..M + 3)
-            .map(|_| {
-                (0..n)
-                    .map(|_| rng.gen_range(-1.0..1.0) * 10f64.powf(rng.gen_range(-12.0..3.0)))
-                    .collect()
-            })
-            .collect()
+        let tiny = [NEGLIGIBLE * 0.5, -NEGLIGIBLE * 1e-3, 4e-320, -0.0, 0.0];
+        let mut value = |rng: &mut rand_chacha::ChaCha8Rng, order: usize| {
+            if (2..M + 2).contains(&order) && rng.gen_range(0..8) == 0 {
+                tiny[rng.gen_range(0..tiny.len())]
+            } else {
+                rng.gen_range(-1.0..1.0) * 10f64.powf(rng.gen_range(-12.0..3.0))
+            }
+        };
+        let mut d: Vec<Vec<Real>> = (0..M + 3)
+            .map(|order| (0..n).map(|_| value(rng, order)).collect())
+            .collect();
+        // A quarter of the components predicted exactly (the corrector's error zero), so that
+        // their tiny derivatives stay tiny and the flush sets them to zero.
+        for c in 0..n {
+            if rng.gen_range(0..4) == 0 {
+                d[M + 2][c] = d[2][c];
+            }
+        }
+        d
     }
 
     /// The predictor and the corrector of every order give the same bits at every width the
@@ -496,6 +509,12 @@ mod tests {
         for correct in [false, true] {
             let baseline = run(Width::Baseline, correct);
             assert_ne!(baseline, start, "the sweep changed nothing");
+            // Derivatives that were tiny, not zero, and are zero after the corrector.
+            let flushed = (start[2..M + 2].iter().flatten())
+                .zip(baseline[2..M + 2].iter().flatten())
+                .filter(|(s, b)| **s != 0.0 && s.abs() < NEGLIGIBLE && **b == 0.0)
+                .count();
+            assert_eq!(flushed > 0, correct, "{flushed} flushed");
             for &width in &widths {
                 let bits = |d: &Vec<Vec<Real>>| -> Vec<u64> {
                     d.iter().flatten().map(|x| x.to_bits()).collect()

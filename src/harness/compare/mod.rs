@@ -229,11 +229,15 @@ pub fn run_reference_with(
     };
     // Open MPI keeps its session directory under TMPDIR and removes the shared top level when
     // a job ends, racing the mkdir of a job that starts beside it (open-mpi/ompi#3818): each
-    // run keeps its own, in its folder, so that concurrent runs cannot fail each other.
-    let session = std::path::absolute(dir).map_err(|e| Error::io(dir, e))?;
+    // run gets a fresh temporary folder of its own, removed after it.
+    let session = tempfile::Builder::new()
+        .prefix("gbpm-session")
+        .tempdir()
+        .map_err(|e| Error::io(std::env::temp_dir(), e))?;
     let output = cmd
         .current_dir(dir)
-        .env("TMPDIR", &session)
+        .env("TMPDIR", session.path())
+        .env("OMPI_MCA_orte_tmpdir_base", session.path())
         .output()
         .map_err(|e| Error::io(if mpi { "mpirun" } else { code.name() }, e))?;
     let log = dir.join(STDOUT);
