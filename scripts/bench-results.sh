@@ -8,10 +8,11 @@
 #    and the impact of the lower half of the column).
 # D: the cost curve from 706 to 1e6 particles (1000 steps), Gear-5, both list structures.
 # E: Gear-5 + verlet-list-cells, full fills, against LIGGGHTS and LAMMPS (one process each).
-# F, G: issue 23's yardstick in one invocation per size: Gear-5 and velocity Verlet on 1 and 2
+# F, G, H: issue 23's yardstick in one invocation per size: Gear-5 and velocity Verlet on 1 and 2
 #    threads, LIGGGHTS and LAMMPS on 1 and 2 MPI ranks; 11350 over the full fill, 1e5 over
 #    20000 steps (threads only), 1e6 over 200 steps (Gear-5 + neighbourhood grid: memory).
-#    F (2026-12-18) and G (2026-12-22, the README's) are these three commands at two commits.
+#    F (2026-12-18), G and H (2026-12-22, H the README's) are these three commands at three
+#    commits.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 out=${1:-out/results}
@@ -32,8 +33,8 @@ $gbpm bench --sizes 706,4060,11350,100000,1000000 --search verlet-list-cells,nei
 $gbpm bench --sizes 706,4060,11350 --search verlet-list-cells --integrator gear5 \
   --against liggghts,lammps --out "$out/E-lammps"
 $gbpm bench --sizes 11350 --search verlet-list-cells --integrator gear5,verlet \
-  --thread-counts 1,2 --against liggghts,lammps --out "$out/G-11350"
+  --thread-counts 1,2 --against liggghts,lammps --out "$out/H-11350"
 $gbpm bench --sizes 100000 --search verlet-list-cells --integrator gear5,verlet \
-  --thread-counts 1,2 --steps 20000 --out "$out/G-100000"
+  --thread-counts 1,2 --steps 20000 --out "$out/H-100000"
 $gbpm bench --sizes 1000000 --search neighbourhood-grid --integrator gear5 --steps 200 \
-  --out "$out/G-1000000"
+  --out "$out/H-1000000"

@@ -463,7 +463,7 @@ mod tests {
     /// NEGLIGIBLE (a subnormal, a signed zero); then the accelerations.
     fn block<const M: usize>(rng: &mut rand_chacha::ChaCha8Rng, n: usize) -> Vec<Vec<Real>> {
         let tiny = [NEGLIGIBLE * 0.5, -NEGLIGIBLE * 1e-3, 4e-320, -0.0, 0.0];
-        let mut value = |rng: &mut rand_chacha::ChaCha8Rng, order: usize| {
+        let value = |rng: &mut rand_chacha::ChaCha8Rng, order: usize| {
             if (2..M + 2).contains(&order) && rng.gen_range(0..8) == 0 {
                 tiny[rng.gen_range(0..tiny.len())]
             } else {
