@@ -219,7 +219,15 @@ impl Gear {
                     } else {
                         &[]
                     };
-                    sweep::<M, CORRECT>(width, value, first, higher, a, taylor, correction);
+                    let block = Block {
+                        value,
+                        first,
+                        higher,
+                        acceleration: a,
+                        taylor,
+                        correction,
+                    };
+                    sweep::<M, CORRECT>(width, block);
                 }
                 !CORRECT || sound(x, v, omega)
             },
@@ -234,16 +242,19 @@ fn flat_mut(v: &mut [Vec3]) -> &mut [Real] {
     bytemuck::cast_slice_mut(v)
 }
 
+/// One block of a sweep: the value, first and `M` higher derivatives of its components, the
+/// accelerations (read only when correcting) and the scheme's coefficients.
+struct Block<'a, const M: usize> {
+    value: &'a mut [Real],
+    first: &'a mut [Real],
+    higher: [&'a mut [Real]; M],
+    acceleration: &'a [Real],
+    taylor: &'a [Real; MAX_VALUES],
+    correction: &'a [Real; MAX_VALUES],
+}
+
 /// [`sweep_lanes`] in the lanes of `width`, which the CPU must have.
-fn sweep<const M: usize, const CORRECT: bool>(
-    width: Width,
-    value: &mut [Real],
-    first: &mut [Real],
-    higher: [&mut [Real]; M],
-    acceleration: &[Real],
-    taylor: &[Real; MAX_VALUES],
-    correction: &[Real; MAX_VALUES],
-) {
+fn sweep<const M: usize, const CORRECT: bool>(width: Width, block: Block<'_, M>) {
     assert!(
         crate::vector::has(width),
         "{width:?} lanes on a CPU without them"
@@ -251,57 +262,40 @@ fn sweep<const M: usize, const CORRECT: bool>(
     match width {
         // SAFETY: the CPU has the width's instructions, asserted just above.
         #[cfg(target_arch = "x86_64")]
-        Width::Avx512 => unsafe {
-            sweep_avx512::<M, CORRECT>(value, first, higher, acceleration, taylor, correction)
-        },
+        Width::Avx512 => unsafe { sweep_avx512::<M, CORRECT>(block) },
         #[cfg(target_arch = "x86_64")]
-        Width::Avx2 => unsafe {
-            sweep_avx2::<M, CORRECT>(value, first, higher, acceleration, taylor, correction)
-        },
-        _ => sweep_lanes::<M, CORRECT>(value, first, higher, acceleration, taylor, correction),
+        Width::Avx2 => unsafe { sweep_avx2::<M, CORRECT>(block) },
+        _ => sweep_lanes::<M, CORRECT>(block),
     }
 }
 
 /// [`sweep_lanes`] compiled for AVX-512 (see [`crate::vector`]).
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f")]
-fn sweep_avx512<const M: usize, const CORRECT: bool>(
-    value: &mut [Real],
-    first: &mut [Real],
-    higher: [&mut [Real]; M],
-    acceleration: &[Real],
-    taylor: &[Real; MAX_VALUES],
-    correction: &[Real; MAX_VALUES],
-) {
-    sweep_lanes::<M, CORRECT>(value, first, higher, acceleration, taylor, correction);
+fn sweep_avx512<const M: usize, const CORRECT: bool>(block: Block<'_, M>) {
+    sweep_lanes::<M, CORRECT>(block);
 }
 
 /// [`sweep_lanes`] compiled for AVX2 (see [`crate::vector`]).
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
-fn sweep_avx2<const M: usize, const CORRECT: bool>(
-    value: &mut [Real],
-    first: &mut [Real],
-    higher: [&mut [Real]; M],
-    acceleration: &[Real],
-    taylor: &[Real; MAX_VALUES],
-    correction: &[Real; MAX_VALUES],
-) {
-    sweep_lanes::<M, CORRECT>(value, first, higher, acceleration, taylor, correction);
+fn sweep_avx2<const M: usize, const CORRECT: bool>(block: Block<'_, M>) {
+    sweep_lanes::<M, CORRECT>(block);
 }
 
 /// Predicts (or corrects, with the accelerations `acceleration`) the value, first and
 /// higher derivatives of every component of a block: a loop the compiler runs in vector
 /// lanes, each lane the scalar recurrence of one component.
 #[inline(always)]
-fn sweep_lanes<const M: usize, const CORRECT: bool>(
-    value: &mut [Real],
-    first: &mut [Real],
-    higher: [&mut [Real]; M],
-    acceleration: &[Real],
-    taylor: &[Real; MAX_VALUES],
-    correction: &[Real; MAX_VALUES],
-) {
+fn sweep_lanes<const M: usize, const CORRECT: bool>(block: Block<'_, M>) {
+    let Block {
+        value,
+        first,
+        higher,
+        acceleration,
+        taylor,
+        correction,
+    } = block;
     // Every slice cut to the block's length: no bounds check left in the loop.
     let n = value.len();
     let first = &mut first[..n];
@@ -461,7 +455,7 @@ mod tests {
     /// Values, first and `M` higher derivatives of `n` components, from -1 to 1 with every
     /// exponent from 1e-12 to 1e3, and, one in eight, a higher derivative at or below
     /// NEGLIGIBLE (a subnormal, a signed zero); then the accelerations.
-    fn block<const M: usize>(rng: &mut rand_chacha::ChaCha8Rng, n: usize) -> Vec<Vec<Real>> {
+    fn random_block<const M: usize>(rng: &mut rand_chacha::ChaCha8Rng, n: usize) -> Vec<Vec<Real>> {
         let tiny = [NEGLIGIBLE * 0.5, -NEGLIGIBLE * 1e-3, 4e-320, -0.0, 0.0];
         let value = |rng: &mut rand_chacha::ChaCha8Rng, order: usize| {
             if (2..M + 2).contains(&order) && rng.gen_range(0..8) == 0 {
@@ -490,7 +484,7 @@ mod tests {
         let taylor =
             std::array::from_fn(|k| 1e-5f64.powi(k as i32) / (1..=k).product::<usize>() as Real);
         let correction = std::array::from_fn(|k| rng.gen_range(0.1..1.0) * 10f64.powi(-(k as i32)));
-        let start = block::<M>(&mut rng, 3 * 37);
+        let start = random_block::<M>(&mut rng, 3 * 37);
         let run = |width: Width, correct: bool| {
             let mut d = start.clone();
             let (head, acceleration) = d.split_at_mut(M + 2);
@@ -499,9 +493,17 @@ mod tests {
             let mut higher = higher.iter_mut();
             let higher: [&mut [Real]; M] = std::array::from_fn(|_| &mut higher.next().unwrap()[..]);
             let a = &acceleration[0];
+            let block = Block {
+                value,
+                first,
+                higher,
+                acceleration: a,
+                taylor: &taylor,
+                correction: &correction,
+            };
             match correct {
-                true => sweep::<M, true>(width, value, first, higher, a, &taylor, &correction),
-                false => sweep::<M, false>(width, value, first, higher, a, &taylor, &correction),
+                true => sweep::<M, true>(width, block),
+                false => sweep::<M, false>(width, block),
             }
             d
         };
