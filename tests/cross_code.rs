@@ -239,7 +239,7 @@ fn trial(
 
 fn main() {
     let args = Arguments::from_args();
-    let _shared = block_shared_mpi_session_dir();
+    let blocked = block_shared_mpi_session_dir();
     let print = args.nocapture;
     let mut trials = Vec::new();
     // The long ones first, so that the two cores finish together.
@@ -333,7 +333,8 @@ fn main() {
         },
     ));
     let conclusion = libtest_mimic::run(&args, trials);
-    drop(_shared);
+    // `exit` runs no destructor: the blocked folder is removed first.
+    drop(blocked);
     conclusion.exit();
 }
 
