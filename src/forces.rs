@@ -160,16 +160,16 @@ impl ForceField {
             .map(|(chunk, ((force, torque), springs))| {
                 let first = chunk * PARTICLE_CHUNK;
                 let block = first..first + force.len();
-                let mut near_wall = [false; PARTICLE_CHUNK];
-                mark_near_walls(walls, &x[block.clone()], &radius[block], &mut near_wall);
+                let mut near = [NearWalls::NONE; PARTICLE_CHUNK];
+                mark_near_walls(walls, &x[block.clone()], &radius[block], &mut near);
                 let mut loads = vec![WallLoad::default(); walls.len()];
                 let (mut scratch, mut touches) = (Vec::new(), Vec::new());
                 springs.begin();
                 for local in 0..force.len() {
                     let k = first + local;
                     let (mut f, mut t) = (force[local], torque[local]);
-                    let near = if near_wall[local] { walls } else { &[] };
-                    for (w, wall) in near.iter().enumerate() {
+                    for w in near[local].walls(walls.len()) {
+                        let wall = &walls[w];
                         touches.clear();
                         wall.touches(&x[k], radius[k], &mut scratch, &mut touches);
                         touches.truncate(SLOTS_PER_WALL as usize);
@@ -343,42 +343,79 @@ fn split<T>(mut items: &mut [T], lens: impl Iterator<Item = usize>) -> Vec<&mut 
     out
 }
 
-/// Marks the spheres of a block that touch some wall, by [`Shape::touch`]'s test (a NaN
-/// centre counts as touching), in one branch-free pass per wall: most spheres touch none,
-/// so a branch per wall and sphere mispredicts (docs/kernels.md).
-fn mark_near_walls(walls: &[Placed], x: &[Vec3], radius: &[Real], near: &mut [bool]) {
+/// The walls a sphere may touch, as bits: bit w for wall w < 63, bit 63 for every wall from
+/// the 63rd on (marked together, tried one by one).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+struct NearWalls(u64);
+
+impl NearWalls {
+    const NONE: NearWalls = NearWalls(0);
+    const LAST: usize = 63;
+
+    /// The bit of wall `w`.
+    #[inline(always)]
+    fn bit(w: usize) -> u64 {
+        1 << w.min(Self::LAST)
+    }
+
+    /// The marked walls, in increasing order, out of `count`.
+    #[inline]
+    fn walls(self, count: usize) -> impl Iterator<Item = usize> {
+        let mut bits = self.0;
+        std::iter::from_fn(move || {
+            (bits != 0).then(|| {
+                let w = bits.trailing_zeros() as usize;
+                bits &= bits - 1;
+                w
+            })
+        })
+        .flat_map(move |w| match w {
+            Self::LAST => Self::LAST..count,
+            w => w..w + 1,
+        })
+    }
+}
+
+/// Marks, for each sphere of a block, the walls it may touch: exactly those it touches by
+/// [`Shape::touch`]'s test for a plane or a cylinder (a NaN centre touching every one), a
+/// mesh's box grown by the radius for a mesh. One branch-free pass per wall: most spheres
+/// touch none, so a branch per wall and sphere mispredicts (docs/kernels.md); and a sphere
+/// is then tried against the walls it is near only.
+fn mark_near_walls(walls: &[Placed], x: &[Vec3], radius: &[Real], near: &mut [NearWalls]) {
     /// One plane, its axis a constant so that the loop reads one coordinate of every centre.
     #[allow(clippy::neg_cmp_op_on_partial_ord)] // !(d >= r): NaN counts as touching.
     fn plane<const AXIS: usize>(
         (position, inward): (Real, Real),
+        bit: u64,
         x: &[Vec3],
         radius: &[Real],
-        near: &mut [bool],
+        near: &mut [NearWalls],
     ) {
         for ((near, x), r) in near.iter_mut().zip(x).zip(radius) {
-            *near |= !(inward * (x[AXIS] - position) >= *r);
+            near.0 |= bit * u64::from(!(inward * (x[AXIS] - position) >= *r));
         }
     }
-    for wall in walls {
+    for (w, wall) in walls.iter().enumerate() {
+        let bit = NearWalls::bit(w);
         match wall.shape {
             Shape::AxisPlane {
                 axis: 0,
                 position,
                 inward,
-            } => plane::<0>((position, inward), x, radius, near),
+            } => plane::<0>((position, inward), bit, x, radius, near),
             Shape::AxisPlane {
                 axis: 1,
                 position,
                 inward,
-            } => plane::<1>((position, inward), x, radius, near),
+            } => plane::<1>((position, inward), bit, x, radius, near),
             Shape::AxisPlane {
                 axis: 2,
                 position,
                 inward,
-            } => plane::<2>((position, inward), x, radius, near),
+            } => plane::<2>((position, inward), bit, x, radius, near),
             _ => {
                 for ((near, x), r) in near.iter_mut().zip(x).zip(radius) {
-                    *near |= wall.may_touch(x, *r);
+                    near.0 |= bit * u64::from(wall.may_touch(x, *r));
                 }
             }
         }
@@ -388,6 +425,53 @@ fn mark_near_walls(walls: &[Placed], x: &[Vec3], radius: &[Real], near: &mut [bo
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A wall's bit set exactly when the sphere touches it by [`Shape::touch`] (planes, a
+    /// cylinder), which a NaN coordinate the wall reads does; the marked walls named in
+    /// order, once each, walls from the 63rd on sharing the last bit.
+    #[test]
+    fn a_sphere_is_marked_near_the_walls_it_touches() {
+        use crate::walls::open_box;
+        let mut walls = open_box(1.0);
+        walls.push(Wall {
+            shape: Shape::Cylinder {
+                axis: 2,
+                centre: Vec3::new(0.5, 0.5, 0.0),
+                radius: 0.45,
+                inside: true,
+            },
+            ..walls[0].clone()
+        });
+        walls.push(Wall::plane(2, 0.3, -1.0, 0));
+        let placed: Vec<Placed> = walls.iter().map(|w| w.at(0.0)).collect();
+        let (mut x, mut radius) = (Vec::new(), Vec::new());
+        for k in 0..PARTICLE_CHUNK - 2 {
+            let t = k as Real / PARTICLE_CHUNK as Real;
+            x.push(Vec3::new(t, (7.0 * t).fract(), (3.0 * t).fract() * 0.5));
+            radius.push(0.02 + 0.1 * (5.0 * t).fract());
+        }
+        x.push(Vec3::new(Real::NAN, 0.5, 0.5));
+        x.push(Vec3::repeat(Real::NAN));
+        radius.extend([0.01, 0.01]);
+        let mut near = vec![NearWalls::NONE; x.len()];
+        mark_near_walls(&placed, &x, &radius, &mut near);
+        let (mut marked, mut touching) = (0, 0);
+        for k in 0..x.len() {
+            let named: Vec<usize> = near[k].walls(placed.len()).collect();
+            let touched: Vec<usize> = (0..placed.len())
+                .filter(|&w| placed[w].shape.touch(&x[k], radius[k]).is_some())
+                .collect();
+            assert_eq!(named, touched, "sphere {k} at {:?}", x[k]);
+            marked += usize::from(!named.is_empty());
+            touching += named.len();
+        }
+        assert!(marked < x.len() && touching > marked, "{marked} {touching}");
+        assert_eq!(near[x.len() - 1].walls(placed.len()).count(), placed.len());
+        let bits = NearWalls(1 | 1 << 5 | 1 << 62 | 1 << 63);
+        let named: Vec<usize> = bits.walls(70).collect();
+        assert_eq!(named, [0, 5, 62, 63, 64, 65, 66, 67, 68, 69]);
+        assert_eq!(NearWalls::bit(80), NearWalls::bit(63));
+    }
 
     /// The parts tile the particles and the pairs, each pair in the part of its i, for any
     /// count, with no pairs, and with every pair on one particle.
