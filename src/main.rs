@@ -246,6 +246,11 @@ struct BenchArgs {
     /// A speed sample every this many steps.
     #[arg(long, default_value_t = 200)]
     trace_every: u64,
+    /// Run everything this many times, one round after another, and report each
+    /// configuration's median round (its spread beside it): on a noisy machine one run can
+    /// catch a slow spell that the run it is compared with did not.
+    #[arg(long, default_value_t = 1)]
+    rounds: usize,
     /// Output directory.
     #[arg(long, default_value = "out/bench")]
     out: PathBuf,
@@ -335,6 +340,7 @@ fn bench(a: BenchArgs, threads: Option<usize>, quiet: bool) -> gbpm::Result<()> 
         against: a.against,
         threads: counts,
         trace_every: a.trace_every,
+        rounds: a.rounds,
         out: a.out,
         exe,
     };

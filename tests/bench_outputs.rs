@@ -44,6 +44,7 @@ fn bench() -> &'static (tempfile::TempDir, bench::Bench) {
             against: codes(),
             threads: THREADS.to_vec(),
             trace_every: 100,
+            rounds: 1,
             out: dir.path().to_path_buf(),
             exe: env!("CARGO_BIN_EXE_gbpm").into(),
         };
@@ -85,7 +86,7 @@ fn every_file_has_its_columns_and_every_series_is_filled() {
             "summary.csv",
             "code,particles,search,integrator,threads,steps,ns_per_particle_step,search_share,\
              false_neighbours,search_bytes_per_particle,particles_per_gb,time_over_liggghts,\
-             time_over_yade,time_over_lammps,speedup",
+             time_over_yade,time_over_lammps,speedup,rounds,round_spread",
         ),
     ];
     for (file, columns) in expect {
@@ -228,7 +229,7 @@ fn bench_runs(code: Code) {
             Code::Lammps => gbpm::harness::codes::lammps::LOG,
             Code::Yade => continue,
         };
-        let run_dir = b.options.reference_dir(r.particles, code, r.ranks);
+        let run_dir = b.options.reference_dir(r.particles, code, r.ranks, 1);
         let text = std::fs::read_to_string(run_dir.join(log)).unwrap();
         let grid = format!("{} by 1 by 1 MPI processor grid", r.ranks);
         assert!(text.contains(&grid), "{}: no `{grid}`", run_dir.display());
@@ -236,6 +237,55 @@ fn bench_runs(code: Code) {
     let (_, summary) = read_csv(&dir.path().join("summary.csv"));
     let rows = summary.iter().filter(|r| r["code"] == code.name()).count();
     assert_eq!(rows, expected.len(), "{} rows in summary.csv", code.name());
+}
+
+/// A bench of three rounds keeps every round's run, each in its own directory, and reports
+/// the median one: its row is that run's, its spread the rounds' own.
+fn rounds_keep_every_run_and_report_the_median() {
+    let dir = tempfile::tempdir().unwrap();
+    let options = BenchOptions {
+        sizes: vec![SIZES[0]],
+        searches: vec!["verlet-list-cells".into()],
+        integrators: vec!["verlet".into()],
+        steps: Some(STEPS),
+        brute_force_steps: None,
+        against: Vec::new(),
+        threads: vec![1],
+        trace_every: 100,
+        rounds: 3,
+        out: dir.path().to_path_buf(),
+        exe: env!("CARGO_BIN_EXE_gbpm").into(),
+    };
+    let b = bench::run(&options, "test", |_, _, _| {}).unwrap();
+    let runs = dir.path().join("runs");
+    let times: Vec<f64> = ["", "-round2", "-round3"]
+        .iter()
+        .map(|suffix| {
+            let summary = runs.join(format!("{}-verlet-list-cells{suffix}", SIZES[0]));
+            let text = std::fs::read_to_string(summary.join("summary.json")).unwrap();
+            let json: serde_json::Value = serde_json::from_str(&text).unwrap();
+            json["ns_per_particle_step"].as_f64().unwrap()
+        })
+        .collect();
+    let mut sorted = times.clone();
+    sorted.sort_by(f64::total_cmp);
+    let [g] = &b.gbpm[..] else {
+        panic!("one configuration: {:?}", b.gbpm.len())
+    };
+    assert_eq!(g.rounds, times, "every round's time, in round order");
+    assert_eq!(g.summary.ns_per_particle_step, Some(sorted[1]), "{times:?}");
+    let (_, summary) = read_csv(&dir.path().join("summary.csv"));
+    let [row] = &summary[..] else {
+        panic!("one row: {summary:?}")
+    };
+    assert_eq!(row["rounds"], "3");
+    let ns: f64 = row["ns_per_particle_step"].parse().unwrap();
+    let spread: f64 = row["round_spread"].parse().unwrap();
+    assert_eq!(ns, sorted[1]);
+    assert!(
+        (spread - (sorted[2] - sorted[0]) / sorted[1]).abs() < 1e-12,
+        "{row:?}"
+    );
 }
 
 /// Every configuration ends in the same state, byte for byte, on every thread count.
@@ -271,6 +321,10 @@ fn main() {
         test(
             "figures_are_valid_png_and_svg",
             figures_are_valid_png_and_svg,
+        ),
+        test(
+            "rounds_keep_every_run_and_report_the_median",
+            rounds_keep_every_run_and_report_the_median,
         ),
         test(
             "bytes_per_particle_are_the_structures_own_accounting",

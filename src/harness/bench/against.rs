@@ -7,6 +7,7 @@ use crate::case::Case;
 use crate::harness::codes::{lammps, liggghts};
 use crate::harness::compare::{self, Code};
 use crate::{Real, Result};
+use std::path::PathBuf;
 
 /// One reference-code run and its timing.
 #[derive(Debug, Clone)]
@@ -25,6 +26,11 @@ pub struct ReferenceRun {
     pub time_split: Vec<(String, Real)>,
     /// (step, wall seconds since the run's start) of every thermo row.
     pub clock: Vec<(u64, Real)>,
+    /// Where its deck and logs are.
+    pub dir: PathBuf,
+    /// Nanoseconds per particle-step of every round of its configuration, in round order
+    /// (this run is the median one).
+    pub rounds: Vec<Real>,
 }
 
 impl ReferenceRun {
@@ -48,8 +54,14 @@ impl ReferenceRun {
 }
 
 /// Writes the deck of the bench's sand fill of `n` particles and runs `code` on it, on
-/// `ranks` ranks.
-pub fn run(opts: &BenchOptions, code: Code, n: usize, ranks: usize) -> Result<ReferenceRun> {
+/// `ranks` ranks, in round `round` (from 1).
+pub fn run(
+    opts: &BenchOptions,
+    code: Code,
+    n: usize,
+    ranks: usize,
+    round: usize,
+) -> Result<ReferenceRun> {
     let s = super::scenario(n);
     let mut case = Case::from_scenario(&s);
     case.steps = opts.steps.unwrap_or(case.steps);
@@ -58,14 +70,14 @@ pub fn run(opts: &BenchOptions, code: Code, n: usize, ranks: usize) -> Result<Re
     case.ranks = ranks;
     // LAMMPS's fastest style for the fill's law, the yardstick of gbpm's speed.
     case.classic_lammps = code == Code::Lammps;
-    let dir = opts.reference_dir(n, code, ranks);
+    let dir = opts.reference_dir(n, code, ranks, round);
     let outputs = compare::run_reference(code, &case, &dir)?;
     let time_split = match code {
         Code::Liggghts => liggghts::read_time_split(&dir.join(liggghts::LOG))?,
         Code::Yade => Vec::new(),
         Code::Lammps => lammps::read_time_split(&dir.join(lammps::LOG))?,
     };
-    Ok(ReferenceRun {
+    let mut run = ReferenceRun {
         code,
         particles: n,
         ranks,
@@ -75,5 +87,9 @@ pub fn run(opts: &BenchOptions, code: Code, n: usize, ranks: usize) -> Result<Re
         clock: (outputs.thermo.iter())
             .filter_map(|t| Some((t.step, t.wall_clock_s?)))
             .collect(),
-    })
+        dir,
+        rounds: Vec::new(),
+    };
+    run.rounds = vec![run.ns_per_particle_step()];
+    Ok(run)
 }

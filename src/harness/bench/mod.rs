@@ -41,6 +41,10 @@ pub struct BenchOptions {
     pub threads: Vec<usize>,
     /// A speed sample every this many steps.
     pub trace_every: u64,
+    /// Rounds: every run of the bench, gbpm's and the reference codes', this many times, one
+    /// round after another; each configuration reports its median round. On a noisy machine
+    /// a single run can catch a slow spell that the run it is compared with did not.
+    pub rounds: usize,
     /// Output directory.
     pub out: PathBuf,
     /// The `gbpm` executable that runs each sand fill.
@@ -84,6 +88,7 @@ impl BenchOptions {
             ("--steps", self.steps),
             ("--brute-force-steps", self.brute_force_steps),
             ("--trace-every", Some(self.trace_every)),
+            ("--rounds", Some(self.rounds as u64)),
         ];
         for (field, value) in others.into_iter().chain(threads.map(|t| ("--threads", t))) {
             if value == Some(0) {
@@ -103,26 +108,35 @@ impl BenchOptions {
     }
 
     /// Directory of one gbpm run: `runs/N-SEARCH`, with `-INTEGRATOR` when the bench runs
-    /// several and `-Tt` when it runs several thread counts.
-    pub fn gbpm_dir(&self, n: usize, search: &str, integrator: &str, threads: usize) -> PathBuf {
-        let mut name = format!("{n}-{search}");
+    /// several, `-Tt` when it runs several thread counts and `-roundK` from the second round.
+    pub fn gbpm_dir(&self, c: Config, round: usize) -> PathBuf {
+        let mut name = format!("{}-{}", c.particles, c.search);
         if self.integrators.len() > 1 {
-            name = format!("{name}-{integrator}");
+            name = format!("{name}-{}", c.integrator);
         }
         if self.threads.len() > 1 {
-            name = format!("{name}-{threads}t");
+            name = format!("{name}-{}t", c.threads);
         }
-        self.out.join("runs").join(name)
+        self.out.join("runs").join(in_round(name, round))
     }
 
     /// Directory of one reference run: `runs/N-CODE`, with `-Rr` when the bench runs several
-    /// thread counts (R ranks).
-    pub fn reference_dir(&self, n: usize, code: Code, ranks: usize) -> PathBuf {
+    /// thread counts (R ranks) and `-roundK` from the second round.
+    pub fn reference_dir(&self, n: usize, code: Code, ranks: usize, round: usize) -> PathBuf {
         let name = match self.threads.len() > 1 {
             true => format!("{n}-{}-{ranks}r", code.name()),
             false => format!("{n}-{}", code.name()),
         };
-        self.out.join("runs").join(name)
+        self.out.join("runs").join(in_round(name, round))
+    }
+}
+
+/// A run directory's name in round `round` (counted from 1): the first round's is the plain
+/// name, so that a bench of one round writes what it always did.
+fn in_round(name: String, round: usize) -> String {
+    match round {
+        0 | 1 => name,
+        k => format!("{name}-round{k}"),
     }
 }
 
@@ -150,6 +164,9 @@ pub struct GbpmRun {
     pub summary: Summary,
     /// Its `trace.csv`.
     pub trace: Vec<TraceRow>,
+    /// Nanoseconds per particle-step of every round of its configuration, in round order
+    /// (this run is the median one).
+    pub rounds: Vec<Real>,
 }
 
 impl GbpmRun {
@@ -234,6 +251,29 @@ impl Bench {
     }
 }
 
+/// The median round of each configuration, from `rounds` runs of every configuration in
+/// the same order; `set` gives it the times of all its rounds.
+fn medians<T>(
+    rounds: Vec<Vec<T>>,
+    ns: impl Fn(&T) -> Real,
+    set: impl Fn(&mut T, Vec<Real>),
+) -> Vec<T> {
+    let configurations = rounds.first().map_or(0, Vec::len);
+    let mut runs: Vec<Vec<T>> = (0..configurations).map(|_| Vec::new()).collect();
+    for round in rounds {
+        for (k, run) in round.into_iter().enumerate() {
+            runs[k].push(run);
+        }
+    }
+    runs.into_iter()
+        .map(|of_one| {
+            let (mut run, times) = median_round(of_one, &ns);
+            set(&mut run, times);
+            run
+        })
+        .collect()
+}
+
 /// One gbpm configuration of the bench.
 #[derive(Debug, Clone, Copy)]
 pub struct Config<'a> {
@@ -247,15 +287,16 @@ pub struct Config<'a> {
     pub threads: usize,
 }
 
-/// Runs one sand fill in its own process and reads back what it wrote.
-pub fn run_gbpm(opts: &BenchOptions, c: Config) -> Result<GbpmRun> {
+/// Runs one sand fill in its own process, in round `round` (from 1), and reads back what it
+/// wrote.
+pub fn run_gbpm(opts: &BenchOptions, c: Config, round: usize) -> Result<GbpmRun> {
     let Config {
         particles: n,
         search,
         integrator,
         threads,
     } = c;
-    let dir = opts.gbpm_dir(n, search, integrator, threads);
+    let dir = opts.gbpm_dir(c, round);
     std::fs::create_dir_all(&dir).map_err(|e| Error::io(&dir, e))?;
     let log = dir.join("stdout.txt");
     let output = Command::new(&opts.exe)
@@ -286,19 +327,33 @@ pub fn run_gbpm(opts: &BenchOptions, c: Config) -> Result<GbpmRun> {
             ),
         });
     }
+    let summary = Summary::read(&dir.join("summary.json"))?;
     Ok(GbpmRun {
         particles: n,
         search: search.into(),
         integrator: integrator.into(),
         threads,
-        summary: Summary::read(&dir.join("summary.json"))?,
+        rounds: vec![summary.ns_per_particle_step.unwrap_or(Real::NAN)],
+        summary,
         trace: trace::read(&dir.join("trace.csv"))?,
         dir,
     })
 }
 
+/// Of the runs of one configuration, one a round, the median one (of an even count, the
+/// faster of the middle two) by `ns`, and every round's `ns` in round order.
+fn median_round<T>(runs: Vec<T>, ns: impl Fn(&T) -> Real) -> (T, Vec<Real>) {
+    let times: Vec<Real> = runs.iter().map(ns).collect();
+    let mut order: Vec<usize> = (0..runs.len()).collect();
+    order.sort_by(|&a, &b| times[a].total_cmp(&times[b]));
+    let median = order[(runs.len() - 1) / 2];
+    let run = runs.into_iter().nth(median).expect("a run a round");
+    (run, times)
+}
+
 /// Runs the whole bench: for every size and thread count, every structure with every
-/// integrator, then every reference code on as many ranks.
+/// integrator, then every reference code on as many ranks; all of it once a round, and each
+/// configuration reported by its median round.
 /// `progress(done, total, what)` is told of each run before it starts.
 pub fn run(
     options: &BenchOptions,
@@ -306,43 +361,98 @@ pub fn run(
     mut progress: impl FnMut(usize, usize, &str),
 ) -> Result<Bench> {
     options.validate()?;
-    let mut bench = Bench {
-        options: options.clone(),
-        command: command.into(),
-        gbpm: Vec::new(),
-        references: Vec::new(),
-    };
     let o = options;
     let per_size = o.searches.len() * o.integrators.len() + o.against.len();
-    let total = o.sizes.len() * o.threads.len() * per_size;
+    let total = o.rounds * o.sizes.len() * o.threads.len() * per_size;
     let mut done = 0;
-    for &n in &o.sizes {
-        for &threads in &o.threads {
-            for search in &o.searches {
-                for integrator in &o.integrators {
-                    let what = format!("gbpm {search} {integrator}, {n} particles, {threads}t");
+    // Every round runs the configurations in the same order: run k of each is the same one.
+    let (mut gbpm, mut references) = (Vec::new(), Vec::new());
+    for round in 1..=o.rounds {
+        let of = match o.rounds {
+            1 => String::new(),
+            k => format!(", round {round} of {k}"),
+        };
+        let (mut g, mut r) = (Vec::new(), Vec::new());
+        for &n in &o.sizes {
+            for &threads in &o.threads {
+                for search in &o.searches {
+                    for integrator in &o.integrators {
+                        let what =
+                            format!("gbpm {search} {integrator}, {n} particles, {threads}t{of}");
+                        progress(done, total, &what);
+                        let config = Config {
+                            particles: n,
+                            search,
+                            integrator,
+                            threads,
+                        };
+                        g.push(run_gbpm(o, config, round)?);
+                        done += 1;
+                    }
+                }
+                for &code in &o.against {
+                    let what = format!("{}, {n} particles, {threads} ranks{of}", code.name());
                     progress(done, total, &what);
-                    let config = Config {
-                        particles: n,
-                        search,
-                        integrator,
-                        threads,
-                    };
-                    bench.gbpm.push(run_gbpm(o, config)?);
+                    r.push(against::run(o, code, n, threads, round)?);
                     done += 1;
                 }
             }
-            for &code in &o.against {
-                let what = format!("{}, {n} particles, {threads} ranks", code.name());
-                progress(done, total, &what);
-                bench.references.push(against::run(o, code, n, threads)?);
-                done += 1;
-            }
         }
+        gbpm.push(g);
+        references.push(r);
     }
+    let bench = Bench {
+        options: options.clone(),
+        command: command.into(),
+        gbpm: medians(gbpm, |g| g.rounds[0], |g, rounds| g.rounds = rounds),
+        references: medians(
+            references,
+            ReferenceRun::ns_per_particle_step,
+            |r, rounds| r.rounds = rounds,
+        ),
+    };
     progress(done, total, "report");
     report::write_all(&bench)?;
     #[cfg(feature = "cli")]
     figures::write_all(&bench)?;
     Ok(bench)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The median round of an odd count, the faster middle one of an even count, and every
+    /// round's time in round order; configurations matched by their place in each round.
+    #[test]
+    fn each_configuration_reports_its_median_round() {
+        let ns = |r: &(char, Real)| r.1;
+        assert_eq!(
+            median_round(vec![('a', 3.0), ('b', 1.0), ('c', 2.0)], ns),
+            (('c', 2.0), vec![3.0, 1.0, 2.0])
+        );
+        assert_eq!(
+            median_round(vec![('a', 4.0), ('b', 1.0), ('c', 3.0), ('d', 2.0)], ns).0,
+            ('d', 2.0)
+        );
+        assert_eq!(median_round(vec![('a', 5.0)], ns).0, ('a', 5.0));
+        // Two configurations, x and y, over three rounds.
+        let rounds = vec![
+            vec![(('x', 9.0), vec![]), (('y', 1.0), vec![])],
+            vec![(('x', 7.0), vec![]), (('y', 3.0), vec![])],
+            vec![(('x', 8.0), vec![]), (('y', 2.0), vec![])],
+        ];
+        let got = medians(
+            rounds,
+            |r: &((char, Real), Vec<Real>)| r.0.1,
+            |r, t| r.1 = t,
+        );
+        assert_eq!(
+            got,
+            vec![
+                (('x', 8.0), vec![9.0, 7.0, 8.0]),
+                (('y', 2.0), vec![1.0, 3.0, 2.0])
+            ]
+        );
+    }
 }

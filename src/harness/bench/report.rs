@@ -65,6 +65,19 @@ pub struct SummaryRow {
     /// The same configuration's time on one thread (one rank) over this run's: how much the
     /// threads gained.
     pub speedup: Option<Real>,
+    /// Rounds the configuration ran (this row is its median one).
+    pub rounds: usize,
+    /// The spread of its rounds' ns per particle-step, slowest less fastest, over this row's;
+    /// none for a single round.
+    pub round_spread: Option<Real>,
+}
+
+/// The slowest less the fastest of `rounds`, over `ns`; none for fewer than two.
+fn spread(rounds: &[Real], ns: Real) -> Option<Real> {
+    let (lo, hi) = (rounds.iter()).fold((Real::INFINITY, Real::NEG_INFINITY), |(lo, hi), &t| {
+        (lo.min(t), hi.max(t))
+    });
+    (rounds.len() > 1).then(|| (hi - lo) / ns)
 }
 
 /// `ns` over `code`'s ns per particle-step at `n` particles on `ranks` ranks.
@@ -105,6 +118,8 @@ pub fn summary_rows(b: &Bench) -> Vec<SummaryRow> {
                 time_over_yade: ratio(b, Code::Yade, n, t, ns),
                 time_over_lammps: ratio(b, Code::Lammps, n, t, ns),
                 speedup: one.and_then(|o| Some(o.summary.ns_per_particle_step? / ns)),
+                rounds: g.rounds.len(),
+                round_spread: spread(&g.rounds, ns),
             });
         }
         for r in b.references.iter().filter(|r| r.particles == n) {
@@ -132,6 +147,8 @@ pub fn summary_rows(b: &Bench) -> Vec<SummaryRow> {
                 time_over_yade: ratio(b, Code::Yade, n, t, ns),
                 time_over_lammps: ratio(b, Code::Lammps, n, t, ns),
                 speedup: one.map(|o| o.ns_per_particle_step() / ns),
+                rounds: r.rounds.len(),
+                round_spread: spread(&r.rounds, ns),
             });
         }
     }
@@ -140,7 +157,6 @@ pub fn summary_rows(b: &Bench) -> Vec<SummaryRow> {
 
 /// The resolved parameters of every run.
 pub(crate) fn run_rows(b: &Bench) -> Vec<RunRow> {
-    let o = &b.options;
     let mut rows: Vec<RunRow> = b
         .gbpm
         .iter()
@@ -167,9 +183,7 @@ pub(crate) fn run_rows(b: &Bench) -> Vec<RunRow> {
             dt_s: s.time.dt,
             seed: s.fill.seed,
             threads: r.ranks,
-            dir: (o.reference_dir(r.particles, r.code, r.ranks))
-                .display()
-                .to_string(),
+            dir: r.dir.display().to_string(),
         }
     }));
     rows
@@ -323,16 +337,25 @@ pub fn markdown(b: &Bench, rows: &[SummaryRow]) -> String {
     s.push_str(
         "Threads: gbpm's rayon threads; LIGGGHTS and LAMMPS: MPI ranks (`processors T 1 1`); \
          YADE: OpenMP threads. Each time ratio is against the reference code at the same N and \
-         T; speed-up: the same configuration's time at T = 1 over its time at T.\n\n",
+         T; speed-up: the same configuration's time at T = 1 over its time at T.",
     );
+    if b.options.rounds > 1 {
+        let _ = write!(
+            s,
+            " Every run ran {} times, one round after another; each row is its median round, \
+             and its spread the slowest round less the fastest, over the median.",
+            b.options.rounds
+        );
+    }
+    s.push_str("\n\n");
     s.push_str(
-        "| N | code | search | integrator | T | steps | ns / particle-step | search share | false neighbours / step | search B / particle | particles / GB peak RSS | time / LIGGGHTS | time / YADE | time / LAMMPS | speed-up |\n",
+        "| N | code | search | integrator | T | steps | ns / particle-step | search share | false neighbours / step | search B / particle | particles / GB peak RSS | time / LIGGGHTS | time / YADE | time / LAMMPS | speed-up | spread of rounds |\n",
     );
-    s.push_str("|---:|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+    s.push_str("|---:|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
     for r in rows {
         let _ = writeln!(
             s,
-            "| {} | {} | {} | {} | {} | {} | {:.0} | {} | {} | {} | {} | {} | {} | {} | {} |",
+            "| {} | {} | {} | {} | {} | {} | {:.0} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
             r.particles,
             r.code,
             r.search,
@@ -348,6 +371,7 @@ pub fn markdown(b: &Bench, rows: &[SummaryRow]) -> String {
             cell(r.time_over_yade, |v| format!("{v:.3}")),
             cell(r.time_over_lammps, |v| format!("{v:.2}")),
             cell(r.speedup, |v| format!("{v:.2}")),
+            cell(r.round_spread, |v| format!("{:.0} %", 100.0 * v)),
         );
     }
     s
