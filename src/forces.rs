@@ -343,8 +343,8 @@ fn split<T>(mut items: &mut [T], lens: impl Iterator<Item = usize>) -> Vec<&mut 
     out
 }
 
-/// The walls a sphere may touch, as bits: bit w for wall w < 63, bit 63 for every wall from
-/// the 63rd on (marked together, tried one by one).
+/// The walls a sphere may touch, as bits: bit w for wall w < 63, bit 63 for every wall of
+/// index 63 on (marked together, tried one by one).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 struct NearWalls(u64);
 
@@ -377,8 +377,9 @@ impl NearWalls {
 }
 
 /// Marks, for each sphere of a block, the walls it may touch: exactly those it touches by
-/// [`Shape::touch`]'s test for a plane or a cylinder (a NaN centre touching every one), a
-/// mesh's box grown by the radius for a mesh. One branch-free pass per wall: most spheres
+/// [`Shape::touch`]'s test for a plane or a cylinder (as there, a NaN in a coordinate the
+/// wall reads marks it), for a mesh the test of [`Placed::may_touch`], a superset of its
+/// contacts (none for a NaN centre). One branch-free pass per wall: most spheres
 /// touch none, so a branch per wall and sphere mispredicts (docs/kernels.md); and a sphere
 /// is then tried against the walls it is near only.
 fn mark_near_walls(walls: &[Placed], x: &[Vec3], radius: &[Real], near: &mut [NearWalls]) {
@@ -428,7 +429,7 @@ mod tests {
 
     /// A wall's bit set exactly when the sphere touches it by [`Shape::touch`] (planes, a
     /// cylinder), which a NaN coordinate the wall reads does; the marked walls named in
-    /// order, once each, walls from the 63rd on sharing the last bit.
+    /// order, once each, walls of index 63 on sharing the last bit.
     #[test]
     fn a_sphere_is_marked_near_the_walls_it_touches() {
         use crate::walls::open_box;

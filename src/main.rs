@@ -249,8 +249,8 @@ struct BenchArgs {
     /// Run everything this many times, one round after another, and report each
     /// configuration's median round (its spread beside it): on a noisy machine one run can
     /// catch a slow spell that the run it is compared with did not.
-    #[arg(long, default_value_t = 1)]
-    rounds: usize,
+    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u16).range(1..))]
+    rounds: u16,
     /// Output directory.
     #[arg(long, default_value = "out/bench")]
     out: PathBuf,
@@ -311,6 +311,12 @@ fn bench(a: BenchArgs, threads: Option<usize>, quiet: bool) -> gbpm::Result<()> 
             "the case timings (--cases) run one thread count",
         ));
     }
+    if !a.cases.is_empty() && a.rounds > 1 {
+        return Err(Error::field(
+            "--rounds",
+            "the case timings (--cases) run once",
+        ));
+    }
     if !a.cases.is_empty() {
         let timings = bench::cases::run(&a.cases, &a.against, threads, &a.out)?;
         print!("{}", bench::cases::markdown(&timings));
@@ -340,7 +346,7 @@ fn bench(a: BenchArgs, threads: Option<usize>, quiet: bool) -> gbpm::Result<()> 
         against: a.against,
         threads: counts,
         trace_every: a.trace_every,
-        rounds: a.rounds,
+        rounds: usize::from(a.rounds),
         out: a.out,
         exe,
     };

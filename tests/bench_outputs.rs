@@ -258,11 +258,14 @@ fn rounds_keep_every_run_and_report_the_median() {
     };
     let b = bench::run(&options, "test", |_, _, _| {}).unwrap();
     let runs = dir.path().join("runs");
-    let times: Vec<f64> = ["", "-round2", "-round3"]
+    let dirs: Vec<_> = ["", "-round2", "-round3"]
         .iter()
-        .map(|suffix| {
-            let summary = runs.join(format!("{}-verlet-list-cells{suffix}", SIZES[0]));
-            let text = std::fs::read_to_string(summary.join("summary.json")).unwrap();
+        .map(|suffix| runs.join(format!("{}-verlet-list-cells{suffix}", SIZES[0])))
+        .collect();
+    let times: Vec<f64> = dirs
+        .iter()
+        .map(|dir| {
+            let text = std::fs::read_to_string(dir.join("summary.json")).unwrap();
             let json: serde_json::Value = serde_json::from_str(&text).unwrap();
             json["ns_per_particle_step"].as_f64().unwrap()
         })
@@ -274,6 +277,11 @@ fn rounds_keep_every_run_and_report_the_median() {
     };
     assert_eq!(g.rounds, times, "every round's time, in round order");
     assert_eq!(g.summary.ns_per_particle_step, Some(sorted[1]), "{times:?}");
+    let median = times.iter().position(|&t| t == sorted[1]).unwrap();
+    assert_eq!(g.dir, dirs[median], "{times:?}");
+    let (_, runs_csv) = read_csv(&dir.path().join("runs.csv"));
+    assert_eq!(runs_csv.len(), 1, "{runs_csv:?}");
+    assert_eq!(runs_csv[0]["dir"], dirs[median].display().to_string());
     let (_, summary) = read_csv(&dir.path().join("summary.csv"));
     let [row] = &summary[..] else {
         panic!("one row: {summary:?}")

@@ -333,9 +333,13 @@ fn liggghts_reads_the_dumps(liggghts: &str) {
         " %.16e".repeat(12)
     );
     std::fs::write(d.join("in.read"), deck).unwrap();
+    // Open MPI's session folder in this run's own folder, as every reference run has it
+    // (docs/running.md): the shared default can be removed by another job as it ends.
     let out = Command::new(liggghts)
         .args(["-in", "in.read", "-log", "log.liggghts"])
         .current_dir(d)
+        .env("TMPDIR", d)
+        .env("OMPI_MCA_orte_tmpdir_base", d)
         .output()
         .unwrap();
     let log = String::from_utf8_lossy(&out.stdout);

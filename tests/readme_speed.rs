@@ -1,5 +1,5 @@
 //! The README's speed table against LAMMPS and LIGGGHTS is the `summary.csv` of the bench it
-//! names (run H, recorded under reference/results/H-11350/): every ratio printed, to the two
+//! names (run I, recorded under reference/results/I-11350/): every ratio printed, to the two
 //! digits printed, is that file's, and every row of the file is printed. A number edited in
 //! the README, or a bench re-recorded without the README, fails here.
 
@@ -9,7 +9,7 @@ use common::read_csv;
 use std::collections::BTreeMap;
 use std::path::Path;
 
-const SUMMARY: &str = "reference/results/H-11350/summary.csv";
+const SUMMARY: &str = "reference/results/I-11350/summary.csv";
 
 /// The rows of `summary.csv`, each a map from column to text.
 fn summary() -> Vec<BTreeMap<String, String>> {

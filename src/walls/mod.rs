@@ -99,7 +99,9 @@ impl Placed {
             Shape::Mesh(mesh) => {
                 let local = self.in_mesh_frame(x);
                 let (lo, hi) = mesh.bounds();
-                (0..3).all(|k| local[k] >= lo[k] - radius && local[k] <= hi[k] + radius)
+                // The mesh's own test of a sphere's box, in its arithmetic (`x + r` against
+                // the box's low corner), so that no sphere it would touch is left unmarked.
+                (0..3).all(|k| local[k] + radius >= lo[k] && local[k] - radius <= hi[k])
             }
             shape => !(shape.distance(x) >= radius),
         }

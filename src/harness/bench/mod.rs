@@ -432,15 +432,23 @@ mod tests {
             (('c', 2.0), vec![3.0, 1.0, 2.0])
         );
         assert_eq!(
-            median_round(vec![('a', 4.0), ('b', 1.0), ('c', 3.0), ('d', 2.0)], ns).0,
-            ('d', 2.0)
+            median_round(vec![('a', 2.0), ('b', 3.0), ('c', 1.0)], ns).0,
+            ('a', 2.0)
+        );
+        assert_eq!(
+            median_round(vec![('a', 3.0), ('b', 2.0), ('c', 1.0)], ns).0,
+            ('b', 2.0)
+        );
+        assert_eq!(
+            median_round(vec![('a', 4.0), ('b', 2.0), ('c', 3.0), ('d', 1.0)], ns).0,
+            ('b', 2.0)
         );
         assert_eq!(median_round(vec![('a', 5.0)], ns).0, ('a', 5.0));
-        // Two configurations, x and y, over three rounds.
+        // Two configurations, x and y, over three rounds, their medians in different rounds.
         let rounds = vec![
-            vec![(('x', 9.0), vec![]), (('y', 1.0), vec![])],
+            vec![(('x', 9.0), vec![]), (('y', 2.0), vec![])],
             vec![(('x', 7.0), vec![]), (('y', 3.0), vec![])],
-            vec![(('x', 8.0), vec![]), (('y', 2.0), vec![])],
+            vec![(('x', 8.0), vec![]), (('y', 1.0), vec![])],
         ];
         let got = medians(
             rounds,
@@ -451,7 +459,7 @@ mod tests {
             got,
             vec![
                 (('x', 8.0), vec![9.0, 7.0, 8.0]),
-                (('y', 2.0), vec![1.0, 3.0, 2.0])
+                (('y', 2.0), vec![2.0, 3.0, 1.0])
             ]
         );
     }

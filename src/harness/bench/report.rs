@@ -155,7 +155,7 @@ pub fn summary_rows(b: &Bench) -> Vec<SummaryRow> {
     rows
 }
 
-/// The resolved parameters of every run.
+/// The resolved parameters of every reported run (of several rounds, the median one).
 pub(crate) fn run_rows(b: &Bench) -> Vec<RunRow> {
     let mut rows: Vec<RunRow> = b
         .gbpm
