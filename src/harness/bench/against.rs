@@ -29,7 +29,7 @@ pub struct ReferenceRun {
     /// Where its deck and logs are.
     pub dir: PathBuf,
     /// Nanoseconds per particle-step of every round of its configuration, in round order
-    /// (this run is the median one).
+    /// (this run is the median one); set by [`super::run`].
     pub rounds: Vec<Real>,
 }
 
@@ -77,7 +77,7 @@ pub fn run(
         Code::Yade => Vec::new(),
         Code::Lammps => lammps::read_time_split(&dir.join(lammps::LOG))?,
     };
-    let mut run = ReferenceRun {
+    Ok(ReferenceRun {
         code,
         particles: n,
         ranks,
@@ -89,7 +89,5 @@ pub fn run(
             .collect(),
         dir,
         rounds: Vec::new(),
-    };
-    run.rounds = vec![run.ns_per_particle_step()];
-    Ok(run)
+    })
 }

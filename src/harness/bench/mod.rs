@@ -165,11 +165,16 @@ pub struct GbpmRun {
     /// Its `trace.csv`.
     pub trace: Vec<TraceRow>,
     /// Nanoseconds per particle-step of every round of its configuration, in round order
-    /// (this run is the median one).
+    /// (this run is the median one); set by [`run`].
     pub rounds: Vec<Real>,
 }
 
 impl GbpmRun {
+    /// Wall nanoseconds per particle and step (NaN if the run did not report it).
+    pub fn ns_per_particle_step(&self) -> Real {
+        self.summary.ns_per_particle_step.unwrap_or(Real::NAN)
+    }
+
     /// Search time over the time of the whole step.
     pub fn search_share(&self) -> Real {
         let t = &self.summary.phase_times;
@@ -333,7 +338,7 @@ pub fn run_gbpm(opts: &BenchOptions, c: Config, round: usize) -> Result<GbpmRun>
         search: search.into(),
         integrator: integrator.into(),
         threads,
-        rounds: vec![summary.ns_per_particle_step.unwrap_or(Real::NAN)],
+        rounds: Vec::new(),
         summary,
         trace: trace::read(&dir.join("trace.csv"))?,
         dir,
@@ -404,7 +409,9 @@ pub fn run(
     let bench = Bench {
         options: options.clone(),
         command: command.into(),
-        gbpm: medians(gbpm, |g| g.rounds[0], |g, rounds| g.rounds = rounds),
+        gbpm: medians(gbpm, GbpmRun::ns_per_particle_step, |g, rounds| {
+            g.rounds = rounds
+        }),
         references: medians(
             references,
             ReferenceRun::ns_per_particle_step,

@@ -99,7 +99,7 @@ pub fn summary_rows(b: &Bench) -> Vec<SummaryRow> {
     let mut rows = Vec::new();
     for &n in &b.options.sizes {
         for g in b.gbpm.iter().filter(|g| g.particles == n) {
-            let ns = g.summary.ns_per_particle_step.unwrap_or(Real::NAN);
+            let ns = g.ns_per_particle_step();
             let t = g.threads;
             let one = b.one_thread(g);
             rows.push(SummaryRow {
