@@ -165,11 +165,21 @@ impl Error {
     /// The process exit code of this error: 1 for a run that left physics behind (the inputs
     /// were sound), 74 (sysexits' EX_IOERR) for a file that could not be read or written (a
     /// full disk, a permission), 2 for everything a user wrote wrong (a file, a field, an
-    /// option, a path that does not exist).
+    /// option, a path that does not exist, holds a NUL or is too long).
     pub fn exit_code(&self) -> u8 {
         match self {
             Error::Run { .. } | Error::MissedNeighbour { .. } | Error::Replay { .. } => 1,
-            Error::Io { source, .. } if source.kind() != std::io::ErrorKind::NotFound => 74,
+            // A path that does not exist, holds a NUL or is too long is a path written wrong.
+            Error::Io { source, .. }
+                if !matches!(
+                    source.kind(),
+                    std::io::ErrorKind::NotFound
+                        | std::io::ErrorKind::InvalidInput
+                        | std::io::ErrorKind::InvalidFilename
+                ) =>
+            {
+                74
+            }
             // The shell's convention for a process ended by a signal.
             Error::Interrupted { signal, .. } => 128 + *signal as u8,
             _ => 2,
@@ -183,4 +193,19 @@ impl Error {
             source,
         }
     }
+}
+
+/// Text that is not UTF-8, as bad input: the line (1-based) of the first byte that is not,
+/// and the reason.
+pub fn not_utf8(e: &std::string::FromUtf8Error) -> (usize, String) {
+    let valid = e.utf8_error().valid_up_to();
+    let bytes = e.as_bytes();
+    let line = bytes[..valid].iter().filter(|&&b| b == b'\n').count() + 1;
+    (
+        line,
+        format!(
+            "not UTF-8 text: byte {:#04x} at offset {valid} (save the file as UTF-8)",
+            bytes[valid]
+        ),
+    )
 }

@@ -347,7 +347,14 @@ fn non_negative(field: &str, v: Real) -> Result<()> {
 impl Scenario {
     /// Reads and validates a scenario file.
     pub fn from_file(path: &Path) -> Result<Self> {
-        let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+        let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
+        let text = String::from_utf8(bytes).map_err(|e| {
+            let (line, reason) = crate::error::not_utf8(&e);
+            Error::ScenarioFile {
+                path: path.into(),
+                message: format!("line {line}: {reason}"),
+            }
+        })?;
         let s: Scenario = toml::from_str(&text).map_err(|e| Error::ScenarioFile {
             path: path.into(),
             message: e.to_string(),

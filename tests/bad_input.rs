@@ -557,3 +557,65 @@ fn a_signal_stops_the_replay() {
         "a state was written"
     );
 }
+
+fn two_sphere() -> String {
+    std::fs::read_to_string("cases/two-sphere.toml").unwrap()
+}
+
+/// Bad input is exit code 2, not 74 (an I/O failure): a case file or scenario that is not
+/// UTF-8 (named with its line), and a case name with a NUL or too long for a folder name.
+#[test]
+fn a_non_utf8_file_and_a_nul_or_overlong_name_are_bad_input() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut bytes = two_sphere().into_bytes();
+    let at = bytes.windows(4).position(|w| w == b"[mod").unwrap();
+    bytes.splice(at..at, b"# caf\xe9\n".iter().copied());
+    let line = bytes[..at].iter().filter(|&&b| b == b'\n').count() + 1;
+    let path = dir.path().join("latin1.toml");
+    std::fs::write(&path, &bytes).unwrap();
+    let out = gbpm()
+        .args(["case", "--check"])
+        .arg(&path)
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    assert!(
+        stderr.contains(&format!("latin1.toml:{line}:")) && stderr.contains("UTF-8"),
+        "{stderr}"
+    );
+    let scenario = dir.path().join("s.toml");
+    let mut text = Scenario::default().to_commented_toml().into_bytes();
+    text.extend_from_slice(b"# \xff\n");
+    std::fs::write(&scenario, text).unwrap();
+    let out = gbpm()
+        .args(["sandfill", "--particles", "20", "--steps", "1", "--config"])
+        .arg(&scenario)
+        .arg("--out")
+        .arg(dir.path().join("s"))
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    assert!(stderr.contains("UTF-8"), "{stderr}");
+
+    for name in ["a\\u0000b".to_string(), "a".repeat(10_000)] {
+        let text = two_sphere().replace("name = \"two-sphere\"", &format!("name = \"{name}\""));
+        let path = dir.path().join("named.toml");
+        std::fs::write(&path, text).unwrap();
+        let out = gbpm()
+            .arg("run")
+            .arg(&path)
+            .arg("--out")
+            .arg(dir.path().join("named"))
+            .output()
+            .unwrap();
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(
+            out.status.code(),
+            Some(2),
+            "{}",
+            &stderr[..stderr.len().min(300)]
+        );
+    }
+}

@@ -29,7 +29,16 @@ pub fn load(path: &Path) -> Result<Vec<Case>> {
 /// [`load`] with `overrides`: (dotted field, TOML value) pairs set before the sweep, as
 /// `--set FIELD=VALUE` does on the command line.
 pub fn load_with(path: &Path, overrides: &[(String, String)]) -> Result<Vec<Case>> {
-    let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+    let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
+    let text = String::from_utf8(bytes).map_err(|e| {
+        let (line, reason) = crate::error::not_utf8(&e);
+        Error::CaseFile {
+            path: path.into(),
+            line: Some(line),
+            field: String::new(),
+            reason,
+        }
+    })?;
     load_str(&text, path, overrides)
 }
 
