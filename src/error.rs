@@ -195,6 +195,17 @@ impl Error {
     }
 }
 
+/// A real as a message shows it: as written when that is short (0.001, 4000, 2.5e-7 as
+/// 0.00000025), in scientific notation when it is very large or very small (1e308, not 309
+/// digits).
+pub fn number(x: Real) -> String {
+    if x == 0.0 || !x.is_finite() || (1e-7..1e15).contains(&x.abs()) {
+        format!("{x}")
+    } else {
+        format!("{x:e}")
+    }
+}
+
 /// Text that is not UTF-8, as bad input: the line (1-based) of the first byte that is not,
 /// and the reason.
 pub fn not_utf8(e: &std::string::FromUtf8Error) -> (usize, String) {

@@ -323,7 +323,7 @@ fn finite(field: &str, v: Real) -> Result<Real> {
     } else {
         Err(Error::field(
             field,
-            format!("must be a finite number, got {v}"),
+            format!("must be a finite number, got {}", crate::error::number(v)),
         ))
     }
 }
@@ -332,7 +332,10 @@ fn positive(field: &str, v: Real) -> Result<()> {
     if finite(field, v)? > 0.0 {
         Ok(())
     } else {
-        Err(Error::field(field, format!("must be > 0, got {v}")))
+        Err(Error::field(
+            field,
+            format!("must be > 0, got {}", crate::error::number(v)),
+        ))
     }
 }
 
@@ -340,7 +343,10 @@ fn non_negative(field: &str, v: Real) -> Result<()> {
     if finite(field, v)? >= 0.0 {
         Ok(())
     } else {
-        Err(Error::field(field, format!("must be >= 0, got {v}")))
+        Err(Error::field(
+            field,
+            format!("must be >= 0, got {}", crate::error::number(v)),
+        ))
     }
 }
 
@@ -566,7 +572,11 @@ impl Scenario {
         crate::limits::check_steps(t.duration / t.dt).map_err(|reason| {
             Error::field(
                 "time.duration",
-                format!("{} s at dt = {:e} s is {reason}", t.duration, t.dt),
+                format!(
+                    "{} s at dt = {:e} s is {reason}",
+                    crate::error::number(t.duration),
+                    t.dt
+                ),
             )
         })?;
         finite("time.gravity", t.gravity)?;

@@ -558,6 +558,21 @@ fn a_signal_stops_the_replay() {
     );
 }
 
+/// The case-file error of loading `text` as if it were `path` (its data files found beside
+/// it): (line, field, reason).
+fn case_file_error(text: &str, path: &str) -> (Option<usize>, String, String) {
+    match gbpm::case::load_str(text, std::path::Path::new(path), &[]) {
+        Err(Error::CaseFile {
+            line,
+            field,
+            reason,
+            ..
+        }) => (line, field, reason),
+        Err(e) => panic!("not a case-file error: {e}"),
+        Ok(_) => panic!("accepted:\n{text}"),
+    }
+}
+
 fn two_sphere() -> String {
     std::fs::read_to_string("cases/two-sphere.toml").unwrap()
 }
@@ -618,4 +633,24 @@ fn a_non_utf8_file_and_a_nul_or_overlong_name_are_bad_input() {
             &stderr[..stderr.len().min(300)]
         );
     }
+}
+
+/// Very large and very small numbers are shown in scientific notation in messages, not with
+/// 300 digits.
+#[test]
+fn large_numbers_in_messages_are_short() {
+    let text = two_sphere();
+    for (from, to, shown) in [
+        ("steps = 4000", "duration = 1e308", "1e308"),
+        ("radius = 0.001", "radius = -1e300", "-1e300"),
+        ("dt = 1e-7", "dt = -1e-300", "-1e-300"),
+    ] {
+        let (_, _, reason) = case_file_error(&text.replacen(from, to, 1), "x.toml");
+        assert!(reason.contains(shown), "{to}: {reason}");
+        assert!(reason.len() < 200, "{to}: {reason}");
+    }
+    let mut s = Scenario::default();
+    s.time.duration = 1e308;
+    let e = s.validate().unwrap_err().to_string();
+    assert!(e.contains("1e308") && e.len() < 200, "{e}");
 }

@@ -51,7 +51,8 @@ pub(super) fn resolve(
             ));
         }
         if !(t.rate.is_finite() && t.rate > 0.0) {
-            return Err(err(&field("rate"), format!("must be > 0, got {}", t.rate)));
+            let rate = crate::error::number(t.rate);
+            return Err(err(&field("rate"), format!("must be > 0, got {rate}")));
         }
         if t.every == 0 {
             return Err(err(&field("every"), "must be >= 1".into()));

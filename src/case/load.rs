@@ -10,6 +10,7 @@ use super::file::{CaseFile, NormalKind, SweepFile, SweepMode};
 use super::materials::{Material, Materials, PairValues};
 use super::particles::{self, Sphere};
 use crate::case::observables::Observable;
+use crate::error::number;
 use crate::particles::Particles;
 use crate::simulation::Domain;
 use crate::walls::Wall;
@@ -452,21 +453,24 @@ fn resolve(f: &CaseFile, src: &Source) -> Result<Case> {
         if v.is_finite() {
             Ok(v)
         } else {
-            Err(err(field, format!("must be a finite number, got {v}")))
+            Err(err(
+                field,
+                format!("must be a finite number, got {}", number(v)),
+            ))
         }
     };
     let positive = |field: &str, v: Real| {
         if finite(field, v)? > 0.0 {
             Ok(v)
         } else {
-            Err(err(field, format!("must be > 0, got {v}")))
+            Err(err(field, format!("must be > 0, got {}", number(v))))
         }
     };
     let non_negative = |field: &str, v: Real| {
         if finite(field, v)? >= 0.0 {
             Ok(v)
         } else {
-            Err(err(field, format!("must be >= 0, got {v}")))
+            Err(err(field, format!("must be >= 0, got {}", number(v))))
         }
     };
     if f.name.trim().is_empty() || f.name.contains(['/', '\\']) {
@@ -838,7 +842,8 @@ fn resolve(f: &CaseFile, src: &Source) -> Result<Case> {
                 "domain.max",
                 format!(
                     "must exceed domain.min on every axis ({} <= {} on axis {k})",
-                    domain.max[k], domain.min[k]
+                    number(domain.max[k]),
+                    number(domain.min[k])
                 ),
             ));
         }
@@ -888,8 +893,10 @@ fn resolve(f: &CaseFile, src: &Source) -> Result<Case> {
         (None, Some(d)) => {
             let d = positive("time.duration", d)?;
             let s = (d / dt).round();
-            crate::limits::check_steps(s)
-                .map_err(|r| err("time.duration", format!("{d} s of {dt} s steps is {r}")))?;
+            crate::limits::check_steps(s).map_err(|r| {
+                let (d, dt) = (number(d), number(dt));
+                err("time.duration", format!("{d} s of {dt} s steps is {r}"))
+            })?;
             s as u64
         }
         _ => {

@@ -33,10 +33,12 @@ pub fn lattice(l: &LatticeFile) -> Result<Vec<Sphere>, SourceError> {
         return bad("count", "must be >= 1".into());
     }
     if !(l.spacing.is_finite() && l.spacing > 0.0) {
-        return bad("spacing", format!("must be > 0, got {}", l.spacing));
+        let s = crate::error::number(l.spacing);
+        return bad("spacing", format!("must be > 0, got {s}"));
     }
     if !(l.jitter.is_finite() && l.jitter >= 0.0) {
-        return bad("jitter", format!("must be >= 0, got {}", l.jitter));
+        let j = crate::error::number(l.jitter);
+        return bad("jitter", format!("must be >= 0, got {j}"));
     }
     let draw = radius_draw(&l.radius)?;
     let largest = draw.largest;
@@ -70,7 +72,10 @@ pub(crate) fn radius_draw(r: &RadiusFile) -> Result<RadiusDraw, SourceError> {
         if v.is_finite() && v > 0.0 {
             Ok(v)
         } else {
-            Err((field.to_string(), format!("must be > 0, got {v}")))
+            Err((
+                field.to_string(),
+                format!("must be > 0, got {}", crate::error::number(v)),
+            ))
         }
     };
     Ok(match r {

@@ -45,7 +45,10 @@ fn finite(field: &str, v: Real, err: FieldError) -> Result<Real> {
     if v.is_finite() {
         Ok(v)
     } else {
-        Err(err(field, format!("must be a finite number, got {v}")))
+        Err(err(
+            field,
+            format!("must be a finite number, got {}", crate::error::number(v)),
+        ))
     }
 }
 
@@ -131,7 +134,8 @@ fn shape(
             only(&["axis", "centre", "radius", "side"], "a cylinder")?;
             let radius = finite(&field("radius"), w.radius.unwrap_or_default(), err)?;
             if radius <= 0.0 {
-                return Err(err(&field("radius"), format!("must be > 0, got {radius}")));
+                let r = crate::error::number(radius);
+                return Err(err(&field("radius"), format!("must be > 0, got {r}")));
             }
             Ok(Shape::Cylinder {
                 axis: w.axis.map_or(0, |a| a as usize),
@@ -144,7 +148,8 @@ fn shape(
             only(&["file", "scale"], "a mesh")?;
             let scale = finite(&field("scale"), w.scale.unwrap_or(1.0), err)?;
             if scale <= 0.0 {
-                return Err(err(&field("scale"), format!("must be > 0, got {scale}")));
+                let s = crate::error::number(scale);
+                return Err(err(&field("scale"), format!("must be > 0, got {s}")));
             }
             let path = dir.join(w.file.as_deref().unwrap_or_default());
             let mut mesh =
