@@ -85,3 +85,16 @@ pub fn check_steps(steps: Real) -> Result<(), String> {
         ))
     }
 }
+
+/// Checks the step count of a run from step 0 (a scenario, a case file, `gbpm sandfill
+/// --steps`), given as a real after rounding: at least 1, since a run of 0 steps writes its
+/// input back as a result, and [`check_steps`].
+pub fn check_fresh_steps(steps: Real) -> Result<(), String> {
+    if steps < 1.0 {
+        return Err(format!(
+            "{} steps: a run takes at least 1 step",
+            crate::error::number(steps)
+        ));
+    }
+    check_steps(steps)
+}

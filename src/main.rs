@@ -440,6 +440,11 @@ fn sandfill(a: SandfillArgs, g: &Global) -> gbpm::Result<()> {
         s.output.vtk_every = m;
     }
     s.validate().map_err(|e| under_flag(e, &flags))?;
+    // A fresh run takes a step at least, as a case file's does; after --restart, --steps is
+    // the step to reach (checked by run::restart).
+    if let (Some(k), None) = (a.steps, &a.restart) {
+        gbpm::limits::check_fresh_steps(k as Real).map_err(|r| Error::field("--steps", r))?;
+    }
     let out = a.out.unwrap_or_else(|| run::default_out(s.particles.count));
     let opts = RunOptions {
         steps: a.steps,

@@ -569,7 +569,7 @@ impl Scenario {
         let t = &self.time;
         positive("time.dt", t.dt)?;
         positive("time.duration", t.duration)?;
-        crate::limits::check_steps(t.duration / t.dt).map_err(|reason| {
+        crate::limits::check_fresh_steps((t.duration / t.dt).round()).map_err(|reason| {
             Error::field(
                 "time.duration",
                 format!(

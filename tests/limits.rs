@@ -386,3 +386,39 @@ fn step_counts_are_bounded() {
         "{stderr}"
     );
 }
+
+/// A run of 0 steps is refused alike in a case file (`steps = 0`, or a `duration` that
+/// rounds to 0 steps), a scenario and on the command line (`--steps 0`, `--time 1e-300`).
+#[test]
+fn zero_steps_are_refused_by_one_rule() {
+    const RULE: &str = "a run takes at least 1 step";
+    let text = std::fs::read_to_string("cases/sphere-wall.toml").unwrap();
+    for (to, expect) in [
+        ("steps = 0", "time.steps"),
+        ("duration = 1e-300", "time.duration"),
+    ] {
+        let (_, field, reason) = case_error(&text.replace("steps = 4000", to));
+        assert_eq!(field, expect, "{reason}");
+        assert!(reason.contains(RULE), "{to}: {reason}");
+    }
+    let mut s = Scenario::default();
+    s.time.duration = 1e-300;
+    let (field, reason) = field_error(s.validate().unwrap_err());
+    assert_eq!(field, "time.duration");
+    assert!(reason.contains(RULE), "{reason}");
+    for (flag, value) in [("--steps", "0"), ("--time", "1e-300")] {
+        let dir = tempfile::tempdir().unwrap();
+        let out = gbpm()
+            .args(["sandfill", "--particles", "20", flag, value, "--out"])
+            .arg(dir.path().join("run"))
+            .output()
+            .unwrap();
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{flag}: {stderr}");
+        assert!(stderr.contains(flag) && stderr.contains(RULE), "{stderr}");
+        assert!(
+            !dir.path().join("run").exists(),
+            "{flag}: a run was written"
+        );
+    }
+}

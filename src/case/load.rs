@@ -887,13 +887,13 @@ fn resolve(f: &CaseFile, src: &Source) -> Result<Case> {
     let dt = positive("time.dt", t.dt)?;
     let steps = match (t.steps, t.duration) {
         (Some(s), None) => {
-            crate::limits::check_steps(s as Real).map_err(|r| err("time.steps", r))?;
+            crate::limits::check_fresh_steps(s as Real).map_err(|r| err("time.steps", r))?;
             s
         }
         (None, Some(d)) => {
             let d = positive("time.duration", d)?;
             let s = (d / dt).round();
-            crate::limits::check_steps(s).map_err(|r| {
+            crate::limits::check_fresh_steps(s).map_err(|r| {
                 let (d, dt) = (number(d), number(dt));
                 err("time.duration", format!("{d} s of {dt} s steps is {r}"))
             })?;
@@ -906,9 +906,6 @@ fn resolve(f: &CaseFile, src: &Source) -> Result<Case> {
             ));
         }
     };
-    if steps == 0 {
-        return Err(err("time.steps", "must be >= 1".into()));
-    }
     let gravity = vec3(t.gravity);
     for c in gravity.iter() {
         finite("time.gravity", *c)?;
