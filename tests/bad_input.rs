@@ -654,3 +654,28 @@ fn large_numbers_in_messages_are_short() {
     let e = s.validate().unwrap_err().to_string();
     assert!(e.contains("1e308") && e.len() < 200, "{e}");
 }
+
+/// Scientific notation works in an expression, and a malformed expression is reported with
+/// the expression and what is wrong, not exmex's internal tokens (function pointers).
+#[test]
+fn expressions_take_scientific_notation_and_say_what_is_wrong() {
+    let text = two_sphere();
+    for (expr, dt) in [("1e-7", 1e-7), ("2.5E-8 * 4", 1e-7), ("1e+1 * 1e-8", 1e-7)] {
+        let edited = text.replace("dt = 1e-7", &format!("dt = \"= {expr}\""));
+        let cases = gbpm::case::load_str(&edited, std::path::Path::new("x.toml"), &[])
+            .unwrap_or_else(|e| panic!("{expr}: {e}"));
+        assert!((cases[0].dt - dt).abs() <= 1e-22, "{expr}: {}", cases[0].dt);
+    }
+    for expr in [
+        "- * 3", "2 3", "(1 + 2", "3 sin(2)", "()", "1e-7 *", "3 $ 2",
+    ] {
+        let edited = text.replace("dt = 1e-7", &format!("dt = \"= {expr}\""));
+        let (line, field, reason) = case_file_error(&edited, "x.toml");
+        assert_eq!(field, "time.dt", "{reason}");
+        assert!(line.is_some(), "{reason}");
+        assert!(reason.contains(&format!("`{expr}`")), "{expr}: {reason}");
+        for internal in ["0x", "Operator", "BinOp", "left:", "wlog", "node."] {
+            assert!(!reason.contains(internal), "{expr}: {reason}");
+        }
+    }
+}

@@ -335,10 +335,20 @@ fn points(s: &SweepFile) -> std::result::Result<Vec<Point>, (String, String)> {
     Ok(points)
 }
 
+mod literal {
+    use exmex::MatchLiteral;
+    exmex::literal_matcher_from_pattern!(Literal, r"^(\.?[0-9]+(\.[0-9]+)?([eE][+-]?[0-9]+)?)");
+}
+use literal::Literal;
+
 /// Evaluates an expression with the variables `vars` (and the constants of exmex: PI, E).
+/// Numbers may be written in scientific notation (`1e-3`, `2.5E+4`), which exmex's own
+/// literals ([`exmex::NumberMatcher`]) do not read.
 fn evaluate(expr: &str, vars: &BTreeMap<String, Real>) -> std::result::Result<Real, String> {
     use exmex::Express;
-    let e = exmex::parse::<Real>(expr).map_err(|e| format!("`{expr}`: {e}"))?;
+    let expr = expr.trim();
+    let e = exmex::FlatEx::<Real, exmex::FloatOpsFactory<Real>, Literal>::parse(expr)
+        .map_err(|e| format!("`{expr}` is not an expression: {}", syntax(e.msg())))?;
     let mut values = Vec::new();
     for name in e.var_names() {
         values.push(*vars.get(name.as_str()).ok_or_else(|| {
@@ -349,11 +359,38 @@ fn evaluate(expr: &str, vars: &BTreeMap<String, Real>) -> std::result::Result<Re
             )
         })?);
     }
-    let v = e.eval(&values).map_err(|e| format!("`{expr}`: {e}"))?;
+    let v = e
+        .eval(&values)
+        .map_err(|e| format!("`{expr}`: {}", syntax(e.msg())))?;
+    finite_value(expr, v)
+}
+
+/// exmex's message of a syntax error, without the tokens it appends (their `Debug`, with
+/// function pointers) and in the terms of the expression.
+fn syntax(message: &str) -> String {
+    if message.starts_with("we have ") {
+        return "two values without an operator between them, or an operator without its \
+                value"
+            .into();
+    }
+    let plain = message
+        .split(", left: ")
+        .next()
+        .unwrap_or(message)
+        .trim_start_matches("wlog ");
+    match plain.split_once(", Operator {") {
+        Some((head, _)) => head.to_string(),
+        None if plain.contains("0x") => "an operator where it cannot stand".into(),
+        None => plain.to_string(),
+    }
+}
+
+/// An expression's value, finite, or why not.
+fn finite_value(expr: &str, v: Real) -> std::result::Result<Real, String> {
     if v.is_finite() {
         Ok(v)
     } else {
-        Err(format!("`{expr}` = {v}, not a finite number"))
+        Err(format!("`{}` = {v}, not a finite number", expr.trim()))
     }
 }
 
