@@ -679,3 +679,19 @@ fn expressions_take_scientific_notation_and_say_what_is_wrong() {
         }
     }
 }
+
+/// A fill of 0 spheres (`--set parameters.n=0`, which the box's expressions divide by) says
+/// that the lattice count must be at least 1, not that a derived name is unknown.
+#[test]
+fn a_lattice_count_of_zero_is_named() {
+    let overrides = [("parameters.n".to_string(), "0".to_string())];
+    let e =
+        gbpm::case::load::load_with(std::path::Path::new("cases/sandfill-706.toml"), &overrides)
+            .err()
+            .unwrap();
+    let Error::CaseFile { field, reason, .. } = &e else {
+        panic!("{e}")
+    };
+    assert_eq!(field, "lattice.0.count", "{e}");
+    assert!(reason.contains("at least 1"), "{e}");
+}

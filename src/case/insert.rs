@@ -58,7 +58,7 @@ pub(super) fn resolve(
             return Err(err(&field("every"), "must be >= 1".into()));
         }
         if t.count == 0 {
-            return Err(err(&field("count"), "must be >= 1".into()));
+            return Err(err(&field("count"), "must be at least 1, got 0".into()));
         }
         if t.attempts == Some(0) {
             return Err(err(&field("attempts"), "must be >= 1".into()));

@@ -110,13 +110,43 @@ fn expand_source(
                 ));
             }
         }
-        derive(&header.derive, &mut vars).map_err(|(f, r)| source.error(source.line(&f), &f, r))?;
-        substitute(d.as_table_mut(), "", &vars)
+        let mut not_finite = Vec::new();
+        derive(&header.derive, &mut vars, &mut not_finite)
             .map_err(|(f, r)| source.error(source.line(&f), &f, r))?;
-        let file: CaseFile = toml::from_str(&d.to_string()).map_err(|e| source.parse_error(&e))?;
+        substitute(d.as_table_mut(), "", &vars, &mut not_finite)
+            .map_err(|(f, r)| source.error(source.line(&f), &f, r))?;
+        let parsed = toml::from_str::<CaseFile>(&d.to_string());
+        if let Some(e) = refuse_not_finite(&not_finite, parsed.as_ref().ok(), source) {
+            return Err(e);
+        }
+        let file = parsed.map_err(|e| source.parse_error(&e))?;
         files.push((point, file));
     }
     Ok(files)
+}
+
+/// The error of a point whose expressions gave a value that is not finite (`not_finite`:
+/// field, reason), if any. The first such value is the error, unless the point's checks
+/// (`file`, when it parses) fail on a field it did not fill: a count of 0 that the box's
+/// expressions divide by is named as the count.
+fn refuse_not_finite(
+    not_finite: &[(String, String)],
+    file: Option<&CaseFile>,
+    source: &Source,
+) -> Option<Error> {
+    let (field, reason) = not_finite.first()?;
+    let filled =
+        |f: &str| (not_finite.iter()).any(|(n, _)| n == f || n.starts_with(&format!("{f}.")));
+    match file.map(|f| resolve(f, source)) {
+        Some(Err(e @ Error::CaseFile { .. }))
+            if !matches!(&e, Error::CaseFile { field, reason, .. }
+                if filled(field) || reason.split(|c: char| !c.is_alphanumeric())
+                    .any(|w| w == "NaN" || w == "inf")) =>
+        {
+            Some(e)
+        }
+        _ => Some(source.error(source.line(field), field, reason.clone())),
+    }
 }
 
 /// The file, its path and its parsed TOML, for line numbers.
@@ -343,7 +373,8 @@ use literal::Literal;
 
 /// Evaluates an expression with the variables `vars` (and the constants of exmex: PI, E).
 /// Numbers may be written in scientific notation (`1e-3`, `2.5E+4`), which exmex's own
-/// literals ([`exmex::NumberMatcher`]) do not read.
+/// literals ([`exmex::NumberMatcher`]) do not read. The value may be non-finite: the field it
+/// fills refuses it (see [`expand_source`]).
 fn evaluate(expr: &str, vars: &BTreeMap<String, Real>) -> std::result::Result<Real, String> {
     use exmex::Express;
     let expr = expr.trim();
@@ -359,10 +390,8 @@ fn evaluate(expr: &str, vars: &BTreeMap<String, Real>) -> std::result::Result<Re
             )
         })?);
     }
-    let v = e
-        .eval(&values)
-        .map_err(|e| format!("`{expr}`: {}", syntax(e.msg())))?;
-    finite_value(expr, v)
+    e.eval(&values)
+        .map_err(|e| format!("`{expr}`: {}", syntax(e.msg())))
 }
 
 /// exmex's message of a syntax error, without the tokens it appends (their `Debug`, with
@@ -394,10 +423,12 @@ fn finite_value(expr: &str, v: Real) -> std::result::Result<Real, String> {
     }
 }
 
-/// Adds the derived values to `vars`, each once the names it reads are known.
+/// Adds the derived values to `vars`, each once the names it reads are known; a value that
+/// is not finite is added too, and its (field, reason) pushed on `not_finite`.
 fn derive(
     derive: &BTreeMap<String, String>,
     vars: &mut BTreeMap<String, Real>,
+    not_finite: &mut Vec<(String, String)>,
 ) -> std::result::Result<(), (String, String)> {
     let mut left: Vec<(&String, &String)> = derive.iter().collect();
     while !left.is_empty() {
@@ -405,6 +436,9 @@ fn derive(
         let mut error = None;
         left.retain(|(name, expr)| match evaluate(expr, vars) {
             Ok(v) => {
+                if let Err(reason) = finite_value(expr, v) {
+                    not_finite.push((format!("derive.{name}"), reason));
+                }
                 vars.insert((*name).clone(), v);
                 false
             }
@@ -420,11 +454,14 @@ fn derive(
     Ok(())
 }
 
-/// Replaces every string `"= EXPR"` below `table` (but in `[derive]`) by its value.
+/// Replaces every string `"= EXPR"` below `table` (but in `[derive]`) by its value; a value
+/// that is not finite is written as it is (`nan`, `inf`) and its (field, reason) pushed on
+/// `not_finite`.
 fn substitute(
     table: &mut dyn toml_edit::TableLike,
     prefix: &str,
     vars: &BTreeMap<String, Real>,
+    not_finite: &mut Vec<(String, String)>,
 ) -> std::result::Result<(), (String, String)> {
     for (key, item) in table.iter_mut() {
         let field = if prefix.is_empty() {
@@ -436,11 +473,11 @@ fn substitute(
             continue;
         }
         match item {
-            toml_edit::Item::Value(v) => substitute_value(v, &field, vars)?,
-            toml_edit::Item::Table(t) => substitute(t, &field, vars)?,
+            toml_edit::Item::Value(v) => substitute_value(v, &field, vars, not_finite)?,
+            toml_edit::Item::Table(t) => substitute(t, &field, vars, not_finite)?,
             toml_edit::Item::ArrayOfTables(a) => {
                 for (k, t) in a.iter_mut().enumerate() {
-                    substitute(t, &format!("{field}.{k}"), vars)?;
+                    substitute(t, &format!("{field}.{k}"), vars, not_finite)?;
                 }
             }
             toml_edit::Item::None => {}
@@ -453,11 +490,15 @@ fn substitute_value(
     v: &mut toml_edit::Value,
     field: &str,
     vars: &BTreeMap<String, Real>,
+    not_finite: &mut Vec<(String, String)>,
 ) -> std::result::Result<(), (String, String)> {
     match v {
         toml_edit::Value::String(s) => {
             if let Some(expr) = s.value().trim().strip_prefix('=') {
                 let x = evaluate(expr, vars).map_err(|e| (field.to_string(), e))?;
+                if let Err(reason) = finite_value(expr, x) {
+                    not_finite.push((field.to_string(), reason));
+                }
                 let decor = v.decor().clone();
                 // Whole numbers stay integers, so that counts and seeds may be computed too.
                 *v = if x.fract() == 0.0 && x.abs() < 9.0e15 {
@@ -470,10 +511,10 @@ fn substitute_value(
         }
         toml_edit::Value::Array(a) => {
             for (k, v) in a.iter_mut().enumerate() {
-                substitute_value(v, &format!("{field}.{k}"), vars)?;
+                substitute_value(v, &format!("{field}.{k}"), vars, not_finite)?;
             }
         }
-        toml_edit::Value::InlineTable(t) => substitute(t, field, vars)?,
+        toml_edit::Value::InlineTable(t) => substitute(t, field, vars, not_finite)?,
         _ => {}
     }
     Ok(())

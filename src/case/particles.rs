@@ -30,7 +30,7 @@ pub type SourceError = (String, String);
 pub fn lattice(l: &LatticeFile) -> Result<Vec<Sphere>, SourceError> {
     let bad = |field: &str, reason: String| Err((field.to_string(), reason));
     if l.count == 0 {
-        return bad("count", "must be >= 1".into());
+        return bad("count", "must be at least 1, got 0".into());
     }
     if !(l.spacing.is_finite() && l.spacing > 0.0) {
         let s = crate::error::number(l.spacing);
