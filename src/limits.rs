@@ -12,6 +12,12 @@ pub const MAX_PARTICLES: usize = u32::MAX as usize;
 /// steps is hours; a fill of 4060 at 1e11 steps would be years, a typo, not a plan.
 pub const MAX_STEPS: u64 = 100_000_000_000;
 
+/// Largest |coordinate| of a domain bound, m: 1e6 (1000 km). The spacing of f64 at 1e6 is
+/// 1.2e-10 m, a millionth of a 0.1 mm grain, so positions and overlaps keep their digits and
+/// the search's cell arithmetic stays exact; no granular system comes near it, and a bound
+/// past it is a slip of units or exponent (`docs/limits.md`).
+pub const MAX_DOMAIN_COORDINATE: Real = 1e6;
+
 /// Bytes a run needs per particle, an upper bound measured on sand fills (`docs/limits.md`):
 /// the particles, the integrator's carried state, the search, the contacts of a settled bed,
 /// and a case file's spheres while they are read.
@@ -97,4 +103,17 @@ pub fn check_fresh_steps(steps: Real) -> Result<(), String> {
         ));
     }
     check_steps(steps)
+}
+
+/// Checks a domain bound (one coordinate, m): finite and within [`MAX_DOMAIN_COORDINATE`].
+pub fn check_domain_coordinate(x: Real) -> Result<(), String> {
+    if x.is_finite() && x.abs() <= MAX_DOMAIN_COORDINATE {
+        Ok(())
+    } else {
+        Err(format!(
+            "{} m: a domain bound is within +-{MAX_DOMAIN_COORDINATE:e} m (so that positions \
+             keep their digits)",
+            crate::error::number(x)
+        ))
+    }
 }

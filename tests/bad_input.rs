@@ -695,3 +695,31 @@ fn a_lattice_count_of_zero_is_named() {
     assert_eq!(field, "lattice.0.count", "{e}");
     assert!(reason.contains("at least 1"), "{e}");
 }
+
+/// A sphere that reaches past a face of the domain is refused naming its position, but along
+/// a periodic axis (where it reaches through to the other side); a mesh wall that lies wholly
+/// outside the domain is refused naming its file.
+#[test]
+fn a_sphere_past_a_face_and_a_mesh_outside_the_domain_are_refused() {
+    let text = two_sphere();
+    let straddling = text.replace("[-0.001001, 0.0, 0.0]", "[-0.001001, 0.0, -0.0095]");
+    assert_ne!(straddling, text);
+    let (line, field, reason) = case_file_error(&straddling, "x.toml");
+    assert_eq!(field, "sphere.0.position", "{reason}");
+    assert!(
+        line.is_some() && reason.contains("domain.min") && reason.contains('z'),
+        "{reason}"
+    );
+    let periodic = straddling.replace(
+        "max = [0.01, 0.01, 0.01]",
+        "max = [0.01, 0.01, 0.01]\nperiodic = [\"z\"]",
+    );
+    gbpm::case::load_str(&periodic, std::path::Path::new("x.toml"), &[]).unwrap();
+
+    let mesh = std::fs::read_to_string("cases/sphere-mesh-face.toml").unwrap();
+    let above = mesh.replace("min = [-0.01, -0.01, -0.01]", "min = [-0.01, -0.01, 1e-7]");
+    assert_ne!(above, mesh);
+    let (_, field, reason) = case_file_error(&above, "cases/sphere-mesh-face.toml");
+    assert_eq!(field, "wall.0.file", "{reason}");
+    assert!(reason.contains("outside the domain"), "{reason}");
+}

@@ -422,3 +422,20 @@ fn zero_steps_are_refused_by_one_rule() {
         );
     }
 }
+
+/// Domain bounds beyond 1e6 m are refused, naming the field.
+#[test]
+fn domain_bounds_are_bounded() {
+    let text = std::fs::read_to_string("cases/two-sphere.toml").unwrap();
+    let huge = text.replace(
+        "min = [-0.01, -0.01, -0.01]",
+        "min = [-1e300, -0.01, -0.01]",
+    );
+    assert_ne!(huge, text);
+    let (line, field, reason) = case_error(&huge);
+    assert_eq!(field, "domain.min", "{reason}");
+    assert_eq!(line, Some(line_of(&huge, "min = [-1e300")));
+    assert!(reason.contains("1e6"), "{reason}");
+    let wide = text.replace("max = [0.01, 0.01, 0.01]", "max = [0.01, 1e6, 0.01]");
+    gbpm::case::load_str(&wide, std::path::Path::new("x.toml"), &[]).unwrap();
+}

@@ -937,6 +937,28 @@ fn resolve(f: &CaseFile, src: &Source) -> Result<Case> {
                 ),
             ));
         }
+        // The whole sphere, but along a periodic axis (where it reaches through the face).
+        for k in (0..3).filter(|&k| !domain.periodic[k]) {
+            let (lo, hi) = (x[k] - s.radius, x[k] + s.radius);
+            let past = if lo < domain.min[k] {
+                Some(("domain.min", domain.min[k] - lo))
+            } else if hi > domain.max[k] {
+                Some(("domain.max", hi - domain.max[k]))
+            } else {
+                None
+            };
+            if let Some((face, by)) = past {
+                return Err(err(
+                    &format!("{table}.position"),
+                    format!(
+                        "particle {id} (radius {}) reaches {by:.3e} m past {face} along {}: \
+                         a sphere starts inside the domain (but along a periodic axis)",
+                        number(s.radius),
+                        ["x", "y", "z"][k]
+                    ),
+                ));
+            }
+        }
         for (k, w) in walls.iter().enumerate() {
             let d = w.at(0.0).shape.distance(&x);
             if d < s.radius {
