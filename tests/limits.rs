@@ -439,3 +439,103 @@ fn domain_bounds_are_bounded() {
     let wide = text.replace("max = [0.01, 0.01, 0.01]", "max = [0.01, 1e6, 0.01]");
     gbpm::case::load_str(&wide, std::path::Path::new("x.toml"), &[]).unwrap();
 }
+
+/// `[[insert]] count = 1e12` is refused as the particle count before anything runs (it ran
+/// 38 s before failing), naming the insertion's count.
+#[test]
+fn an_insertion_count_past_the_particle_bound_is_refused_before_running() {
+    let text = std::fs::read_to_string("cases/hopper-short.toml").unwrap();
+    let bad = text.replace("count = 1500", "count = 1000000000000");
+    assert_ne!(bad, text);
+    let started = std::time::Instant::now();
+    let e = gbpm::case::load_str(&bad, std::path::Path::new("cases/hopper-short.toml"), &[])
+        .err()
+        .unwrap();
+    let Error::CaseFile {
+        field,
+        line,
+        reason,
+        ..
+    } = &e
+    else {
+        panic!("{e}")
+    };
+    assert_eq!(field, "insert.0.count", "{e}");
+    assert_eq!(*line, Some(line_of(&bad, "count = 1000000000000")), "{e}");
+    assert!(reason.contains("at most 4294967295"), "{e}");
+    assert!(started.elapsed().as_secs_f64() < 5.0);
+}
+
+/// A shortened hopper (`--set time.duration=0.01`) whose insertions cannot have put in the
+/// mass its discharge rate is measured over is refused before it runs; a run whose
+/// observable still fails after stepping writes its summary.json.
+#[test]
+fn a_discharge_rate_the_run_cannot_reach_is_refused_or_summarised() {
+    // 0.01 s: one thermo row past the start; 0.04 s: five rows, but 800 of the 1500 spheres.
+    for (duration, expect) in [("0.01", "five thermo rows"), ("0.04", "insert.0")] {
+        let overrides = [("time.duration".to_string(), duration.to_string())];
+        let e = gbpm::case::load::load_with(
+            std::path::Path::new("cases/hopper-short.toml"),
+            &overrides,
+        )
+        .err()
+        .unwrap();
+        let Error::CaseFile { field, reason, .. } = &e else {
+            panic!("{e}")
+        };
+        assert_eq!(field, "observe.0.quantity", "{e}");
+        assert!(
+            reason.contains("discharge-rate") && reason.contains(expect),
+            "{e}"
+        );
+    }
+    let overrides = [("time.duration".to_string(), "0.05".to_string())];
+    gbpm::case::load::load_with(std::path::Path::new("cases/hopper-short.toml"), &overrides)
+        .unwrap();
+
+    // Spheres at rest without gravity above an outlet (and one inserted, as Beverloo's
+    // correlation wants): none leaves, so the rate cannot be measured.
+    let dir = tempfile::tempdir().unwrap();
+    let still = std::fs::read_to_string("cases/two-sphere.toml")
+        .unwrap()
+        .replace("name = \"two-sphere\"", "name = \"still\"")
+        .replace(
+            "max = [0.01, 0.01, 0.01]",
+            "max = [0.01, 0.01, 0.01]\noutlets = [\"-z\"]",
+        )
+        .replace("[0.001001, 0.0, 0.0]", "[0.005, 0.0, 0.0]")
+        .replace("velocity = [0.5, 0.0, 0.0]", "velocity = [0.0, 0.0, 0.0]")
+        .replace("velocity = [-0.5, 0.0, 0.0]", "velocity = [0.0, 0.0, 0.0]")
+        .replace("steps = 4000", "steps = 1000");
+    let observe = still.find("[[observe]]").unwrap();
+    let still = format!(
+        "{}[[observe]]\nquantity = \"discharge-rate\"\ntolerance = {{ closed-form = \"report\" }}\n",
+        &still[..observe]
+    )
+    .replace(
+        "[domain]",
+        "[parameters]\norifice_diameter = 0.005\n\n[[insert]]\nmaterial = \"grain\"\n\
+         radius = 0.001\nmin = [-0.005, -0.005, 0.004]\nmax = [0.005, 0.005, 0.008]\n\
+         rate = 100.0\ncount = 1\nevery = 100\nseed = 1\n\n[domain]",
+    );
+    let path = dir.path().join("still.toml");
+    std::fs::write(&path, still).unwrap();
+    let out = gbpm()
+        .arg("run")
+        .arg(&path)
+        .arg("--out")
+        .arg(dir.path().join("out"))
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    assert!(stderr.contains("discharge-rate"), "{stderr}");
+    let summary = dir.path().join("out/still/summary.json");
+    let text = std::fs::read_to_string(&summary).unwrap_or_else(|e| panic!("{e}: {stderr}"));
+    let s: serde_json::Value = serde_json::from_str(&text).unwrap();
+    assert_ne!(s["status"], "completed", "{text}");
+    assert!(
+        s["status"].as_str().unwrap().contains("discharge-rate"),
+        "{text}"
+    );
+}

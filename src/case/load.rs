@@ -644,22 +644,22 @@ fn resolve(f: &CaseFile, src: &Source) -> Result<Case> {
             particles::from_file(pf, dir).map_err(|(f, r)| err(&format!("{table}.{f}"), r))?;
         spheres.extend(read.into_iter().map(|s| (s, table.clone())));
     }
-    // The count (ids are u32) and the memory a run needs, before a lattice allocates.
-    let generated = f
-        .lattices
-        .iter()
-        .fold(0usize, |n, l| n.saturating_add(l.count));
-    let largest = (0..f.lattices.len()).max_by_key(|&k| f.lattices[k].count);
+    // The count (ids are u32) and the memory a run needs, before a lattice allocates: the
+    // spheres listed, generated and to insert (a run is sized for all of them).
+    let counts: Vec<(String, usize)> = (f.lattices.iter().enumerate())
+        .map(|(k, l)| (format!("lattice.{k}.count"), l.count))
+        .chain(f.insertions.iter().enumerate().map(|(k, i)| {
+            let n = usize::try_from(i.count).unwrap_or(usize::MAX);
+            (format!("insert.{k}.count"), n)
+        }))
+        .collect();
+    let generated = (counts.iter()).fold(0usize, |n, (_, c)| n.saturating_add(*c));
+    let largest = (counts.iter()).rev().max_by_key(|(_, c)| *c);
     crate::limits::check_particles(
         spheres.len().saturating_add(generated),
         crate::limits::available_bytes(),
     )
-    .map_err(|reason| {
-        err(
-            &largest.map_or("sphere".into(), |k| format!("lattice.{k}.count")),
-            reason,
-        )
-    })?;
+    .map_err(|reason| err(largest.map_or("sphere", |(f, _)| f.as_str()), reason))?;
     for (k, l) in f.lattices.iter().enumerate() {
         let table = format!("lattice.{k}");
         let made = particles::lattice(l).map_err(|(f, r)| err(&format!("{table}.{f}"), r))?;
@@ -913,8 +913,9 @@ fn resolve(f: &CaseFile, src: &Source) -> Result<Case> {
         domain.outlets[k][side] = true;
     }
     for k in 0..3 {
-        finite("domain.min", domain.min[k])?;
-        finite("domain.max", domain.max[k])?;
+        for (field, x) in [("domain.min", domain.min[k]), ("domain.max", domain.max[k])] {
+            crate::limits::check_domain_coordinate(finite(field, x)?).map_err(|r| err(field, r))?;
+        }
         if domain.max[k] <= domain.min[k] {
             return Err(err(
                 "domain.max",
@@ -924,6 +925,26 @@ fn resolve(f: &CaseFile, src: &Source) -> Result<Case> {
                     number(domain.min[k])
                 ),
             ));
+        }
+    }
+    // A mesh wall must meet the domain at the start: one wholly outside touches no sphere.
+    for (k, w) in walls.iter().enumerate() {
+        if let crate::walls::Shape::Mesh(mesh) = &w.shape {
+            let (lo, hi) = mesh.bounds();
+            if let Some(a) = (0..3).find(|&a| hi[a] < domain.min[a] || lo[a] > domain.max[a]) {
+                return Err(err(
+                    &format!("wall.{k}.file"),
+                    format!(
+                        "the mesh spans [{}, {}] m along {}, outside the domain's [{}, {}] m: \
+                         a mesh wall must meet the domain",
+                        number(lo[a]),
+                        number(hi[a]),
+                        ["x", "y", "z"][a],
+                        number(domain.min[a]),
+                        number(domain.max[a])
+                    ),
+                ));
+            }
         }
     }
     for (id, (s, table)) in spheres.iter().enumerate() {
@@ -1097,6 +1118,10 @@ fn resolve(f: &CaseFile, src: &Source) -> Result<Case> {
                 "`discharge-rate` needs an outlet: [domain] outlets = [\"-z\"]".into(),
             ));
         }
+        if o.quantity == Quantity::DischargeRate {
+            discharge_reachable(&p, &insertions, steps, dt, f.output.dump_every)
+                .map_err(|r| err(&format!("{field}.quantity"), r))?;
+        }
         observables.push(o);
     }
     Ok(Case {
@@ -1123,6 +1148,48 @@ fn resolve(f: &CaseFile, src: &Source) -> Result<Case> {
         classic_lammps: false,
         contact_time: (tc, how),
     })
+}
+
+/// Checks what a run can know before it steps of its `discharge-rate` (see
+/// [`crate::case::observables::STEADY_DISCHARGE`]): five thermo rows or more, and insertions
+/// that can put in the mass it is measured over by the last step (a batch after step 1 and
+/// every `every` steps, at `rate`; `count` beyond that is never inserted but counts in the
+/// mass the run holds). A shortened hopper failed only after its run.
+fn discharge_reachable(
+    p: &Particles,
+    insertions: &[crate::flow::Insertion],
+    steps: u64,
+    dt: Real,
+    dump_every: u64,
+) -> std::result::Result<(), String> {
+    let rows = steps / dump_every + 1;
+    if rows < 5 {
+        return Err(format!(
+            "`discharge-rate` is fitted over five thermo rows or more; the run writes {rows} \
+             (time.steps / output.dump_every + 1)"
+        ));
+    }
+    let initial: Real = p.mass.iter().sum();
+    let mass = |n: u64, i: &crate::flow::Insertion| n as Real * i.mean_mass();
+    let held = initial + insertions.iter().map(|i| mass(i.count, i)).sum::<Real>();
+    let reached = |i: &crate::flow::Insertion| i.target((steps - 1) / i.every, dt);
+    let inserted = initial + insertions.iter().map(|i| mass(reached(i), i)).sum::<Real>();
+    let wanted = crate::case::observables::STEADY_DISCHARGE.1;
+    if inserted >= wanted * held {
+        return Ok(());
+    }
+    let (k, short) = (insertions.iter().enumerate())
+        .max_by_key(|(_, i)| i.count - reached(i))
+        .expect("a shortfall comes from an insertion");
+    Err(format!(
+        "`discharge-rate` is measured while the discharged mass passes {:.0} % of the {held:.4e} \
+         kg the run holds; by its last step insert.{k} has put in at most {} of its count {} \
+         ({:.1} % of that mass in all): run longer (time.duration), or insert fewer",
+        100.0 * wanted,
+        reached(short),
+        short.count,
+        100.0 * inserted / held
+    ))
 }
 
 fn with_particle(e: Error, id: usize) -> Error {

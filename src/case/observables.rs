@@ -7,6 +7,11 @@ use super::file::{Bound, ObservableFile};
 use crate::Real;
 use crate::contact::NormalModel;
 
+/// The fraction of the mass a run will have held between which its `discharge-rate` is
+/// taken as steady: past the first spheres' free fall through the orifice, before the bed
+/// gets shallower than the hopper's cone.
+pub const STEADY_DISCHARGE: (Real, Real) = (0.2, 0.6);
+
 /// What an observable is compared with.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
 pub enum Target {

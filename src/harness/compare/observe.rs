@@ -398,10 +398,7 @@ pub fn driving_torque(case: &Case, o: &Outputs) -> Result<Real, String> {
     }
 }
 
-/// The fraction of the mass a run will have held between which its discharge is taken as
-/// steady: past the first spheres' free fall through the orifice, before the bed gets
-/// shallower than the hopper's cone.
-pub const STEADY_DISCHARGE: (Real, Real) = (0.2, 0.6);
+pub use crate::case::observables::STEADY_DISCHARGE;
 
 /// The steady discharge rate, kg/s: the least-squares slope of the discharged mass against
 /// time over the thermo rows where it lies within [`STEADY_DISCHARGE`] of the mass the run

@@ -415,18 +415,23 @@ pub fn run_alone(case: &Case, dir: &Path, a: &Alone) -> Result<Vec<Row>> {
     })?;
     let mut frames = recorded.into_inner().expect("not poisoned");
     frames.wall_time_s = ran.wall_time_s;
-    let rows: Vec<Row> = if wants_closed_form && ran.outcome.is_ok() {
-        super::closed_forms(case, &frames, &[])?
-            .into_iter()
-            .map(|m| row(case, m))
-            .collect()
+    // A closed form can fail only now (a discharge the run did not reach): the summary is
+    // written first, saying why.
+    let closed: Result<Vec<Row>> = if wants_closed_form && ran.outcome.is_ok() {
+        super::closed_forms(case, &frames, &[])
+            .map(|metrics| metrics.into_iter().map(|m| row(case, m)).collect())
     } else {
-        Vec::new()
+        Ok(Vec::new())
     };
+    let status = match (&ran.outcome, &closed) {
+        (Ok(()), Err(e)) => format!("completed, but its closed forms failed: {e}"),
+        (outcome, _) => crate::run::status(outcome),
+    };
+    let rows: &[Row] = closed.as_deref().unwrap_or(&[]);
     let p = &sim.particles;
     let summary = serde_json::json!({
         "gbpm_version": env!("CARGO_PKG_VERSION"),
-        "status": crate::run::status(&ran.outcome),
+        "status": status,
         "case": case.name,
         "source": case.source,
         "case_identity_crc32": identity,
@@ -460,7 +465,7 @@ pub fn run_alone(case: &Case, dir: &Path, a: &Alone) -> Result<Vec<Row>> {
     });
     let text = serde_json::to_string_pretty(&summary).expect("a summary serialises");
     out.write("summary.json", |w| writeln!(w, "{text}"))?;
-    ran.outcome.map(|_| rows)
+    ran.outcome.and(closed)
 }
 
 /// The closed-form rows of a point that an earlier run of the same case completed, read back
