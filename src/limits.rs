@@ -12,10 +12,10 @@ pub const MAX_PARTICLES: usize = u32::MAX as usize;
 /// steps is hours; a fill of 4060 at 1e11 steps would be years, a typo, not a plan.
 pub const MAX_STEPS: u64 = 100_000_000_000;
 
-/// Largest |coordinate| of a domain bound, m: 1e6 (1000 km). The spacing of f64 at 1e6 is
-/// 1.2e-10 m, a millionth of a 0.1 mm grain, so positions and overlaps keep their digits and
-/// the search's cell arithmetic stays exact; no granular system comes near it, and a bound
-/// past it is a slip of units or exponent (`docs/limits.md`).
+/// Largest |coordinate| of a domain bound, m: 1e6 (1000 km), far past any granular system,
+/// so a bound beyond is a slip of units or exponent. The spacing of f64 values there is
+/// 1.2e-10 m, which the sand fill's resting overlap (5e-8 m) still spans 400 times; at the
+/// +-1e300 once accepted it is 1e284 m (`docs/limits.md`).
 pub const MAX_DOMAIN_COORDINATE: Real = 1e6;
 
 /// Bytes a run needs per particle, an upper bound measured on sand fills (`docs/limits.md`):
