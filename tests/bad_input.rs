@@ -633,6 +633,19 @@ fn a_non_utf8_file_and_a_nul_or_overlong_name_are_bad_input() {
             &stderr[..stderr.len().min(300)]
         );
     }
+    // An output folder whose name is too long, without a case name in between.
+    let out = gbpm()
+        .args(["sandfill", "--particles", "20", "--steps", "1", "--out"])
+        .arg(dir.path().join("b".repeat(10_000)))
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(
+        out.status.code(),
+        Some(2),
+        "{}",
+        &stderr[..stderr.len().min(300)]
+    );
 }
 
 /// Very large and very small numbers are shown in scientific notation in messages, not with
