@@ -85,3 +85,39 @@ pub fn check_steps(steps: Real) -> Result<(), String> {
         ))
     }
 }
+
+/// Most points a case file's sweep may have: 10,000 (a grid's is the product of its lists'
+/// lengths, checked before any point is made). Each point is a run; 1e4 of the fastest case
+/// (two spheres, ~0.1 s) are hours, and a sweep of 1000^3 points would hold 6 GB of names.
+pub const MAX_SWEEP_POINTS: u64 = 10_000;
+
+/// Longest case name, bytes: it names folders (`out/NAME`, `NAME--p_v`), which the
+/// filesystem bounds at 255 bytes with the sweep point's label appended.
+pub const MAX_NAME_BYTES: usize = 100;
+
+/// Longest folder name a case point may have, bytes (NAME_MAX of Linux file systems).
+pub const MAX_FOLDER_BYTES: usize = 255;
+
+/// Checks that `name` is one plain path component of at most `max` bytes: not empty, not
+/// `.` or `..`, no `/`, `\` or control character (NUL included), so that a folder named after
+/// it stays inside its parent.
+pub fn check_component(name: &str, max: usize) -> Result<(), String> {
+    let shown = format!("{:?}", name.chars().take(40).collect::<String>());
+    let reason = if name.is_empty() {
+        "is empty".to_string()
+    } else if name == "." || name == ".." {
+        "is a reference to a folder, not a name".to_string()
+    } else if name.contains(['/', '\\']) {
+        "holds a slash".to_string()
+    } else if name.chars().any(char::is_control) {
+        "holds a control character".to_string()
+    } else if name.len() > max {
+        format!("is {} bytes long, above the {max} allowed", name.len())
+    } else {
+        return Ok(());
+    };
+    Err(format!(
+        "{shown}{} {reason}: it names a folder, so it must be one plain path component",
+        if name.chars().count() > 40 { "..." } else { "" }
+    ))
+}

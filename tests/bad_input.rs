@@ -557,3 +557,47 @@ fn a_signal_stops_the_replay() {
         "a state was written"
     );
 }
+
+/// A case named `..` wrote its outputs into the parent of `--out` (rc 0): now refused as the
+/// `name` field, at its line, before anything is written; a shipped case's errors name
+/// `cases/NAME.toml`, not the folder gbpm was built in.
+#[test]
+fn a_case_named_dot_dot_writes_nothing_outside_its_out() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("dotdot.toml");
+    let text = gbpm::case::EXAMPLE.replacen("\"example-two-materials\"", "\"..\"", 1);
+    std::fs::write(&file, text).unwrap();
+    let out = dir.path().join("parent").join("out");
+    let o = gbpm()
+        .args(["run", "--quiet"])
+        .arg(&file)
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{stderr}");
+    assert!(
+        stderr.contains("dotdot.toml") && stderr.contains("name"),
+        "{stderr}"
+    );
+    assert!(!dir.path().join("parent").exists(), "nothing is written");
+
+    let o = gbpm()
+        .args([
+            "run",
+            "two-sphere",
+            "--quiet",
+            "--set",
+            "time.dt=-1",
+            "--out",
+        ])
+        .arg(dir.path().join("x"))
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{stderr}");
+    assert!(stderr.contains("cases/two-sphere.toml"), "{stderr}");
+    let built_in = gbpm::harness::compare::suite::shipped();
+    assert!(!stderr.contains(built_in.to_str().unwrap()), "{stderr}");
+}

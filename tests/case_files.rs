@@ -537,3 +537,120 @@ fn the_lever_arm_bound_is_half_the_peak_overlap_over_the_radius() {
         );
     }
 }
+
+/// A case's name names its output folder (`--out/NAME`): anything but one plain path
+/// component (`..` wrote into the parent of `--out`) is refused at the `name` line, and so is
+/// a sweep point whose folder name would not be one.
+#[test]
+fn a_name_that_is_not_one_plain_path_component_is_refused_at_its_line() {
+    let ex = example();
+    let line = ex[..ex.find("name = \"example").unwrap()]
+        .matches('\n')
+        .count()
+        + 1;
+    let named = |name: &str| ex.replacen("\"example-two-materials\"", &format!("\"{name}\""), 1);
+    let long = "x".repeat(101);
+    // TOML basic strings: `\\` is a backslash, `\u0000` a NUL, `\n` a newline.
+    for bad in [
+        "..",
+        ".",
+        "",
+        "  ",
+        "../out",
+        "a/b",
+        "a\\\\b",
+        "a\\u0000b",
+        "a\\nb",
+        "\\t",
+        &long,
+    ] {
+        let (l, f, r) = error(&named(bad));
+        assert_eq!((l, f.as_str()), (Some(line), "name"), "{bad}: {r}");
+        assert!(r.contains("one plain path component"), "{bad}: {r}");
+        assert!(!r.chars().any(char::is_control), "{bad}: {r:?}");
+    }
+    let cases = load_str(&named(&"y".repeat(100)), Path::new("ok.toml"), &[]).unwrap();
+    assert_eq!(cases[0].name.len(), 100 + "/v_side=0".len());
+    // A swept name's control character, or a label too long for a folder (255 bytes).
+    for key in ["\"v\\u0001\"", &"w".repeat(300)] {
+        let text = ex.replace(
+            "v_side = [0.0, 0.2]",
+            &format!("v_side = [0.0, 0.2]\n{key} = [1.0]"),
+        );
+        let (_, f, r) = error(&text);
+        assert_eq!(f, "sweep.values", "{key}: {r}");
+        assert!(r.contains("one plain path component"), "{key}: {r}");
+    }
+}
+
+/// A sweep's size is bounded before any point is made: a grid's is the product of its lists'
+/// lengths (20,000 points were made, 1000^3 grew to 6 GB and aborted), refused at
+/// `sweep.values` with the count, in well under a second.
+#[test]
+fn a_sweep_of_too_many_points_is_refused_before_it_expands() {
+    let ex = example();
+    let list = |n: usize| {
+        let v: Vec<String> = (0..n).map(|k| format!("{k}.0")).collect();
+        format!("[{}]", v.join(", "))
+    };
+    let swept = |lists: &[(&str, usize)], zip: bool| {
+        let mut values = "v_side = [0.0, 0.2]".to_string();
+        for (name, n) in lists {
+            values += &format!("\n{name} = {}", list(*n));
+        }
+        let text = ex.replace("v_side = [0.0, 0.2]", &values);
+        if zip {
+            text.replace("mode = \"grid\"", "mode = \"zip\"")
+        } else {
+            text
+        }
+    };
+    let line = ex[..ex.find("[sweep.values]").unwrap()]
+        .matches('\n')
+        .count()
+        + 1;
+    for (text, count) in [
+        (
+            swept(&[("a", 100), ("b", 100)], false),
+            "100 x 100 x 2 = 20000 points",
+        ),
+        (
+            swept(&[("a", 1000), ("b", 1000), ("c", 1000)], false),
+            "= 2000000000 points",
+        ),
+        (
+            swept(&[("a", 10_001)], true).replace("v_side = [0.0, 0.2]\n", ""),
+            "10001 points",
+        ),
+    ] {
+        let start = std::time::Instant::now();
+        let (l, f, r) = error(&text);
+        assert!(start.elapsed().as_secs_f64() < 1.0, "{:?}", start.elapsed());
+        assert_eq!((l, f.as_str()), (Some(line), "sweep.values"), "{r}");
+        assert!(r.contains(count) && r.contains("at most 10000"), "{r}");
+    }
+    // 50 x 100 x 2 = 10,000 points is the bound.
+    let cases = load_str(
+        &swept(&[("a", 50), ("b", 100)], false),
+        Path::new("ok.toml"),
+        &[],
+    );
+    assert_eq!(cases.unwrap().len(), 10_000);
+    // The points come in the order they always had: the last list (by name) fastest.
+    let cases = load_str(
+        &swept(&[("a", 3), ("b", 2)], false),
+        Path::new("ok.toml"),
+        &[],
+    );
+    let points: Vec<_> = cases.unwrap().into_iter().map(|c| c.point).collect();
+    let p =
+        |a: f64, b: f64, v: f64| vec![("a".to_string(), a), ("b".into(), b), ("v_side".into(), v)];
+    assert_eq!(
+        (points.len(), &points[1], &points[11]),
+        (12, &p(0.0, 0.0, 0.2), &p(2.0, 1.0, 0.2))
+    );
+    assert_eq!(points[2], p(0.0, 1.0, 0.0));
+    let cases = load_str(&swept(&[("a", 2)], true), Path::new("ok.toml"), &[]).unwrap();
+    assert_eq!(cases.len(), 2);
+    assert_eq!(cases[1].point, [("a".into(), 1.0), ("v_side".into(), 0.2)]);
+}

@@ -29,24 +29,19 @@ pub fn load(path: &Path) -> Result<Vec<Case>> {
 /// [`load`] with `overrides`: (dotted field, TOML value) pairs set before the sweep, as
 /// `--set FIELD=VALUE` does on the command line.
 pub fn load_with(path: &Path, overrides: &[(String, String)]) -> Result<Vec<Case>> {
-    let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
-    load_str(&text, path, overrides)
+    sweep(path, overrides)?.cases().collect()
 }
 
 /// [`load_with`] on a file's text; `path` names it in errors and locates its data files.
 pub fn load_str(text: &str, path: &Path, overrides: &[(String, String)]) -> Result<Vec<Case>> {
-    let source = Source::new(text, path)?;
-    let mut cases = Vec::new();
-    for (point, file) in expand_source(&source, overrides)? {
-        let mut case = resolve(&file, &source)?;
-        if !point.is_empty() {
-            let label: Vec<String> = point.iter().map(|(k, v)| format!("{k}={v}")).collect();
-            case.name = format!("{}/{}", case.name, label.join(","));
-        }
-        case.point = point;
-        cases.push(case);
-    }
-    Ok(cases)
+    Sweep::new(text, path, overrides)?.cases().collect()
+}
+
+/// Reads `path` and counts its sweep's points (at most [`crate::limits::MAX_SWEEP_POINTS`]),
+/// making none yet: [`Sweep::cases`] makes them one at a time.
+pub fn sweep(path: &Path, overrides: &[(String, String)]) -> Result<Sweep> {
+    let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+    Sweep::new(&text, path, overrides)
 }
 
 /// The points of a file's sweep, each with the file as it reads there (swept fields set,
@@ -56,37 +51,95 @@ pub fn expand(
     path: &Path,
     overrides: &[(String, String)],
 ) -> Result<Vec<(Point, CaseFile)>> {
-    expand_source(&Source::new(text, path)?, overrides)
+    let sweep = Sweep::new(text, path, overrides)?;
+    (0..sweep.len).map(|k| sweep.file(k)).collect()
 }
 
-fn expand_source(
-    source: &Source,
-    overrides: &[(String, String)],
-) -> Result<Vec<(Point, CaseFile)>> {
-    let mut doc = source.doc.clone();
-    for (field, value) in overrides {
-        let item = parse_value(value).map_err(|reason| {
-            source.error(None, field, format!("--set {field}={value}: {reason}"))
-        })?;
-        set_field(&mut doc, field, item)
-            .map_err(|reason| source.error(None, field, format!("--set: {reason}")))?;
+/// What the points of a sweep read before they are made.
+#[derive(serde::Deserialize)]
+struct Header {
+    #[serde(default)]
+    parameters: BTreeMap<String, Real>,
+    #[serde(default)]
+    sweep: SweepFile,
+    #[serde(default)]
+    derive: BTreeMap<String, String>,
+}
+
+/// A case file with its `--set` overrides, its sweep counted and bounded: point `k` is made
+/// (edited, parsed, checked) only when asked for, so a sweep holds one case at a time.
+pub struct Sweep {
+    source: Source,
+    doc: toml_edit::DocumentMut,
+    header: Header,
+    len: usize,
+}
+
+impl Sweep {
+    fn new(text: &str, path: &Path, overrides: &[(String, String)]) -> Result<Sweep> {
+        let source = Source::new(text, path)?;
+        let mut doc = source.doc.clone();
+        for (field, value) in overrides {
+            let item = parse_value(value).map_err(|reason| {
+                source.error(None, field, format!("--set {field}={value}: {reason}"))
+            })?;
+            set_field(&mut doc, field, item)
+                .map_err(|reason| source.error(None, field, format!("--set: {reason}")))?;
+        }
+        let header: Header =
+            toml::from_str(&doc.to_string()).map_err(|e| source.parse_error(&e))?;
+        let len =
+            count(&header.sweep).map_err(|(f, r)| source.error(source.line(f.as_str()), &f, r))?;
+        Ok(Sweep {
+            source,
+            doc,
+            header,
+            len,
+        })
     }
-    #[derive(serde::Deserialize)]
-    struct Header {
-        #[serde(default)]
-        parameters: BTreeMap<String, Real>,
-        #[serde(default)]
-        sweep: SweepFile,
-        #[serde(default)]
-        derive: BTreeMap<String, String>,
+
+    /// The number of points (1 without a sweep).
+    pub fn len(&self) -> usize {
+        self.len
     }
-    let header: Header = toml::from_str(&doc.to_string()).map_err(|e| source.parse_error(&e))?;
-    let points =
-        points(&header.sweep).map_err(|(f, r)| source.error(source.line(f.as_str()), &f, r))?;
-    let mut files = Vec::new();
-    for point in points {
-        let mut d = doc.clone();
-        let mut vars = header.parameters.clone();
+
+    /// Never: a file without a sweep is one point.
+    pub fn is_empty(&self) -> bool {
+        self.len == 0
+    }
+
+    /// Every point's case, made and checked in turn.
+    pub fn cases(&self) -> impl Iterator<Item = Result<Case>> + '_ {
+        (0..self.len).map(|k| self.case(k))
+    }
+
+    /// Makes and checks every point, keeping only its name: bad input is refused before
+    /// anything runs.
+    pub fn check(&self) -> Result<Vec<String>> {
+        self.cases().map(|c| c.map(|c| c.name)).collect()
+    }
+
+    /// The case of point `k`, checked; its name has the point appended (`NAME/p=v,q=w`).
+    pub fn case(&self, k: usize) -> Result<Case> {
+        let (point, file) = self.file(k)?;
+        let mut case = resolve(&file, &self.source)?;
+        if !point.is_empty() {
+            let label: Vec<String> = point.iter().map(|(k, v)| format!("{k}={v}")).collect();
+            case.name = format!("{}/{}", case.name, label.join(","));
+            let field = "sweep.values";
+            crate::limits::check_component(&case.folder_name(), crate::limits::MAX_FOLDER_BYTES)
+                .map_err(|r| self.source.error(self.source.line(field), field, r))?;
+        }
+        case.point = point;
+        Ok(case)
+    }
+
+    /// Point `k` and the file as it reads there.
+    fn file(&self, k: usize) -> Result<(Point, CaseFile)> {
+        let source = &self.source;
+        let point = point(&self.header.sweep, k);
+        let mut d = self.doc.clone();
+        let mut vars = self.header.parameters.clone();
         for (name, value) in &point {
             let field = format!("sweep.values.{name}");
             if name.contains('.') {
@@ -100,18 +153,21 @@ fn expand_source(
                 ));
             }
         }
-        derive(&header.derive, &mut vars).map_err(|(f, r)| source.error(source.line(&f), &f, r))?;
+        derive(&self.header.derive, &mut vars)
+            .map_err(|(f, r)| source.error(source.line(&f), &f, r))?;
         substitute(d.as_table_mut(), "", &vars)
             .map_err(|(f, r)| source.error(source.line(&f), &f, r))?;
         let file: CaseFile = toml::from_str(&d.to_string()).map_err(|e| source.parse_error(&e))?;
-        files.push((point, file));
+        Ok((point, file))
     }
-    Ok(files)
 }
 
 /// The file, its path and its parsed TOML, for line numbers.
 struct Source {
     path: PathBuf,
+    /// The path errors and `Case::source` name ([`super::shown`]: a shipped case's
+    /// `cases/NAME.toml`, not the build machine's folder).
+    shown: PathBuf,
     text: String,
     doc: toml_edit::DocumentMut,
     spans: toml_edit::Document<String>,
@@ -120,13 +176,14 @@ struct Source {
 impl Source {
     fn new(text: &str, path: &Path) -> Result<Self> {
         let spans = toml_edit::Document::parse(text.to_string()).map_err(|e| Error::CaseFile {
-            path: path.into(),
+            path: super::shown(path),
             line: e.span().map(|s| line_at(text, s.start)),
             field: String::new(),
             reason: e.message().to_string(),
         })?;
         Ok(Source {
             path: path.into(),
+            shown: super::shown(path),
             text: text.into(),
             doc: spans.clone().into_mut(),
             spans,
@@ -135,7 +192,7 @@ impl Source {
 
     fn error(&self, line: Option<usize>, field: &str, reason: impl Into<String>) -> Error {
         Error::CaseFile {
-            path: self.path.clone(),
+            path: self.shown.clone(),
             line,
             field: field.into(),
             reason: reason.into(),
@@ -273,14 +330,15 @@ fn set_in_value(
     }
 }
 
-/// The sweep's points: each a list of (parameter, value).
 /// One point of a sweep: each parameter's value.
 pub type Point = Vec<(String, Real)>;
 
-fn points(s: &SweepFile) -> std::result::Result<Vec<Point>, (String, String)> {
-    let mut points: Vec<Point> = vec![Vec::new()];
+/// The number of points of a sweep, its lists checked: a grid's is the product of their
+/// lengths, computed before any point is made and bounded by
+/// [`crate::limits::MAX_SWEEP_POINTS`].
+fn count(s: &SweepFile) -> std::result::Result<usize, (String, String)> {
     if s.values.is_empty() {
-        return Ok(points);
+        return Ok(1);
     }
     for (name, values) in &s.values {
         let field = format!("sweep.values.{name}");
@@ -291,24 +349,16 @@ fn points(s: &SweepFile) -> std::result::Result<Vec<Point>, (String, String)> {
             return Err((field, format!("{v} is not finite")));
         }
     }
-    match s.mode {
+    let lengths: Vec<u64> = s.values.values().map(|v| v.len() as u64).collect();
+    let (n, how) = match s.mode {
         SweepMode::Grid => {
-            for (name, values) in &s.values {
-                points = points
-                    .iter()
-                    .flat_map(|p| {
-                        values.iter().map(move |v| {
-                            let mut q = p.clone();
-                            q.push((name.clone(), *v));
-                            q
-                        })
-                    })
-                    .collect();
-            }
+            let n = lengths.iter().fold(1u64, |n, &l| n.saturating_mul(l));
+            let product: Vec<String> = lengths.iter().map(u64::to_string).collect();
+            (n, format!("a grid of {} = {n} points", product.join(" x ")))
         }
         SweepMode::Zip => {
-            let len = s.values.values().next().map_or(0, Vec::len);
-            if let Some((name, v)) = s.values.iter().find(|(_, v)| v.len() != len) {
+            let len = lengths[0];
+            if let Some((name, v)) = s.values.iter().find(|(_, v)| v.len() as u64 != len) {
                 return Err((
                     format!("sweep.values.{name}"),
                     format!(
@@ -317,12 +367,37 @@ fn points(s: &SweepFile) -> std::result::Result<Vec<Point>, (String, String)> {
                     ),
                 ));
             }
-            points = (0..len)
-                .map(|k| s.values.iter().map(|(n, v)| (n.clone(), v[k])).collect())
-                .collect();
+            (len, format!("{len} points"))
         }
+    };
+    let max = crate::limits::MAX_SWEEP_POINTS;
+    if n > max {
+        return Err((
+            "sweep.values".into(),
+            format!("{how}: at most {max} (each point is a run); sweep fewer values"),
+        ));
     }
-    Ok(points)
+    Ok(n as usize)
+}
+
+/// Point `k` of a sweep whose lists [`count`] checked: for a grid the last list varies
+/// fastest (the lists in name order), for a zip the `k`-th value of each.
+fn point(s: &SweepFile, k: usize) -> Point {
+    let mut point: Point = Vec::with_capacity(s.values.len());
+    let mut rest = k;
+    for (name, values) in s.values.iter().rev() {
+        let i = match s.mode {
+            SweepMode::Grid => {
+                let i = rest % values.len();
+                rest /= values.len();
+                i
+            }
+            SweepMode::Zip => k,
+        };
+        point.push((name.clone(), values[i]));
+    }
+    point.reverse();
+    point
 }
 
 /// Evaluates an expression with the variables `vars` (and the constants of exmex: PI, E).
@@ -460,12 +535,12 @@ fn resolve(f: &CaseFile, src: &Source) -> Result<Case> {
             Err(err(field, format!("must be >= 0, got {v}")))
         }
     };
-    if f.name.trim().is_empty() || f.name.contains(['/', '\\']) {
-        return Err(err(
-            "name",
-            format!("`{}` must be a non-empty name without slashes", f.name),
-        ));
-    }
+    crate::limits::check_component(f.name.trim(), crate::limits::MAX_NAME_BYTES)
+        .and(crate::limits::check_component(
+            &f.name,
+            crate::limits::MAX_NAME_BYTES,
+        ))
+        .map_err(|reason| err("name", reason))?;
     let hertz = f.model.normal == NormalKind::Hertz;
 
     // Materials, in name order.
@@ -988,7 +1063,7 @@ fn resolve(f: &CaseFile, src: &Source) -> Result<Case> {
     }
     Ok(Case {
         name: f.name.clone(),
-        source: Some(src.path.clone()),
+        source: Some(src.shown.clone()),
         point: Vec::new(),
         particles: p,
         materials,

@@ -198,6 +198,21 @@ impl Case {
     }
 }
 
+/// The shipped cases' folder, where this gbpm was built (`cases/`).
+pub fn shipped_dir() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("cases")
+}
+
+/// How errors and summaries name the case file at `path`: a shipped case as
+/// `cases/NAME.toml` (the build machine's folder means nothing to the reader, and may be
+/// gone), any other file as given.
+pub fn shown(path: &std::path::Path) -> PathBuf {
+    match path.strip_prefix(shipped_dir()) {
+        Ok(rest) => std::path::Path::new("cases").join(rest),
+        Err(_) => path.into(),
+    }
+}
+
 /// The commented example case file printed by `gbpm case --example` (`cases/example.toml`).
 pub const EXAMPLE: &str = include_str!("../../cases/example.toml");
 
