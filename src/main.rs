@@ -42,7 +42,11 @@ struct CaseArgs {
 }
 
 impl CaseArgs {
-    fn load(&self, extra: &[(String, String)]) -> gbpm::Result<(Vec<gbpm::case::Case>, PathBuf)> {
+    /// The case file's sweep, every point checked, the points' names, and the out root.
+    fn load(
+        &self,
+        extra: &[(String, String)],
+    ) -> gbpm::Result<(gbpm::case::load::Sweep, Vec<String>, PathBuf)> {
         let path = gbpm::harness::compare::suite::find(&self.case)?;
         let mut sets = Vec::new();
         for s in &self.set {
@@ -52,15 +56,16 @@ impl CaseArgs {
             sets.push((k.trim().to_string(), v.trim().to_string()));
         }
         sets.extend_from_slice(extra);
-        let cases = gbpm::case::load::load_with(&path, &sets)?;
-        let stem = cases.first().map_or("case".to_string(), |c| {
-            c.name.split('/').next().unwrap_or("case").to_string()
-        });
+        let sweep = gbpm::case::load::sweep(&path, &sets)?;
+        let names = sweep.check()?;
+        let stem = names
+            .first()
+            .map_or("case", |n| n.split('/').next().unwrap_or("case"));
         let out = self
             .out
             .clone()
             .unwrap_or_else(|| PathBuf::from("out").join(stem));
-        Ok((cases, out))
+        Ok((sweep, names, out))
     }
 }
 
@@ -112,6 +117,10 @@ enum Command {
     Compare {
         #[command(flatten)]
         case: CaseArgs,
+        /// Replace an earlier comparison's compare.csv and figures in --out (exactly the
+        /// files its manifest.json lists).
+        #[arg(long)]
+        replace: bool,
         /// Reference codes, comma-separated.
         #[arg(
             long,
@@ -541,26 +550,28 @@ fn finish(
     Ok(())
 }
 
-fn report(out: &std::path::Path, rows: &[compare::suite::Row]) -> gbpm::Result<bool> {
+fn report(out: &mut gbpm::io::out_dir::OutDir, rows: &[compare::suite::Row]) -> gbpm::Result<bool> {
     print!("{}", compare::suite::table(rows));
     compare::suite::write(out, rows)?;
     let pass = rows.iter().all(|r| r.metric.pass());
     println!(
         "{}: {}",
-        out.join("compare.csv").display(),
+        out.file(compare::suite::COMPARE).display(),
         if pass { "pass" } else { "FAIL" }
     );
     Ok(pass)
 }
 
 fn run_case(a: &CaseArgs, mut alone: compare::suite::Alone) -> gbpm::Result<bool> {
-    let (cases, out) = a.load(&[])?;
+    let (cases, names, out) = a.load(&[])?;
+    let mut root = compare::suite::claim_root(&out, &names, alone.replace, alone.resume)?;
     let path = compare::suite::find(&a.case)?;
     let text = std::fs::read_to_string(&path).map_err(|e| Error::io(&path, e))?;
     alone.identity = format!("{text}\n{:?}", a.set);
     alone.stop = Some(stop_on_signals()?);
     let mut rows = Vec::new();
-    for case in &cases {
+    for case in cases.cases() {
+        let case = &case?;
         let dir = out.join(case.folder_name());
         match compare::suite::run_alone(case, &dir, &alone) {
             Err(e @ Error::Interrupted { .. }) => {
@@ -581,12 +592,13 @@ fn run_case(a: &CaseArgs, mut alone: compare::suite::Alone) -> gbpm::Result<bool
             );
         }
     }
-    report(&out, &rows)
+    report(&mut root, &rows)
 }
 
 #[allow(clippy::too_many_arguments)]
 fn compare(
     a: &CaseArgs,
+    replace: bool,
     codes: &[Code],
     integrator: Option<IntegratorKind>,
     search: Option<SearchKind>,
@@ -598,23 +610,24 @@ fn compare(
         .map(|s| ("lattice.0.seed".to_string(), s.to_string()))
         .into_iter()
         .collect();
-    let (cases, out) = a.load(&extra)?;
-    let cases: Vec<_> = cases
-        .into_iter()
-        .map(|c| c.with_dt_scale(dt_scale))
-        .collect();
-    let rows = compare::suite::run(
-        &cases,
-        codes,
-        &out,
-        integrator.map(IntegratorKind::name),
-        search.map(SearchKind::name),
-        &|code, case, dir| match reference {
-            Some(root) => compare::recorded_reference(code, case, root, dir),
-            None => compare::run_reference(code, case, dir),
-        },
-    )?;
-    report(&out, &rows)
+    let (cases, names, out) = a.load(&extra)?;
+    let mut root = compare::suite::claim_root(&out, &names, replace, false)?;
+    let mut rows = Vec::new();
+    // One point at a time: a sweep holds one case in memory.
+    for case in cases.cases() {
+        rows.extend(compare::suite::run(
+            &[case?.with_dt_scale(dt_scale)],
+            codes,
+            &out,
+            integrator.map(IntegratorKind::name),
+            search.map(SearchKind::name),
+            &|code, case, dir| match reference {
+                Some(root) => compare::recorded_reference(code, case, root, dir),
+                None => compare::run_reference(code, case, dir),
+            },
+        )?);
+    }
+    report(&mut root, &rows)
 }
 
 fn integrators(quick: bool, out: &std::path::Path, g: &Global) -> gbpm::Result<()> {
@@ -710,8 +723,9 @@ fn main() -> ExitCode {
             Err(e) => Err(e),
         },
         Command::Deck { case, code } => (|| {
-            let (cases, out) = case.load(&[])?;
-            for c in &cases {
+            let (cases, _, out) = case.load(&[])?;
+            for c in cases.cases() {
+                let c = &c?;
                 let dir = if cases.len() == 1 {
                     out.clone()
                 } else {
@@ -729,6 +743,7 @@ fn main() -> ExitCode {
         })(),
         Command::Compare {
             case,
+            replace,
             code,
             integrator,
             search,
@@ -737,6 +752,7 @@ fn main() -> ExitCode {
             reference,
         } => match compare(
             &case,
+            replace,
             &code,
             integrator,
             search,
@@ -761,7 +777,9 @@ fn main() -> ExitCode {
                 }
             } else if let Some(name) = check {
                 let path = compare::suite::find(&name)?;
-                for c in gbpm::case::load(&path)? {
+                // One point at a time: a sweep of many points holds one case.
+                for c in gbpm::case::load::sweep(&path, &[])?.cases() {
+                    let c = c?;
                     println!(
                         "{}: {} spheres, {} walls, {} steps of {:e} s",
                         c.name,

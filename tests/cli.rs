@@ -165,3 +165,76 @@ fn quiet_silences_the_progress_lines() {
     assert_eq!(stderr, "");
     assert!(stdout.contains("brute-force"), "{stdout}");
 }
+
+/// `compare.csv` at the root of a case run's `--out` is an output like any other: listed in
+/// that root's `manifest.json` and under the same reuse rules. Another case run into the
+/// same root is refused unless `--replace`; `--resume` is for the case that wrote it; a
+/// user's own `compare.csv` there is never overwritten, not even with `--replace`.
+#[test]
+fn a_case_runs_compare_csv_is_listed_and_never_silently_replaced() {
+    let dir = tempfile::tempdir().unwrap();
+    let root = dir.path().join("X");
+    let run = |case: &str, flags: &[&str]| {
+        let mut args = vec!["run", case, "--quiet", "--out", root.to_str().unwrap()];
+        args.extend(flags);
+        let out = gbpm(&args);
+        let text = String::from_utf8_lossy(&out.stdout).to_string()
+            + &String::from_utf8_lossy(&out.stderr);
+        (out.status.code(), text)
+    };
+    let compare = root.join("compare.csv");
+    let (code, text) = run("two-sphere", &[]);
+    assert_eq!(code, Some(0), "{text}");
+    let first = std::fs::read(&compare).unwrap();
+    let manifest = std::fs::read_to_string(root.join("manifest.json")).unwrap_or_default();
+    assert!(
+        manifest.contains("\"compare.csv\""),
+        "the root's manifest: {manifest}"
+    );
+
+    // Another case into the same root: refused, nothing replaced.
+    let (code, text) = run("sphere-wall", &[]);
+    assert_eq!(code, Some(2), "{text}");
+    assert!(text.contains("--replace"), "{text}");
+    assert!(!root.join("sphere-wall").exists(), "nothing ran: {text}");
+    let (code, text) = run("sphere-wall", &["--resume"]);
+    assert_eq!(code, Some(2), "{text}");
+    assert!(text.contains("another case"), "{text}");
+    assert_eq!(std::fs::read(&compare).unwrap(), first);
+    // The same case resumes; --replace replaces.
+    let (code, text) = run("two-sphere", &["--resume"]);
+    assert_eq!(code, Some(0), "{text}");
+    let (code, text) = run("sphere-wall", &["--replace"]);
+    assert_eq!(code, Some(0), "{text}");
+    assert!(
+        std::fs::read_to_string(&compare)
+            .unwrap()
+            .contains("sphere-wall")
+    );
+    assert!(
+        root.join("two-sphere").is_dir(),
+        "the other case's point is kept"
+    );
+
+    // A user's own compare.csv is refused, with --replace too, and kept.
+    let mine = dir.path().join("mine");
+    std::fs::create_dir(&mine).unwrap();
+    std::fs::write(mine.join("compare.csv"), "my notes\n").unwrap();
+    for flags in [&[][..], &["--replace"][..]] {
+        let mut args = vec![
+            "run",
+            "two-sphere",
+            "--quiet",
+            "--out",
+            mine.to_str().unwrap(),
+        ];
+        args.extend(flags);
+        let out = gbpm(&args);
+        assert_eq!(out.status.code(), Some(2), "{flags:?}");
+        assert_eq!(
+            std::fs::read_to_string(mine.join("compare.csv")).unwrap(),
+            "my notes\n"
+        );
+        assert!(!mine.join("two-sphere").exists(), "nothing ran");
+    }
+}

@@ -290,18 +290,40 @@ where
     root.present().map_err(|x| x.to_string())
 }
 
-/// Writes `STEM.png` and `STEM.svg` in `dir`: the panels side by side, 1120 x 640 pixels
-/// each (the legend column included).
+/// Writes `STEM.png` and `STEM.svg` in `dir` ([`figure_files`]), each whole.
 pub fn write_figure(dir: &Path, stem: &str, panels: &[Chart]) -> Result<()> {
+    for (name, bytes) in figure_files(stem, panels)? {
+        crate::io::write_atomic(&dir.join(name), &bytes)?;
+    }
+    Ok(())
+}
+
+/// The files of a figure, `STEM.png` and `STEM.svg`, by name: the panels side by side,
+/// 1120 x 640 pixels each (the legend column included). Drawn in memory (the PNG through a
+/// temporary file, as the encoder writes only files), so that the caller writes them where
+/// it names its outputs ([`crate::io::out_dir::OutDir::write`]).
+pub fn figure_files(stem: &str, panels: &[Chart]) -> Result<[(String, Vec<u8>); 2]> {
     register_font();
     let size = (1120 * panels.len().max(1) as u32, 640);
-    let png = dir.join(format!("{stem}.png"));
-    draw_panels(BitMapBackend::new(&png, size).into_drawing_area(), panels)
-        .map_err(|m| Error::io(&png, std::io::Error::other(m)))?;
-    let svg = dir.join(format!("{stem}.svg"));
-    draw_panels(SVGBackend::new(&svg, size).into_drawing_area(), panels)
-        .map_err(|m| Error::io(&svg, std::io::Error::other(m)))?;
-    Ok(())
+    let png_name = format!("{stem}.png");
+    let tmp = tempfile::Builder::new()
+        .prefix("gbpm-plot-")
+        .suffix(".png")
+        .tempfile()
+        .map_err(|e| Error::io(std::env::temp_dir(), e))?;
+    draw_panels(
+        BitMapBackend::new(tmp.path(), size).into_drawing_area(),
+        panels,
+    )
+    .map_err(|m| Error::io(&png_name, std::io::Error::other(m)))?;
+    let png = std::fs::read(tmp.path()).map_err(|e| Error::io(tmp.path(), e))?;
+    let mut svg = String::new();
+    draw_panels(
+        SVGBackend::with_string(&mut svg, size).into_drawing_area(),
+        panels,
+    )
+    .map_err(|m| Error::io(format!("{stem}.svg"), std::io::Error::other(m)))?;
+    Ok([(png_name, png), (format!("{stem}.svg"), svg.into_bytes())])
 }
 
 /// Writes one chart as `STEM.png` and `STEM.svg` in `dir`.

@@ -32,7 +32,22 @@ fn is_output(name: &str) -> bool {
         .strip_prefix('.')
         .and_then(|n| n.strip_suffix(".partial"))
         .unwrap_or(name);
-    OUTPUTS.contains(&name) || super::series::is_snapshot(name)
+    OUTPUTS.contains(&name) || super::series::is_snapshot(name) || is_comparison(name)
+}
+
+/// A case's comparison at the root of its `--out`: `compare.csv` and its figures
+/// (`plot-QUANTITY.png` / `.svg`, a quantity's name in lowercase letters, digits and `-_`).
+fn is_comparison(name: &str) -> bool {
+    let figure = |ext| {
+        name.strip_prefix("plot-")
+            .and_then(|n| n.strip_suffix(ext))
+            .is_some_and(|q: &str| {
+                !q.is_empty()
+                    && q.chars()
+                        .all(|c| c.is_ascii_lowercase() || c.is_ascii_digit() || "-_".contains(c))
+            })
+    };
+    name == "compare.csv" || figure(".png") || figure(".svg")
 }
 
 #[derive(Debug, Serialize, Deserialize)]
@@ -254,6 +269,9 @@ mod tests {
             "pairs-00000000.liggghts",
             ".state.csv.partial",
             MANIFEST,
+            "compare.csv",
+            "plot-rebound_speed.png",
+            "plot-peak-overlap.svg",
         ] {
             assert!(is_output(name), "{name}");
         }
@@ -265,6 +283,9 @@ mod tests {
             "dump.liggghts",
             "../trace.csv",
             "x/state.csv",
+            "plot-.png",
+            "plot-a/b.svg",
+            "compare.csv.bak",
         ] {
             assert!(check_name(name).is_err(), "{name}");
         }

@@ -8,7 +8,8 @@ use super::{Code, Metric};
 use crate::case::Case;
 use crate::harness::codes::Outputs;
 #[cfg(feature = "cli")]
-use crate::harness::plot::{Axis, Chart, Series, write_chart};
+use crate::harness::plot::{Axis, Chart, Series, figure_files};
+use crate::io::out_dir::OutDir;
 use crate::{Error, Real, Result};
 use serde::{Deserialize, Serialize};
 use std::fmt::Write as _;
@@ -18,7 +19,7 @@ use std::sync::atomic::AtomicUsize;
 
 /// The shipped cases' folder.
 pub fn shipped() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("cases")
+    crate::case::shipped_dir()
 }
 
 /// A case file by path, or a shipped case by name (`two-sphere`, `chung-ooi/test4`).
@@ -134,11 +135,50 @@ fn row(case: &Case, metric: Metric) -> Row {
     }
 }
 
+/// Claims `out`, the root of a case's runs, for its `compare.csv` and figures: an
+/// [`OutDir`] whose manifest lists them, refused when it holds an earlier run's (or files of
+/// those names no manifest lists) unless `replace`. With `resume` (of the same case: every
+/// run the root's `compare.csv` lists is one of `runs`) the root is re-opened instead. The
+/// points' folders below it are their own [`OutDir`]s; the root's claim reads only its own
+/// files.
+pub fn claim_root(out: &Path, runs: &[String], replace: bool, resume: bool) -> Result<OutDir> {
+    if !resume || !out.join(crate::io::out_dir::MANIFEST).exists() {
+        return OutDir::claim(out, replace);
+    }
+    let root = OutDir::reopen(out)?;
+    if root.owns(COMPARE) {
+        let path = root.file(COMPARE);
+        let text = std::fs::read_to_string(&path).map_err(|e| Error::io(&path, e))?;
+        let mut rows = csv::Reader::from_reader(text.as_bytes());
+        for record in rows.records() {
+            let run = record.map_err(|e| Error::Format {
+                path: path.clone(),
+                reason: e.to_string(),
+            })?;
+            let run = run.get(0).unwrap_or_default();
+            if !runs.iter().any(|r| r == run) {
+                return Err(Error::field(
+                    "--resume",
+                    format!(
+                        "{} holds the comparison of another case (run `{run}`): resume only \
+                         the case that wrote it, or pass --replace instead of --resume",
+                        path.display()
+                    ),
+                ));
+            }
+        }
+    }
+    Ok(root)
+}
+
+/// The comparison's file name.
+pub const COMPARE: &str = "compare.csv";
+
 /// Writes `compare.csv` (`run,metric,gbpm,reference,abs_error,rel_error,tolerance,pass`) and,
 /// for a sweep of one parameter, a plot per observable (`plot-QUANTITY.png/svg`, with the
-/// feature `cli`).
-pub fn write(out: &Path, rows: &[Row]) -> Result<()> {
-    std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
+/// feature `cli`), each named in `out`'s manifest first.
+pub fn write(out: &mut OutDir, rows: &[Row]) -> Result<()> {
+    let quoted = |s: &str| format!("\"{}\"", s.replace('"', "\"\""));
     let mut s = String::from("run,metric,gbpm,reference,abs_error,rel_error,tolerance,pass\n");
     for r in rows {
         let m = &r.metric;
@@ -147,9 +187,9 @@ pub fn write(out: &Path, rows: &[Row]) -> Result<()> {
             .map_or("report".to_string(), |t| format!("{t:e}"));
         let _ = writeln!(
             s,
-            "\"{}\",\"{}\",{:e},{:e},{:e},{:e},{tol},{}",
-            r.run,
-            m.metric,
+            "{},{},{:e},{:e},{:e},{:e},{tol},{}",
+            quoted(&r.run),
+            quoted(&m.metric),
             m.gbpm,
             m.reference,
             m.abs_error,
@@ -157,8 +197,7 @@ pub fn write(out: &Path, rows: &[Row]) -> Result<()> {
             m.pass()
         );
     }
-    let path = out.join("compare.csv");
-    crate::io::write_atomic(&path, s.as_bytes())?;
+    out.write(COMPARE, |w| w.write_all(s.as_bytes()))?;
     #[cfg(feature = "cli")]
     plots(out, rows)?;
     Ok(())
@@ -166,7 +205,7 @@ pub fn write(out: &Path, rows: &[Row]) -> Result<()> {
 
 /// Per observable, its value against the swept parameter: gbpm, each code, the closed form.
 #[cfg(feature = "cli")]
-fn plots(out: &Path, rows: &[Row]) -> Result<()> {
+fn plots(out: &mut OutDir, rows: &[Row]) -> Result<()> {
     let Some(first) = rows.first() else {
         return Ok(());
     };
@@ -177,7 +216,9 @@ fn plots(out: &Path, rows: &[Row]) -> Result<()> {
     let mut quantities: Vec<String> = Vec::new();
     for r in rows {
         let q = quantity_of(&r.metric.metric);
-        if !quantities.contains(&q) && !r.metric.metric.contains("closed form") {
+        // Only quantities by name (a skipped code's row names none).
+        let known = Quantity::by_name(&q).is_some();
+        if known && !quantities.contains(&q) && !r.metric.metric.contains("closed form") {
             quantities.push(q);
         }
     }
@@ -217,7 +258,9 @@ fn plots(out: &Path, rows: &[Row]) -> Result<()> {
             series: dedup(series),
             markers: true,
         };
-        write_chart(out, &format!("plot-{q}"), &chart)?;
+        for (name, bytes) in figure_files(&format!("plot-{q}"), std::slice::from_ref(&chart))? {
+            out.write(&name, |w| w.write_all(&bytes))?;
+        }
     }
     Ok(())
 }
