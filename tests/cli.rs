@@ -238,3 +238,54 @@ fn a_case_runs_compare_csv_is_listed_and_never_silently_replaced() {
         assert!(!mine.join("two-sphere").exists(), "nothing ran");
     }
 }
+
+/// `gbpm compare` claims its root the same way: its compare.csv and figures are listed, a
+/// second comparison into the same `--out` is refused unless `--replace`, and a user's own
+/// figure of a plot's name is kept.
+#[test]
+fn a_comparisons_compare_csv_and_figures_are_listed_and_kept() {
+    let dir = tempfile::tempdir().unwrap();
+    let reference = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("reference");
+    let compare = |out: &std::path::Path, flags: &[&str]| {
+        let mut args = vec![
+            "compare",
+            "chung-ooi/test4",
+            "--code",
+            "liggghts",
+            "--quiet",
+        ];
+        args.extend(["--reference", reference.to_str().unwrap()]);
+        args.extend(["--out", out.to_str().unwrap()]);
+        args.extend(flags);
+        let out = gbpm(&args);
+        let text = String::from_utf8_lossy(&out.stdout).to_string()
+            + &String::from_utf8_lossy(&out.stderr);
+        (out.status.code(), text)
+    };
+    let root = dir.path().join("X");
+    let (code, text) = compare(&root, &[]);
+    assert_eq!(code, Some(0), "{text}");
+    let manifest = std::fs::read_to_string(root.join("manifest.json")).unwrap_or_default();
+    for name in [
+        "\"compare.csv\"",
+        "\"plot-restitution.png\"",
+        "\"plot-restitution.svg\"",
+    ] {
+        assert!(manifest.contains(name), "{name}: {manifest}");
+    }
+    let (code, text) = compare(&root, &[]);
+    assert_eq!(code, Some(2), "{text}");
+    assert!(text.contains("--replace"), "{text}");
+    let (code, text) = compare(&root, &["--replace"]);
+    assert_eq!(code, Some(0), "{text}");
+
+    let mine = dir.path().join("mine");
+    std::fs::create_dir(&mine).unwrap();
+    std::fs::write(mine.join("plot-restitution.png"), "mine").unwrap();
+    let (code, text) = compare(&mine, &["--replace"]);
+    assert_eq!(code, Some(2), "{text}");
+    assert_eq!(
+        std::fs::read_to_string(mine.join("plot-restitution.png")).unwrap(),
+        "mine"
+    );
+}
