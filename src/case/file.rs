@@ -10,7 +10,8 @@ use std::collections::BTreeMap;
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct CaseFile {
-    /// Name of the case; output directories and reference folders are named after it.
+    /// Name of the case; output directories and reference folders are named after it, so it
+    /// is one plain path component of at most 100 bytes (`limits::check_component`).
     pub name: String,
     /// One line on what the case is for.
     #[serde(default)]
