@@ -87,16 +87,18 @@ pub fn check_steps(steps: Real) -> Result<(), String> {
 }
 
 /// Most points a case file's sweep may have: 10,000 (a grid's is the product of its lists'
-/// lengths, checked before any point is made). Each point is a run; 1e4 of the fastest case
-/// (two spheres, ~0.1 s) are hours, and a sweep of 1000^3 points would hold 6 GB of names.
+/// lengths, checked before any point is made). Each point is a run: 1e4 runs of the fastest
+/// case (two spheres, 0.1 s) take 17 minutes, of a 1 s case three hours; a grid of 1000^3
+/// points grew to 6 GB before it ran one.
 pub const MAX_SWEEP_POINTS: u64 = 10_000;
 
 /// Longest case name, bytes: it names folders (`out/NAME`, `NAME--p_v`), which the
 /// filesystem bounds at 255 bytes with the sweep point's label appended.
 pub const MAX_NAME_BYTES: usize = 100;
 
-/// Longest folder name a case point may have, bytes (NAME_MAX of Linux file systems).
-pub const MAX_FOLDER_BYTES: usize = 255;
+/// Longest folder name a case point may have, bytes: 200, below the 255 of NAME_MAX (Linux
+/// file systems) with room for the `-dtKx` that `gbpm compare --dt-scale K` appends.
+pub const MAX_FOLDER_BYTES: usize = 200;
 
 /// Checks that `name` is one plain path component of at most `max` bytes: not empty, not
 /// `.` or `..`, no `/`, `\` or control character (NUL included), so that a folder named after

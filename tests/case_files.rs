@@ -571,7 +571,7 @@ fn a_name_that_is_not_one_plain_path_component_is_refused_at_its_line() {
     }
     let cases = load_str(&named(&"y".repeat(100)), Path::new("ok.toml"), &[]).unwrap();
     assert_eq!(cases[0].name.len(), 100 + "/v_side=0".len());
-    // A swept name's control character, or a label too long for a folder (255 bytes).
+    // A swept name's control character, or a label too long for a folder (200 bytes).
     for key in ["\"v\\u0001\"", &"w".repeat(300)] {
         let text = ex.replace(
             "v_side = [0.0, 0.2]",

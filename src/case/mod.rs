@@ -129,7 +129,7 @@ impl Case {
     }
 
     /// A name fit for a folder: the sweep point's `/` and `=` made `--` and `_`; loading
-    /// checks it is one plain path component of at most 255 bytes (`load::Sweep::case`).
+    /// checks it is one plain path component of at most 200 bytes (`load::Sweep::case`).
     pub fn folder_name(&self) -> String {
         self.name.replace('/', "--").replace('=', "_")
     }
