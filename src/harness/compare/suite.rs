@@ -32,10 +32,20 @@ pub fn find(name: &str) -> Result<PathBuf> {
     if shipped_path.is_file() {
         return Ok(shipped_path);
     }
+    let expected = match list() {
+        // The shipped cases are read where gbpm was built; a copy of the binary elsewhere
+        // (or a build folder since removed) has none.
+        names if names.is_empty() => format!(
+            "a case file's path (this gbpm finds no shipped cases: they are read from the \
+             cases/ folder of the source tree it was built in, {})",
+            shipped().display()
+        ),
+        names => names.join(", "),
+    };
     Err(Error::UnknownName {
         kind: "case file or shipped case",
         name: name.into(),
-        expected: list().join(", "),
+        expected,
     })
 }
 
