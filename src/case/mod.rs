@@ -128,7 +128,8 @@ impl Case {
         }
     }
 
-    /// A name fit for a folder: the sweep point's `/` and `=` made `-` and `_`.
+    /// A name fit for a folder: the sweep point's `/` and `=` made `--` and `_`; loading
+    /// checks it is one plain path component of at most 200 bytes (`load::Sweep::case`).
     pub fn folder_name(&self) -> String {
         self.name.replace('/', "--").replace('=', "_")
     }
@@ -195,6 +196,21 @@ impl Case {
     pub fn most_spheres(&self) -> usize {
         let inserted: u64 = self.insertions.iter().map(|i| i.count).sum();
         self.particles.len() + inserted as usize
+    }
+}
+
+/// The shipped cases' folder, where this gbpm was built (`cases/`).
+pub fn shipped_dir() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("cases")
+}
+
+/// How errors and summaries name the case file at `path`: a shipped case as
+/// `cases/NAME.toml` (the build machine's folder means nothing to the reader, and may be
+/// gone), any other file as given.
+pub fn shown(path: &std::path::Path) -> PathBuf {
+    match path.strip_prefix(shipped_dir()) {
+        Ok(rest) => std::path::Path::new("cases").join(rest),
+        Err(_) => path.into(),
     }
 }
 
