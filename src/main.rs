@@ -80,9 +80,10 @@ enum Command {
         #[arg(long)]
         replace: bool,
         /// Write a checkpoint of each point every K steps and at its end (one is written
-        /// anyway when SIGINT or SIGTERM stops the run).
-        #[arg(long, value_name = "K", default_value_t = 0)]
-        checkpoint_every: u64,
+        /// anyway when SIGINT or SIGTERM stops the run) [default: 0; with --resume, the
+        /// stopped run's].
+        #[arg(long, value_name = "K")]
+        checkpoint_every: Option<u64>,
         /// Continue an earlier run of the same case into the same --out: completed points
         /// are kept, a point with a checkpoint goes on from it, the others run.
         #[arg(long, conflicts_with = "replace")]
@@ -96,9 +97,10 @@ enum Command {
         /// The step to reach [default: the stopped run's].
         #[arg(long)]
         steps: Option<u64>,
-        /// Write a checkpoint every K steps and at the end.
-        #[arg(long, value_name = "K", default_value_t = 0)]
-        checkpoint_every: u64,
+        /// Write a checkpoint every K steps and at the end (0: only when interrupted)
+        /// [default: the stopped run's cadence].
+        #[arg(long, value_name = "K")]
+        checkpoint_every: Option<u64>,
     },
     /// Write the LIGGGHTS or LAMMPS deck, or the YADE script, of every point of a case file.
     Deck {
@@ -459,7 +461,12 @@ fn sandfill(a: SandfillArgs, g: &Global) -> gbpm::Result<()> {
 }
 
 /// Resumes the sand fill in `dir` from its checkpoint.
-fn resume(dir: PathBuf, steps: Option<u64>, checkpoint_every: u64, g: &Global) -> gbpm::Result<()> {
+fn resume(
+    dir: PathBuf,
+    steps: Option<u64>,
+    checkpoint_every: Option<u64>,
+    g: &Global,
+) -> gbpm::Result<()> {
     let checkpoint = dir.join(gbpm::io::checkpoint::FILE);
     if gbpm::io::checkpoint::kind(&checkpoint)? == gbpm::io::checkpoint::CASE {
         return Err(Error::field(
@@ -472,11 +479,29 @@ fn resume(dir: PathBuf, steps: Option<u64>, checkpoint_every: u64, g: &Global) -
         ));
     }
     let c = run::read_checkpoint(&checkpoint)?;
+    let to = steps.unwrap_or(c.steps);
+    if let Some(done) = gbpm::io::out_dir::OutDir::reopen(&dir)
+        .and_then(|out| {
+            let origin = run::origin_hash(&c.origin);
+            gbpm::io::checkpoint::check_run(&c, &checkpoint, &out, &origin, "")
+        })
+        .ok()
+        .and_then(|()| run::already_complete(&dir, to))
+    {
+        println!(
+            "{}: the run is already complete at step {} (summary.json); nothing to do, no file \
+             changed (pass --steps N, N > {}, to go further)",
+            dir.display(),
+            done.steps,
+            done.steps
+        );
+        return Ok(());
+    }
     let opts = RunOptions {
         steps,
         progress: !g.quiet,
         threads: g.threads,
-        checkpoint_every,
+        checkpoint_every: checkpoint_every.unwrap_or(c.checkpoint_every),
         stop: Some(stop_on_signals()?),
         ..RunOptions::new(c.origin, &dir)
     };

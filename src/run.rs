@@ -84,13 +84,26 @@ fn build_validated(s: &Scenario) -> Result<(Simulation, Real)> {
 }
 
 /// A writer appending to `name` in `out`, which keeps the rows a stopped run wrote up to
-/// `step` (none for a fresh run), and whether it starts afresh.
-fn continued(out: &mut OutDir, name: &str, step: u64) -> Result<(TraceWriter, bool)> {
+/// `step` (none for a fresh run), and whether it starts afresh. The rows at `step` itself
+/// are kept only when `at_step` (the run's own cadence has a row there): the rows an
+/// interrupt wrote at its step go, so the continued file is the one of a run that was never
+/// stopped.
+fn continued(
+    out: &mut OutDir,
+    name: &str,
+    step: u64,
+    at_step: bool,
+) -> Result<(TraceWriter, bool)> {
     let kept = match out.owns(name) {
         true => {
             let path = out.file(name);
             let text = std::fs::read_to_string(&path).map_err(|e| Error::io(&path, e))?;
-            io::trace::up_to_step(&text, step)
+            let last = if at_step {
+                step
+            } else {
+                step.saturating_sub(1)
+            };
+            io::trace::up_to_step(&text, last)
         }
         false => String::new(),
     };
@@ -154,7 +167,9 @@ pub fn sandfill(opts: &RunOptions) -> Result<Summary> {
 /// Continues the run whose checkpoint is `checkpoint` into `opts.out`, the checkpoint's own
 /// directory (`gbpm resume DIR`) or a new one. The scenario of `opts` must be the
 /// checkpoint's in everything that changes a result (see [`differing_field`]); `opts.steps`
-/// (the step to reach) defaults to the stopped run's.
+/// (the step to reach) defaults to the stopped run's. In its own directory the checkpoint
+/// must be of the run there ([`io::checkpoint::check_run`]), and a run that completed at the
+/// step to reach is left alone: its summary is returned (see [`already_complete`]).
 pub fn restart(opts: &RunOptions, checkpoint: &Path) -> Result<Summary> {
     check_steps(opts.steps)?;
     let c = read_checkpoint(checkpoint)?;
@@ -169,6 +184,24 @@ pub fn restart(opts: &RunOptions, checkpoint: &Path) -> Result<Summary> {
         });
     }
     let steps = opts.steps.unwrap_or(c.steps);
+    let same_dir = checkpoint.parent().is_some_and(|d| same_path(d, &opts.out));
+    // In its own directory, the checkpoint must be of the run there (before anything else).
+    let reopened = match same_dir {
+        true => {
+            let out = OutDir::reopen(&opts.out)?;
+            let instead = format!(
+                "to continue it, restart it into a new directory (`gbpm sandfill --restart {} \
+                 --out NEW`), with the same scenario",
+                checkpoint.display()
+            );
+            io::checkpoint::check_run(&c, checkpoint, &out, &origin_hash(&c.origin), &instead)?;
+            if let Some(done) = already_complete(&opts.out, steps) {
+                return Ok(done);
+            }
+            Some(out)
+        }
+        false => None,
+    };
     if steps < c.snapshot.step {
         return Err(Error::field(
             "--steps",
@@ -178,15 +211,37 @@ pub fn restart(opts: &RunOptions, checkpoint: &Path) -> Result<Summary> {
             ),
         ));
     }
-    let same_dir = checkpoint.parent().is_some_and(|d| same_path(d, &opts.out));
-    let out = if same_dir {
-        OutDir::reopen(&opts.out)?
-    } else {
-        OutDir::claim(&opts.out, opts.replace)?
+    let out = match reopened {
+        Some(out) => out,
+        None => OutDir::claim(&opts.out, opts.replace)?,
     };
     in_pool(opts, || {
         fill(opts, &opts.scenario, Some((&c, checkpoint)), out, steps)
     })
+}
+
+/// The summary of the run in `dir` when it completed at step `steps` (its `summary.json`
+/// says so): continuing it to that step has nothing to do, and its files are left alone.
+pub fn already_complete(dir: &Path, steps: u64) -> Option<Summary> {
+    let summary = Summary::read(&dir.join("summary.json")).ok()?;
+    (summary.status == "completed" && summary.steps == steps).then_some(summary)
+}
+
+/// The hash of what in `s` changes a result (see [`differing_field`]): the origin a run's
+/// manifest records, which a checkpoint continued in its directory must have.
+pub fn origin_hash(s: &Scenario) -> String {
+    let text = serde_json::to_string(&result_fields(s)).expect("a scenario serialises");
+    format!("sandfill-{:08x}", crc32fast::hash(text.as_bytes()))
+}
+
+/// `s` as JSON without what gives the same bits: the output cadence, the duration and the
+/// search structure.
+fn result_fields(s: &Scenario) -> serde_json::Value {
+    let mut s = s.clone();
+    s.output = Scenario::default().output;
+    s.time.duration = 0.0;
+    s.run.search = String::new();
+    serde_json::to_value(s).expect("a scenario serialises")
 }
 
 /// `--steps` within [`crate::limits::MAX_STEPS`].
@@ -209,13 +264,6 @@ pub fn read_checkpoint(path: &Path) -> Result<FillCheckpoint> {
 /// output cadence, the duration and the search structure (every one gives the same bits) may
 /// differ.
 pub fn differing_field(a: &Scenario, b: &Scenario) -> Option<(String, String, String)> {
-    let free = |s: &Scenario| {
-        let mut s = s.clone();
-        s.output = Scenario::default().output;
-        s.time.duration = 0.0;
-        s.run.search = String::new();
-        serde_json::to_value(s).expect("a scenario serialises")
-    };
     fn first(
         path: &str,
         a: &serde_json::Value,
@@ -240,7 +288,7 @@ pub fn differing_field(a: &Scenario, b: &Scenario) -> Option<(String, String, St
             _ => None,
         }
     }
-    first("", &free(a), &free(b))
+    first("", &result_fields(a), &result_fields(b))
 }
 
 fn same_path(a: &Path, b: &Path) -> bool {
@@ -304,8 +352,12 @@ fn fill(
             ),
         });
     }
+    if out.origin().is_none() {
+        out.set_origin(&origin_hash(s));
+    }
+    let every = opts.checkpoint_every;
     let mut checkpoint = |sim: &Simulation, out: &mut OutDir, peak: Real| {
-        io::checkpoint::save(out, io::checkpoint::SANDFILL, s, steps, sim, peak)
+        io::checkpoint::save_every(out, io::checkpoint::SANDFILL, s, steps, every, sim, peak)
     };
     let output = Output {
         steps,
@@ -437,10 +489,13 @@ pub fn step_and_write(
     const WALLS: &str = "walls.csv";
     let steps = o.steps;
     let mut snapshots = io::snapshots::Writer::open(out, o.snapshots, sim.step, sim.dt)?;
-    let (mut trace, fresh) = continued(out, TRACE, sim.step)?;
+    // A row at step k when the cadence has one there; an interrupt adds one at its step.
+    let scheduled = |k: u64| k == 0 || k.is_multiple_of(o.trace_every) || k == steps;
+    let at_step = scheduled(sim.step);
+    let (mut trace, fresh) = continued(out, TRACE, sim.step, at_step)?;
     let mut walls = match sim.forces.walls.is_empty() {
         true => None,
-        false => Some(continued(out, WALLS, sim.step)?.0),
+        false => Some(continued(out, WALLS, sim.step, at_step)?.0),
     };
     let start = Instant::now();
     let mut peak_ke = peak.unwrap_or_else(|| sim.particles.kinetic_energy());
@@ -468,11 +523,15 @@ pub fn step_and_write(
         let k = sim.step;
         let signalled = stopped(o.stop.as_deref(), k);
         let mut written = Ok(());
-        if k.is_multiple_of(o.trace_every) || k == steps || signalled.is_err() {
+        if scheduled(k) || signalled.is_err() {
             let wall = start.elapsed().as_secs_f64();
             let rate = (k - last_step) as Real / (wall - last_wall).max(1e-12);
             let row = trace_row(sim, wall, rate);
-            peak_ke = peak_ke.max(row.kinetic_energy_j);
+            // An interrupt's extra row is not a row of the run: its peak stays the one of
+            // the rows a resumed run keeps.
+            if scheduled(k) {
+                peak_ke = peak_ke.max(row.kinetic_energy_j);
+            }
             written = trace.write(&row);
             if let (Ok(()), Some(w)) = (&written, walls.as_mut()) {
                 written = w.write_rows(&wall_rows(sim));

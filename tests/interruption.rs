@@ -132,18 +132,18 @@ fn sigint_and_sigterm_stop_after_the_step_and_the_run_resumes_to_the_same_bits()
             state(&dir) == state(&straight),
             "SIG{name}: resumed state differs"
         );
-        // The walls' loads continue too: the straight run's rows, and the stop's own row.
-        let walls = |d: &Path| std::fs::read_to_string(d.join("walls.csv")).unwrap();
-        let (resumed, straight) = (walls(&dir), walls(&straight));
-        let straight_rows: Vec<&str> = straight.lines().collect();
-        let at_stop = |l: &&str| l.starts_with(&format!("{step},"));
-        let kept: Vec<&str> = (resumed.lines())
-            .filter(|l| !at_stop(l) || straight_rows.contains(l))
-            .collect();
+        // The walls' loads continue too, byte for byte: the rows the interrupt wrote at its
+        // step (not one of the cadence's) are gone, as are its trace row's.
+        let walls = |d: &Path| std::fs::read(d.join("walls.csv")).unwrap();
         assert!(
-            kept == straight_rows,
+            walls(&dir) == walls(&straight),
             "SIG{name}: resumed walls.csv differs"
         );
+        let steps = |d: &Path| -> Vec<u64> {
+            let rows = gbpm::io::trace::read(&d.join("trace.csv")).unwrap();
+            rows.iter().map(|r| r.step).collect()
+        };
+        assert_eq!(steps(&dir), steps(&straight), "SIG{name}: trace rows");
         let summary = Summary::read(&dir.join("summary.json")).unwrap();
         assert_eq!(
             (summary.status.as_str(), summary.resumed_from_step),
@@ -346,4 +346,115 @@ fn zero_steps_are_reported_as_no_work() {
     assert!(String::from_utf8_lossy(&out.stdout).contains("no step taken"));
     let summary = Summary::read(&dir.join("summary.json")).unwrap();
     assert_eq!((summary.steps, summary.ns_per_particle_step), (0, None));
+}
+
+/// Every entry of `dir` by name, with its bytes.
+fn contents(dir: &Path) -> Vec<(String, Vec<u8>)> {
+    let mut files: Vec<(String, Vec<u8>)> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().to_string())
+        .map(|n| (n.clone(), std::fs::read(dir.join(&n)).unwrap()))
+        .collect();
+    files.sort();
+    files
+}
+
+/// Issue 35, 4: a `--replace` that is refused removes nothing: with an output-named file the
+/// manifest does not list, with a manifest that is not JSON, and with one that lists a path
+/// outside the directory. Once the directory is put right, `--replace` goes through.
+#[test]
+fn a_refused_replace_removes_nothing() {
+    let root = tempfile::tempdir().unwrap();
+    let config = config(root.path());
+    let dir = root.path().join("out");
+    ok(fill(&config, &dir, 100).args(["--checkpoint-every", "100"]));
+    let outside = root.path().join("outside.txt");
+    std::fs::write(&outside, "not gbpm's").unwrap();
+    let manifest = std::fs::read_to_string(dir.join("manifest.json")).unwrap();
+    let refused = |what: &str, says: &str| {
+        let before = contents(&dir);
+        let out = done(fill(&config, &dir, 100).arg("--replace"));
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{what}: {stderr}");
+        assert!(stderr.contains(says), "{what}: {stderr}");
+        assert!(
+            contents(&dir) == before,
+            "{what}: the refused --replace removed files"
+        );
+        assert_eq!(std::fs::read_to_string(&outside).unwrap(), "not gbpm's");
+    };
+    std::fs::write(dir.join("state-00000100.vtk"), "x").unwrap();
+    refused("an unlisted file", "state-00000100.vtk");
+    std::fs::remove_file(dir.join("state-00000100.vtk")).unwrap();
+    std::fs::write(dir.join("manifest.json"), "{ garbage").unwrap();
+    refused("a garbage manifest", "not a gbpm manifest");
+    let tampered = manifest.replace("\"state.csv\"", "\"../outside.txt\"");
+    assert_ne!(tampered, manifest);
+    std::fs::write(dir.join("manifest.json"), tampered).unwrap();
+    refused("a manifest naming ../outside.txt", "outside.txt");
+    std::fs::write(dir.join("manifest.json"), &manifest).unwrap();
+    ok(fill(&config, &dir, 100).arg("--replace"));
+}
+
+/// A run that completed, resumed with nothing left to do, says so and changes no file; a
+/// resume without `--checkpoint-every` keeps the run's cadence (its checkpoint moves on).
+#[test]
+fn a_completed_run_is_left_alone_and_a_resume_keeps_the_cadence() {
+    let root = tempfile::tempdir().unwrap();
+    let config = config(root.path());
+    let dir = root.path().join("out");
+    ok(fill(&config, &dir, 300).args(["--checkpoint-every", "100"]));
+    let before = contents(&dir);
+    let out = done(gbpm().arg("resume").arg(&dir));
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(stdout.contains("already complete"), "{stdout}");
+    assert!(
+        contents(&dir) == before,
+        "the resume of a completed run changed files"
+    );
+    // Further, without --checkpoint-every: the run's cadence (100) goes on, and with it the
+    // checkpoint at the end (at 450; with no cadence it would stay at 300).
+    ok(gbpm().arg("resume").arg(&dir).args(["--steps", "450"]));
+    let c = run::read_checkpoint(&dir.join(checkpoint::FILE)).unwrap();
+    assert_eq!((c.snapshot.step, c.checkpoint_every), (450, 100));
+}
+
+/// A run killed before its first file leaves the manifest's temporary alone: the next run
+/// takes the directory. An output directory that is a filesystem root or the home directory
+/// is refused (unless empty and --replace).
+#[test]
+fn a_lone_temporary_is_cleaned_and_a_root_or_home_is_refused() {
+    let root = tempfile::tempdir().unwrap();
+    let config = config(root.path());
+    let dir = root.path().join("out");
+    std::fs::create_dir(&dir).unwrap();
+    std::fs::write(dir.join(".manifest.json.partial"), "{\"gbpm_ver").unwrap();
+    ok(&mut fill(&config, &dir, 10));
+    assert!(!dir.join(".manifest.json.partial").exists());
+    let home = root.path().join("home");
+    std::fs::create_dir(&home).unwrap();
+    std::fs::write(home.join("notes.txt"), "mine").unwrap();
+    for (out, with) in [(Path::new("/"), home.as_path()), (&home, &home)] {
+        let run = done(fill(&config, out, 10).env("HOME", with).arg("--replace"));
+        let stderr = String::from_utf8_lossy(&run.stderr);
+        assert_eq!(run.status.code(), Some(2), "{}: {stderr}", out.display());
+        assert!(
+            stderr.contains("filesystem root") || stderr.contains("home directory"),
+            "{stderr}"
+        );
+    }
+    assert_eq!(
+        contents(&home).len(),
+        1,
+        "files were written into the home directory"
+    );
+    assert!(!Path::new("/trace.csv").exists() && !Path::new("/manifest.json").exists());
+    // Empty and --replace: accepted.
+    std::fs::remove_file(home.join("notes.txt")).unwrap();
+    ok(fill(&config, &home, 10).env("HOME", &home).arg("--replace"));
 }

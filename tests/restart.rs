@@ -104,7 +104,9 @@ fn a_restart_to_its_own_step_reports_the_checkpoints_contacts() {
         stopped.mean_coordination
     );
     let c = run::read_checkpoint(&dir.path().join(checkpoint::FILE)).unwrap();
-    let again = options(c.origin.clone(), dir.path(), STOP, 1);
+    // Into a new directory: in its own, a completed run is left alone.
+    let new = dir.path().join("again");
+    let again = options(c.origin.clone(), &new, STOP, 1);
     let summary = run::restart(&again, &dir.path().join(checkpoint::FILE)).unwrap();
     assert_eq!(summary.steps, STOP);
     assert_eq!(summary.mean_coordination, stopped.mean_coordination);
@@ -145,6 +147,14 @@ fn a_checkpoint_that_is_not_this_runs_is_refused_with_the_reason() {
         e.contains("written by gbpm") && e.contains("resume it with"),
         "{e}"
     );
+    // A corrupt version field (its length says 700 bytes): the message shows a bounded,
+    // escaped piece of it, not the payload's binary.
+    let mut long = good.clone();
+    let at = b"gbpm checkpoint\n".len() + 4;
+    long[at..at + 4].copy_from_slice(&700u32.to_le_bytes());
+    let e = with(&long);
+    assert!(e.contains("written by gbpm") && e.len() < 400, "{e}");
+    assert!(e.chars().all(|c| c.is_ascii_graphic() || c == ' '), "{e}");
     // Altered: one byte of the payload flipped.
     let mut altered = good.clone();
     let middle = altered.len() / 2;
@@ -236,7 +246,7 @@ fn a_case_stopped_and_resumed_gives_the_same_rows_and_states() {
     // A checkpoint at the end of every point, whose frames are compared too.
     let alone = |a: Alone| Alone {
         identity: "test4".into(),
-        checkpoint_every: 1_000_000,
+        checkpoint_every: Some(1_000_000),
         ..a
     };
     let straight = root.path().join("straight");
@@ -287,7 +297,7 @@ fn a_case_stopped_and_resumed_gives_the_same_rows_and_states() {
     let changed = Alone {
         identity: "edited".into(),
         resume: true,
-        checkpoint_every: 1_000_000,
+        checkpoint_every: Some(1_000_000),
         ..Default::default()
     };
     let e = run_case(&cases, &other, &changed).unwrap_err().to_string();
@@ -358,4 +368,88 @@ fn a_resumed_run_continues_its_snapshot_series_without_duplicates() {
             );
         }
     }
+}
+
+/// Every file of `dir` by name, with its bytes.
+fn contents(dir: &Path) -> Vec<(String, Vec<u8>)> {
+    let mut files: Vec<(String, Vec<u8>)> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().to_string())
+        .map(|n| (n.clone(), read(&dir.join(&n))))
+        .collect();
+    files.sort();
+    files
+}
+
+/// Issue 35, 1: a checkpoint copied into another run's directory (a run of 120 spheres,
+/// given the checkpoint of one of 100) is refused there, naming both run ids, and nothing
+/// in that directory changes; the same checkpoint restarts into a new directory, and the
+/// run it belongs to resumes in its own.
+#[test]
+fn a_checkpoint_copied_from_another_run_is_refused_in_its_directory() {
+    let root = tempfile::tempdir().unwrap();
+    let (a, b) = (root.path().join("A"), root.path().join("B"));
+    let mut small = scenario("verlet", "verlet-list-cells");
+    small.particles.count = 100;
+    let mut large = small.clone();
+    large.particles.count = 120;
+    run::sandfill(&options(small, &a, 40, 1)).unwrap();
+    run::sandfill(&options(large, &b, 60, 1)).unwrap();
+    std::fs::copy(a.join(checkpoint::FILE), b.join(checkpoint::FILE)).unwrap();
+    let before = contents(&b);
+    // As `gbpm resume B` does: the scenario is the checkpoint's own.
+    let copied = b.join(checkpoint::FILE);
+    let c = run::read_checkpoint(&copied).unwrap();
+    let e = refused(&options(c.origin.clone(), &b, 80, 1), &copied);
+    assert!(
+        e.contains("not this directory's run") && e.contains("--restart"),
+        "{e}"
+    );
+    assert!(contents(&b) == before, "the refused resume changed B");
+    // Into a new directory: a run of its own, which resumes there.
+    let new = root.path().join("C");
+    run::restart(&options(c.origin.clone(), &new, 60, 1), &copied).unwrap();
+    let own = new.join(checkpoint::FILE);
+    run::restart(&options(c.origin.clone(), &new, 80, 1), &own).unwrap();
+    let own = a.join(checkpoint::FILE);
+    run::restart(&options(c.origin, &a, 80, 1), &own).unwrap();
+    assert!(read(&a.join("state.csv")) == read(&new.join("state.csv")));
+}
+
+/// Issue 35, 1, for `gbpm run CASE --resume`: a point's checkpoint copied from another run of
+/// the same case into this run's point directory is refused.
+#[test]
+fn a_case_points_checkpoint_from_another_run_is_refused() {
+    use gbpm::harness::compare::suite::{Alone, run_alone};
+    use std::sync::Arc;
+    use std::sync::atomic::AtomicUsize;
+    let root = tempfile::tempdir().unwrap();
+    let path = gbpm::harness::compare::suite::find("two-sphere").unwrap();
+    let case = &gbpm::case::load(&path).unwrap()[0];
+    let stopped = |dir: &Path| {
+        let alone = Alone {
+            identity: "two-sphere".into(),
+            stop: Some(Arc::new(AtomicUsize::new(15))),
+            quiet: true,
+            ..Default::default()
+        };
+        let e = run_alone(case, dir, &alone).unwrap_err();
+        assert!(matches!(e, Error::Interrupted { .. }), "{e}");
+    };
+    let (x, y) = (root.path().join("X"), root.path().join("Y"));
+    stopped(&x);
+    stopped(&y);
+    std::fs::copy(x.join(checkpoint::FILE), y.join(checkpoint::FILE)).unwrap();
+    let before = contents(&y);
+    let resume = Alone {
+        identity: "two-sphere".into(),
+        resume: true,
+        quiet: true,
+        ..Default::default()
+    };
+    let e = run_alone(case, &y, &resume).unwrap_err();
+    assert_eq!(e.exit_code(), 2, "{e}");
+    assert!(e.to_string().contains("not this directory's run"), "{e}");
+    assert!(contents(&y) == before, "the refused resume changed Y");
+    run_alone(case, &x, &resume).unwrap();
 }

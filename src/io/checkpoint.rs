@@ -6,7 +6,13 @@
 //! double as its 8 bytes), then a trailer: the payload's length (u64), a CRC-32 of everything
 //! before it (u32) and `gbpm end`. All integers little-endian. A checkpoint is read only by
 //! the gbpm version that wrote it (the integrator's layout may change between versions); a
-//! truncated or altered file is refused by the trailer and the checksum.
+//! truncated or altered file is refused by the trailer and the checksum. The CRC guards
+//! against accident (a bad disk, a cut copy), not against a deliberate edit: whoever edits
+//! the payload can recompute it (docs/restart.md).
+//!
+//! A checkpoint carries the run id of the directory it was written in ([`OutDir::run_id`]):
+//! a run that continues in a directory accepts only a checkpoint of that directory's run
+//! ([`check_run`]), so one copied in from another run is refused.
 
 use super::out_dir::OutDir;
 use crate::Real;
@@ -24,8 +30,12 @@ pub use super::out_dir::CHECKPOINT as FILE;
 const MAGIC: &[u8] = b"gbpm checkpoint\n";
 const END: &[u8] = b"gbpm end";
 /// The layout described above; a change of it changes this number.
-/// (4: the scenario's `[output]` gained `vtk_format` and `liggghts_every`.)
-const FORMAT: u32 = 4;
+/// (4: the scenario's `[output]` gained `vtk_format` and `liggghts_every`; 5: the run id
+/// and the checkpoint cadence.)
+const FORMAT: u32 = 5;
+/// Most bytes of the version field shown in a refusal (a corrupt length would print the
+/// rest of the file).
+const SHOWN_VERSION: usize = 40;
 /// Trailer: length, CRC-32, end mark.
 const TRAILER: usize = 8 + 4 + 8;
 
@@ -42,10 +52,15 @@ pub struct Checkpoint<'a, O> {
     /// What kind of run wrote it ([`SANDFILL`], [`CASE`]): the first field, read alone by
     /// [`kind`] to know the type of `origin`.
     pub kind: String,
+    /// The run id of the directory the run wrote it in ([`OutDir::run_id`]).
+    pub run_id: String,
     /// What the simulation was built from (a scenario, a case file's point).
     pub origin: O,
     /// The step the run was to reach.
     pub steps: u64,
+    /// The run's checkpoint cadence (every this many steps; 0: only when interrupted), which
+    /// a resumed run keeps unless told otherwise.
+    pub checkpoint_every: u64,
     /// The integrator, described (as in the summary).
     pub integrator: String,
     /// The neighbour search's name (any other gives the same bits).
@@ -56,16 +71,29 @@ pub struct Checkpoint<'a, O> {
     pub snapshot: Snapshot<'a>,
 }
 
-/// A writer that hashes and counts what passes through it.
+/// A writer that hashes and counts what passes through it, and keeps the first I/O error
+/// (postcard reports a failed write as its own "serialize buffer is full").
 struct Hashing<W> {
     inner: W,
     hasher: crc32fast::Hasher,
     bytes: u64,
+    error: Option<std::io::Error>,
 }
 
 impl<W: Write> Write for Hashing<W> {
     fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
-        let n = self.inner.write(buf)?;
+        let n = match self.inner.write(buf) {
+            Ok(n) => n,
+            Err(e) => {
+                // A copy for postcard's caller; the error itself goes back as it is.
+                let copy = match e.raw_os_error() {
+                    Some(code) => std::io::Error::from_raw_os_error(code),
+                    None => std::io::Error::new(e.kind(), e.to_string()),
+                };
+                self.error.get_or_insert(copy);
+                return Err(e);
+            }
+        };
         self.hasher.update(&buf[..n]);
         self.bytes += n as u64;
         Ok(n)
@@ -78,7 +106,7 @@ impl<W: Write> Write for Hashing<W> {
 
 /// Writes the checkpoint of `sim` (a `kind` run built from `origin`, going to step `steps`,
 /// its peak kinetic energy so far `peak`) into `out` whole, streamed: the state is not copied
-/// in memory.
+/// in memory. [`save_every`] of a run without periodic checkpoints.
 pub fn save<O: Serialize>(
     out: &mut OutDir,
     kind: &str,
@@ -87,10 +115,26 @@ pub fn save<O: Serialize>(
     sim: &Simulation,
     peak: Real,
 ) -> Result<()> {
+    save_every(out, kind, origin, steps, 0, sim, peak)
+}
+
+/// [`save`] of a run that checkpoints every `every` steps (0: only when interrupted), the
+/// cadence a resumed run keeps; the checkpoint carries `out`'s run id.
+pub fn save_every<O: Serialize>(
+    out: &mut OutDir,
+    kind: &str,
+    origin: O,
+    steps: u64,
+    every: u64,
+    sim: &Simulation,
+    peak: Real,
+) -> Result<()> {
     let c = Checkpoint {
         kind: kind.into(),
+        run_id: out.run_id().into(),
         origin,
         steps,
+        checkpoint_every: every,
         integrator: sim.integrator.describe(),
         search: sim.search.name().into(),
         peak_kinetic_energy_j: peak,
@@ -105,6 +149,7 @@ pub fn write_to<O: Serialize>(w: &mut dyn Write, c: &Checkpoint<O>) -> std::io::
         inner: w,
         hasher: crc32fast::Hasher::new(),
         bytes: 0,
+        error: None,
     };
     let version = env!("CARGO_PKG_VERSION").as_bytes();
     h.write_all(MAGIC)?;
@@ -112,7 +157,10 @@ pub fn write_to<O: Serialize>(w: &mut dyn Write, c: &Checkpoint<O>) -> std::io::
     h.write_all(&(version.len() as u32).to_le_bytes())?;
     h.write_all(version)?;
     let header = h.bytes;
-    postcard::to_io(c, &mut h).map_err(std::io::Error::other)?;
+    if let Err(e) = postcard::to_io(c, &mut h) {
+        // The OS's error (a full disk), not postcard's word for it.
+        return Err(h.error.take().unwrap_or_else(|| std::io::Error::other(e)));
+    }
     let payload = h.bytes - header;
     h.write_all(&payload.to_le_bytes())?;
     let crc = h.hasher.clone().finalize();
@@ -124,7 +172,7 @@ pub fn write_to<O: Serialize>(w: &mut dyn Write, c: &Checkpoint<O>) -> std::io::
 /// Reads a checkpoint of a `kind` run written by this gbpm version; any other file is an
 /// error saying why.
 pub fn read<O: DeserializeOwned>(path: &Path, kind: &str) -> Result<Checkpoint<'static, O>> {
-    let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
+    let bytes = read_bytes(path)?;
     let bad = |reason| Error::Format {
         path: path.into(),
         reason,
@@ -141,13 +189,69 @@ pub fn read<O: DeserializeOwned>(path: &Path, kind: &str) -> Result<Checkpoint<'
 
 /// The kind of run a checkpoint is of ([`SANDFILL`], [`CASE`]), after the checks of [`read`].
 pub fn kind(path: &Path) -> Result<String> {
-    let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
+    let bytes = read_bytes(path)?;
     payload(&bytes)
         .and_then(kind_of)
         .map_err(|reason| Error::Format {
             path: path.into(),
             reason,
         })
+}
+
+/// The bytes of the checkpoint file `path`: a regular file, no larger than the memory the
+/// machine has available (it is read whole), see [`super::read_regular`].
+fn read_bytes(path: &Path) -> Result<Vec<u8>> {
+    let max = crate::limits::available_bytes().unwrap_or(u64::MAX);
+    super::read_regular(path, max, "checkpoint")
+}
+
+/// Refuses the checkpoint `c` (read from `path`) for a run that continues in `out` unless
+/// `out`'s run wrote it: its run id is the one of `out`'s manifest and, when the manifest
+/// records the run's origin hash, `origin` (the hash of the checkpoint's origin, as the run
+/// computes it) is that one. A checkpoint copied in from another directory is refused here;
+/// restarting it into a new directory is the way to continue it.
+pub fn check_run<O>(
+    c: &Checkpoint<O>,
+    path: &Path,
+    out: &OutDir,
+    origin: &str,
+    instead: &str,
+) -> Result<()> {
+    let manifest = out.file(super::out_dir::MANIFEST);
+    let refuse = |what: String| {
+        Err(Error::Format {
+            path: path.into(),
+            reason: format!("{what}: it is not this directory's run; {instead}"),
+        })
+    };
+    if c.run_id != out.run_id() {
+        return refuse(format!(
+            "the checkpoint of run {}, and {} is of run {}",
+            shown(c.run_id.as_bytes()),
+            manifest.display(),
+            shown(out.run_id().as_bytes())
+        ));
+    }
+    match out.origin() {
+        Some(o) if o != origin => refuse(format!(
+            "the checkpoint of another scenario or case point (origin {origin}), and {} \
+             records origin {}",
+            manifest.display(),
+            shown(o.as_bytes())
+        )),
+        _ => Ok(()),
+    }
+}
+
+/// `bytes` as text for a message: at most [`SHOWN_VERSION`] bytes, anything but printable
+/// ASCII escaped.
+fn shown(bytes: &[u8]) -> String {
+    let cut = bytes.len().min(SHOWN_VERSION);
+    let mut text: String = bytes[..cut].escape_ascii().to_string();
+    if bytes.len() > cut {
+        text += &format!("... ({} bytes)", bytes.len());
+    }
+    text
 }
 
 fn kind_of(payload: &[u8]) -> std::result::Result<String, String> {
@@ -179,8 +283,8 @@ fn payload(bytes: &[u8]) -> std::result::Result<&[u8], String> {
     }
     let len = u32_at(rest, 4).ok_or_else(truncated)? as usize;
     let version = rest.get(8..8 + len).ok_or_else(truncated)?;
-    let version = String::from_utf8_lossy(version);
-    if version != env!("CARGO_PKG_VERSION") {
+    if version != env!("CARGO_PKG_VERSION").as_bytes() {
+        let version = shown(version);
         return Err(format!(
             "written by gbpm {version}; this is gbpm {}: resume it with gbpm {version}",
             env!("CARGO_PKG_VERSION")
@@ -209,4 +313,56 @@ fn payload(bytes: &[u8]) -> std::result::Result<&[u8], String> {
         );
     }
     Ok(&bytes[header..trailer])
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A writer onto a disk that fills after `room` bytes, as a file on a full disk fails.
+    struct Full {
+        room: usize,
+    }
+
+    impl Write for Full {
+        fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+            if self.room == 0 {
+                return Err(std::io::Error::from_raw_os_error(libc::ENOSPC));
+            }
+            let n = buf.len().min(self.room);
+            self.room -= n;
+            Ok(n)
+        }
+
+        fn flush(&mut self) -> std::io::Result<()> {
+            Ok(())
+        }
+    }
+
+    /// Issue 35, 7: a disk that fills while the payload is written is reported as the OS's
+    /// error, not as postcard's "serialize buffer is full"; at every place it can fill.
+    #[test]
+    fn a_full_disk_is_reported_as_the_os_error() {
+        let mut s = crate::scenario::Scenario::default();
+        s.particles.count = 20;
+        let (sim, _) = crate::run::build_simulation(&s).unwrap();
+        let c = Checkpoint {
+            kind: SANDFILL.into(),
+            run_id: "run".into(),
+            origin: s,
+            steps: 10,
+            checkpoint_every: 5,
+            integrator: sim.integrator.describe(),
+            search: sim.search.name().into(),
+            peak_kinetic_energy_j: 0.0,
+            snapshot: sim.snapshot(),
+        };
+        let mut whole = Vec::new();
+        write_to(&mut whole, &c).unwrap();
+        for room in (0..whole.len()).step_by(97) {
+            let e = write_to(&mut Full { room }, &c).unwrap_err();
+            assert_eq!(e.raw_os_error(), Some(libc::ENOSPC), "room {room}: {e}");
+            assert!(!e.to_string().contains("serialize"), "room {room}: {e}");
+        }
+    }
 }

@@ -2,7 +2,11 @@
 //! `manifest.json` (named before they are written), each whole (see [`super::write_with`]),
 //! and never follows a symlink. A directory holding an earlier run's outputs is refused
 //! unless the run is told to replace them; then exactly the files that run's manifest lists
-//! are removed, and a file of an output's name that it does not list is still refused.
+//! are removed, once everything there is checked: a manifest that does not parse or names
+//! anything but a plain output name, or a file of an output's name that it does not list,
+//! is refused with nothing removed. The manifest carries the run's id (made when the run
+//! claims the directory) and its origin's hash, which tie a checkpoint to the directory
+//! ([`super::checkpoint::check_run`]).
 
 use crate::{Error, Result};
 use serde::{Deserialize, Serialize};
@@ -15,6 +19,9 @@ pub const MANIFEST: &str = "manifest.json";
 
 /// The checkpoint's file name (`io::checkpoint::FILE`).
 pub const CHECKPOINT: &str = "checkpoint.gbpm";
+
+/// Most bytes of a manifest: a million listed snapshots.
+const MAX_MANIFEST_BYTES: u64 = 64 << 20;
 
 /// The names a run writes: the fixed ones and the snapshots of [`super::snapshots`].
 const OUTPUTS: [&str; 6] = [
@@ -38,6 +45,12 @@ fn is_output(name: &str) -> bool {
 #[derive(Debug, Serialize, Deserialize)]
 struct Manifest {
     gbpm_version: String,
+    /// The run's id (absent from the manifests of gbpm before it).
+    #[serde(default)]
+    run_id: String,
+    /// The hash of what the run was built from, once the run has said it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    origin: Option<String>,
     files: BTreeSet<String>,
 }
 
@@ -46,64 +59,164 @@ struct Manifest {
 pub struct OutDir {
     path: PathBuf,
     files: BTreeSet<String>,
+    run_id: String,
+    origin: Option<String>,
 }
 
+/// A new run's id: 128 random bits, in hex.
+fn new_run_id() -> String {
+    format!("{:032x}", rand::random::<u128>())
+}
+
+/// The temporary file of the manifest's first write: all a run killed in its first
+/// milliseconds leaves.
+const MANIFEST_PARTIAL: &str = ".manifest.json.partial";
+
 impl OutDir {
-    /// Claims `path` for a new run, creating it if needed. Refused (naming the files, with
-    /// what to do) when it holds outputs, unless `replace`: then the files the earlier run's
-    /// manifest lists are removed first.
+    /// Claims `path` for a new run, creating it if needed, with a new run id. Refused (naming
+    /// the files, with what to do) when it holds outputs, unless `replace`: then, once the
+    /// earlier run's manifest is read and every output-named file there is one it lists (or
+    /// a temporary `.NAME.partial`), exactly those files are removed; anything else is
+    /// refused before a file is touched. A filesystem root or the home directory is refused
+    /// unless it is empty and `replace` is given. The lone temporary of a manifest (a run
+    /// killed before its first file) is removed.
     pub fn claim(path: &Path, replace: bool) -> Result<OutDir> {
         std::fs::create_dir_all(path).map_err(|e| Error::io(path, e))?;
         let mut dir = OutDir {
             path: path.into(),
             files: BTreeSet::new(),
+            run_id: new_run_id(),
+            origin: None,
         };
+        dir.refuse_a_root(replace)?;
         let present = dir.outputs_present()?;
-        if present.is_empty() {
+        if present.iter().all(|n| n == MANIFEST_PARTIAL) {
+            for name in present {
+                dir.remove(&name)?;
+            }
             return Ok(dir);
         }
-        let listed = dir.read_manifest().ok();
-        let shown = present
-            .iter()
-            .take(4)
-            .cloned()
-            .collect::<Vec<_>>()
-            .join(", ");
-        let more = if present.len() > 4 { ", ..." } else { "" };
+        let listed = dir.read_manifest();
+        let shown = |names: &[String]| {
+            let more = if names.len() > 4 { ", ..." } else { "" };
+            format!("{}{more}", names[..names.len().min(4)].join(", "))
+        };
+        let has_manifest = present.iter().any(|n| n == MANIFEST);
+        let listed = match listed {
+            Ok(m) => m.files,
+            Err(e) if has_manifest => {
+                return Err(Error::field(
+                    "--out",
+                    format!(
+                        "{} holds a {MANIFEST} that is not a gbpm manifest ({e}): gbpm cannot \
+                         tell its files from yours and removes nothing, even with --replace; \
+                         remove the files yourself or choose another directory",
+                        path.display()
+                    ),
+                ));
+            }
+            Err(_) => {
+                return Err(Error::field(
+                    "--out",
+                    format!(
+                        "{} holds files of gbpm's output names that no {MANIFEST} lists ({}): \
+                         gbpm will not overwrite them; remove them or choose another directory",
+                        path.display(),
+                        shown(&present)
+                    ),
+                ));
+            }
+        };
         if !replace {
-            let reason = match listed {
-                Some(_) => format!(
-                    "{} holds an earlier run's outputs ({shown}{more}): pass --replace to remove \
-                     them (exactly the files its {MANIFEST} lists), or choose another directory",
-                    path.display()
-                ),
-                None => format!(
-                    "{} holds files of gbpm's output names that no {MANIFEST} lists ({shown}{more}): \
-                     gbpm will not overwrite them; remove them or choose another directory",
-                    path.display()
-                ),
-            };
-            return Err(Error::field("--out", reason));
-        }
-        // The earlier run's files, and the temporary files of any write it did not finish.
-        let temporary = present.iter().filter(|n| n.ends_with(".partial")).cloned();
-        for name in listed.unwrap_or_default().into_iter().chain(temporary) {
-            dir.remove(&name)?;
-        }
-        dir.remove(MANIFEST)?;
-        let left = dir.outputs_present()?;
-        if !left.is_empty() {
             return Err(Error::field(
                 "--out",
                 format!(
-                    "{}: {} not listed in the earlier run's {MANIFEST}: gbpm removed the files it \
-                     lists and will not remove these; remove them yourself",
+                    "{} holds an earlier run's outputs ({}): pass --replace to remove them \
+                     (exactly the files its {MANIFEST} lists), or choose another directory",
                     path.display(),
-                    left.join(", ")
+                    shown(&present)
                 ),
             ));
         }
+        // Checked before anything is removed: every output-named entry is listed (or a
+        // temporary), and every listed entry present is a file or a symlink.
+        let unlisted: Vec<String> = (present.iter())
+            .filter(|n| *n != MANIFEST && !n.ends_with(".partial") && !listed.contains(*n))
+            .cloned()
+            .collect();
+        if !unlisted.is_empty() {
+            return Err(Error::field(
+                "--out",
+                format!(
+                    "{}: {} not listed in the earlier run's {MANIFEST}: gbpm removed nothing \
+                     and will not remove these; remove them yourself (then --replace removes \
+                     the rest), or choose another directory",
+                    path.display(),
+                    shown(&unlisted)
+                ),
+            ));
+        }
+        for name in &listed {
+            let file = dir.file(name);
+            if std::fs::symlink_metadata(&file).is_ok_and(|m| m.is_dir()) {
+                return Err(Error::field(
+                    "--out",
+                    format!(
+                        "{}: a directory where the earlier run's {MANIFEST} lists a file: gbpm \
+                         removed nothing; remove it yourself",
+                        file.display()
+                    ),
+                ));
+            }
+        }
+        // The earlier run's files, the temporary files of any write it did not finish, and
+        // its manifest last: a kill on the way leaves a manifest of what is left.
+        let temporary = present.iter().filter(|n| n.ends_with(".partial")).cloned();
+        for name in listed.into_iter().chain(temporary) {
+            dir.remove(&name)?;
+        }
+        dir.remove(MANIFEST)?;
         Ok(dir)
+    }
+
+    /// Refuses a filesystem root (`/` or a mount point) or the home directory as the
+    /// directory of a run, unless it is empty and `replace` is given: a run's outputs and
+    /// their removal by `--replace` belong in a directory of their own.
+    fn refuse_a_root(&self, replace: bool) -> Result<()> {
+        use std::os::unix::fs::MetadataExt as _;
+        let canon = std::fs::canonicalize(&self.path).map_err(|e| Error::io(&self.path, e))?;
+        let home = std::env::var_os("HOME")
+            .filter(|h| !h.is_empty())
+            .and_then(|h| std::fs::canonicalize(h).ok());
+        let root = match canon.parent() {
+            None => true,
+            Some(parent) => {
+                let dev = |p: &Path| std::fs::metadata(p).map(|m| m.dev()).ok();
+                dev(&canon) != dev(parent)
+            }
+        };
+        let what = match (root, home.as_deref() == Some(canon.as_path())) {
+            (true, _) => "a filesystem root",
+            (_, true) => "the home directory",
+            _ => return Ok(()),
+        };
+        let empty = std::fs::read_dir(&canon)
+            .map_err(|e| Error::io(&canon, e))?
+            .next()
+            .is_none();
+        if empty && replace {
+            return Ok(());
+        }
+        Err(Error::field(
+            "--out",
+            format!(
+                "{} is {what}: give a run a directory of its own (--out {}/NAME), or, if {} is \
+                 empty and meant for it, pass --replace",
+                self.path.display(),
+                self.path.display().to_string().trim_end_matches('/'),
+                self.path.display()
+            ),
+        ))
     }
 
     /// Re-opens the directory of an earlier run to continue it: its manifest must be there.
@@ -111,9 +224,29 @@ impl OutDir {
         let mut dir = OutDir {
             path: path.into(),
             files: BTreeSet::new(),
+            run_id: String::new(),
+            origin: None,
         };
-        dir.files = dir.read_manifest()?;
+        let m = dir.read_manifest()?;
+        (dir.files, dir.run_id, dir.origin) = (m.files, m.run_id, m.origin);
         Ok(dir)
+    }
+
+    /// The id of the run that claimed the directory (a new one at each claim, kept by a
+    /// reopening): a checkpoint carries it.
+    pub fn run_id(&self) -> &str {
+        &self.run_id
+    }
+
+    /// The hash of what the run was built from, as recorded by [`OutDir::set_origin`].
+    pub fn origin(&self) -> Option<&str> {
+        self.origin.as_deref()
+    }
+
+    /// Records in the manifest (at its next write) the hash of what the run is built from:
+    /// a checkpoint of another origin is then refused here.
+    pub fn set_origin(&mut self, origin: &str) {
+        self.origin = Some(origin.into());
     }
 
     /// The directory.
@@ -193,15 +326,28 @@ impl OutDir {
     fn write_manifest(&self) -> Result<()> {
         let manifest = Manifest {
             gbpm_version: env!("CARGO_PKG_VERSION").into(),
+            run_id: self.run_id.clone(),
+            origin: self.origin.clone(),
             files: self.files.clone(),
         };
         let text = serde_json::to_string_pretty(&manifest).expect("a manifest serialises");
         super::write_atomic(&self.file(MANIFEST), (text + "\n").as_bytes())
     }
 
-    fn read_manifest(&self) -> Result<BTreeSet<String>> {
+    fn read_manifest(&self) -> Result<Manifest> {
         let path = self.file(MANIFEST);
-        let text = std::fs::read_to_string(&path).map_err(|e| Error::io(&path, e))?;
+        if std::fs::symlink_metadata(&path).is_ok_and(|m| !m.is_file()) {
+            return Err(Error::Format {
+                path,
+                reason: "not a regular file".into(),
+            });
+        }
+        let text = super::read_regular(&path, MAX_MANIFEST_BYTES, "manifest").and_then(|b| {
+            String::from_utf8(b).map_err(|_| Error::Format {
+                path: path.clone(),
+                reason: "not UTF-8".into(),
+            })
+        })?;
         let m: Manifest = serde_json::from_str(&text).map_err(|e| Error::Format {
             path: path.clone(),
             reason: e.to_string(),
@@ -212,7 +358,7 @@ impl OutDir {
                 reason,
             })?;
         }
-        Ok(m.files)
+        Ok(m)
     }
 
     /// The entries of the directory that bear an output's name, sorted.
@@ -236,7 +382,14 @@ fn check_name(name: &str) -> std::result::Result<(), String> {
     if is_output(name) && !name.contains('/') {
         Ok(())
     } else {
-        Err(format!("`{name}` is not one of gbpm's output files"))
+        let shown: String = name
+            .chars()
+            .take(60)
+            .collect::<String>()
+            .escape_debug()
+            .to_string();
+        let more = if name.chars().count() > 60 { "..." } else { "" };
+        Err(format!("`{shown}{more}` is not one of gbpm's output files"))
     }
 }
 

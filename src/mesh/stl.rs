@@ -1,7 +1,7 @@
 //! Reading a mesh from an STL file, ASCII or binary, with `stl_io`.
 
 use super::{TriMesh, mesh_error};
-use crate::{Error, Real, Result, Vec3};
+use crate::{Real, Result, Vec3};
 use std::collections::HashMap;
 use std::io::Cursor;
 use std::path::Path;
@@ -27,7 +27,7 @@ impl TriMesh {
                 format!("scale {scale} must be finite and > 0"),
             ));
         }
-        let mut bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
+        let mut bytes = crate::io::read_regular(path, crate::io::MAX_MESH_FILE_BYTES, "mesh file")?;
         if is_binary_with_solid_header(&bytes) {
             // stl_io takes any file beginning with "solid " for ASCII; the binary reader
             // ignores the header, so blank it.

@@ -283,8 +283,9 @@ pub struct Alone {
     pub vtk_every: u64,
     /// Replace an earlier run's outputs in the point's directory.
     pub replace: bool,
-    /// A checkpoint every this many steps and at the end (0: only when interrupted).
-    pub checkpoint_every: u64,
+    /// A checkpoint every this many steps and at the end (0: only when interrupted) [default:
+    /// a resumed point's own cadence, or 0].
+    pub checkpoint_every: Option<u64>,
     /// Holds a signal's number once the run is to stop after the current step.
     pub stop: Option<Arc<AtomicUsize>>,
     /// Continue an earlier run of the same case: a completed point is kept (its rows read
@@ -347,13 +348,23 @@ pub fn run_alone(case: &Case, dir: &Path, a: &Alone) -> Result<Vec<Row>> {
         })?;
         Ok(c)
     };
-    let (mut out, frames, peak) = if resumed {
+    // The origin the point's manifest records: its name and case file.
+    let origin = format!(
+        "case-{:08x}",
+        crc32fast::hash(format!("{}\n{identity}", case.name).as_bytes())
+    );
+    let (mut out, frames, peak, every) = if resumed {
         let c = restore(&mut sim, &path)?;
         let out = crate::io::out_dir::OutDir::reopen(dir)?;
-        (out, c.origin.frames, Some(c.peak_kinetic_energy_j))
+        let instead = "run without --resume (and with --replace) to start afresh";
+        checkpoint::check_run(&c, &path, &out, &origin, instead)?;
+        let every = a.checkpoint_every.unwrap_or(c.checkpoint_every);
+        (out, c.origin.frames, Some(c.peak_kinetic_energy_j), every)
     } else {
-        let out = crate::io::out_dir::OutDir::claim(dir, a.replace || a.resume)?;
-        (out, Outputs::default(), None)
+        let mut out = crate::io::out_dir::OutDir::claim(dir, a.replace || a.resume)?;
+        out.set_origin(&origin);
+        let every = a.checkpoint_every.unwrap_or(0);
+        (out, Outputs::default(), None, every)
     };
     let output = crate::run::Output {
         steps: case.steps,
@@ -366,7 +377,7 @@ pub fn run_alone(case: &Case, dir: &Path, a: &Alone) -> Result<Vec<Row>> {
             ..case.snapshots
         },
         progress: !a.quiet,
-        checkpoint_every: a.checkpoint_every,
+        checkpoint_every: every,
         stop: a.stop.clone(),
     };
     // The closed forms read the frames the comparison would: recorded in the same run (and
@@ -392,7 +403,7 @@ pub fn run_alone(case: &Case, dir: &Path, a: &Alone) -> Result<Vec<Row>> {
                 identity,
                 frames: recorded.lock().expect("not poisoned").clone(),
             };
-            checkpoint::save(out, checkpoint::CASE, origin, case.steps, sim, peak)
+            checkpoint::save_every(out, checkpoint::CASE, origin, case.steps, every, sim, peak)
         };
     // The point at its start (afresh, or at the checkpoint it resumed from), or at `at`.
     let mut rebuild = |at: Option<&Path>| {
