@@ -2,7 +2,9 @@
 //! files never panic, and either load or fail with exit code 2 naming a field or a line; the
 //! contact law conserves momentum (F_ij = -F_ji exactly, torques r_c x F with each sphere's
 //! own lever arm) and an isolated collision with e <= 1 never ends with more kinetic energy
-//! than it started with.
+//! than it started with. Random edits of a run's manifest and checkpoint (flipped bytes,
+//! truncation, garbage, listed names turned into paths) never make claim, `--replace` or a
+//! resume remove or alter a file gbpm did not write.
 
 mod common;
 
@@ -538,5 +540,187 @@ fn the_coulomb_cap_holds_just_above_it() {
             ft <= cap * (1.0 + 4.0 * Real::EPSILON),
             "excess {excess:e}: |Ft| = {ft:e} N above the cap {cap:e} N"
         );
+    }
+}
+
+// ---------------------------------------------------------------------------------------
+// (d) Edited manifests and checkpoints.
+
+/// A run directory to edit, made once: 20 spheres, 20 steps, snapshots and a checkpoint
+/// every 10 steps.
+fn template() -> &'static (tempfile::TempDir, Scenario) {
+    static DIR: std::sync::OnceLock<(tempfile::TempDir, Scenario)> = std::sync::OnceLock::new();
+    DIR.get_or_init(|| {
+        let dir = tempfile::tempdir().unwrap();
+        let mut s = Scenario::default();
+        s.particles.count = 20;
+        s.output.vtk_every = 10;
+        let opts = gbpm::run::RunOptions {
+            steps: Some(20),
+            checkpoint_every: 10,
+            threads: Some(1),
+            ..gbpm::run::RunOptions::new(s.clone(), dir.path())
+        };
+        gbpm::run::sandfill(&opts).unwrap();
+        (dir, s)
+    })
+}
+
+/// One edit of a run directory.
+#[derive(Debug, Clone)]
+enum Edit {
+    /// A byte of the manifest (at this fraction of its length) xor-ed with a mask.
+    FlipManifest(f64, u8),
+    /// The manifest cut at this fraction of its length.
+    CutManifest(f64),
+    /// The manifest replaced by these bytes.
+    GarbageManifest(Vec<u8>),
+    /// The k-th listed name replaced by this one.
+    Rename(usize, &'static str),
+    /// A byte of the checkpoint xor-ed with a mask.
+    FlipCheckpoint(f64, u8),
+    /// The checkpoint cut at this fraction of its length.
+    CutCheckpoint(f64),
+}
+
+/// Names a tampered manifest may list instead of an output: paths out of the directory, a
+/// user's file, an output-named file gbpm did not write.
+const FOREIGN: &[&str] = &[
+    "../outside.txt",
+    "../x",
+    "..",
+    ".",
+    "",
+    "/tmp/outside.txt",
+    "notes.txt",
+    "state-00000100.vtk",
+    "sub/trace.csv",
+    "trace.csv/../../outside.txt",
+    "manifest.json",
+];
+
+fn edit() -> impl Strategy<Value = Edit> {
+    prop_oneof![
+        (0.0..1.0f64, 1..=255u8).prop_map(|(a, m)| Edit::FlipManifest(a, m)),
+        (0.0..1.0f64).prop_map(Edit::CutManifest),
+        prop::collection::vec(any::<u8>(), 0..64).prop_map(Edit::GarbageManifest),
+        (0..64usize, prop::sample::select(FOREIGN)).prop_map(|(k, n)| Edit::Rename(k, n)),
+        (0.0..1.0f64, 1..=255u8).prop_map(|(a, m)| Edit::FlipCheckpoint(a, m)),
+        (0.0..1.0f64).prop_map(Edit::CutCheckpoint),
+    ]
+}
+
+fn apply_edit(dir: &Path, e: &Edit) {
+    let edit_file = |name: &str, f: &dyn Fn(&mut Vec<u8>)| {
+        let path = dir.join(name);
+        let mut bytes = std::fs::read(&path).unwrap_or_default();
+        f(&mut bytes);
+        std::fs::write(&path, bytes).unwrap();
+    };
+    let at = |bytes: &[u8], a: f64| ((bytes.len() as f64 * a) as usize).min(bytes.len());
+    let manifest = gbpm::io::out_dir::MANIFEST;
+    let checkpoint = gbpm::io::checkpoint::FILE;
+    match e {
+        Edit::FlipManifest(a, m) => edit_file(manifest, &|b| {
+            if !b.is_empty() {
+                let k = at(b, *a).min(b.len() - 1);
+                b[k] ^= m;
+            }
+        }),
+        Edit::CutManifest(a) => edit_file(manifest, &|b| b.truncate(at(b, *a))),
+        Edit::GarbageManifest(g) => edit_file(manifest, &|b| *b = g.clone()),
+        Edit::Rename(k, name) => edit_file(manifest, &|b| {
+            if let Ok(mut v) = serde_json::from_slice::<serde_json::Value>(b)
+                && let Some(files) = v["files"].as_array_mut()
+                && !files.is_empty()
+            {
+                let k = k % files.len();
+                files[k] = serde_json::Value::String(name.to_string());
+                *b = serde_json::to_vec_pretty(&v).unwrap();
+            }
+        }),
+        Edit::FlipCheckpoint(a, m) => edit_file(checkpoint, &|b| {
+            if !b.is_empty() {
+                let k = at(b, *a).min(b.len() - 1);
+                b[k] ^= m;
+            }
+        }),
+        Edit::CutCheckpoint(a) => edit_file(checkpoint, &|b| b.truncate(at(b, *a))),
+    }
+}
+
+/// Every entry under `dir` by name, with its bytes (a directory as empty).
+fn entries(dir: &Path) -> std::collections::BTreeMap<String, Vec<u8>> {
+    std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| {
+            let e = e.unwrap();
+            let bytes = std::fs::read(e.path()).unwrap_or_default();
+            (e.file_name().to_string_lossy().to_string(), bytes)
+        })
+        .collect()
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 200, ..ProptestConfig::default() })]
+
+    /// Whatever the edits, a claim (with or without `--replace`), a resume in the directory
+    /// or a fresh run with `--replace` either works or refuses; it never panics, never
+    /// removes or changes the user's files (`notes.txt`, `../outside.txt`, an unlisted
+    /// `state-00000100.vtk`), never writes outside the directory, and a refused claim
+    /// leaves the directory as it was.
+    #[test]
+    fn edited_manifests_and_checkpoints_never_cost_a_users_file(
+        edits in prop::collection::vec(edit(), 1..4),
+        unlisted in any::<bool>(),
+        op in 0..4usize,
+    ) {
+        let (template, scenario) = template();
+        let root = tempfile::tempdir().unwrap();
+        let dir = root.path().join("run");
+        std::fs::create_dir(&dir).unwrap();
+        for (name, bytes) in entries(template.path()) {
+            std::fs::write(dir.join(name), bytes).unwrap();
+        }
+        std::fs::write(root.path().join("outside.txt"), "outside").unwrap();
+        std::fs::write(dir.join("notes.txt"), "mine").unwrap();
+        if unlisted {
+            std::fs::write(dir.join("state-00000100.vtk"), "the user's").unwrap();
+        }
+        for e in &edits {
+            apply_edit(&dir, e);
+        }
+        let before = entries(&dir);
+        let checkpoint = dir.join(gbpm::io::checkpoint::FILE);
+        let opts = |replace| gbpm::run::RunOptions {
+            steps: Some(30),
+            threads: Some(1),
+            replace,
+            ..gbpm::run::RunOptions::new(scenario.clone(), &dir)
+        };
+        let result = match op {
+            0 => gbpm::io::out_dir::OutDir::claim(&dir, false).map(drop),
+            1 => gbpm::io::out_dir::OutDir::claim(&dir, true).map(drop),
+            2 => gbpm::run::restart(&opts(false), &checkpoint).map(drop),
+            _ => gbpm::run::sandfill(&opts(true)).map(drop),
+        };
+        if let Err(e) = &result {
+            prop_assert!(!matches!(e, Error::Run { .. }), "{e}");
+            if op < 2 {
+                prop_assert!(entries(&dir) == before, "a refused claim changed the directory: {e}");
+            }
+        }
+        let after = entries(&dir);
+        prop_assert_eq!(after.get("notes.txt").map(Vec::as_slice), Some(&b"mine"[..]));
+        if unlisted {
+            prop_assert_eq!(
+                after.get("state-00000100.vtk").map(Vec::as_slice),
+                Some(&b"the user's"[..]),
+                "{:?}", result
+            );
+        }
+        let outside = entries(root.path());
+        prop_assert_eq!(outside.len(), 2, "{:?}", outside.keys().collect::<Vec<_>>());
+        prop_assert_eq!(outside.get("outside.txt").map(Vec::as_slice), Some(&b"outside"[..]));
     }
 }
