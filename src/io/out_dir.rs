@@ -2,9 +2,9 @@
 //! `manifest.json` (named before they are written), each whole (see [`super::write_with`]),
 //! and never follows a symlink. A directory holding an earlier run's outputs is refused
 //! unless the run is told to replace them; then exactly the files that run's manifest lists
-//! are removed, once everything there is checked: a manifest that does not parse or names
-//! anything but a plain output name, or a file of an output's name that it does not list,
-//! is refused with nothing removed. The manifest carries the run's id (made when the run
+//! are removed, once everything there is checked: a manifest that does not parse, whose
+//! checksum does not hold or that names anything but a plain output name, or a file of an
+//! output's name that it does not list, is refused with nothing removed. The manifest carries the run's id (made when the run
 //! claims the directory) and its origin's hash, which tie a checkpoint to the directory
 //! ([`super::checkpoint::check_run`]).
 
@@ -52,6 +52,25 @@ struct Manifest {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     origin: Option<String>,
     files: BTreeSet<String>,
+    /// CRC-32 of the manifest's compact JSON without this field: a manifest changed after
+    /// gbpm wrote it (a corrupt disk, an edit) is refused, and nothing it lists is removed.
+    #[serde(default)]
+    crc32: Option<u32>,
+}
+
+impl Manifest {
+    /// The checksum of everything else in the manifest.
+    fn checksum(&self) -> u32 {
+        let bare = Manifest {
+            gbpm_version: self.gbpm_version.clone(),
+            run_id: self.run_id.clone(),
+            origin: self.origin.clone(),
+            files: self.files.clone(),
+            crc32: None,
+        };
+        let text = serde_json::to_string(&bare).expect("a manifest serialises");
+        crc32fast::hash(text.as_bytes())
+    }
 }
 
 /// An output directory claimed by a run.
@@ -329,6 +348,11 @@ impl OutDir {
             run_id: self.run_id.clone(),
             origin: self.origin.clone(),
             files: self.files.clone(),
+            crc32: None,
+        };
+        let manifest = Manifest {
+            crc32: Some(manifest.checksum()),
+            ..manifest
         };
         let text = serde_json::to_string_pretty(&manifest).expect("a manifest serialises");
         super::write_atomic(&self.file(MANIFEST), (text + "\n").as_bytes())
@@ -357,6 +381,17 @@ impl OutDir {
                 path: path.clone(),
                 reason,
             })?;
+        }
+        if m.crc32 != Some(m.checksum()) {
+            return Err(Error::Format {
+                path,
+                reason: match m.crc32 {
+                    None => "no checksum (`crc32`): not written by this gbpm".into(),
+                    Some(_) => "the checksum (`crc32`) does not match: the manifest changed \
+                                after gbpm wrote it"
+                        .into(),
+                },
+            });
         }
         Ok(m)
     }
