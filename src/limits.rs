@@ -116,6 +116,8 @@ pub fn check_domain_coordinate(x: Real) -> Result<(), String> {
             crate::error::number(x)
         ))
     }
+}
+
 /// Most points a case file's sweep may have: 10,000 (a grid's is the product of its lists'
 /// lengths, checked before any point is made). Each point is a run: 1e4 runs of the fastest
 /// case (two spheres, 0.1 s) take 17 minutes, of a 1 s case three hours; a grid of 1000^3

@@ -735,6 +735,8 @@ fn a_sphere_past_a_face_and_a_mesh_outside_the_domain_are_refused() {
     let (_, field, reason) = case_file_error(&above, "cases/sphere-mesh-face.toml");
     assert_eq!(field, "wall.0.file", "{reason}");
     assert!(reason.contains("outside the domain"), "{reason}");
+}
+
 /// A case named `..` wrote its outputs into the parent of `--out` (rc 0): now refused as the
 /// `name` field, at its line, before anything is written; a shipped case's errors name
 /// `cases/NAME.toml`, not the folder gbpm was built in.
