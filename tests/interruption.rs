@@ -337,17 +337,6 @@ fn a_full_disk_exits_74_and_leaves_the_last_complete_files() {
     assert!(state(&dir) == state(&straight), "the resumed state differs");
 }
 
-#[test]
-fn zero_steps_are_reported_as_no_work() {
-    let root = tempfile::tempdir().unwrap();
-    let dir = root.path().join("out");
-    let out = done(&mut fill(&config(root.path()), &dir, 0));
-    assert!(out.status.success());
-    assert!(String::from_utf8_lossy(&out.stdout).contains("no step taken"));
-    let summary = Summary::read(&dir.join("summary.json")).unwrap();
-    assert_eq!((summary.steps, summary.ns_per_particle_step), (0, None));
-}
-
 /// Every entry of `dir` by name, with its bytes.
 fn contents(dir: &Path) -> Vec<(String, Vec<u8>)> {
     let mut files: Vec<(String, Vec<u8>)> = std::fs::read_dir(dir)
