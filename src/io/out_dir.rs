@@ -4,9 +4,9 @@
 //! unless the run is told to replace them; then exactly the files that run's manifest lists
 //! are removed, once everything there is checked: a manifest that does not parse, whose
 //! checksum does not hold or that names anything but a plain output name, or a file of an
-//! output's name that it does not list, is refused with nothing removed. The manifest carries the run's id (made when the run
-//! claims the directory) and its origin's hash, which tie a checkpoint to the directory
-//! ([`super::checkpoint::check_run`]).
+//! output's name that it does not list, is refused with nothing removed. The manifest
+//! carries the run's id (made when the run claims the directory) and its origin's hash,
+//! which tie a checkpoint to the directory ([`super::checkpoint::check_run`]).
 
 use crate::{Error, Result};
 use serde::{Deserialize, Serialize};
