@@ -1320,3 +1320,147 @@ fn every_recorded_reference_passes_the_checks() {
         .sum::<usize>();
     assert_eq!(loaded, folders, "every recording folder belongs to a case");
 }
+
+/// The frames of a LAMMPS-style dump (from `ITEM: TIMESTEP`) or of YADE's `frames.txt` (from
+/// `frame STEP N`): (step, lines).
+fn frame_blocks(text: &str) -> Vec<(u64, Vec<String>)> {
+    let mut blocks: Vec<(u64, Vec<String>)> = Vec::new();
+    let lines: Vec<&str> = text.lines().collect();
+    for (k, l) in lines.iter().enumerate() {
+        let step = match l.strip_prefix("frame ") {
+            Some(rest) => rest.split_whitespace().next(),
+            None if l.starts_with("ITEM: TIMESTEP") => lines.get(k + 1).copied(),
+            None => None,
+        };
+        match step.and_then(|s| s.trim().parse().ok()) {
+            Some(s) => blocks.push((s, vec![l.to_string()])),
+            None => blocks
+                .last_mut()
+                .expect("a frame first")
+                .1
+                .push(l.to_string()),
+        }
+    }
+    blocks
+}
+
+/// Every file of `tests/impossible/CODE/RUN/` (see its README) put into a copy of the
+/// recording of RUN makes `gbpm compare --reference` fail with exit code 2 and the error the
+/// file expects; the untouched copy passes, so that each failure is the edit's.
+/// Reproduced before the fix: 13 of the 34 files passed (exit 0), the others failed by a
+/// trajectory row at best, not for their reason.
+#[test]
+fn every_impossible_frame_fails_compare() {
+    let _spawn = SPAWN.lock().unwrap_or_else(|e| e.into_inner());
+    let corpus = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/impossible");
+    // The shipped case of each run folder: its one point's folder name.
+    let shipped: Vec<(String, String)> = (compare::suite::list().into_iter())
+        .filter_map(|name| {
+            let points = gbpm::case::load(&compare::suite::find(&name).unwrap()).unwrap();
+            let [point] = &points[..] else { return None };
+            Some((point.folder_name(), name))
+        })
+        .collect();
+    let gbpm = |code: Code, run: &str, root: &Path| {
+        let out = tempfile::tempdir().unwrap();
+        let case = (shipped.iter().find(|(folder, _)| folder == run))
+            .unwrap_or_else(|| panic!("tests/impossible: {run} is no shipped case's run"))
+            .1
+            .clone();
+        let o = std::process::Command::new(env!("CARGO_BIN_EXE_gbpm"))
+            .args(["compare", &case, "--code", code.name(), "--reference"])
+            .arg(root)
+            .arg("--out")
+            .arg(out.path())
+            .output()
+            .unwrap();
+        let text = format!(
+            "{}{}",
+            String::from_utf8_lossy(&o.stdout),
+            String::from_utf8_lossy(&o.stderr)
+        );
+        (o.status.code(), text)
+    };
+    let mut wrong = Vec::new();
+    let mut tried = 0;
+    for code in Code::ALL {
+        let runs = std::fs::read_dir(corpus.join(code.name())).unwrap();
+        let mut of_code = 0;
+        for run in runs {
+            let run = run.unwrap();
+            let name = run.file_name().to_string_lossy().to_string();
+            let recorded = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+                .join("reference")
+                .join(code.name())
+                .join(&name);
+            let fresh = || {
+                let root = tempfile::tempdir().unwrap();
+                let dir = root.path().join(code.name()).join(&name);
+                std::fs::create_dir_all(&dir).unwrap();
+                for e in std::fs::read_dir(&recorded).unwrap() {
+                    let e = e.unwrap();
+                    std::fs::copy(e.path(), dir.join(e.file_name())).unwrap();
+                }
+                (root, dir)
+            };
+            let (root, _) = fresh();
+            let (rc, text) = gbpm(code, &name, root.path());
+            assert_eq!(
+                rc,
+                Some(0),
+                "the untouched {} {name} fails: {text}",
+                code.name()
+            );
+            for entry in std::fs::read_dir(run.path()).unwrap() {
+                let path = entry.unwrap().path();
+                let text = std::fs::read_to_string(&path).unwrap();
+                let header = |key: &str| -> Vec<String> {
+                    (text.lines())
+                        .filter_map(|l| l.strip_prefix(&format!("# {key}: ")))
+                        .map(String::from)
+                        .collect()
+                };
+                let (file, expect) = (header("file"), header("expect"));
+                let body: String = (text.lines())
+                    .filter(|l| !l.starts_with('#'))
+                    .map(|l| format!("{l}\n"))
+                    .collect();
+                let [(step, block)] = &frame_blocks(&body)[..] else {
+                    panic!("{}: not one frame", path.display());
+                };
+                assert!(file.len() == 1 && !expect.is_empty(), "{}", path.display());
+                let (root, dir) = fresh();
+                let target = dir.join(&file[0]);
+                let old = std::fs::read_to_string(&target).unwrap();
+                let mut blocks = frame_blocks(&old);
+                let at = blocks.iter().position(|(s, _)| s == step);
+                let at = at.unwrap_or_else(|| panic!("{}: no step {step}", path.display()));
+                assert_ne!(
+                    &blocks[at].1,
+                    block,
+                    "{}: the frame is the recording's",
+                    path.display()
+                );
+                blocks[at].1 = block.clone();
+                let new: String = (blocks.iter().flat_map(|(_, b)| b))
+                    .map(|l| format!("{l}\n"))
+                    .collect();
+                std::fs::write(&target, new).unwrap();
+                let (rc, got) = gbpm(code, &name, root.path());
+                let must = ["error: ".to_string()];
+                if rc != Some(2) || !must.iter().chain(&expect).all(|e| got.contains(e.as_str())) {
+                    wrong.push(format!("{} (exit {rc:?}): {got}", path.display()));
+                }
+                tried += 1;
+                of_code += 1;
+            }
+        }
+        assert!(of_code > 0, "no impossible frame of {}", code.name());
+    }
+    assert!(
+        wrong.is_empty(),
+        "{} of {tried} impossible frames do not fail with their error:\n{}",
+        wrong.len(),
+        wrong.join("\n")
+    );
+}

@@ -123,6 +123,15 @@ fn dump_blocks<'a>(
         expect(k + 2, count_item)?;
         let count = number(k + 3)? as usize;
         expect(k + 4, "ITEM: BOX BOUNDS")?;
+        for axis in 0..3 {
+            box_bounds(
+                path,
+                k + 6 + axis,
+                lines.get(k + 5 + axis).copied(),
+                step,
+                axis,
+            )?;
+        }
         let header = k + 8;
         expect(header, data_item)?;
         let columns: Vec<&str> = lines[header][data_item.len()..]
@@ -152,6 +161,30 @@ fn dump_blocks<'a>(
         k = start + count;
     }
     Ok(blocks)
+}
+
+/// A line of a dump's `ITEM: BOX BOUNDS` (`lo hi`, a triclinic box's tilt after them): two
+/// finite numbers, `lo` below `hi`; `line` is 1-based, `axis` 0 to 2.
+fn box_bounds(path: &Path, line: usize, text: Option<&str>, step: u64, axis: usize) -> Result<()> {
+    let axis = ["x", "y", "z"][axis];
+    let fields: Vec<&str> = text.unwrap_or("").split_whitespace().collect();
+    let (Some(lo), Some(hi)) = (fields.first(), fields.get(1)) else {
+        return Err(at(
+            path,
+            line,
+            format!("step {step}: expected the box's {axis} bounds `lo hi` (truncated?)"),
+        ));
+    };
+    let lo = finite(path, line, &format!("box {axis}lo"), lo)?;
+    let hi = finite(path, line, &format!("box {axis}hi"), hi)?;
+    if lo >= hi {
+        return Err(at(
+            path,
+            line,
+            format!("step {step}: box bounds {axis}lo = {lo:e} >= {axis}hi = {hi:e}: not ordered"),
+        ));
+    }
+    Ok(())
 }
 
 fn read_text(path: &Path) -> Result<String> {

@@ -4,6 +4,7 @@
 //! against its closed form where one exists.
 
 pub mod observe;
+pub mod plausible;
 pub mod suite;
 
 use crate::case::Case;
@@ -300,9 +301,10 @@ pub fn recorded_reference(code: Code, case: &Case, root: &Path, dir: &Path) -> R
 
 /// Parses the outputs a reference code left in `dir` (a live run or a recorded reference),
 /// and checks them against `case`: frames and contact pairs exactly at the case's dumps,
-/// energies at its thermo steps. A missing, extra or duplicated frame, a run of another
-/// length, a bad value or id is an error naming the file (and the line where there is one),
-/// never a comparison that may pass.
+/// energies at its thermo steps, each frame physically possible ([`plausible::check`]). A
+/// missing, extra or duplicated frame, a run of another length, a bad value or id, a sphere
+/// out of the box, too fast, or a listed contact that does not touch is an error naming the
+/// file (and the line or step), never a comparison that may pass.
 pub fn load_reference(code: Code, case: &Case, dir: &Path) -> Result<Outputs> {
     let n = case.particles.len();
     // A case whose spheres come and go has no frames of the same spheres to read.
@@ -377,6 +379,8 @@ pub fn load_reference(code: Code, case: &Case, dir: &Path) -> Result<Outputs> {
         &thermo,
         case.dump_every,
     )?;
+    let path = |k: usize| dir.join(files[k]);
+    plausible::check(code, case, &out, &path(0), &path(1), &path(2))?;
     Ok(out)
 }
 
