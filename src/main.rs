@@ -541,15 +541,17 @@ fn finish(
     Ok(())
 }
 
-fn report(out: &std::path::Path, rows: &[compare::suite::Row]) -> gbpm::Result<bool> {
+/// Prints and writes `rows`; true when they pass ([`compare::suite::verdict`]: a
+/// `comparison` must have tested a row).
+fn report(
+    out: &std::path::Path,
+    rows: &[compare::suite::Row],
+    comparison: bool,
+) -> gbpm::Result<bool> {
     print!("{}", compare::suite::table(rows));
     compare::suite::write(out, rows)?;
-    let pass = rows.iter().all(|r| r.metric.pass());
-    println!(
-        "{}: {}",
-        out.join("compare.csv").display(),
-        if pass { "pass" } else { "FAIL" }
-    );
+    let (pass, verdict) = compare::suite::verdict(rows, comparison);
+    println!("{}: {verdict}", out.join("compare.csv").display());
     Ok(pass)
 }
 
@@ -581,7 +583,7 @@ fn run_case(a: &CaseArgs, mut alone: compare::suite::Alone) -> gbpm::Result<bool
             );
         }
     }
-    report(&out, &rows)
+    report(&out, &rows, false)
 }
 
 #[allow(clippy::too_many_arguments)]
@@ -614,7 +616,7 @@ fn compare(
             None => compare::run_reference(code, case, dir),
         },
     )?;
-    report(&out, &rows)
+    report(&out, &rows, true)
 }
 
 fn integrators(quick: bool, out: &std::path::Path, g: &Global) -> gbpm::Result<()> {

@@ -1464,3 +1464,63 @@ fn every_impossible_frame_fails_compare() {
         wrong.join("\n")
     );
 }
+
+/// A comparison in which no row is tested is not a pass: LAMMPS cannot run sphere-mesh-face
+/// (no mesh walls), so `gbpm compare sphere-mesh-face --code lammps` compares nothing and
+/// fails (exit 1) saying so; a `gbpm run` of the same case, which has no closed form, is not a
+/// comparison and succeeds, saying that nothing was compared. Reproduced before the fix:
+/// both printed `compare.csv: pass` with exit 0.
+#[test]
+fn a_comparison_with_no_row_tested_fails() {
+    let _spawn = SPAWN.lock().unwrap_or_else(|e| e.into_inner());
+    let reference = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("reference");
+    let out = tempfile::tempdir().unwrap();
+    let gbpm = |args: &[&str], out: &Path| {
+        let o = std::process::Command::new(env!("CARGO_BIN_EXE_gbpm"))
+            .args(args)
+            .arg("--out")
+            .arg(out)
+            .output()
+            .unwrap();
+        let text = String::from_utf8_lossy(&o.stdout).to_string();
+        (o.status.code(), text + &String::from_utf8_lossy(&o.stderr))
+    };
+    let (rc, text) = gbpm(
+        &[
+            "compare",
+            "sphere-mesh-face",
+            "--code",
+            "lammps",
+            "--reference",
+            reference.to_str().unwrap(),
+        ],
+        &out.path().join("compare"),
+    );
+    assert_eq!(rc, Some(1), "{text}");
+    assert!(
+        text.contains("skipped: lammps")
+            && text.contains("compare.csv: FAIL: no row tested")
+            && !text.contains(": pass"),
+        "{text}"
+    );
+    // The same case with a code that runs it: its rows tested, a pass.
+    let (rc, text) = gbpm(
+        &[
+            "compare",
+            "sphere-mesh-face",
+            "--code",
+            "liggghts,lammps",
+            "--reference",
+            reference.to_str().unwrap(),
+        ],
+        &out.path().join("both"),
+    );
+    assert_eq!(rc, Some(0), "{text}");
+    assert!(text.contains("compare.csv: pass"), "{text}");
+    let (rc, text) = gbpm(&["-q", "run", "sphere-mesh-face"], &out.path().join("run"));
+    assert_eq!(rc, Some(0), "{text}");
+    assert!(
+        text.contains("no closed form to check: not a comparison") && !text.contains(": pass"),
+        "{text}"
+    );
+}

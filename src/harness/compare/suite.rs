@@ -255,7 +255,11 @@ pub fn table(rows: &[Row]) -> String {
             m.reference,
             m.rel_error,
             tol,
-            if m.pass() { "ok" } else { "FAIL" }
+            match (m.pass(), m.metric.starts_with("skipped:")) {
+                (_, true) => "skip",
+                (true, false) => "ok",
+                (false, false) => "FAIL",
+            }
         );
     }
     let tested = rows.iter().filter(|r| r.metric.tolerance.is_some()).count();
@@ -274,6 +278,30 @@ pub fn table(rows: &[Row]) -> String {
         skipped
     );
     s
+}
+
+/// The verdict on `rows` and the word that says it: every row within its bound, and, for a
+/// comparison (`gbpm compare`), at least one row tested: a comparison whose codes were all
+/// skipped, or whose case bounds none of its observables for them, compared nothing and
+/// fails. A case run alone (`gbpm run`) without a tested closed form is not a comparison,
+/// and passes saying so.
+pub fn verdict(rows: &[Row], comparison: bool) -> (bool, String) {
+    let failed = rows.iter().filter(|r| !r.metric.pass()).count();
+    let tested = rows.iter().filter(|r| r.metric.tolerance.is_some()).count();
+    match (failed, tested, comparison) {
+        (0, 0, true) => (
+            false,
+            "FAIL: no row tested (every code was skipped, or the case bounds none of its \
+             observables for the codes run): nothing was compared"
+                .into(),
+        ),
+        (0, 0, false) => (
+            true,
+            "no row tested: the case has no closed form to check: not a comparison".into(),
+        ),
+        (0, _, _) => (true, "pass".into()),
+        (n, _, _) => (false, format!("FAIL ({n} of {tested} tested rows)")),
+    }
 }
 
 /// How `gbpm run` runs each point: its outputs, checkpoints and resumption.
