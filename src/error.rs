@@ -142,7 +142,7 @@ pub enum Error {
 }
 
 /// The name of a signal gbpm handles.
-fn signal_name(signal: i32) -> String {
+pub fn signal_name(signal: i32) -> String {
     match signal {
         2 => "SIGINT".into(),
         15 => "SIGTERM".into(),

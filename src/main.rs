@@ -136,6 +136,10 @@ enum Command {
         /// of running the program; every check but the freshness of a live run applies.
         #[arg(long, value_name = "DIR")]
         reference: Option<std::path::PathBuf>,
+        /// Kill a reference program still running after this many seconds [default: scaled
+        /// from the case's spheres and steps, at least 300 s].
+        #[arg(long, value_name = "SECONDS", value_parser = clap::value_parser!(u64).range(1..))]
+        timeout: Option<u64>,
     },
     /// Case files: the commented example, the shipped cases, or a check of one.
     Case {
@@ -595,6 +599,7 @@ fn compare(
     seed: Option<u64>,
     dt_scale: u64,
     reference: Option<&std::path::Path>,
+    timeout: Option<u64>,
 ) -> gbpm::Result<bool> {
     let extra: Vec<(String, String)> = seed
         .map(|s| ("lattice.0.seed".to_string(), s.to_string()))
@@ -605,6 +610,13 @@ fn compare(
         .into_iter()
         .map(|c| c.with_dt_scale(dt_scale))
         .collect();
+    // A signal ends the reference program running (its process group) and the comparison
+    // (exit 130 or 143); one during gbpm's own run takes effect when it ends.
+    let watch = compare::Watch {
+        timeout: timeout.map(std::time::Duration::from_secs),
+        stop: Some(stop_on_signals()?),
+    };
+    let program = |code: Code| std::ffi::OsString::from(code.executable());
     let rows = compare::suite::run(
         &cases,
         codes,
@@ -613,10 +625,16 @@ fn compare(
         search.map(SearchKind::name),
         &|code, case, dir| match reference {
             Some(root) => compare::recorded_reference(code, case, root, dir),
-            None => compare::run_reference(code, case, dir),
+            None => compare::run_reference_watched(code, &program(code), case, dir, &watch),
         },
-    )?;
-    report(&out, &rows, true)
+    );
+    if let Err(Error::Interrupted { signal, .. }) = &rows {
+        eprintln!(
+            "interrupted by {}: the reference run was ended, nothing compared",
+            gbpm::error::signal_name(*signal)
+        );
+    }
+    report(&out, &rows?, true)
 }
 
 fn integrators(quick: bool, out: &std::path::Path, g: &Global) -> gbpm::Result<()> {
@@ -737,6 +755,7 @@ fn main() -> ExitCode {
             seed,
             dt_scale,
             reference,
+            timeout,
         } => match compare(
             &case,
             &code,
@@ -745,6 +764,7 @@ fn main() -> ExitCode {
             seed,
             dt_scale,
             reference.as_deref(),
+            timeout,
         ) {
             Ok(true) => Ok(()),
             Ok(false) => return ExitCode::from(1),

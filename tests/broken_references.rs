@@ -1524,3 +1524,168 @@ fn a_comparison_with_no_row_tested_fails() {
         "{text}"
     );
 }
+
+/// True while process `pid` runs (a zombie, dead but not reaped by its parent, is not).
+fn alive(pid: u32) -> bool {
+    std::fs::read_to_string(format!("/proc/{pid}/stat"))
+        .ok()
+        .and_then(|s| {
+            let state = s.rsplit_once(") ")?.1.chars().next()?;
+            Some(!matches!(state, 'Z' | 'X'))
+        })
+        .unwrap_or(false)
+}
+
+/// The pids a [`hang`] stand-in wrote in `dir` (itself and its background child), once it
+/// has written them (waiting up to a minute).
+fn hung_pids(dir: &Path) -> Vec<u32> {
+    let path = dir.join("pids.txt");
+    let start = std::time::Instant::now();
+    loop {
+        if let Ok(text) = std::fs::read_to_string(&path)
+            && text.lines().count() == 2
+        {
+            return text.lines().map(|l| l.trim().parse().unwrap()).collect();
+        }
+        assert!(start.elapsed().as_secs() < 60, "the stand-in never started");
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+}
+
+/// A stand-in that never ends: a child of its own in the background (as mpirun's ranks),
+/// both pids and its TMPDIR written to its folder, then a wait for ever.
+fn hang(dir: &Path, name: &str) -> PathBuf {
+    script(
+        dir,
+        name,
+        "sleep 100000 & echo \"$TMPDIR\" > tmp.txt; echo $$ > pids.tmp; echo $! >> pids.tmp; \
+         mv pids.tmp pids.txt; wait",
+    )
+}
+
+/// A reference program that never exits is killed at its timeout, with its children (its
+/// process group), its temporary folder removed, and an error naming the code and the
+/// timeout. Reproduced before the fix: `run_reference_with` never returned.
+#[test]
+fn a_reference_run_that_never_ends_is_killed_at_its_timeout() {
+    let _spawn = SPAWN.lock().unwrap_or_else(|e| e.into_inner());
+    let case = case(&[]);
+    let bin = tempfile::tempdir().unwrap();
+    let program = hang(bin.path(), "hangs");
+    for code in Code::ALL {
+        let dir = tempfile::tempdir().unwrap();
+        let watch = compare::Watch {
+            timeout: Some(std::time::Duration::from_secs(1)),
+            stop: None,
+        };
+        let start = std::time::Instant::now();
+        let e =
+            compare::run_reference_watched(code, program.as_os_str(), &case, dir.path(), &watch)
+                .unwrap_err();
+        assert!(start.elapsed().as_secs() < 30, "{:?}", start.elapsed());
+        let text = e.to_string();
+        assert!(
+            text.starts_with(&format!(
+                "{}: did not finish within its timeout of 1 s",
+                code.name()
+            )) && text.contains("--timeout"),
+            "{text}"
+        );
+        assert_eq!(e.exit_code(), 2);
+        for pid in hung_pids(dir.path()) {
+            assert!(!alive(pid), "{}: process {pid} still runs", code.name());
+        }
+        let tmp = std::fs::read_to_string(dir.path().join("tmp.txt")).unwrap();
+        assert!(
+            !Path::new(tmp.trim()).exists(),
+            "{} left {tmp}",
+            code.name()
+        );
+    }
+    // The default: floor plus the case's particle-steps at the slow rate.
+    let t = compare::timeout(&case).as_secs_f64();
+    let want = compare::TIMEOUT_FLOOR_S + compare::SLOW_S_PER_PARTICLE_STEP * 2.0 * 4000.0;
+    assert!((t - want).abs() < 1e-6, "{t} {want}");
+}
+
+/// SIGINT or SIGTERM to `gbpm compare` while the reference program runs ends the program
+/// and its children, removes its temporary folder, and exits 130 or 143; `--timeout` ends a
+/// program that hangs, exit 2 with the code named. The stand-in is `liggghts` first on PATH.
+/// Reproduced before the fix: gbpm died by the signal itself (no exit code), the stand-in and
+/// its child kept running, and a `gbpm-session*` folder stayed in TMPDIR.
+#[test]
+fn an_interrupted_compare_ends_its_reference_run_and_cleans_up() {
+    let _spawn = SPAWN.lock().unwrap_or_else(|e| e.into_inner());
+    let bin = tempfile::tempdir().unwrap();
+    hang(bin.path(), "liggghts");
+    let path = std::env::join_paths(
+        std::iter::once(bin.path().to_path_buf())
+            .chain(std::env::split_paths(&std::env::var_os("PATH").unwrap())),
+    )
+    .unwrap();
+    let gbpm = |tmp: &Path, out: &Path, extra: &[&str]| {
+        std::process::Command::new(env!("CARGO_BIN_EXE_gbpm"))
+            .args(["-q", "compare", "two-sphere", "--code", "liggghts", "--out"])
+            .arg(out)
+            .args(extra)
+            .env("PATH", &path)
+            .env("TMPDIR", tmp)
+            .stdout(std::process::Stdio::piped())
+            .stderr(std::process::Stdio::piped())
+            .spawn()
+            .unwrap()
+    };
+    let sessions = |tmp: &Path| -> Vec<String> {
+        (std::fs::read_dir(tmp).unwrap())
+            .map(|e| e.unwrap().file_name().to_string_lossy().to_string())
+            .filter(|n| n.starts_with("gbpm-session"))
+            .collect()
+    };
+    for (signal, rc) in [("INT", 130), ("TERM", 143)] {
+        let tmp = tempfile::tempdir().unwrap();
+        let out = tempfile::tempdir().unwrap();
+        let child = gbpm(tmp.path(), out.path(), &[]);
+        let pids = hung_pids(&out.path().join("two-sphere/liggghts"));
+        assert_eq!(
+            sessions(tmp.path()).len(),
+            1,
+            "the run's folder is there while it runs"
+        );
+        let kill = std::process::Command::new("kill")
+            .args([format!("-{signal}"), child.id().to_string()])
+            .status()
+            .unwrap();
+        assert!(kill.success());
+        let o = child.wait_with_output().unwrap();
+        let stderr = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(
+            o.status.code(),
+            Some(rc),
+            "SIG{signal}: {:?} {stderr}",
+            o.status
+        );
+        assert!(
+            stderr.contains(&format!("interrupted by SIG{signal}")),
+            "{stderr}"
+        );
+        for pid in pids {
+            assert!(!alive(pid), "SIG{signal}: process {pid} still runs");
+        }
+        assert_eq!(sessions(tmp.path()), Vec::<String>::new(), "SIG{signal}");
+    }
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tempfile::tempdir().unwrap();
+    let o = gbpm(tmp.path(), out.path(), &["--timeout", "1"])
+        .wait_with_output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{stderr}");
+    assert!(
+        stderr.contains("liggghts: did not finish within its timeout of 1 s"),
+        "{stderr}"
+    );
+    for pid in hung_pids(&out.path().join("two-sphere/liggghts")) {
+        assert!(!alive(pid), "process {pid} still runs");
+    }
+    assert_eq!(sessions(tmp.path()), Vec::<String>::new());
+}

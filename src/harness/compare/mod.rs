@@ -169,15 +169,59 @@ pub fn run_reference(code: Code, case: &Case, dir: &Path) -> Result<Outputs> {
     run_reference_with(code, std::ffi::OsStr::new(code.executable()), case, dir)
 }
 
-/// [`run_reference`] with `program` run in place of the code's own executable (same
-/// arguments; tests give a stand-in). The outputs an earlier run left in `dir` are removed
-/// first, and each output must have been written by this run ([`check_written`]).
+/// [`run_reference_watched`] with the case's [`timeout`] and no signal to stop on.
 pub fn run_reference_with(
     code: Code,
     program: &std::ffi::OsStr,
     case: &Case,
     dir: &Path,
 ) -> Result<Outputs> {
+    run_reference_watched(code, program, case, dir, &Watch::default())
+}
+
+/// What a live reference run is stopped by: a time limit, and a signal's flag.
+#[derive(Debug, Clone, Default)]
+pub struct Watch {
+    /// The longest the program may run; `None`: the case's [`timeout`].
+    pub timeout: Option<std::time::Duration>,
+    /// Holds a signal's number (SIGINT, SIGTERM) once the run is to stop.
+    pub stop: Option<std::sync::Arc<std::sync::atomic::AtomicUsize>>,
+}
+
+/// The slowest a reference code is taken to run, s per particle-step: 10 times the slowest
+/// measured at scale (YADE, 2.1 us on sandfill-4060 on 2 cores; LIGGGHTS and LAMMPS under
+/// 0.3 us).
+pub const SLOW_S_PER_PARTICLE_STEP: Real = 20e-6;
+
+/// The time every reference run is given besides its steps, s: a program's start (YADE's
+/// Python takes seconds) on a loaded machine.
+pub const TIMEOUT_FLOOR_S: Real = 300.0;
+
+/// How long a reference run of `case` may take before it is killed: `TIMEOUT_FLOOR_S +
+/// SLOW_S_PER_PARTICLE_STEP * spheres * steps` (the most spheres the run holds, inserted ones
+/// counted): an hour for the 4060-sphere fill, five minutes for two spheres. A program that
+/// never ends (a hung MPI job, a deck waiting on input) fails there instead of hanging
+/// `gbpm compare`; `--timeout` sets another.
+pub fn timeout(case: &Case) -> std::time::Duration {
+    let work = case.most_spheres().max(1) as Real * case.steps as Real;
+    std::time::Duration::from_secs_f64(TIMEOUT_FLOOR_S + SLOW_S_PER_PARTICLE_STEP * work)
+}
+
+/// [`run_reference`] with `program` run in place of the code's own executable (same
+/// arguments; tests give a stand-in), stopped by `watch`. The outputs an earlier run left in
+/// `dir` are removed first, and each output must have been written by this run
+/// ([`check_written`]). The program runs in a process group of its own (mpirun's ranks with
+/// it) and is ended as a group ([`wait_watched`]): past its timeout (an error naming the code
+/// and the limit), or on a signal ([`Error::Interrupted`]); its temporary folder is removed
+/// either way.
+pub fn run_reference_watched(
+    code: Code,
+    program: &std::ffi::OsStr,
+    case: &Case,
+    dir: &Path,
+    watch: &Watch,
+) -> Result<Outputs> {
+    stopped(watch)?;
     write_deck(code, case, dir)?;
     remove_outputs(code, dir)?;
     let deck = dir.join(code.deck());
@@ -235,28 +279,108 @@ pub fn run_reference_with(
         .prefix("gbpm-session")
         .tempdir()
         .map_err(|e| Error::io(std::env::temp_dir(), e))?;
-    let output = cmd
-        .current_dir(dir)
+    // The console output straight into its file (stderr after stdout, in the order written):
+    // no pipe for a program to fill while nobody reads it.
+    let log = dir.join(STDOUT);
+    let console = std::fs::File::create(&log).map_err(|e| Error::io(&log, e))?;
+    let errors = console.try_clone().map_err(|e| Error::io(&log, e))?;
+    use std::os::unix::process::CommandExt as _;
+    cmd.current_dir(dir)
         .env("TMPDIR", session.path())
         .env("OMPI_MCA_orte_tmpdir_base", session.path())
-        .output()
+        .stdin(std::process::Stdio::null())
+        .stdout(console)
+        .stderr(errors)
+        .process_group(0);
+    let child = cmd
+        .spawn()
         .map_err(|e| Error::io(if mpi { "mpirun" } else { code.name() }, e))?;
-    let log = dir.join(STDOUT);
-    std::fs::write(&log, [&output.stdout[..], &output.stderr[..]].concat())
-        .map_err(|e| Error::io(&log, e))?;
-    if !output.status.success() {
+    let limit = watch.timeout.unwrap_or_else(|| timeout(case));
+    let status = wait_watched(code, child, limit, watch)?;
+    drop(session);
+    if !status.success() {
+        let text = std::fs::read(&log).map_err(|e| Error::io(&log, e))?;
         return Err(Error::Format {
             path: log,
             reason: format!(
-                "{} exited with {}; its console output ends:\n{}",
+                "{} exited with {status}; its console output ends:\n{}",
                 code.name(),
-                output.status,
-                last_lines(&output.stdout, &output.stderr, 12)
+                last_lines(&text, &[], 12)
             ),
         });
     }
     check_written(code, dir, since)?;
     load_reference(code, case, dir)
+}
+
+/// An error when `watch`'s signal came: [`Error::Interrupted`] with its number (step 0: no
+/// step of gbpm's is in question).
+fn stopped(watch: &Watch) -> Result<()> {
+    let signal = (watch.stop.as_ref()).map_or(0, |s| s.load(std::sync::atomic::Ordering::SeqCst));
+    match signal {
+        0 => Ok(()),
+        s => Err(Error::Interrupted {
+            signal: s as i32,
+            step: 0,
+        }),
+    }
+}
+
+/// How long a program ended by SIGTERM is given before SIGKILL.
+const GRACE: std::time::Duration = std::time::Duration::from_secs(2);
+
+/// Waits for `child` (the leader of its own process group) to exit, checking `watch`'s
+/// signal and the time `limit` every 20 ms; on either, ends the whole group (SIGTERM, then
+/// SIGKILL after [`GRACE`]) and returns the error: the signal's [`Error::Interrupted`], or
+/// the timeout naming the code and the limit.
+fn wait_watched(
+    code: Code,
+    mut child: std::process::Child,
+    limit: std::time::Duration,
+    watch: &Watch,
+) -> Result<std::process::ExitStatus> {
+    let wait =
+        |child: &mut std::process::Child| child.try_wait().map_err(|e| Error::io(code.name(), e));
+    let start = Instant::now();
+    loop {
+        if let Some(status) = wait(&mut child)? {
+            return Ok(status);
+        }
+        let late = start.elapsed() > limit;
+        if let Err(e) = stopped(watch) {
+            end_group(&mut child);
+            return Err(e);
+        }
+        if late {
+            end_group(&mut child);
+            return Err(Error::Format {
+                path: PathBuf::from(code.name()),
+                reason: format!(
+                    "did not finish within its timeout of {:.0} s and was killed (the \
+                     timeout scales with the case's spheres and steps; give another with \
+                     `gbpm compare --timeout SECONDS`)",
+                    limit.as_secs_f64()
+                ),
+            });
+        }
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+}
+
+/// Ends `child`'s process group: SIGTERM, up to [`GRACE`] for the leader to exit, then
+/// SIGKILL to whatever of the group is left; the leader is reaped.
+fn end_group(child: &mut std::process::Child) {
+    let group = -(child.id() as libc::pid_t);
+    // SAFETY: kill(2) with a negative pid signals the group the child leads; no memory is
+    // touched.
+    unsafe { libc::kill(group, libc::SIGTERM) };
+    let start = Instant::now();
+    while start.elapsed() < GRACE && matches!(child.try_wait(), Ok(None)) {
+        std::thread::sleep(std::time::Duration::from_millis(10));
+    }
+    // SAFETY: as above; a group already gone is ESRCH, ignored.
+    unsafe { libc::kill(group, libc::SIGKILL) };
+    let _ = child.wait();
 }
 
 /// The last `n` lines of a program's console output (stdout, then stderr) that are not blank
