@@ -1689,3 +1689,41 @@ fn an_interrupted_compare_ends_its_reference_run_and_cleans_up() {
     }
     assert_eq!(sessions(tmp.path()), Vec::<String>::new());
 }
+
+/// A thermo row whose kinetic energy no energy of the case gives (1e3 J where two spheres of
+/// 10 mg at 0.5 m/s hold 2.6e-6 J), or a negative one, is an error naming the code, file and
+/// step, though no observable of two-sphere reads the energies. Reproduced before the fix:
+/// both passed.
+#[test]
+fn an_impossible_kinetic_energy_is_an_error() {
+    let case = case(&[]);
+    for code in Code::ALL {
+        let (file, column) = match code {
+            Code::Liggghts => ("log.liggghts", 2),
+            Code::Lammps => ("log.lammps", 2),
+            Code::Yade => ("thermo.txt", 1),
+        };
+        for (value, why) in [("1e3", "outside [0, "), ("-1e-9", "outside [0, ")] {
+            let root = tempfile::tempdir().unwrap();
+            let dir = copy(code, root.path());
+            let path = dir.join(file);
+            let text = std::fs::read_to_string(&path).unwrap();
+            let n = 1
+                + (text.lines())
+                    .position(|l| l.split_whitespace().next() == Some("2000"))
+                    .unwrap();
+            std::fs::write(&path, set_field(n, column, value)(&text)).unwrap();
+            let e = outcome(code, &case, &dir).map(|_| "PASSES").unwrap_err();
+            assert!(
+                e.contains(file)
+                    && e.contains(&format!(
+                        "{}: step 2000: kinetic energy {value}",
+                        code.name()
+                    ))
+                    && e.contains(why),
+                "{}: {e}",
+                code.name()
+            );
+        }
+    }
+}
