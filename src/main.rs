@@ -611,7 +611,8 @@ fn compare(
         .map(|c| c.with_dt_scale(dt_scale))
         .collect();
     // A signal ends the reference program running (its process group) and the comparison
-    // (exit 130 or 143); one during gbpm's own run takes effect when it ends.
+    // (exit 130 or 143); one during gbpm's own run, or while recorded outputs are read, takes
+    // effect when that ends.
     let watch = compare::Watch {
         timeout: timeout.map(std::time::Duration::from_secs),
         stop: Some(stop_on_signals()?),
@@ -624,10 +625,13 @@ fn compare(
         integrator.map(IntegratorKind::name),
         search.map(SearchKind::name),
         &|code, case, dir| match reference {
-            Some(root) => compare::recorded_reference(code, case, root, dir),
+            Some(root) => watch
+                .check()
+                .and_then(|_| compare::recorded_reference(code, case, root, dir)),
             None => compare::run_reference_watched(code, &program(code), case, dir, &watch),
         },
-    );
+    )
+    .and_then(|rows| watch.check().map(|_| rows));
     if let Err(Error::Interrupted { signal, .. }) = &rows {
         eprintln!(
             "interrupted by {}: the reference run was ended, nothing compared",

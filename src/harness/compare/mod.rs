@@ -221,7 +221,7 @@ pub fn run_reference_watched(
     dir: &Path,
     watch: &Watch,
 ) -> Result<Outputs> {
-    stopped(watch)?;
+    watch.check()?;
     write_deck(code, case, dir)?;
     remove_outputs(code, dir)?;
     let deck = dir.join(code.deck());
@@ -313,16 +313,19 @@ pub fn run_reference_watched(
     load_reference(code, case, dir)
 }
 
-/// An error when `watch`'s signal came: [`Error::Interrupted`] with its number (step 0: no
-/// step of gbpm's is in question).
-fn stopped(watch: &Watch) -> Result<()> {
-    let signal = (watch.stop.as_ref()).map_or(0, |s| s.load(std::sync::atomic::Ordering::SeqCst));
-    match signal {
-        0 => Ok(()),
-        s => Err(Error::Interrupted {
-            signal: s as i32,
-            step: 0,
-        }),
+impl Watch {
+    /// An error once the signal came: [`Error::Interrupted`] with its number (step 0: no step
+    /// of gbpm's is in question).
+    pub fn check(&self) -> Result<()> {
+        let signal =
+            (self.stop.as_ref()).map_or(0, |s| s.load(std::sync::atomic::Ordering::SeqCst));
+        match signal {
+            0 => Ok(()),
+            s => Err(Error::Interrupted {
+                signal: s as i32,
+                step: 0,
+            }),
+        }
     }
 }
 
@@ -347,7 +350,7 @@ fn wait_watched(
             return Ok(status);
         }
         let late = start.elapsed() > limit;
-        if let Err(e) = stopped(watch) {
+        if let Err(e) = watch.check() {
             end_group(&mut child);
             return Err(e);
         }
