@@ -179,3 +179,33 @@ fn reference_clocks_reach_every_thermo_row() {
     let e = error_of(yade::read_outputs(&case, dir.path()));
     assert!(e.contains("step 20 where thermo has 10"), "{e}");
 }
+
+/// Each `ITEM: BOX BOUNDS` line is two finite numbers, lower first: swapped, equal, NaN,
+/// infinite or missing bounds are errors at their line (the box's z line is line 8).
+#[test]
+fn liggghts_dump_box_bounds_are_finite_and_ordered() {
+    let dir = tempfile::tempdir().unwrap();
+    let triclinic = DUMP.replace("-0.01 0.01\nITEM: ATOMS", "-0.01 0.01 0.0\nITEM: ATOMS");
+    liggghts::read_dump(&write(dir.path(), "tri", &triclinic), 2).unwrap();
+    for (bounds, want) in [
+        (
+            "0.01 -0.01",
+            "line 8: step 100: box bounds zlo = 1e-2 >= zhi = -1e-2: not ordered",
+        ),
+        (
+            "0.01 0.01",
+            "line 8: step 100: box bounds zlo = 1e-2 >= zhi = 1e-2: not ordered",
+        ),
+        ("nan 0.01", "line 8: box zlo `nan` is not a finite number"),
+        ("-0.01 inf", "line 8: box zhi `inf` is not a finite number"),
+        ("-0.01 x", "line 8: box zhi `x` is not a number"),
+        (
+            "-0.01",
+            "line 8: step 100: expected the box's z bounds `lo hi`",
+        ),
+    ] {
+        let text = DUMP.replace("-0.01 0.01\nITEM: ATOMS", &format!("{bounds}\nITEM: ATOMS"));
+        let e = error_of(liggghts::read_dump(&write(dir.path(), "b", &text), 2));
+        assert!(e.contains(want), "{bounds}: {e}");
+    }
+}
