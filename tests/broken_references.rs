@@ -1585,8 +1585,8 @@ fn a_reference_run_that_never_ends_is_killed_at_its_timeout() {
         assert!(start.elapsed().as_secs() < 30, "{:?}", start.elapsed());
         let text = e.to_string();
         assert!(
-            text.starts_with(&format!(
-                "{}: did not finish within its timeout of 1 s",
+            text.contains(&format!(
+                "stdout.txt: {} did not finish within its timeout of 1 s",
                 code.name()
             )) && text.contains("--timeout"),
             "{text}"
@@ -1681,7 +1681,7 @@ fn an_interrupted_compare_ends_its_reference_run_and_cleans_up() {
     let stderr = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(2), "{stderr}");
     assert!(
-        stderr.contains("liggghts: did not finish within its timeout of 1 s"),
+        stderr.contains("stdout.txt: liggghts did not finish within its timeout of 1 s"),
         "{stderr}"
     );
     for pid in hung_pids(&out.path().join("two-sphere/liggghts")) {

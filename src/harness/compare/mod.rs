@@ -296,7 +296,7 @@ pub fn run_reference_watched(
         .spawn()
         .map_err(|e| Error::io(if mpi { "mpirun" } else { code.name() }, e))?;
     let limit = watch.timeout.unwrap_or_else(|| timeout(case));
-    let status = wait_watched(code, child, limit, watch)?;
+    let status = wait_watched(code, child, limit, watch, &log)?;
     drop(session);
     if !status.success() {
         let text = std::fs::read(&log).map_err(|e| Error::io(&log, e))?;
@@ -335,12 +335,13 @@ const GRACE: std::time::Duration = std::time::Duration::from_secs(2);
 /// Waits for `child` (the leader of its own process group) to exit, checking `watch`'s
 /// signal and the time `limit` every 20 ms; on either, ends the whole group (SIGTERM, then
 /// SIGKILL after [`GRACE`]) and returns the error: the signal's [`Error::Interrupted`], or
-/// the timeout naming the code and the limit.
+/// the timeout naming the code, the limit and `log`, its console output so far.
 fn wait_watched(
     code: Code,
     mut child: std::process::Child,
     limit: std::time::Duration,
     watch: &Watch,
+    log: &Path,
 ) -> Result<std::process::ExitStatus> {
     let wait =
         |child: &mut std::process::Child| child.try_wait().map_err(|e| Error::io(code.name(), e));
@@ -357,11 +358,12 @@ fn wait_watched(
         if late {
             end_group(&mut child);
             return Err(Error::Format {
-                path: PathBuf::from(code.name()),
+                path: log.into(),
                 reason: format!(
-                    "did not finish within its timeout of {:.0} s and was killed (the \
+                    "{} did not finish within its timeout of {:.0} s and was killed (the \
                      timeout scales with the case's spheres and steps; give another with \
-                     `gbpm compare --timeout SECONDS`)",
+                     `gbpm compare --timeout SECONDS`); its console output so far is here",
+                    code.name(),
                     limit.as_secs_f64()
                 ),
             });
