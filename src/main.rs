@@ -147,6 +147,10 @@ enum Command {
         /// of running the program; every check but the freshness of a live run applies.
         #[arg(long, value_name = "DIR")]
         reference: Option<std::path::PathBuf>,
+        /// Kill a reference program still running after this many seconds [default: scaled
+        /// from the case's spheres and steps, at least 300 s].
+        #[arg(long, value_name = "SECONDS", value_parser = clap::value_parser!(u64).range(1..))]
+        timeout: Option<u64>,
     },
     /// Case files: the commented example, the shipped cases, or a check of one.
     Case {
@@ -580,15 +584,17 @@ fn finish(
     Ok(())
 }
 
-fn report(out: &mut gbpm::io::out_dir::OutDir, rows: &[compare::suite::Row]) -> gbpm::Result<bool> {
+/// Prints and writes `rows` into `out`; true when they pass ([`compare::suite::verdict`]: a
+/// `comparison` must have tested a row).
+fn report(
+    out: &mut gbpm::io::out_dir::OutDir,
+    rows: &[compare::suite::Row],
+    comparison: bool,
+) -> gbpm::Result<bool> {
     print!("{}", compare::suite::table(rows));
     compare::suite::write(out, rows)?;
-    let pass = rows.iter().all(|r| r.metric.pass());
-    println!(
-        "{}: {}",
-        out.file(compare::suite::COMPARE).display(),
-        if pass { "pass" } else { "FAIL" }
-    );
+    let (pass, verdict) = compare::suite::verdict(rows, comparison);
+    println!("{}: {verdict}", out.file(compare::suite::COMPARE).display());
     Ok(pass)
 }
 
@@ -622,7 +628,7 @@ fn run_case(a: &CaseArgs, mut alone: compare::suite::Alone) -> gbpm::Result<bool
             );
         }
     }
-    report(&mut root, &rows)
+    report(&mut root, &rows, false)
 }
 
 #[allow(clippy::too_many_arguments)]
@@ -635,6 +641,7 @@ fn compare(
     seed: Option<u64>,
     dt_scale: u64,
     reference: Option<&std::path::Path>,
+    timeout: Option<u64>,
 ) -> gbpm::Result<bool> {
     let extra: Vec<(String, String)> = seed
         .map(|s| ("lattice.0.seed".to_string(), s.to_string()))
@@ -642,22 +649,40 @@ fn compare(
         .collect();
     let (cases, names, out) = a.load(&extra)?;
     let mut root = compare::suite::claim_root(&out, &names, replace, false)?;
+    // A signal ends the reference program running (its process group) and the comparison
+    // (exit 130 or 143); one during gbpm's own run, or while recorded outputs are read, takes
+    // effect when that ends.
+    let watch = compare::Watch {
+        timeout: timeout.map(std::time::Duration::from_secs),
+        stop: Some(stop_on_signals()?),
+    };
+    let program = |code: Code| std::ffi::OsString::from(code.executable());
     let mut rows = Vec::new();
     // One point at a time: a sweep holds one case in memory.
     for case in cases.cases() {
-        rows.extend(compare::suite::run(
+        let point = compare::suite::run(
             &[case?.with_dt_scale(dt_scale)],
             codes,
             &out,
             integrator.map(IntegratorKind::name),
             search.map(SearchKind::name),
             &|code, case, dir| match reference {
-                Some(root) => compare::recorded_reference(code, case, root, dir),
-                None => compare::run_reference(code, case, dir),
+                Some(root) => watch
+                    .check()
+                    .and_then(|_| compare::recorded_reference(code, case, root, dir)),
+                None => compare::run_reference_watched(code, &program(code), case, dir, &watch),
             },
-        )?);
+        )
+        .and_then(|rows| watch.check().map(|_| rows));
+        if let Err(Error::Interrupted { signal, .. }) = &point {
+            eprintln!(
+                "interrupted by {}: the reference run was ended, nothing compared",
+                gbpm::error::signal_name(*signal)
+            );
+        }
+        rows.extend(point?);
     }
-    report(&mut root, &rows)
+    report(&mut root, &rows, true)
 }
 
 fn integrators(quick: bool, out: &std::path::Path, g: &Global) -> gbpm::Result<()> {
@@ -780,6 +805,7 @@ fn main() -> ExitCode {
             seed,
             dt_scale,
             reference,
+            timeout,
         } => match compare(
             &case,
             replace,
@@ -789,6 +815,7 @@ fn main() -> ExitCode {
             seed,
             dt_scale,
             reference.as_deref(),
+            timeout,
         ) {
             Ok(true) => Ok(()),
             Ok(false) => return ExitCode::from(1),

@@ -1320,3 +1320,410 @@ fn every_recorded_reference_passes_the_checks() {
         .sum::<usize>();
     assert_eq!(loaded, folders, "every recording folder belongs to a case");
 }
+
+/// The frames of a LAMMPS-style dump (from `ITEM: TIMESTEP`) or of YADE's `frames.txt` (from
+/// `frame STEP N`): (step, lines).
+fn frame_blocks(text: &str) -> Vec<(u64, Vec<String>)> {
+    let mut blocks: Vec<(u64, Vec<String>)> = Vec::new();
+    let lines: Vec<&str> = text.lines().collect();
+    for (k, l) in lines.iter().enumerate() {
+        let step = match l.strip_prefix("frame ") {
+            Some(rest) => rest.split_whitespace().next(),
+            None if l.starts_with("ITEM: TIMESTEP") => lines.get(k + 1).copied(),
+            None => None,
+        };
+        match step.and_then(|s| s.trim().parse().ok()) {
+            Some(s) => blocks.push((s, vec![l.to_string()])),
+            None => blocks
+                .last_mut()
+                .expect("a frame first")
+                .1
+                .push(l.to_string()),
+        }
+    }
+    blocks
+}
+
+/// Every file of `tests/impossible/CODE/RUN/` (see its README) put into a copy of the
+/// recording of RUN makes `gbpm compare --reference` fail with exit code 2 and the error the
+/// file expects; the untouched copy passes, so that each failure is the edit's.
+/// Reproduced before the fix: 13 of the 34 files passed (exit 0), the others failed by a
+/// trajectory row at best, not for their reason.
+#[test]
+fn every_impossible_frame_fails_compare() {
+    let _spawn = SPAWN.lock().unwrap_or_else(|e| e.into_inner());
+    let corpus = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/impossible");
+    // The shipped case of each run folder: its one point's folder name.
+    let shipped: Vec<(String, String)> = (compare::suite::list().into_iter())
+        .filter_map(|name| {
+            let points = gbpm::case::load(&compare::suite::find(&name).unwrap()).unwrap();
+            let [point] = &points[..] else { return None };
+            Some((point.folder_name(), name))
+        })
+        .collect();
+    let gbpm = |code: Code, run: &str, root: &Path| {
+        let out = tempfile::tempdir().unwrap();
+        let case = (shipped.iter().find(|(folder, _)| folder == run))
+            .unwrap_or_else(|| panic!("tests/impossible: {run} is no shipped case's run"))
+            .1
+            .clone();
+        let o = std::process::Command::new(env!("CARGO_BIN_EXE_gbpm"))
+            .args(["compare", &case, "--code", code.name(), "--reference"])
+            .arg(root)
+            .arg("--out")
+            .arg(out.path())
+            .output()
+            .unwrap();
+        let text = format!(
+            "{}{}",
+            String::from_utf8_lossy(&o.stdout),
+            String::from_utf8_lossy(&o.stderr)
+        );
+        (o.status.code(), text)
+    };
+    let mut wrong = Vec::new();
+    let mut tried = 0;
+    for code in Code::ALL {
+        let runs = std::fs::read_dir(corpus.join(code.name())).unwrap();
+        let mut of_code = 0;
+        for run in runs {
+            let run = run.unwrap();
+            let name = run.file_name().to_string_lossy().to_string();
+            let recorded = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+                .join("reference")
+                .join(code.name())
+                .join(&name);
+            let fresh = || {
+                let root = tempfile::tempdir().unwrap();
+                let dir = root.path().join(code.name()).join(&name);
+                std::fs::create_dir_all(&dir).unwrap();
+                for e in std::fs::read_dir(&recorded).unwrap() {
+                    let e = e.unwrap();
+                    std::fs::copy(e.path(), dir.join(e.file_name())).unwrap();
+                }
+                (root, dir)
+            };
+            let (root, _) = fresh();
+            let (rc, text) = gbpm(code, &name, root.path());
+            assert_eq!(
+                rc,
+                Some(0),
+                "the untouched {} {name} fails: {text}",
+                code.name()
+            );
+            for entry in std::fs::read_dir(run.path()).unwrap() {
+                let path = entry.unwrap().path();
+                let text = std::fs::read_to_string(&path).unwrap();
+                let header = |key: &str| -> Vec<String> {
+                    (text.lines())
+                        .filter_map(|l| l.strip_prefix(&format!("# {key}: ")))
+                        .map(String::from)
+                        .collect()
+                };
+                let (file, expect) = (header("file"), header("expect"));
+                let body: String = (text.lines())
+                    .filter(|l| !l.starts_with('#'))
+                    .map(|l| format!("{l}\n"))
+                    .collect();
+                let [(step, block)] = &frame_blocks(&body)[..] else {
+                    panic!("{}: not one frame", path.display());
+                };
+                assert!(file.len() == 1 && !expect.is_empty(), "{}", path.display());
+                let (root, dir) = fresh();
+                let target = dir.join(&file[0]);
+                let old = std::fs::read_to_string(&target).unwrap();
+                let mut blocks = frame_blocks(&old);
+                let at = blocks.iter().position(|(s, _)| s == step);
+                let at = at.unwrap_or_else(|| panic!("{}: no step {step}", path.display()));
+                assert_ne!(
+                    &blocks[at].1,
+                    block,
+                    "{}: the frame is the recording's",
+                    path.display()
+                );
+                blocks[at].1 = block.clone();
+                let new: String = (blocks.iter().flat_map(|(_, b)| b))
+                    .map(|l| format!("{l}\n"))
+                    .collect();
+                std::fs::write(&target, new).unwrap();
+                let (rc, got) = gbpm(code, &name, root.path());
+                let must = ["error: ".to_string()];
+                if rc != Some(2) || !must.iter().chain(&expect).all(|e| got.contains(e.as_str())) {
+                    wrong.push(format!("{} (exit {rc:?}): {got}", path.display()));
+                }
+                tried += 1;
+                of_code += 1;
+            }
+        }
+        assert!(of_code > 0, "no impossible frame of {}", code.name());
+    }
+    assert!(
+        wrong.is_empty(),
+        "{} of {tried} impossible frames do not fail with their error:\n{}",
+        wrong.len(),
+        wrong.join("\n")
+    );
+}
+
+/// A comparison in which no row is tested is not a pass: LAMMPS cannot run sphere-mesh-face
+/// (no mesh walls), so `gbpm compare sphere-mesh-face --code lammps` compares nothing and
+/// fails (exit 1) saying so; a `gbpm run` of the same case, which has no closed form, is not a
+/// comparison and succeeds, saying that nothing was compared. Reproduced before the fix:
+/// both printed `compare.csv: pass` with exit 0.
+#[test]
+fn a_comparison_with_no_row_tested_fails() {
+    let _spawn = SPAWN.lock().unwrap_or_else(|e| e.into_inner());
+    let reference = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("reference");
+    let out = tempfile::tempdir().unwrap();
+    let gbpm = |args: &[&str], out: &Path| {
+        let o = std::process::Command::new(env!("CARGO_BIN_EXE_gbpm"))
+            .args(args)
+            .arg("--out")
+            .arg(out)
+            .output()
+            .unwrap();
+        let text = String::from_utf8_lossy(&o.stdout).to_string();
+        (o.status.code(), text + &String::from_utf8_lossy(&o.stderr))
+    };
+    let (rc, text) = gbpm(
+        &[
+            "compare",
+            "sphere-mesh-face",
+            "--code",
+            "lammps",
+            "--reference",
+            reference.to_str().unwrap(),
+        ],
+        &out.path().join("compare"),
+    );
+    assert_eq!(rc, Some(1), "{text}");
+    assert!(
+        text.contains("skipped: lammps")
+            && text.contains("compare.csv: FAIL: no row tested")
+            && !text.contains(": pass"),
+        "{text}"
+    );
+    // The same case with a code that runs it: its rows tested, a pass.
+    let (rc, text) = gbpm(
+        &[
+            "compare",
+            "sphere-mesh-face",
+            "--code",
+            "liggghts,lammps",
+            "--reference",
+            reference.to_str().unwrap(),
+        ],
+        &out.path().join("both"),
+    );
+    assert_eq!(rc, Some(0), "{text}");
+    assert!(text.contains("compare.csv: pass"), "{text}");
+    let (rc, text) = gbpm(&["-q", "run", "sphere-mesh-face"], &out.path().join("run"));
+    assert_eq!(rc, Some(0), "{text}");
+    assert!(
+        text.contains("no closed form to check: not a comparison") && !text.contains(": pass"),
+        "{text}"
+    );
+}
+
+/// True while process `pid` runs (a zombie, dead but not reaped by its parent, is not).
+fn alive(pid: u32) -> bool {
+    std::fs::read_to_string(format!("/proc/{pid}/stat"))
+        .ok()
+        .and_then(|s| {
+            let state = s.rsplit_once(") ")?.1.chars().next()?;
+            Some(!matches!(state, 'Z' | 'X'))
+        })
+        .unwrap_or(false)
+}
+
+/// The pids a [`hang`] stand-in wrote in `dir` (itself and its background child), once it
+/// has written them (waiting up to a minute).
+fn hung_pids(dir: &Path) -> Vec<u32> {
+    let path = dir.join("pids.txt");
+    let start = std::time::Instant::now();
+    loop {
+        if let Ok(text) = std::fs::read_to_string(&path)
+            && text.lines().count() == 2
+        {
+            return text.lines().map(|l| l.trim().parse().unwrap()).collect();
+        }
+        assert!(start.elapsed().as_secs() < 60, "the stand-in never started");
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+}
+
+/// A stand-in that never ends: a child of its own in the background (as mpirun's ranks),
+/// both pids and its TMPDIR written to its folder, then a wait for ever.
+fn hang(dir: &Path, name: &str) -> PathBuf {
+    script(
+        dir,
+        name,
+        "sleep 100000 & echo \"$TMPDIR\" > tmp.txt; echo $$ > pids.tmp; echo $! >> pids.tmp; \
+         mv pids.tmp pids.txt; wait",
+    )
+}
+
+/// A reference program that never exits is killed at its timeout, with its children (its
+/// process group), its temporary folder removed, and an error naming the code and the
+/// timeout. Reproduced before the fix: `run_reference_with` never returned.
+#[test]
+fn a_reference_run_that_never_ends_is_killed_at_its_timeout() {
+    let _spawn = SPAWN.lock().unwrap_or_else(|e| e.into_inner());
+    let case = case(&[]);
+    let bin = tempfile::tempdir().unwrap();
+    let program = hang(bin.path(), "hangs");
+    for code in Code::ALL {
+        let dir = tempfile::tempdir().unwrap();
+        let watch = compare::Watch {
+            timeout: Some(std::time::Duration::from_secs(1)),
+            stop: None,
+        };
+        let start = std::time::Instant::now();
+        let e =
+            compare::run_reference_watched(code, program.as_os_str(), &case, dir.path(), &watch)
+                .unwrap_err();
+        assert!(start.elapsed().as_secs() < 30, "{:?}", start.elapsed());
+        let text = e.to_string();
+        assert!(
+            text.contains(&format!(
+                "stdout.txt: {} did not finish within its timeout of 1 s",
+                code.name()
+            )) && text.contains("--timeout"),
+            "{text}"
+        );
+        assert_eq!(e.exit_code(), 2);
+        for pid in hung_pids(dir.path()) {
+            assert!(!alive(pid), "{}: process {pid} still runs", code.name());
+        }
+        let tmp = std::fs::read_to_string(dir.path().join("tmp.txt")).unwrap();
+        assert!(
+            !Path::new(tmp.trim()).exists(),
+            "{} left {tmp}",
+            code.name()
+        );
+    }
+    // The default: floor plus the case's particle-steps at the slow rate.
+    let t = compare::timeout(&case).as_secs_f64();
+    let want = compare::TIMEOUT_FLOOR_S + compare::SLOW_S_PER_PARTICLE_STEP * 2.0 * 4000.0;
+    assert!((t - want).abs() < 1e-6, "{t} {want}");
+}
+
+/// SIGINT or SIGTERM to `gbpm compare` while the reference program runs ends the program
+/// and its children, removes its temporary folder, and exits 130 or 143; `--timeout` ends a
+/// program that hangs, exit 2 with the code named. The stand-in is `liggghts` first on PATH.
+/// Reproduced before the fix: gbpm died by the signal itself (no exit code), the stand-in and
+/// its child kept running, and a `gbpm-session*` folder stayed in TMPDIR.
+#[test]
+fn an_interrupted_compare_ends_its_reference_run_and_cleans_up() {
+    let _spawn = SPAWN.lock().unwrap_or_else(|e| e.into_inner());
+    let bin = tempfile::tempdir().unwrap();
+    hang(bin.path(), "liggghts");
+    let path = std::env::join_paths(
+        std::iter::once(bin.path().to_path_buf())
+            .chain(std::env::split_paths(&std::env::var_os("PATH").unwrap())),
+    )
+    .unwrap();
+    let gbpm = |tmp: &Path, out: &Path, extra: &[&str]| {
+        std::process::Command::new(env!("CARGO_BIN_EXE_gbpm"))
+            .args(["-q", "compare", "two-sphere", "--code", "liggghts", "--out"])
+            .arg(out)
+            .args(extra)
+            .env("PATH", &path)
+            .env("TMPDIR", tmp)
+            .stdout(std::process::Stdio::piped())
+            .stderr(std::process::Stdio::piped())
+            .spawn()
+            .unwrap()
+    };
+    let sessions = |tmp: &Path| -> Vec<String> {
+        (std::fs::read_dir(tmp).unwrap())
+            .map(|e| e.unwrap().file_name().to_string_lossy().to_string())
+            .filter(|n| n.starts_with("gbpm-session"))
+            .collect()
+    };
+    for (signal, rc) in [("INT", 130), ("TERM", 143)] {
+        let tmp = tempfile::tempdir().unwrap();
+        let out = tempfile::tempdir().unwrap();
+        let child = gbpm(tmp.path(), out.path(), &[]);
+        let pids = hung_pids(&out.path().join("two-sphere/liggghts"));
+        assert_eq!(
+            sessions(tmp.path()).len(),
+            1,
+            "the run's folder is there while it runs"
+        );
+        let kill = std::process::Command::new("kill")
+            .args([format!("-{signal}"), child.id().to_string()])
+            .status()
+            .unwrap();
+        assert!(kill.success());
+        let o = child.wait_with_output().unwrap();
+        let stderr = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(
+            o.status.code(),
+            Some(rc),
+            "SIG{signal}: {:?} {stderr}",
+            o.status
+        );
+        assert!(
+            stderr.contains(&format!("interrupted by SIG{signal}")),
+            "{stderr}"
+        );
+        for pid in pids {
+            assert!(!alive(pid), "SIG{signal}: process {pid} still runs");
+        }
+        assert_eq!(sessions(tmp.path()), Vec::<String>::new(), "SIG{signal}");
+    }
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tempfile::tempdir().unwrap();
+    let o = gbpm(tmp.path(), out.path(), &["--timeout", "1"])
+        .wait_with_output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{stderr}");
+    assert!(
+        stderr.contains("stdout.txt: liggghts did not finish within its timeout of 1 s"),
+        "{stderr}"
+    );
+    for pid in hung_pids(&out.path().join("two-sphere/liggghts")) {
+        assert!(!alive(pid), "process {pid} still runs");
+    }
+    assert_eq!(sessions(tmp.path()), Vec::<String>::new());
+}
+
+/// A thermo row whose kinetic energy no energy of the case gives (1e3 J where two spheres of
+/// 10 mg at 0.5 m/s hold 2.6e-6 J), or a negative one, is an error naming the code, file and
+/// step, though no observable of two-sphere reads the energies. Reproduced before the fix:
+/// both passed.
+#[test]
+fn an_impossible_kinetic_energy_is_an_error() {
+    let case = case(&[]);
+    for code in Code::ALL {
+        let (file, column) = match code {
+            Code::Liggghts => ("log.liggghts", 2),
+            Code::Lammps => ("log.lammps", 2),
+            Code::Yade => ("thermo.txt", 1),
+        };
+        for (value, why) in [("1e3", "outside [0, "), ("-1e-9", "outside [0, ")] {
+            let root = tempfile::tempdir().unwrap();
+            let dir = copy(code, root.path());
+            let path = dir.join(file);
+            let text = std::fs::read_to_string(&path).unwrap();
+            let n = 1
+                + (text.lines())
+                    .position(|l| l.split_whitespace().next() == Some("2000"))
+                    .unwrap();
+            std::fs::write(&path, set_field(n, column, value)(&text)).unwrap();
+            let e = outcome(code, &case, &dir).map(|_| "PASSES").unwrap_err();
+            assert!(
+                e.contains(file)
+                    && e.contains(&format!(
+                        "{}: step 2000: kinetic energy {value}",
+                        code.name()
+                    ))
+                    && e.contains(why),
+                "{}: {e}",
+                code.name()
+            );
+        }
+    }
+}
