@@ -33,7 +33,7 @@ struct Cli {
 struct CaseArgs {
     /// A case file, or a shipped case's name (`gbpm case --list`).
     case: String,
-    /// Output directory [default: out/CASE].
+    /// Output directory [default: out/CASE; gbpm compare: out/CASE-compare].
     #[arg(long)]
     out: Option<PathBuf>,
     /// Set a field of the case file before its sweep, e.g. `--set time.dt=1e-7`.
@@ -42,10 +42,13 @@ struct CaseArgs {
 }
 
 impl CaseArgs {
-    /// The case file's sweep, every point checked, the points' names, and the out root.
+    /// The case file's sweep, every point checked, the points' names, and the out root
+    /// (`--out`, or `out/NAME` and `suffix`: `gbpm compare` writes beside `gbpm run`, not
+    /// over it).
     fn load(
         &self,
         extra: &[(String, String)],
+        suffix: &str,
     ) -> gbpm::Result<(gbpm::case::load::Sweep, Vec<String>, PathBuf)> {
         let path = gbpm::harness::compare::suite::find(&self.case)?;
         let mut sets = Vec::new();
@@ -64,7 +67,7 @@ impl CaseArgs {
         let out = self
             .out
             .clone()
-            .unwrap_or_else(|| PathBuf::from("out").join(stem));
+            .unwrap_or_else(|| PathBuf::from("out").join(format!("{stem}{suffix}")));
         Ok((sweep, names, out))
     }
 }
@@ -599,7 +602,7 @@ fn report(
 }
 
 fn run_case(a: &CaseArgs, mut alone: compare::suite::Alone) -> gbpm::Result<bool> {
-    let (cases, names, out) = a.load(&[])?;
+    let (cases, names, out) = a.load(&[], "")?;
     let mut root = compare::suite::claim_root(&out, &names, alone.replace, alone.resume)?;
     let path = compare::suite::find(&a.case)?;
     let text = std::fs::read_to_string(&path).map_err(|e| Error::io(&path, e))?;
@@ -647,7 +650,7 @@ fn compare(
         .map(|s| ("lattice.0.seed".to_string(), s.to_string()))
         .into_iter()
         .collect();
-    let (cases, names, out) = a.load(&extra)?;
+    let (cases, names, out) = a.load(&extra, "-compare")?;
     let mut root = compare::suite::claim_root(&out, &names, replace, false)?;
     // A signal ends the reference program running (its process group) and the comparison
     // (exit 130 or 143); one during gbpm's own run, or while recorded outputs are read, takes
@@ -778,7 +781,7 @@ fn main() -> ExitCode {
             Err(e) => Err(e),
         },
         Command::Deck { case, code } => (|| {
-            let (cases, _, out) = case.load(&[])?;
+            let (cases, _, out) = case.load(&[], "")?;
             for c in cases.cases() {
                 let c = &c?;
                 let dir = if cases.len() == 1 {

@@ -1246,6 +1246,7 @@ fn gbpm_compare_reads_a_reference_folder() {
             .arg(root)
             .arg("--out")
             .arg(out.path())
+            .arg("--replace")
             .output()
             .unwrap()
     };
