@@ -558,21 +558,6 @@ fn a_signal_stops_the_replay() {
     );
 }
 
-/// The case-file error of loading `text` as if it were `path` (its data files found beside
-/// it): (line, field, reason).
-fn case_file_error(text: &str, path: &str) -> (Option<usize>, String, String) {
-    match gbpm::case::load_str(text, std::path::Path::new(path), &[]) {
-        Err(Error::CaseFile {
-            line,
-            field,
-            reason,
-            ..
-        }) => (line, field, reason),
-        Err(e) => panic!("not a case-file error: {e}"),
-        Ok(_) => panic!("accepted:\n{text}"),
-    }
-}
-
 fn two_sphere() -> String {
     std::fs::read_to_string("cases/two-sphere.toml").unwrap()
 }

@@ -2,7 +2,8 @@
 //! line and field before anything runs, and the Chung & Ooi benchmark (Granular Matter 13,
 //! 643-656, 2011) holds its closed forms in gbpm alone.
 
-use gbpm::Error;
+mod common;
+
 use gbpm::case::load::load_str;
 use gbpm::harness::compare::{self, suite};
 use std::path::Path;
@@ -13,16 +14,7 @@ fn example() -> String {
 
 /// The error of loading `text` as `bad.toml`.
 fn error(text: &str) -> (Option<usize>, String, String) {
-    match load_str(text, Path::new("bad.toml"), &[]) {
-        Err(Error::CaseFile {
-            line,
-            field,
-            reason,
-            ..
-        }) => (line, field, reason),
-        Err(e) => panic!("not a case-file error: {e}"),
-        Ok(_) => panic!("accepted:\n{text}"),
-    }
+    common::case_file_error(text, "bad.toml")
 }
 
 #[test]

@@ -158,16 +158,7 @@ fn field_error(e: Error) -> (String, String) {
 
 /// The case-file error of loading `text` as `bad.toml`: (line, field, reason).
 fn case_error(text: &str) -> (Option<usize>, String, String) {
-    match gbpm::case::load_str(text, std::path::Path::new("bad.toml"), &[]) {
-        Err(Error::CaseFile {
-            line,
-            field,
-            reason,
-            ..
-        }) => (line, field, reason),
-        Err(e) => panic!("not a case-file error: {e}"),
-        Ok(_) => panic!("accepted:\n{text}"),
-    }
+    case_file_error(text, "bad.toml")
 }
 
 fn line_of(text: &str, needle: &str) -> usize {

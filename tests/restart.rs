@@ -453,3 +453,50 @@ fn a_case_points_checkpoint_from_another_run_is_refused() {
     assert!(contents(&y) == before, "the refused resume changed Y");
     run_alone(case, &x, &resume).unwrap();
 }
+
+/// A writer onto a disk that fills after `room` bytes, as a file on a full disk fails.
+struct Full {
+    room: usize,
+}
+
+impl std::io::Write for Full {
+    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+        if self.room == 0 {
+            return Err(std::io::Error::from_raw_os_error(libc::ENOSPC));
+        }
+        let n = buf.len().min(self.room);
+        self.room -= n;
+        Ok(n)
+    }
+
+    fn flush(&mut self) -> std::io::Result<()> {
+        Ok(())
+    }
+}
+
+/// Issue 35, 7: a disk that fills while the payload is written is reported as the OS's
+/// error, not as postcard's "serialize buffer is full"; at every place it can fill.
+#[test]
+fn a_full_disk_is_reported_as_the_os_error() {
+    let mut s = Scenario::default();
+    s.particles.count = 20;
+    let (sim, _) = run::build_simulation(&s).unwrap();
+    let c = checkpoint::Checkpoint {
+        kind: checkpoint::SANDFILL.into(),
+        run_id: "run".into(),
+        origin: s,
+        steps: 10,
+        checkpoint_every: 5,
+        integrator: sim.integrator.describe(),
+        search: sim.search.name().into(),
+        peak_kinetic_energy_j: 0.0,
+        snapshot: sim.snapshot(),
+    };
+    let mut whole = Vec::new();
+    checkpoint::write_to(&mut whole, &c).unwrap();
+    for room in (0..whole.len()).step_by(97) {
+        let e = checkpoint::write_to(&mut Full { room }, &c).unwrap_err();
+        assert_eq!(e.raw_os_error(), Some(libc::ENOSPC), "room {room}: {e}");
+        assert!(!e.to_string().contains("serialize"), "room {room}: {e}");
+    }
+}

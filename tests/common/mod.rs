@@ -137,3 +137,18 @@ pub fn read_csv(
         .collect();
     (header, rows)
 }
+
+/// The case-file error of loading `text` as if it were the file `path` (its data files found
+/// beside it): (line, field, reason). Panics when it loads, or fails otherwise.
+pub fn case_file_error(text: &str, path: &str) -> (Option<usize>, String, String) {
+    match gbpm::case::load_str(text, std::path::Path::new(path), &[]) {
+        Err(gbpm::Error::CaseFile {
+            line,
+            field,
+            reason,
+            ..
+        }) => (line, field, reason),
+        Err(e) => panic!("not a case-file error: {e}"),
+        Ok(_) => panic!("accepted:\n{text}"),
+    }
+}

@@ -211,7 +211,7 @@ pub fn timeout(case: &Case) -> std::time::Duration {
 /// arguments; tests give a stand-in), stopped by `watch`. The outputs an earlier run left in
 /// `dir` are removed first, and each output must have been written by this run
 /// ([`check_written`]). The program runs in a process group of its own (mpirun's ranks with
-/// it) and is ended as a group ([`wait_watched`]): past its timeout (an error naming the code
+/// it) and is ended as a group (`wait_watched`): past its timeout (an error naming the code
 /// and the limit), or on a signal ([`Error::Interrupted`]); its temporary folder is removed
 /// either way.
 pub fn run_reference_watched(

@@ -127,9 +127,9 @@ fn file_id(code: Code, id: usize) -> usize {
     }
 }
 
-/// Checks (its values finite, as the parsers ensure) every frame and contact-pair frame of `out` (read from `frames` and `pairs`) and
-/// every thermo row (from `thermo`) against what `case` allows: radii the case's, centres
-/// inside the domain ([`axis_range`]), speeds and spins within [`sphere_bounds`] of the
+/// Checks (its values finite, as the parsers ensure) every frame and contact-pair frame of
+/// `out` (read from `frames` and `pairs`) and every thermo row (from `thermo`) against what `case` allows: radii the case's, centres
+/// inside the domain (`axis_range`), speeds and spins within `sphere_bounds` of the
 /// case's energy ([`energy_bound`]) and walls ([`wall_speed`]), every listed contact two
 /// spheres that touch (centre distance at most the radii sum, [`CONTACT_SLACK`]), the kinetic
 /// energy of each thermo row within `S^2 (sqrt(E) + U sqrt(2 M))^2`. The error names the
