@@ -765,3 +765,22 @@ fn a_case_named_dot_dot_writes_nothing_outside_its_out() {
     let built_in = gbpm::harness::compare::suite::shipped();
     assert!(!stderr.contains(built_in.to_str().unwrap()), "{stderr}");
 }
+
+/// A shipped case's data file (its mesh) is named from `cases/` in an error, as the case file
+/// is, not by the folder gbpm was built in.
+#[test]
+fn a_shipped_cases_data_file_is_named_from_cases() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = gbpm()
+        .args(["run", "sphere-mesh-face", "--quiet"])
+        .args(["--set", "wall.0.file=\"meshes/missing.stl\"", "--out"])
+        .arg(dir.path().join("out"))
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{stderr}");
+    assert!(stderr.contains("cases/meshes/missing.stl"), "{stderr}");
+    let built_in = gbpm::harness::compare::suite::shipped();
+    assert!(!stderr.contains(built_in.to_str().unwrap()), "{stderr}");
+    assert!(!dir.path().join("out").exists(), "nothing ran");
+}

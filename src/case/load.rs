@@ -234,7 +234,7 @@ impl Source {
             path: self.shown.clone(),
             line,
             field: field.into(),
-            reason: reason.into(),
+            reason: super::shown_in(&reason.into()),
         }
     }
 

@@ -214,6 +214,12 @@ pub fn shown(path: &std::path::Path) -> PathBuf {
     }
 }
 
+/// `text` with every path into the shipped cases' folder written from `cases/` on (see
+/// [`shown`]): a message that names a shipped case's data file (its mesh, its particles).
+pub fn shown_in(text: &str) -> String {
+    text.replace(&format!("{}/", shipped_dir().display()), "cases/")
+}
+
 /// The commented example case file printed by `gbpm case --example` (`cases/example.toml`).
 pub const EXAMPLE: &str = include_str!("../../cases/example.toml");
 
