@@ -53,7 +53,7 @@
 //! [`snapshot`], [`metrics`], [`limits`], [`parallel`], [`vector`], [`error`]; the scenes:
 //! [`scenario`] and [`sandfill`] (the chapter's sand fill), [`case`] (case files), [`run`]
 //! (a run with its output files) and [`io`] (gbpm's own files). The [`harness`] validates
-//! the core against LIGGGHTS and YADE and holds the studies and benchmarks; it depends on
+//! the core against LIGGGHTS, YADE and LAMMPS and holds the studies and benchmarks; it depends on
 //! the core, never the reverse, and no module uses one that uses it back
 //! (`tests/module_graph.rs`).
 //!

@@ -2,8 +2,8 @@
 //! their programs run, their outputs read and compared with gbpm's, and the studies and
 //! benchmarks of the chapter. The harness depends on the core; the core never on the harness.
 //!
-//! - [`codes`]: the adapters of the two reference codes (LIGGGHTS decks, YADE scripts, the
-//!   parsers of what they write), apart from each other;
+//! - [`codes`]: the adapters of the three reference codes (LIGGGHTS and LAMMPS decks, YADE
+//!   scripts, the parsers of what they write), apart from each other;
 //! - [`compare`]: running a case in gbpm and in a reference code, and comparing the
 //!   observables it names;
 //! - [`mod@bench`]: `gbpm bench`, the chapter's figures 7.6-7.8 and the timing of case files;
