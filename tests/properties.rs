@@ -631,7 +631,7 @@ fn apply_edit(dir: &Path, e: &Edit) {
         Edit::GarbageManifest(g) => edit_file(manifest, &|b| *b = g.clone()),
         Edit::Rename(k, name) => edit_file(manifest, &|b| {
             if let Ok(mut v) = serde_json::from_slice::<serde_json::Value>(b)
-                && let Some(files) = v["files"].as_array_mut()
+                && let Some(files) = v.get_mut("files").and_then(|f| f.as_array_mut())
                 && !files.is_empty()
             {
                 let k = k % files.len();
