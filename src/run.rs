@@ -357,7 +357,7 @@ fn fill(
     }
     let every = opts.checkpoint_every;
     let mut checkpoint = |sim: &Simulation, out: &mut OutDir, peak: Real| {
-        io::checkpoint::save_every(out, io::checkpoint::SANDFILL, s, steps, every, sim, peak)
+        io::checkpoint::save(out, io::checkpoint::SANDFILL, s, steps, every, sim, peak)
     };
     let output = Output {
         steps,

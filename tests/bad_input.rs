@@ -388,7 +388,7 @@ fn a_failed_replay_is_reported_with_the_step() {
             ..Default::default()
         };
         let mut save = |sim: &gbpm::simulation::Simulation, out: &mut _, peak| {
-            checkpoint::save(out, checkpoint::SANDFILL, &scenario, 40_000, sim, peak)
+            checkpoint::save(out, checkpoint::SANDFILL, &scenario, 40_000, 0, sim, peak)
         };
         let mut asked = None;
         let ran = step_rising_column(dir.path(), output, Some(&mut save), &mut |at| {

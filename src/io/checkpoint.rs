@@ -105,22 +105,10 @@ impl<W: Write> Write for Hashing<W> {
 }
 
 /// Writes the checkpoint of `sim` (a `kind` run built from `origin`, going to step `steps`,
-/// its peak kinetic energy so far `peak`) into `out` whole, streamed: the state is not copied
-/// in memory. [`save_every`] of a run without periodic checkpoints.
+/// checkpointing every `every` steps (0: only when interrupted), the cadence a resumed run
+/// keeps; its peak kinetic energy so far `peak`) into `out` whole, streamed: the state is not
+/// copied in memory. The checkpoint carries `out`'s run id.
 pub fn save<O: Serialize>(
-    out: &mut OutDir,
-    kind: &str,
-    origin: O,
-    steps: u64,
-    sim: &Simulation,
-    peak: Real,
-) -> Result<()> {
-    save_every(out, kind, origin, steps, 0, sim, peak)
-}
-
-/// [`save`] of a run that checkpoints every `every` steps (0: only when interrupted), the
-/// cadence a resumed run keeps; the checkpoint carries `out`'s run id.
-pub fn save_every<O: Serialize>(
     out: &mut OutDir,
     kind: &str,
     origin: O,

@@ -484,7 +484,7 @@ pub fn run_alone(case: &Case, dir: &Path, a: &Alone) -> Result<Vec<Row>> {
                 identity,
                 frames: recorded.lock().expect("not poisoned").clone(),
             };
-            checkpoint::save_every(out, checkpoint::CASE, origin, case.steps, every, sim, peak)
+            checkpoint::save(out, checkpoint::CASE, origin, case.steps, every, sim, peak)
         };
     // The point at its start (afresh, or at the checkpoint it resumed from), or at `at`.
     let mut rebuild = |at: Option<&Path>| {
