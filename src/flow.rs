@@ -6,7 +6,8 @@
 //! spheres whose centre passed an open face are removed first, then the due insertion batches
 //! add theirs at the end of the particle arrays. The survivors keep their order, so the
 //! touching pairs stay sorted once renumbered, and what holds per-particle state (the
-//! integrator's carried derivatives, the contact springs) is told through a [`Renumbering`].
+//! integrator's carried derivatives, the contact springs) is told through a
+//! [`Renumbering`](crate::particles::Renumbering).
 //! The search structures need not be: their contract is on the positions they are given,
 //! whoever holds each index (`tests/flow.rs` gives one a new set of as many spheres).
 //!
@@ -14,9 +15,8 @@
 //! its overlap test is exact (every sphere near the region, every wall), so the spheres added
 //! do not depend on the search structure, the thread count, or a restart from a checkpoint.
 
-use crate::contact::table::Material;
 use crate::domain::Periodic;
-use crate::particles::Particles;
+use crate::particles::{Material, Particles};
 use crate::walls::Wall;
 use crate::{Real, Vec3};
 use rand::{Rng, SeedableRng};
@@ -208,27 +208,4 @@ pub struct FlowCounts {
     pub discharged: u64,
     /// Their mass, kg.
     pub discharged_mass_kg: Real,
-}
-
-/// A change of the particle set: the old particles kept, in order (new index = position in
-/// the list), then new ones appended from `survivors.len()`.
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub struct Renumbering {
-    /// The old indices of the particles kept, increasing.
-    pub survivors: Vec<u32>,
-    /// The number of particles before the change.
-    pub before: usize,
-    /// The number after (survivors and the appended new ones).
-    pub after: usize,
-}
-
-impl Renumbering {
-    /// Each old index's new one, or `None` for a removed particle.
-    pub fn new_index(&self) -> Vec<Option<u32>> {
-        let mut map = vec![None; self.before];
-        for (new, &old) in self.survivors.iter().enumerate() {
-            map[old as usize] = Some(new as u32);
-        }
-        map
-    }
 }

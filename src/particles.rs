@@ -3,8 +3,11 @@
 //! Stored as structure of arrays, indexed by particle id, so the force pass and the
 //! integrators stream through memory.
 
-use crate::contact::table::Material;
 use crate::{Real, Vec3};
+
+/// A material's index: a particle's or a wall's, into the force field's
+/// [`crate::contact::LawTable`].
+pub type Material = u16;
 
 /// Moment of inertia factor of a solid sphere, I = 2/5 m r^2.
 pub const SPHERE_INERTIA_FACTOR: Real = 0.4;
@@ -151,5 +154,28 @@ impl Particles {
             .zip(&self.omega)
             .map(|(i, w)| 0.5 * i * w.norm_squared())
             .sum()
+    }
+}
+
+/// A change of the particle set: the old particles kept, in order (new index = position in
+/// the list), then new ones appended from `survivors.len()`.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Renumbering {
+    /// The old indices of the particles kept, increasing.
+    pub survivors: Vec<u32>,
+    /// The number of particles before the change.
+    pub before: usize,
+    /// The number after (survivors and the appended new ones).
+    pub after: usize,
+}
+
+impl Renumbering {
+    /// Each old index's new one, or `None` for a removed particle.
+    pub fn new_index(&self) -> Vec<Option<u32>> {
+        let mut map = vec![None; self.before];
+        for (new, &old) in self.survivors.iter().enumerate() {
+            map[old as usize] = Some(new as u32);
+        }
+        map
     }
 }

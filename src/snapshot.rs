@@ -5,7 +5,8 @@
 //! the search structure is not part of it, since no result depends on which candidates it
 //! returns (the guarantee of [`crate::neighbour`]).
 
-use crate::flow::{FlowCounts, Renumbering};
+use crate::flow::FlowCounts;
+use crate::particles::Renumbering;
 use crate::simulation::Simulation;
 use crate::{Real, Vec3};
 use serde::{Deserialize, Serialize};

@@ -7,7 +7,7 @@
 //! the search, and of the number of threads (every parallel loop writes disjoint slots, and
 //! every sum runs in the canonical order).
 
-use crate::flow::Renumbering;
+use crate::particles::Renumbering;
 use crate::{Real, Vec3};
 use rayon::prelude::*;
 

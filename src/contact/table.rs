@@ -3,9 +3,7 @@
 //! a wall being a body of its own material.
 
 use super::ContactLaw;
-
-/// A material's index: a particle's or a wall's, into [`LawTable`].
-pub type Material = u16;
+use crate::particles::Material;
 
 /// The law of each unordered pair of materials.
 #[derive(Debug, Clone, PartialEq)]

@@ -6,8 +6,7 @@
 //! Delta a = a_cor - a_pr (7-1) corrects the n-th derivative by c_n n!/dt^n dt^2/2 Delta a (7-2).
 
 use super::{BlockCheck, CHUNK, Integrator};
-use crate::flow::Renumbering;
-use crate::particles::Particles;
+use crate::particles::{Particles, Renumbering};
 use crate::vector::Width;
 use crate::{Real, Vec3};
 use rayon::prelude::*;

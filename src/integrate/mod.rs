@@ -11,8 +11,7 @@ pub mod verlet;
 pub use gear::{CorrectorSet, Gear};
 pub use verlet::VelocityVerlet;
 
-use crate::flow::Renumbering;
-use crate::particles::Particles;
+use crate::particles::{Particles, Renumbering};
 use crate::{Error, Real, Result, Vec3};
 
 /// Particles per parallel task of the integrators' sweeps (a few microseconds: see

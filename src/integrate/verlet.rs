@@ -3,8 +3,7 @@
 //! with velocities stored at half steps.
 
 use super::{BlockCheck, CHUNK, Integrator};
-use crate::flow::Renumbering;
-use crate::particles::Particles;
+use crate::particles::{Particles, Renumbering};
 use crate::{Real, Vec3};
 use rayon::prelude::*;
 

@@ -5,8 +5,8 @@ mod shape;
 
 pub use shape::{Shape, Touch};
 
-use crate::contact::table::Material;
 use crate::mesh::MeshContact;
+use crate::particles::Material;
 use crate::{Real, Vec3};
 use nalgebra::Rotation3;
 
