@@ -45,8 +45,9 @@ pub struct PassAt {
     pub periodic: Periodic,
 }
 
-/// Particles per parallel task of the per-particle sums.
-pub(crate) const PARTICLE_CHUNK: usize = 256;
+/// Particles per parallel task of the per-particle sums: the blocks the wall springs are
+/// kept in.
+pub(crate) const PARTICLE_CHUNK: usize = crate::contact::store::PARTICLE_BLOCK;
 
 impl ForceField {
     /// Overwrites `p.force` and `p.torque` with the forces at the current state. `touching`

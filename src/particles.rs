@@ -4,6 +4,7 @@
 //! integrators stream through memory.
 
 use crate::{Real, Vec3};
+use std::borrow::Cow;
 
 /// A material's index: a particle's or a wall's, into the force field's
 /// [`crate::contact::LawTable`].
@@ -177,5 +178,45 @@ impl Renumbering {
             map[old as usize] = Some(new as u32);
         }
         map
+    }
+}
+
+/// A (particle, particle) or (particle, wall) key and the spring it holds, m.
+pub type Keyed = ((u32, u32), [Real; 3]);
+
+/// What a holder of per-particle state carries across a checkpoint, in its own layout:
+/// columns of vectors (Gear's higher derivatives) and sorted keyed lists (the contact
+/// springs). Borrowed from the holder when saved, from the checkpoint when put back.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Carried<'a> {
+    /// Columns of vectors.
+    pub columns: Vec<&'a [Vec3]>,
+    /// Lists of keyed springs, each sorted by key.
+    pub keyed: Vec<Cow<'a, [Keyed]>>,
+}
+
+/// State kept per particle beside [`Particles`], by the integrators, the contact store and
+/// the searches: the one interface through which it follows a change of the particle set,
+/// crosses a checkpoint and is counted.
+pub trait PerParticle {
+    /// The particle set changed between two steps (see [`Renumbering`]; `p` is the new set):
+    /// the survivors keep their state under their new index; an appended particle starts as
+    /// a new one would.
+    fn renumber(&mut self, p: &Particles, change: &Renumbering);
+    /// Heap bytes held.
+    fn heap_bytes(&self) -> usize;
+    /// What must cross a checkpoint for the next step to give the same bits (by default
+    /// nothing).
+    fn carried(&self) -> Carried<'_> {
+        Carried::default()
+    }
+    /// Puts back what [`carried`](Self::carried) gave, into a holder set up on the same
+    /// particles `p` and time step; an error (and nothing changed) when the shapes differ.
+    fn restore_carried(&mut self, _p: &Particles, carried: &Carried<'_>) -> Result<(), String> {
+        if carried.columns.is_empty() && carried.keyed.is_empty() {
+            Ok(())
+        } else {
+            Err("it carries state where this set-up keeps none".into())
+        }
     }
 }

@@ -19,7 +19,7 @@ use crate::flow::{FlowCounts, Insertion};
 use crate::forces::{ForceField, PassAt};
 use crate::integrate::Integrator;
 use crate::neighbour::{BruteForce, NeighbourSearch};
-use crate::particles::{Particles, Renumbering};
+use crate::particles::{Particles, PerParticle, Renumbering};
 use crate::walls::WallLoad;
 use crate::{Error, Real, Result, Vec3};
 use rayon::prelude::*;
@@ -244,9 +244,9 @@ impl Simulation {
             before,
             after,
         };
-        self.contacts
-            .renumber(&change, crate::forces::PARTICLE_CHUNK);
+        self.contacts.renumber(&self.particles, &change);
         self.integrator.renumber(&self.particles, &change);
+        self.search.renumber(&self.particles, &change);
     }
 
     /// Any overlap of the initial state: a touching pair of the set-up's force pass (the

@@ -6,7 +6,7 @@
 //! returns (the guarantee of [`crate::neighbour`]).
 
 use crate::flow::FlowCounts;
-use crate::particles::Renumbering;
+use crate::particles::{Carried, PerParticle, Renumbering};
 use crate::simulation::Simulation;
 use crate::{Real, Vec3};
 use serde::{Deserialize, Serialize};
@@ -69,6 +69,7 @@ impl Simulation {
     /// The state the next step reads, borrowed from the simulation.
     pub fn snapshot(&self) -> Snapshot<'_> {
         let p = &self.particles;
+        let mut springs = (self.contacts.carried().keyed.into_iter()).map(Cow::into_owned);
         Snapshot {
             step: self.step,
             time: self.time,
@@ -83,9 +84,15 @@ impl Simulation {
             omega: vectors(&p.omega),
             force: vectors(&p.force),
             torque: vectors(&p.torque),
-            carried: self.integrator.carried().into_iter().map(vectors).collect(),
-            pair_springs: self.contacts.pairs.springs(),
-            wall_springs: self.contacts.walls.springs(),
+            carried: self
+                .integrator
+                .carried()
+                .columns
+                .into_iter()
+                .map(vectors)
+                .collect(),
+            pair_springs: springs.next().unwrap_or_default(),
+            wall_springs: springs.next().unwrap_or_default(),
             flow: self.flow,
         }
     }
@@ -151,8 +158,11 @@ impl Simulation {
         if !pairs_sound || !s.wall_springs.iter().all(wall_within) || !sorted(&s.wall_springs) {
             return Err("its contact springs name particles or walls this set-up lacks".into());
         }
-        let carried: Vec<Vec<Vec3>> = s.carried.iter().map(|c| owned(c)).collect();
-        self.integrator.restore_carried(&carried)?;
+        let carried = Carried {
+            columns: s.carried.iter().map(|c| bytemuck::cast_slice(c)).collect(),
+            keyed: Vec::new(),
+        };
+        self.integrator.restore_carried(&self.particles, &carried)?;
         let p = &mut self.particles;
         p.position = owned(&s.position);
         p.velocity = owned(&s.velocity);
@@ -160,10 +170,14 @@ impl Simulation {
         p.omega = owned(&s.omega);
         p.force = owned(&s.force);
         p.torque = owned(&s.torque);
-        self.contacts.pairs.restore(&s.pair_springs);
-        self.contacts
-            .walls
-            .restore(&s.wall_springs, n, crate::forces::PARTICLE_CHUNK);
+        let springs = Carried {
+            columns: Vec::new(),
+            keyed: vec![
+                Cow::Borrowed(&s.pair_springs),
+                Cow::Borrowed(&s.wall_springs),
+            ],
+        };
+        self.contacts.restore_carried(&self.particles, &springs)?;
         self.step = s.step;
         self.time = s.time;
         self.flow = s.flow;

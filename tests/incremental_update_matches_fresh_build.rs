@@ -13,6 +13,7 @@ mod common;
 use common::{all_structures, assert_exact, candidate_pairs, point_candidates, rng, uniform};
 use gbpm::Vec3;
 use gbpm::neighbour::{Grid, LinkedCells, NeighbourSearch, NeighbourhoodGrid, VerletList};
+use gbpm::particles::PerParticle;
 use rand::Rng;
 use rand_chacha::ChaCha8Rng;
 

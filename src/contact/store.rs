@@ -7,7 +7,7 @@
 //! the search, and of the number of threads (every parallel loop writes disjoint slots, and
 //! every sum runs in the canonical order).
 
-use crate::particles::Renumbering;
+use crate::particles::{Carried, Keyed, Particles, PerParticle, Renumbering};
 use crate::{Real, Vec3};
 use rayon::prelude::*;
 
@@ -16,6 +16,10 @@ const JOIN_CHUNK: usize = 2048;
 
 /// Pairs per parallel task of a copy.
 const COPY_CHUNK: usize = 8192;
+
+/// Particles per block of the wall springs: the blocks of the force pass's per-particle loop
+/// ([`crate::forces`]), which walks one block's springs per task.
+pub(crate) const PARTICLE_BLOCK: usize = 256;
 
 /// The contact histories, pairs and walls.
 #[derive(Debug, Clone, Default)]
@@ -36,16 +40,14 @@ impl ContactStore {
     pub fn wall_contacts(&self) -> usize {
         self.walls.blocks.iter().map(|b| b.last.len()).sum()
     }
+}
 
-    /// Heap bytes held.
-    pub fn heap_bytes(&self) -> usize {
-        self.pairs.heap_bytes() + self.walls.heap_bytes()
-    }
-
-    /// The particle set changed between two passes: the springs of removed particles are
-    /// dropped, the others renumbered (the survivors keep their order, so the pairs stay
-    /// sorted); wall springs are laid out again for blocks of `block` particles.
-    pub fn renumber(&mut self, change: &Renumbering, block: usize) {
+/// The springs of the last pass: pairs, then walls, as a checkpoint carries them.
+impl PerParticle for ContactStore {
+    /// The springs of removed particles are dropped, the others renumbered (the survivors
+    /// keep their order, so the pairs stay sorted); wall springs are laid out again in
+    /// blocks of `PARTICLE_BLOCK` particles.
+    fn renumber(&mut self, _p: &Particles, change: &Renumbering) {
         let new = change.new_index();
         let map = |((i, j), s): ((u32, u32), [Real; 3])| -> Option<((u32, u32), [Real; 3])> {
             Some(((new[i as usize]?, new[j as usize]?), s))
@@ -55,7 +57,31 @@ impl ContactStore {
         let walls: Vec<_> = (self.walls.springs().into_iter())
             .filter_map(|((i, w), s)| Some(((new[i as usize]?, w), s)))
             .collect();
-        self.walls.restore(&walls, change.after, block);
+        self.walls.restore(&walls, change.after, PARTICLE_BLOCK);
+    }
+
+    fn heap_bytes(&self) -> usize {
+        self.pairs.heap_bytes() + self.walls.heap_bytes()
+    }
+
+    fn carried(&self) -> Carried<'_> {
+        Carried {
+            columns: Vec::new(),
+            keyed: vec![self.pairs.springs().into(), self.walls.springs().into()],
+        }
+    }
+
+    /// The springs are taken as given (sorted, naming particles and walls of the set-up):
+    /// the caller checks them against what it knows of the walls.
+    fn restore_carried(&mut self, p: &Particles, carried: &Carried<'_>) -> Result<(), String> {
+        match &carried.keyed[..] {
+            [pairs, walls] if carried.columns.is_empty() => {
+                self.pairs.restore(pairs);
+                self.walls.restore(walls, p.len(), PARTICLE_BLOCK);
+                Ok(())
+            }
+            _ => Err("its contact springs are not pairs and walls".into()),
+        }
     }
 }
 
@@ -115,7 +141,7 @@ impl PairContacts {
     }
 
     /// The touching pairs of the last pass and their springs, for a snapshot.
-    pub(crate) fn springs(&self) -> Vec<((u32, u32), [Real; 3])> {
+    pub(crate) fn springs(&self) -> Vec<Keyed> {
         let shear = &self.shear[..self.keys.len()];
         self.keys
             .iter()
@@ -125,7 +151,7 @@ impl PairContacts {
     }
 
     /// Sets the history to `springs` (sorted pairs and their springs), as after a pass.
-    pub(crate) fn restore(&mut self, springs: &[((u32, u32), [Real; 3])]) {
+    pub(crate) fn restore(&mut self, springs: &[Keyed]) {
         self.keys = springs.iter().map(|(k, _)| *k).collect();
         self.shear = springs.iter().map(|(_, s)| Vec3::from(*s)).collect();
     }
@@ -159,7 +185,7 @@ impl WallSprings {
 
     /// The (particle, wall) contacts of the last pass and their springs, sorted, for a
     /// snapshot.
-    pub(crate) fn springs(&self) -> Vec<((u32, u32), [Real; 3])> {
+    pub(crate) fn springs(&self) -> Vec<Keyed> {
         let all = self.blocks.iter().flat_map(|b| &b.last);
         all.map(|s| ((s.particle, s.wall), s.shear.into()))
             .collect()
@@ -167,12 +193,7 @@ impl WallSprings {
 
     /// Sets the history to `springs` (sorted by particle, then wall) for `particles`
     /// particles in blocks of `block`, as after a pass.
-    pub(crate) fn restore(
-        &mut self,
-        springs: &[((u32, u32), [Real; 3])],
-        particles: usize,
-        block: usize,
-    ) {
+    pub(crate) fn restore(&mut self, springs: &[Keyed], particles: usize, block: usize) {
         self.blocks = vec![WallBlock::default(); particles.div_ceil(block)];
         for &((particle, wall), shear) in springs {
             self.blocks[particle as usize / block]

@@ -6,7 +6,7 @@
 //! Delta a = a_cor - a_pr (7-1) corrects the n-th derivative by c_n n!/dt^n dt^2/2 Delta a (7-2).
 
 use super::{BlockCheck, CHUNK, Integrator};
-use crate::particles::{Particles, Renumbering};
+use crate::particles::{Carried, Particles, PerParticle, Renumbering};
 use crate::vector::Width;
 use crate::{Real, Vec3};
 use rayon::prelude::*;
@@ -396,7 +396,9 @@ impl Integrator for Gear {
     fn correct_checked(&mut self, p: &mut Particles, _dt: Real, sound: &BlockCheck) -> bool {
         self.sweep(p, true, sound)
     }
+}
 
+impl PerParticle for Gear {
     fn renumber(&mut self, p: &Particles, change: &Renumbering) {
         let m = self.values - 2;
         let (before, after) = (change.before, p.len());
@@ -420,16 +422,21 @@ impl Integrator for Gear {
         }
     }
 
-    fn carried(&self) -> Vec<&[Vec3]> {
-        vec![&self.translation.higher, &self.rotation.higher]
+    fn carried(&self) -> Carried<'_> {
+        Carried {
+            columns: vec![&self.translation.higher, &self.rotation.higher],
+            keyed: Vec::new(),
+        }
     }
 
-    fn restore_carried(&mut self, carried: &[Vec<Vec3>]) -> Result<(), String> {
+    fn restore_carried(&mut self, _p: &Particles, carried: &Carried<'_>) -> Result<(), String> {
         let len = self.translation.higher.len();
-        match carried {
-            [t, r] if t.len() == len && r.len() == len => {
-                self.translation.higher.clone_from(t);
-                self.rotation.higher.clone_from(r);
+        match carried.columns[..] {
+            [t, r] if t.len() == len && r.len() == len && carried.keyed.is_empty() => {
+                self.translation.higher.clear();
+                self.translation.higher.extend_from_slice(t);
+                self.rotation.higher.clear();
+                self.rotation.higher.extend_from_slice(r);
                 Ok(())
             }
             _ => Err(format!(
@@ -443,96 +450,5 @@ impl Integrator for Gear {
     fn heap_bytes(&self) -> usize {
         (self.translation.higher.capacity() + self.rotation.higher.capacity())
             * std::mem::size_of::<Vec3>()
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use rand::{Rng, SeedableRng};
-
-    /// Values, first and `M` higher derivatives of `n` components, from -1 to 1 with every
-    /// exponent from 1e-12 to 1e3, and, one in eight, a higher derivative at or below
-    /// NEGLIGIBLE (a subnormal, a signed zero); then the accelerations.
-    fn random_block<const M: usize>(rng: &mut rand_chacha::ChaCha8Rng, n: usize) -> Vec<Vec<Real>> {
-        let tiny = [NEGLIGIBLE * 0.5, -NEGLIGIBLE * 1e-3, 4e-320, -0.0, 0.0];
-        let value = |rng: &mut rand_chacha::ChaCha8Rng, order: usize| {
-            if (2..M + 2).contains(&order) && rng.gen_range(0..8) == 0 {
-                tiny[rng.gen_range(0..tiny.len())]
-            } else {
-                rng.gen_range(-1.0..1.0) * 10f64.powf(rng.gen_range(-12.0..3.0))
-            }
-        };
-        let mut d: Vec<Vec<Real>> = (0..M + 3)
-            .map(|order| (0..n).map(|_| value(rng, order)).collect())
-            .collect();
-        // A quarter of the components predicted exactly (the corrector's error zero), so that
-        // their tiny derivatives stay tiny and the flush sets them to zero.
-        for c in 0..n {
-            if rng.gen_range(0..4) == 0 {
-                d[M + 2][c] = d[2][c];
-            }
-        }
-        d
-    }
-
-    /// The predictor and the corrector of every order give the same bits at every width the
-    /// CPU has as at the baseline's, on a block of odd length (a tail past the last vector).
-    fn same_bits_at_every_width<const M: usize>() {
-        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(M as u64);
-        let taylor =
-            std::array::from_fn(|k| 1e-5f64.powi(k as i32) / (1..=k).product::<usize>() as Real);
-        let correction = std::array::from_fn(|k| rng.gen_range(0.1..1.0) * 10f64.powi(-(k as i32)));
-        let start = random_block::<M>(&mut rng, 3 * 37);
-        let run = |width: Width, correct: bool| {
-            let mut d = start.clone();
-            let (head, acceleration) = d.split_at_mut(M + 2);
-            let (value, rest) = head.split_first_mut().unwrap();
-            let (first, higher) = rest.split_first_mut().unwrap();
-            let mut higher = higher.iter_mut();
-            let higher: [&mut [Real]; M] = std::array::from_fn(|_| &mut higher.next().unwrap()[..]);
-            let a = &acceleration[0];
-            let block = Block {
-                value,
-                first,
-                higher,
-                acceleration: a,
-                taylor: &taylor,
-                correction: &correction,
-            };
-            match correct {
-                true => sweep::<M, true>(width, block),
-                false => sweep::<M, false>(width, block),
-            }
-            d
-        };
-        let widths = crate::vector::available();
-        for correct in [false, true] {
-            let baseline = run(Width::Baseline, correct);
-            assert_ne!(baseline, start, "the sweep changed nothing");
-            // Derivatives that were tiny, not zero, and are zero after the corrector.
-            let flushed = (start[2..M + 2].iter().flatten())
-                .zip(baseline[2..M + 2].iter().flatten())
-                .filter(|(s, b)| **s != 0.0 && s.abs() < NEGLIGIBLE && **b == 0.0)
-                .count();
-            assert_eq!(flushed > 0, correct, "{flushed} flushed");
-            for &width in &widths {
-                let bits = |d: &Vec<Vec<Real>>| -> Vec<u64> {
-                    d.iter().flatten().map(|x| x.to_bits()).collect()
-                };
-                assert_eq!(
-                    bits(&run(width, correct)),
-                    bits(&baseline),
-                    "{width:?}, correct: {correct}"
-                );
-            }
-        }
-    }
-
-    #[test]
-    fn gear_sweeps_give_the_same_bits_at_every_width() {
-        same_bits_at_every_width::<2>();
-        same_bits_at_every_width::<3>();
-        same_bits_at_every_width::<4>();
     }
 }

@@ -11,7 +11,7 @@ pub mod verlet;
 pub use gear::{CorrectorSet, Gear};
 pub use verlet::VelocityVerlet;
 
-use crate::particles::{Particles, Renumbering};
+use crate::particles::{Particles, PerParticle};
 use crate::{Error, Real, Result, Vec3};
 
 /// Particles per parallel task of the integrators' sweeps (a few microseconds: see
@@ -22,8 +22,12 @@ pub const CHUNK: usize = 512;
 /// box), velocities, angular velocities of the same particles.
 pub type BlockCheck = dyn Fn(&mut [Vec3], &[Vec3], &[Vec3]) -> bool + Sync;
 
-/// One time-stepping scheme for translation and rotation of spheres.
-pub trait Integrator: Send {
+/// One time-stepping scheme for translation and rotation of spheres. What it carries from
+/// one step to the next besides the particles' state (Gear: the higher derivatives of
+/// position and rotation, in its own layout) follows a renumbering and crosses a checkpoint
+/// through [`PerParticle`]; an appended particle starts as at [`start`](Self::start), from
+/// its force and torque.
+pub trait Integrator: PerParticle + Send {
     /// A name for reports, e.g. `gear5 (velocity-dependent corrector)`.
     fn describe(&self) -> String;
     /// Called once with the forces of the initial state already in `p`. The time step is fixed
@@ -46,19 +50,6 @@ pub trait Integrator: Send {
         self.correct(p, dt);
         sound(&mut p.position, &p.velocity, &p.omega)
     }
-    /// The state the integrator carries from one step to the next besides the particles'
-    /// (Gear: the higher derivatives of position and rotation, in its own layout), for a
-    /// checkpoint.
-    fn carried(&self) -> Vec<&[Vec3]>;
-    /// Puts back what [`carried`](Self::carried) gave, into an integrator started on the same
-    /// particles and time step; an error (and nothing changed) when the shapes differ.
-    fn restore_carried(&mut self, carried: &[Vec<Vec3>]) -> std::result::Result<(), String>;
-    /// The particle set changed between two steps (see [`Renumbering`]): the survivors keep
-    /// what is carried for them, under their new index; an appended particle starts as at
-    /// [`start`](Self::start), from its force and torque in `p`.
-    fn renumber(&mut self, p: &Particles, change: &Renumbering);
-    /// Heap bytes of the integrator's own state (the derivatives it carries).
-    fn heap_bytes(&self) -> usize;
 }
 
 /// The integrators, by the names the command line (`--integrator`), scenario files and case
@@ -177,6 +168,14 @@ mod tests {
         ]
     }
 
+    /// Columns as a checkpoint gives them back.
+    fn columns(c: &[Vec<Vec3>]) -> crate::particles::Carried<'_> {
+        crate::particles::Carried {
+            columns: c.iter().map(Vec::as_slice).collect(),
+            keyed: Vec::new(),
+        }
+    }
+
     fn all() -> Vec<Box<dyn Integrator>> {
         let mut out: Vec<_> = (NAMES.iter())
             .map(|n| by_name(n, CorrectorSet::VelocityDependent).unwrap())
@@ -203,7 +202,7 @@ mod tests {
             }
             let before = kinematics(&p);
             // What a checkpoint between steps holds.
-            let carried: Vec<Vec<Vec3>> = a.carried().iter().map(|c| c.to_vec()).collect();
+            let carried: Vec<Vec<Vec3>> = a.carried().columns.iter().map(|c| c.to_vec()).collect();
             a.predict(&mut p, dt);
             assert_ne!(kinematics(&p), before, "{name}: predict moved nothing");
             let carried_bytes: usize = carried.iter().map(|c| c.len()).sum::<usize>() * 24;
@@ -224,7 +223,7 @@ mod tests {
             force(&mut p);
             a.correct(&mut p, dt);
             b.start(&q, dt);
-            b.restore_carried(&carried).unwrap();
+            b.restore_carried(&q, &columns(&carried)).unwrap();
             // Undo b's start-up: its step resumes from the state a started from.
             [q.position, q.velocity, q.rotation, q.omega] = before.clone();
             b.predict(&mut q, dt);
@@ -239,14 +238,14 @@ mod tests {
             let other = if values == 5 { 6 } else { 5 };
             let wrong = vec![vec![Vec3::zeros(); p.len() * (other - 2)]; 2];
             assert!(
-                b.restore_carried(&wrong).is_err(),
+                b.restore_carried(&q, &columns(&wrong)).is_err(),
                 "{name} took gear{other}'s state"
             );
             // So is one whose rotational part alone does not fit.
             if let [t, _] = &carried[..] {
                 let short = vec![t.clone(), vec![Vec3::zeros(); 1]];
                 assert!(
-                    b.restore_carried(&short).is_err(),
+                    b.restore_carried(&q, &columns(&short)).is_err(),
                     "{name} took a short rotation"
                 );
             }

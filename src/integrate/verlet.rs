@@ -3,8 +3,8 @@
 //! with velocities stored at half steps.
 
 use super::{BlockCheck, CHUNK, Integrator};
-use crate::particles::{Particles, Renumbering};
-use crate::{Real, Vec3};
+use crate::Real;
+use crate::particles::{Carried, Particles, PerParticle, Renumbering};
 use rayon::prelude::*;
 
 /// Velocity Verlet for translation and rotation.
@@ -69,16 +69,14 @@ impl Integrator for VelocityVerlet {
         // Not `all`: it would stop correcting at the first unsound block.
         sound_blocks.filter(|sound| !sound).count() == 0
     }
+}
 
+impl PerParticle for VelocityVerlet {
     /// Nothing carried: the next half kick reads the forces in `p`.
     fn renumber(&mut self, _p: &Particles, _change: &Renumbering) {}
 
-    fn carried(&self) -> Vec<&[Vec3]> {
-        Vec::new()
-    }
-
-    fn restore_carried(&mut self, carried: &[Vec<Vec3>]) -> Result<(), String> {
-        match carried.len() {
+    fn restore_carried(&mut self, _p: &Particles, carried: &Carried<'_>) -> Result<(), String> {
+        match carried.columns.len() + carried.keyed.len() {
             0 => Ok(()),
             k => Err(format!(
                 "it carries {k} derivative arrays, velocity Verlet none"

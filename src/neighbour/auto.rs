@@ -11,6 +11,7 @@
 //! switching changes the time only, never the bits.
 
 use super::NeighbourSearch;
+use crate::particles::{Particles, PerParticle, Renumbering};
 use crate::{Real, Vec3};
 
 /// Shortest gap between the starts of two trials, steps.
@@ -143,15 +144,22 @@ impl NeighbourSearch for Auto {
         self.active().particle_lists()
     }
 
-    fn heap_bytes(&self) -> usize {
-        self.structures.iter().map(|s| s.heap_bytes()).sum()
-    }
-
     fn observe_cost(&mut self, seconds: Real) {
         if self.counting {
             let c = &mut self.cost[self.active];
             *c = (c.0 + seconds, c.1 + 1);
         }
+    }
+}
+
+/// Its structures keep no per-particle state that must follow a renumbering or cross a checkpoint:
+/// the next [`update`](NeighbourSearch::update) builds from the positions it is given
+/// (see [`crate::neighbour`]).
+impl PerParticle for Auto {
+    fn renumber(&mut self, _p: &Particles, _change: &Renumbering) {}
+
+    fn heap_bytes(&self) -> usize {
+        self.structures.iter().map(|s| s.heap_bytes()).sum()
     }
 }
 

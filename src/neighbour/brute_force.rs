@@ -3,6 +3,7 @@
 
 use super::NeighbourSearch;
 use crate::domain::Periodic;
+use crate::particles::{Particles, PerParticle, Renumbering};
 use crate::{Real, Vec3};
 
 /// Rows of the pair scan per parallel task.
@@ -117,6 +118,13 @@ impl NeighbourSearch for BruteForce {
         #[cfg(not(feature = "parallel"))]
         (0..n).for_each(|i| scan(i, out));
     }
+}
+
+/// Keeps no per-particle state that must follow a renumbering or cross a checkpoint:
+/// the next [`update`](NeighbourSearch::update) builds from the positions it is given
+/// (see [`crate::neighbour`]).
+impl PerParticle for BruteForce {
+    fn renumber(&mut self, _p: &Particles, _change: &Renumbering) {}
 
     fn heap_bytes(&self) -> usize {
         (self.x.capacity() + self.y.capacity() + self.z.capacity()) * std::mem::size_of::<Real>()

@@ -13,6 +13,7 @@
 
 use super::NeighbourSearch;
 use super::grid::Grid;
+use crate::particles::{Particles, PerParticle, Renumbering};
 use crate::{Real, Vec3};
 
 /// End-of-list marker.
@@ -201,6 +202,13 @@ impl NeighbourSearch for LinkedCells {
             });
         }
     }
+}
+
+/// Keeps no per-particle state that must follow a renumbering or cross a checkpoint:
+/// the next [`update`](NeighbourSearch::update) builds from the positions it is given
+/// (see [`crate::neighbour`]).
+impl PerParticle for LinkedCells {
+    fn renumber(&mut self, _p: &Particles, _change: &Renumbering) {}
 
     fn heap_bytes(&self) -> usize {
         (self.head.capacity() + self.next.capacity() + self.prev.capacity() + self.cell.capacity())

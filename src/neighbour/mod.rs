@@ -42,6 +42,7 @@ pub use neighbourhood_grid::NeighbourhoodGrid;
 pub use verlet_list::{DEFAULT_SKIN_FRACTION, VerletList};
 
 use crate::domain::{Domain, Periodic};
+use crate::particles::PerParticle;
 use crate::{Error, Real, Result, Vec3};
 
 /// A spatial search structure over the particle centres.
@@ -53,7 +54,9 @@ use crate::{Error, Real, Result, Vec3};
 /// - [`candidate_pairs`](Self::candidate_pairs) returns every pair (i, j), i < j, with
 ///   |x_i - x_j| < eps, each pair once, possibly with false neighbours;
 /// - the order of the answers is unspecified: callers that need a canonical order sort.
-pub trait NeighbourSearch: Send {
+///
+/// Its [`PerParticle::heap_bytes`] are the exact bytes the structure holds.
+pub trait NeighbourSearch: PerParticle + Send {
     /// The name used on the command line.
     fn name(&self) -> &'static str;
     /// The name, with what a run should report about the structure's choices.
@@ -81,8 +84,6 @@ pub trait NeighbourSearch: Send {
     fn particle_lists(&self) -> Option<&dyn ParticleLists> {
         None
     }
-    /// Exact heap bytes held by the structure.
-    fn heap_bytes(&self) -> usize;
     /// Told after each step's narrow phase what search and narrow phase cost, s (the part of
     /// the step the choice of structure changes); only [`Auto`] listens.
     fn observe_cost(&mut self, _seconds: Real) {}

@@ -33,7 +33,7 @@
 //!
 //! So the heap is about 27 x 4 x (1 + 1/8 + garbage <= 1/4) bytes per particle, plus 4 bytes
 //! per particle, and 12 bytes per cell of the bricks in use;
-//! [`heap_bytes`](NeighbourSearch::heap_bytes) reports the exact capacities. (The sand fill's
+//! [`heap_bytes`](PerParticle::heap_bytes) reports the exact capacities. (The sand fill's
 //! lattice at 1e6 particles, before the fall: 171 bytes a particle, of which 108 the entries,
 //! 11 their slack and 50 the records; with a record for every cell of the domain it was 256,
 //! with 2 more entries of slack a list 200.)
@@ -49,6 +49,7 @@ use super::cell_table::{CellTable, Record};
 use super::grid::Grid;
 use super::linked_cells::fit_fixed_grid;
 use super::{NeighbourSearch, ParticleLists};
+use crate::particles::{Particles, PerParticle, Renumbering};
 use crate::{Real, Vec3};
 
 /// Free room given to a block holding `len` entries when it is laid out (at the build and at
@@ -375,6 +376,13 @@ impl NeighbourSearch for NeighbourhoodGrid {
     fn particle_lists(&self) -> Option<&dyn ParticleLists> {
         Some(self)
     }
+}
+
+/// Keeps no per-particle state that must follow a renumbering or cross a checkpoint:
+/// the next [`update`](NeighbourSearch::update) builds from the positions it is given
+/// (see [`crate::neighbour`]).
+impl PerParticle for NeighbourhoodGrid {
+    fn renumber(&mut self, _p: &Particles, _change: &Renumbering) {}
 
     fn heap_bytes(&self) -> usize {
         self.cells.heap_bytes()

@@ -35,6 +35,7 @@
 use super::NeighbourSearch;
 use super::verlet_list_cells::CellBins;
 use crate::domain::Periodic;
+use crate::particles::{Particles, PerParticle, Renumbering};
 use crate::{Real, Vec3};
 use rayon::prelude::*;
 
@@ -385,6 +386,13 @@ impl NeighbourSearch for VerletList {
     fn pair_columns(&self) -> Option<(&[u32], &[u32])> {
         Some((&self.owner, &self.neighbours))
     }
+}
+
+/// Keeps no per-particle state that must follow a renumbering or cross a checkpoint:
+/// the next [`update`](NeighbourSearch::update) builds from the positions it is given
+/// (see [`crate::neighbour`]).
+impl PerParticle for VerletList {
+    fn renumber(&mut self, _p: &Particles, _change: &Renumbering) {}
 
     fn heap_bytes(&self) -> usize {
         self.reference.capacity() * std::mem::size_of::<Vec3>()
