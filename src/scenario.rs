@@ -479,7 +479,7 @@ impl Scenario {
             .max(1e-3)
     }
 
-    /// The damped contact's own stability at dt (see [`crate::contact::stability`]), for the
+    /// The damped contact's own stability at dt (see [`crate::integrate::stability`]), for the
     /// lightest pair and the lightest sphere on a wall; the error names the damping field
     /// (`contact.gamma_n` or `contact.restitution`) with the bound and the fixes.
     fn check_damped_stability(&self) -> Result<()> {
@@ -494,12 +494,13 @@ impl Scenario {
             (m_min / 2.0, r_min / 2.0, "lightest grain-grain"),
             (m_min, r_min, "lightest grain-wall"),
         ] {
-            crate::contact::stability::check_contact(
+            crate::integrate::stability::check_contact(
                 &law.normal,
                 m_eff,
                 r_eff,
                 self.impact_speed(),
-                &self.run.integrator,
+                crate::integrate::IntegratorKind::by_name(&self.run.integrator)
+                    .map_err(|e| Error::field("run.integrator", e.to_string()))?,
                 self.run.corrector,
                 self.time.dt,
                 what,

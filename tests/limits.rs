@@ -6,8 +6,8 @@
 mod common;
 
 use common::*;
-use gbpm::contact::stability::Scheme;
 use gbpm::contact::{ContactLaw, NormalModel};
+use gbpm::integrate::stability::Scheme;
 use gbpm::particles::Particles;
 use gbpm::scenario::Scenario;
 use gbpm::walls::Wall;
@@ -87,7 +87,8 @@ fn name_ok(name: &str) -> &str {
 fn bound(name: &str, gamma_n: Real) -> Real {
     let m = mass();
     let (omega, zeta) = ((KN / m).sqrt(), gamma_n / (2.0 * (KN * m).sqrt()));
-    let scheme = Scheme::by_name(name, Default::default()).unwrap();
+    let kind = gbpm::integrate::IntegratorKind::by_name(name).unwrap();
+    let scheme = Scheme::from((kind, Default::default()));
     scheme.omega_dt_limit(zeta) / omega
 }
 

@@ -391,7 +391,7 @@ fn stiffest_frequency(law: &ContactLaw, m_eff: Real, r_eff: Real, v: Real) -> Re
         } => Real::max(gamma_n / m_eff, gamma_t / (2.0 / 7.0 * m_eff)),
         NormalModel::Hertz { .. } => 0.0,
     };
-    let (w_n, _) = gbpm::contact::stability::linearised(&law.normal, m_eff, r_eff, v);
+    let (w_n, _) = gbpm::integrate::stability::linearised(&law.normal, m_eff, r_eff, v);
     let kt = match law.normal {
         NormalModel::HookeStiffness { kt, .. } => kt,
         NormalModel::Hertz { y_eff, g_eff, .. } => {

@@ -1126,7 +1126,7 @@ fn resolve(f: &CaseFile, src: &Source) -> Result<Case> {
             ),
         ));
     }
-    // The damped contact's own stability (contact::stability), for every contact that can
+    // The damped contact's own stability (integrate::stability), for every contact that can
     // occur; the error names the pair's damping field.
     let v = impact_speed(&probe, gravity, &domain);
     let damping = if hertz { "restitution" } else { "gamma_n" };
@@ -1136,12 +1136,13 @@ fn resolve(f: &CaseFile, src: &Source) -> Result<Case> {
         }
         let field =
             given[c.a * n + c.b].map_or("pair".into(), |(_, k)| format!("pair.{k}.{damping}"));
-        crate::contact::stability::check_contact(
+        crate::integrate::stability::check_contact(
             &materials.law(c.a, c.b).normal,
             c.m_eff,
             c.r_eff,
             v,
-            &f.run.integrator,
+            crate::integrate::IntegratorKind::by_name(&f.run.integrator)
+                .map_err(|e| err("run.integrator", e.to_string()))?,
             Default::default(),
             dt,
             &c.what,

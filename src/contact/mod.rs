@@ -11,7 +11,6 @@ pub mod geometry;
 pub mod lanes;
 pub mod law;
 pub mod narrow;
-pub mod stability;
 pub mod store;
 pub mod table;
 

@@ -6,6 +6,7 @@
 //! both fit this shape with one force evaluation per step.
 
 pub mod gear;
+pub mod stability;
 pub mod verlet;
 
 pub use gear::{CorrectorSet, Gear};

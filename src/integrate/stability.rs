@@ -9,8 +9,8 @@
 //! form and is found from the spectral radius of its step (a fraction of Verlet's: 0.15 for
 //! gear5 under strong damping). Measurements in `docs/limits.md`.
 
-use super::NormalModel;
-use crate::integrate::{CorrectorSet, Gear, Integrator, VelocityVerlet};
+use super::{CorrectorSet, Gear, Integrator, IntegratorKind, VelocityVerlet};
+use crate::contact::NormalModel;
 use crate::particles::Particles;
 use crate::{Real, Vec3};
 
@@ -30,19 +30,19 @@ pub enum Scheme {
     Gear(usize, CorrectorSet),
 }
 
-impl Scheme {
-    /// The scheme of an integrator name (`gear4`, `gear5`, `gear6`, `verlet`); `None` for an
-    /// unknown name (reported by the integrator's own check).
-    pub fn by_name(name: &str, set: CorrectorSet) -> Option<Self> {
-        match name {
-            "verlet" => Some(Scheme::Verlet),
-            "gear4" => Some(Scheme::Gear(4, set)),
-            "gear5" => Some(Scheme::Gear(5, set)),
-            "gear6" => Some(Scheme::Gear(6, set)),
-            _ => None,
+impl From<(IntegratorKind, CorrectorSet)> for Scheme {
+    /// The scheme of an integrator (a Gear one with its corrector set).
+    fn from((kind, set): (IntegratorKind, CorrectorSet)) -> Self {
+        match kind {
+            IntegratorKind::Verlet => Scheme::Verlet,
+            IntegratorKind::Gear4 => Scheme::Gear(4, set),
+            IntegratorKind::Gear5 => Scheme::Gear(5, set),
+            IntegratorKind::Gear6 => Scheme::Gear(6, set),
         }
     }
+}
 
+impl Scheme {
     /// Spectral radius of one step on d'' = -d - 2 zeta d' (w0 = 1) at w0 dt = `omega_dt`,
     /// from the integrator's own code: the step is linear in its carried state (Verlet: d, d'
     /// and the force carried to the next half kick; Gear: d and its derivatives), so it is a
@@ -157,7 +157,8 @@ pub fn linearised(normal: &NormalModel, m_eff: Real, r_eff: Real, v: Real) -> (R
             ((kn / m_eff).sqrt(), gamma_n / (2.0 * (kn * m_eff).sqrt()))
         }
         NormalModel::Hertz { y_eff, beta, .. } => {
-            let (d_max, _) = super::closed_form::hertz_elastic_peak(m_eff, y_eff, r_eff, v);
+            let (d_max, _) =
+                crate::contact::closed_form::hertz_elastic_peak(m_eff, y_eff, r_eff, v);
             let k = 2.0 * y_eff * (r_eff * d_max).sqrt();
             ((k / m_eff).sqrt(), -(5.0 as Real / 6.0).sqrt() * beta)
         }
@@ -205,7 +206,7 @@ pub fn check(scheme: Scheme, omega: Real, zeta: Real, dt: Real) -> Result<(), Un
 
 /// Checks the normal motion of one kind of contact (`what`: "grain-grain", "grain on a
 /// wall") of effective mass `m_eff`, radius `r_eff`, impact speed `v` at time step `dt` under
-/// the integrator `name`. The reason gives the bound and both fixes: a smaller dt, or less
+/// `integrator`. The reason gives the bound and both fixes: a smaller dt, or less
 /// damping (Hooke's gamma_n, Hertz's restitution, whichever `normal` takes).
 #[allow(clippy::too_many_arguments)]
 pub fn check_contact(
@@ -213,14 +214,12 @@ pub fn check_contact(
     m_eff: Real,
     r_eff: Real,
     v: Real,
-    integrator: &str,
+    integrator: IntegratorKind,
     set: CorrectorSet,
     dt: Real,
     what: &str,
 ) -> Result<(), String> {
-    let Some(scheme) = Scheme::by_name(integrator, set) else {
-        return Ok(());
-    };
+    let scheme = Scheme::from((integrator, set));
     let (omega, zeta) = linearised(normal, m_eff, r_eff, v);
     let Err(u) = check(scheme, omega, zeta, dt) else {
         return Ok(());
