@@ -6,8 +6,8 @@
 
 use gbpm::Vec3;
 use gbpm::contact::ContactStore;
-use gbpm::contact::narrow::{Candidates, NarrowPhase};
 use gbpm::forces::ForceField;
+use gbpm::neighbour::narrow::{Candidates, NarrowPhase};
 use gbpm::neighbour::{self, NAMES};
 use gbpm::particles::Particles;
 use gbpm::run::build_simulation;

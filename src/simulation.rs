@@ -13,11 +13,11 @@
 
 use crate::contact::ContactStore;
 use crate::contact::geometry::sphere_sphere;
-use crate::contact::narrow::{Candidates, NarrowPhase};
 pub use crate::domain::Domain;
 use crate::flow::{FlowCounts, Insertion};
 use crate::forces::{ForceField, PassAt};
 use crate::integrate::Integrator;
+use crate::neighbour::narrow::{Candidates, NarrowPhase};
 use crate::neighbour::{BruteForce, NeighbourSearch};
 use crate::particles::{Particles, PerParticle, Renumbering};
 use crate::walls::WallLoad;

@@ -10,7 +10,6 @@ pub mod closed_form;
 pub mod geometry;
 pub mod lanes;
 pub mod law;
-pub mod narrow;
 pub mod store;
 pub mod table;
 

@@ -24,12 +24,16 @@
 //! In a box with periodic axes ([`crate::domain`]) every structure measures separations to the
 //! nearest image and the grids wrap around, so that a neighbour across a periodic face is
 //! never missed either: the contract below holds with |x_i - x_j| the periodic distance.
+//!
+//! The narrow phase ([`narrow`]) keeps, of the candidates, the overlapping pairs; it reads
+//! the lists of the structures that keep them in place, so it sits with them.
 
 pub mod auto;
 pub mod brute_force;
 pub mod cell_table;
 pub mod grid;
 pub mod linked_cells;
+pub mod narrow;
 pub mod neighbourhood_grid;
 pub mod verlet_list;
 pub mod verlet_list_cells;

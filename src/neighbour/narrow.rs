@@ -13,8 +13,8 @@
 //! neighbourhood grid), because copying them into a list every step cost time and, at a
 //! million spheres, memory (docs/kernels.md).
 
+use super::{NeighbourSearch, ParticleLists};
 use crate::domain::Periodic;
-use crate::neighbour::{NeighbourSearch, ParticleLists};
 use crate::{Real, Vec3};
 use rayon::prelude::*;
 
