@@ -74,6 +74,7 @@ pub mod domain;
 pub mod error;
 pub mod flow;
 pub mod forces;
+pub mod fs;
 pub mod harness;
 pub mod integrate;
 pub mod io;

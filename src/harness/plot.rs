@@ -293,7 +293,7 @@ where
 /// Writes `STEM.png` and `STEM.svg` in `dir` ([`figure_files`]), each whole.
 pub fn write_figure(dir: &Path, stem: &str, panels: &[Chart]) -> Result<()> {
     for (name, bytes) in figure_files(stem, panels)? {
-        crate::io::write_atomic(&dir.join(name), &bytes)?;
+        crate::fs::write_atomic(&dir.join(name), &bytes)?;
     }
     Ok(())
 }

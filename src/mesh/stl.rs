@@ -6,6 +6,10 @@ use std::collections::HashMap;
 use std::io::Cursor;
 use std::path::Path;
 
+/// Most bytes of a mesh file (STL) gbpm reads: 1 GiB, 20 million binary triangles, far
+/// beyond any wall a run can afford to test every sphere against.
+pub const MAX_MESH_FILE_BYTES: u64 = 1 << 30;
+
 impl TriMesh {
     /// Reads an ASCII or binary STL file, its coordinates multiplied by `scale`.
     ///
@@ -27,7 +31,7 @@ impl TriMesh {
                 format!("scale {scale} must be finite and > 0"),
             ));
         }
-        let mut bytes = crate::io::read_regular(path, crate::io::MAX_MESH_FILE_BYTES, "mesh file")?;
+        let mut bytes = crate::fs::read_regular(path, MAX_MESH_FILE_BYTES, "mesh file")?;
         if is_binary_with_solid_header(&bytes) {
             // stl_io takes any file beginning with "solid " for ASCII; the binary reader
             // ignores the header, so blank it.
