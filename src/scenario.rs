@@ -131,15 +131,15 @@ pub struct OutputSpec {
     pub vtk_every: u64,
     /// The VTK snapshots' format: `xml` (binary `.vtp` series with `.pvd` collections) or
     /// `legacy` (ASCII `.vtk`).
-    pub vtk_format: crate::io::snapshots::VtkFormat,
+    pub vtk_format: crate::case::output::VtkFormat,
     /// LIGGGHTS dumps (`dump custom`, `dump local`) every this many steps; 0 is off.
     pub liggghts_every: u64,
 }
 
 impl OutputSpec {
     /// The snapshot files of this output.
-    pub fn snapshots(&self) -> crate::io::snapshots::Snapshots {
-        crate::io::snapshots::Snapshots {
+    pub fn snapshots(&self) -> crate::case::output::Snapshots {
+        crate::case::output::Snapshots {
             vtk_every: self.vtk_every,
             vtk_format: self.vtk_format,
             liggghts_every: self.liggghts_every,
@@ -310,7 +310,7 @@ impl Default for Scenario {
             output: OutputSpec {
                 trace_every: 100,
                 vtk_every: 0,
-                vtk_format: crate::io::snapshots::VtkFormat::Xml,
+                vtk_format: crate::case::output::VtkFormat::Xml,
                 liggghts_every: 0,
             },
         }

@@ -311,7 +311,7 @@ fn a_case_stopped_and_resumed_gives_the_same_rows_and_states() {
 /// written again. 100 spheres of the fill, 300 steps, a snapshot every 50, stopped at 150.
 #[test]
 fn a_resumed_run_continues_its_snapshot_series_without_duplicates() {
-    use gbpm::io::snapshots::VtkFormat;
+    use gbpm::case::output::VtkFormat;
     let root = tempfile::tempdir().unwrap();
     let files = |dir: &Path| -> Vec<(String, Vec<u8>)> {
         let mut names: Vec<String> = std::fs::read_dir(dir)

@@ -1161,7 +1161,7 @@ fn resolve(f: &CaseFile, src: &Source) -> Result<Case> {
             ),
         ));
     }
-    let snapshots = crate::io::snapshots::Snapshots {
+    let snapshots = crate::case::output::Snapshots {
         vtk_every: f.output.vtk_every,
         vtk_format: vtk_format(&f.output.vtk_format).map_err(|r| err("output.vtk_format", r))?,
         liggghts_every: f.output.liggghts_every,
@@ -1398,8 +1398,8 @@ fn shortest_contact_time(
 }
 
 /// The VTK format named `name` in `[output]` `vtk_format`.
-pub fn vtk_format(name: &str) -> std::result::Result<crate::io::snapshots::VtkFormat, String> {
-    use crate::io::snapshots::VtkFormat;
+pub fn vtk_format(name: &str) -> std::result::Result<crate::case::output::VtkFormat, String> {
+    use crate::case::output::VtkFormat;
     match name {
         "xml" => Ok(VtkFormat::Xml),
         "legacy" => Ok(VtkFormat::Legacy),

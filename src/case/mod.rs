@@ -7,13 +7,15 @@
 //! - [`mod@load`]: reading, sweeping and checking it (errors name file, line and field);
 //! - [`materials`]: the materials and pair values, and the contact law of every pair;
 //! - [`particles`]: the spheres from lists, files and generators;
-//! - [`observables`]: the `[[observe]]` tables, checked: quantities and their bounds.
+//! - [`observables`]: the `[[observe]]` tables, checked: quantities and their bounds;
+//! - [`output`]: the snapshots it asks for.
 
 pub mod file;
 mod insert;
 pub mod load;
 pub mod materials;
 pub mod observables;
+pub mod output;
 pub mod particles;
 mod walls;
 
@@ -57,7 +59,7 @@ pub struct Case {
     pub dump_every: u64,
     /// The snapshot files `gbpm run` writes (`[output]` `vtk_every`, `vtk_format`,
     /// `liggghts_every`).
-    pub snapshots: crate::io::snapshots::Snapshots,
+    pub snapshots: crate::case::output::Snapshots,
     /// The box particles must stay in; also the reference codes' simulation box.
     pub domain: Domain,
     /// gbpm's integrator.

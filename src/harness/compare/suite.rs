@@ -450,7 +450,7 @@ pub fn run_alone(case: &Case, dir: &Path, a: &Alone) -> Result<Vec<Row>> {
     let output = crate::run::Output {
         steps: case.steps,
         trace_every: case.dump_every,
-        snapshots: crate::io::snapshots::Snapshots {
+        snapshots: crate::case::output::Snapshots {
             vtk_every: match a.vtk_every {
                 0 => case.snapshots.vtk_every,
                 m => m,
