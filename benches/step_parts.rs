@@ -50,7 +50,7 @@ fn pile() -> &'static Pile {
             contacts: sim.contacts.clone(),
             forces: sim.forces.clone(),
             domain: sim.domain,
-            dt: sim.dt,
+            dt: sim.dt(),
         }
     })
 }

@@ -48,7 +48,7 @@ fn main() -> gbpm::Result<()> {
     sim.run(20_000, |s| {
         let gap = (s.particles.position[1] - s.particles.position[0]).norm() - 2.0 * radius;
         if gap < 0.0 {
-            touching_s += s.dt;
+            touching_s += s.dt();
             max_overlap = max_overlap.max(-gap);
         }
     })?;

@@ -488,7 +488,7 @@ pub fn step_and_write(
     const TRACE: &str = "trace.csv";
     const WALLS: &str = "walls.csv";
     let steps = o.steps;
-    let mut snapshots = io::snapshots::Writer::open(out, o.snapshots, sim.step, sim.dt)?;
+    let mut snapshots = io::snapshots::Writer::open(out, o.snapshots, sim.step, sim.dt())?;
     // A row at step k when the cadence has one there; an interrupt adds one at its step.
     let scheduled = |k: u64| k == 0 || k.is_multiple_of(o.trace_every) || k == steps;
     let at_step = scheduled(sim.step);

@@ -103,8 +103,8 @@ pub struct Simulation {
     pub search: Box<dyn NeighbourSearch>,
     /// Where particles must stay.
     pub domain: Domain,
-    /// Time step, s.
-    pub dt: Real,
+    /// Time step, s: fixed at [`Simulation::new`] (the integrator keeps it from its start).
+    dt: Real,
     /// Steps done.
     pub step: u64,
     /// Simulated time, s.
@@ -164,6 +164,12 @@ impl Simulation {
         sim.check_initial_overlaps()?;
         sim.integrator.start(&sim.particles, dt);
         Ok(sim)
+    }
+
+    /// The time step, s, fixed at set-up: nothing changes it after the integrator started
+    /// on it (Gear's coefficients are scaled by it).
+    pub fn dt(&self) -> Real {
+        self.dt
     }
 
     /// Adds spheres during the run through `insertions`; an error when one inserts spheres
@@ -421,7 +427,7 @@ impl Simulation {
     /// run gets its last good state back by replaying ([`crate::run::step_and_write`]).
     pub fn step(&mut self) -> Result<()> {
         let mut clock = Instant::now();
-        self.integrator.predict(&mut self.particles, self.dt);
+        self.integrator.predict(&mut self.particles);
         self.phase_times.integrate_s += lap(&mut clock);
         self.step += 1;
         let outcome = self.evaluate_forces(true).and_then(|_| {
@@ -435,7 +441,7 @@ impl Simulation {
                 periodic.wrap_all(x);
                 domain.holds_all(x) & all_finite(v) & all_finite(omega)
             };
-            let sound = (self.integrator).correct_checked(&mut self.particles, self.dt, &sound);
+            let sound = (self.integrator).correct_checked(&mut self.particles, &sound);
             self.phase_times.integrate_s += lap(&mut clock);
             let checked = if sound { Ok(()) } else { self.check_state() };
             self.phase_times.check_s += lap(&mut clock);

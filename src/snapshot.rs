@@ -73,7 +73,7 @@ impl Simulation {
         Snapshot {
             step: self.step,
             time: self.time,
-            dt: self.dt,
+            dt: self.dt(),
             radius: Cow::Borrowed(&p.radius),
             mass: Cow::Borrowed(&p.mass),
             inertia: Cow::Borrowed(&p.inertia),
@@ -117,10 +117,11 @@ impl Simulation {
                 s.radius.len()
             ));
         }
-        if s.dt.to_bits() != self.dt.to_bits() {
+        if s.dt.to_bits() != self.dt().to_bits() {
             return Err(format!(
                 "its time step is {:e} s, this set-up's {:e} s",
-                s.dt, self.dt
+                s.dt,
+                self.dt()
             ));
         }
         for (what, theirs, ours) in [

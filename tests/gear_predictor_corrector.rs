@@ -85,7 +85,7 @@ fn predict_polynomial(q: usize, degree: usize, dt: f64) -> (Vec3, Vec3) {
     g.start(&p, dt);
     let higher: Vec<Vec3> = (2..q).map(|k| axis * derivative(k, 0.0)).collect();
     g.set_translation_derivatives(0, &higher);
-    g.predict(&mut p, dt);
+    g.predict(&mut p);
     (p.position[0], axis * derivative(0, dt))
 }
 
@@ -124,9 +124,9 @@ fn free_fall_is_exact_for_every_gear_variant() {
         let dt = 1e-4;
         integ.start(&p, dt);
         for _ in 0..1000 {
-            integ.predict(&mut p, dt);
+            integ.predict(&mut p);
             p.force[0] = p.mass[0] * g;
-            integ.correct(&mut p, dt);
+            integ.correct(&mut p);
         }
         let t = 0.1;
         let exact = Vec3::new(0.2 * t, 0.0, 1.0 - 0.5 * 9.81 * t * t);
@@ -230,8 +230,8 @@ fn decayed_derivatives_become_zero_not_subnormal() {
             .collect();
         g.set_translation_derivatives(0, &jolt);
         for _ in 0..100 {
-            g.predict(&mut p, dt);
-            g.correct(&mut p, dt);
+            g.predict(&mut p);
+            g.correct(&mut p);
             for k in 2..q {
                 for c in g.translation_derivative(k, 0).iter() {
                     assert!(

@@ -35,15 +35,15 @@ fn verlet_retraces_its_path_after_velocity_reversal() {
     p.mass[0] = 1.0;
     p.inertia[0] = 0.4;
     let start = p.clone();
-    let mut v = VelocityVerlet;
+    let mut v = VelocityVerlet::default();
     let dt = 1e-3;
     force(&mut p);
     v.start(&p, dt);
     let advance = |p: &mut Particles, v: &mut VelocityVerlet| {
         for _ in 0..10_000 {
-            v.predict(p, dt);
+            v.predict(p);
             force(p);
-            v.correct(p, dt);
+            v.correct(p);
         }
     };
     advance(&mut p, &mut v);
@@ -96,14 +96,14 @@ fn verlet_energy_is_bounded_over_a_million_steps() {
     let spring = |p: &mut Particles| p.force[0] = -omega * omega * p.position[0];
     let e0 = energy(&p);
     spring(&mut p);
-    let mut v = VelocityVerlet;
+    let mut v = VelocityVerlet::default();
     v.start(&p, dt);
     let steps = 1_000_000;
     let (mut first, mut last) = (0.0f64, 0.0f64);
     for k in 0..steps {
-        v.predict(&mut p, dt);
+        v.predict(&mut p);
         spring(&mut p);
-        v.correct(&mut p, dt);
+        v.correct(&mut p);
         let dev = (energy(&p) - e0).abs() / e0;
         if k < steps / 10 {
             first = first.max(dev);
@@ -147,9 +147,9 @@ fn gear_is_not_time_reversible() {
             force(&mut p);
             g.start(&p, dt);
         }
-        g.predict(&mut p, dt);
+        g.predict(&mut p);
         force(&mut p);
-        g.correct(&mut p, dt);
+        g.correct(&mut p);
     }
     assert!((p.position[0] - start).norm() > 1e-9);
 }

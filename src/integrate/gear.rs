@@ -385,15 +385,15 @@ impl Integrator for Gear {
         self.renumber(p, &all_new);
     }
 
-    fn predict(&mut self, p: &mut Particles, _dt: Real) {
+    fn predict(&mut self, p: &mut Particles) {
         self.sweep(p, false, &|_, _, _| true);
     }
 
-    fn correct(&mut self, p: &mut Particles, _dt: Real) {
+    fn correct(&mut self, p: &mut Particles) {
         self.sweep(p, true, &|_, _, _| true);
     }
 
-    fn correct_checked(&mut self, p: &mut Particles, _dt: Real, sound: &BlockCheck) -> bool {
+    fn correct_checked(&mut self, p: &mut Particles, sound: &BlockCheck) -> bool {
         self.sweep(p, true, sound)
     }
 }

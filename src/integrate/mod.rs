@@ -31,24 +31,24 @@ pub type BlockCheck = dyn Fn(&mut [Vec3], &[Vec3], &[Vec3]) -> bool + Sync;
 pub trait Integrator: PerParticle + Send {
     /// A name for reports, e.g. `gear5 (velocity-dependent corrector)`.
     fn describe(&self) -> String;
-    /// Called once with the forces of the initial state already in `p`. The time step is fixed
-    /// from here on: `predict` and `correct` must be given the same `dt` (Gear's scaled
-    /// coefficients are computed here).
+    /// Called once with the forces of the initial state already in `p`: fixes the time step
+    /// `dt` (s), which the integrator keeps for every step after (Gear's scaled coefficients
+    /// are computed here). Called again, it starts over at that step.
     fn start(&mut self, p: &Particles, dt: Real);
     /// Before the force evaluation: move positions, velocities, rotations and angular
     /// velocities to the point where the forces of the new step are evaluated. Nothing of the
     /// state it started from is kept: a failed step is undone by replaying the run to the
     /// step before it ([`crate::run::step_and_write`]).
-    fn predict(&mut self, p: &mut Particles, dt: Real);
+    fn predict(&mut self, p: &mut Particles);
     /// After the force evaluation (forces at the predicted state in `p`): finish the step.
-    fn correct(&mut self, p: &mut Particles, dt: Real);
+    fn correct(&mut self, p: &mut Particles);
     /// [`correct`](Self::correct), then `sound` on each block of the finished state
     /// (positions, which it may change: a periodic wrap; velocities; angular velocities)
     /// while the block is at hand, so that the check reads nothing a second time. True when
     /// `sound` is true for every block; every block is corrected either way. By default the
     /// whole state is one block, after the correction.
-    fn correct_checked(&mut self, p: &mut Particles, dt: Real, sound: &BlockCheck) -> bool {
-        self.correct(p, dt);
+    fn correct_checked(&mut self, p: &mut Particles, sound: &BlockCheck) -> bool {
+        self.correct(p);
         sound(&mut p.position, &p.velocity, &p.omega)
     }
 }
@@ -104,7 +104,7 @@ impl IntegratorKind {
             IntegratorKind::Gear4 => Box::new(Gear::new(4, corrector)),
             IntegratorKind::Gear5 => Box::new(Gear::new(5, corrector)),
             IntegratorKind::Gear6 => Box::new(Gear::new(6, corrector)),
-            IntegratorKind::Verlet => Box::new(VelocityVerlet),
+            IntegratorKind::Verlet => Box::new(VelocityVerlet::default()),
         }
     }
 }
@@ -197,14 +197,14 @@ mod tests {
             let mut p = spheres();
             a.start(&p, dt);
             for _ in 0..5 {
-                a.predict(&mut p, dt);
+                a.predict(&mut p);
                 force(&mut p);
-                a.correct(&mut p, dt);
+                a.correct(&mut p);
             }
             let before = kinematics(&p);
             // What a checkpoint between steps holds.
             let carried: Vec<Vec<Vec3>> = a.carried().columns.iter().map(|c| c.to_vec()).collect();
-            a.predict(&mut p, dt);
+            a.predict(&mut p);
             assert_ne!(kinematics(&p), before, "{name}: predict moved nothing");
             let carried_bytes: usize = carried.iter().map(|c| c.len()).sum::<usize>() * 24;
             // What it carries, and not more than twice that (capacities may run ahead).
@@ -222,14 +222,14 @@ mod tests {
             let mut b = all().remove(k);
             let mut q = p.clone();
             force(&mut p);
-            a.correct(&mut p, dt);
+            a.correct(&mut p);
             b.start(&q, dt);
             b.restore_carried(&q, &columns(&carried)).unwrap();
             // Undo b's start-up: its step resumes from the state a started from.
             [q.position, q.velocity, q.rotation, q.omega] = before.clone();
-            b.predict(&mut q, dt);
+            b.predict(&mut q);
             force(&mut q);
-            b.correct(&mut q, dt);
+            b.correct(&mut q);
             assert_eq!(
                 kinematics(&p),
                 kinematics(&q),
@@ -276,7 +276,7 @@ mod tests {
                 gear.set_translation_derivatives(i, &d);
                 assert_eq!(gear.translation_derivative(order, i), d[order - 2]);
                 let before = p.position.clone();
-                gear.predict(&mut p, dt);
+                gear.predict(&mut p);
                 for k in 0..n {
                     let moved = p.position[k] != before[k];
                     assert_eq!(moved, k == i, "order {order} of particle {i}: {k} moved");

@@ -66,11 +66,11 @@ impl Scheme {
             match self {
                 Scheme::Verlet => {
                     p.force[0] = x(e[2]);
-                    let mut v = VelocityVerlet;
+                    let mut v = VelocityVerlet::default();
                     v.start(&p, dt);
-                    v.predict(&mut p, dt);
+                    v.predict(&mut p);
                     p.force[0] = force(&p);
-                    v.correct(&mut p, dt);
+                    v.correct(&mut p);
                     m[(2, j)] = p.force[0].x;
                 }
                 Scheme::Gear(q, set) => {
@@ -78,9 +78,9 @@ impl Scheme {
                     g.start(&p, dt);
                     let d: Vec<Vec3> = (2..q).map(|k| x(e[k])).collect();
                     g.set_translation_derivatives(0, &d);
-                    g.predict(&mut p, dt);
+                    g.predict(&mut p);
                     p.force[0] = force(&p);
-                    g.correct(&mut p, dt);
+                    g.correct(&mut p);
                     for k in 2..q {
                         m[(k, j)] = g.translation_derivative(k, 0).x;
                     }

@@ -9,16 +9,22 @@ use rayon::prelude::*;
 
 /// Velocity Verlet for translation and rotation.
 #[derive(Debug, Clone, Default)]
-pub struct VelocityVerlet;
+pub struct VelocityVerlet {
+    /// The time step fixed at [`Integrator::start`], s.
+    dt: Real,
+}
 
 impl Integrator for VelocityVerlet {
     fn describe(&self) -> String {
         "verlet (velocity Verlet, fix nve/sphere order)".into()
     }
 
-    fn start(&mut self, _p: &Particles, _dt: Real) {}
+    fn start(&mut self, _p: &Particles, dt: Real) {
+        self.dt = dt;
+    }
 
-    fn predict(&mut self, p: &mut Particles, dt: Real) {
+    fn predict(&mut self, p: &mut Particles) {
+        let dt = self.dt;
         let half = 0.5 * dt;
         let chunks = p
             .velocity
@@ -43,12 +49,12 @@ impl Integrator for VelocityVerlet {
         );
     }
 
-    fn correct(&mut self, p: &mut Particles, dt: Real) {
-        self.correct_checked(p, dt, &|_, _, _| true);
+    fn correct(&mut self, p: &mut Particles) {
+        self.correct_checked(p, &|_, _, _| true);
     }
 
-    fn correct_checked(&mut self, p: &mut Particles, dt: Real, sound: &BlockCheck) -> bool {
-        let half = 0.5 * dt;
+    fn correct_checked(&mut self, p: &mut Particles, sound: &BlockCheck) -> bool {
+        let half = 0.5 * self.dt;
         let chunks = p
             .velocity
             .par_chunks_mut(CHUNK)

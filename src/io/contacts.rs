@@ -79,7 +79,7 @@ pub fn pair_force(sim: &Simulation, k: usize) -> PairForce {
     let motion = Motion::of_pair(p, i, j);
     let mut spring = sim.contacts.pairs.shear.get(k).copied().unwrap_or_default();
     let law = sim.forces.laws.get(p.material[i], p.material[j]);
-    let r = law.respond(&g, &motion, &mut spring, sim.dt, false);
+    let r = law.respond(&g, &motion, &mut spring, sim.dt(), false);
     pair.normal_force = r.normal_force;
     pair.force_i = r.force_i;
     pair

@@ -66,9 +66,9 @@ pub fn oscillator_with<I: Integrator + ?Sized>(
     integ.start(&p, dt);
     init(integ);
     for _ in 0..steps {
-        integ.predict(&mut p, dt);
+        integ.predict(&mut p);
         force(&mut p);
-        integ.correct(&mut p, dt);
+        integ.correct(&mut p);
     }
     (p.position[0].x, p.velocity[0].x)
 }

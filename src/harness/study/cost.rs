@@ -53,13 +53,13 @@ fn time_fill(v: Variant, o: &CostOptions) -> Result<Real> {
 fn time_integrator(v: Variant, o: &CostOptions) -> Result<Real> {
     let (sim, _) = build_simulation(&scenario(v, o.particles))?;
     let mut p = sim.particles.clone();
-    let dt = sim.dt;
+    let dt = sim.dt();
     let mut integ = v.build();
     integ.start(&p, dt);
     let start = Instant::now();
     for _ in 0..o.integrator_steps {
-        integ.predict(&mut p, dt);
-        integ.correct(&mut p, dt);
+        integ.predict(&mut p);
+        integ.correct(&mut p);
     }
     let ns =
         start.elapsed().as_secs_f64() * 1e9 / (o.particles as Real * o.integrator_steps as Real);

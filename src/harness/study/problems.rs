@@ -163,9 +163,9 @@ pub(crate) fn oscillator_run(
     let e0 = 0.5;
     let mut e_max: Real = 1.0;
     for k in 1..=steps {
-        integ.predict(&mut p, dt);
+        integ.predict(&mut p);
         force(&mut p);
-        integ.correct(&mut p, dt);
+        integ.correct(&mut p);
         let (x, vx) = (p.position[0].x, p.velocity[0].x);
         let e = 0.5 * (x * x + vx * vx);
         observe(k, e / e0);
@@ -282,9 +282,9 @@ impl HertzSqueeze {
         let e0 = self.energy(&p);
         let mut worst: Real = 0.0;
         for _ in 0..steps {
-            integ.predict(&mut p, dt);
+            integ.predict(&mut p);
             forces.evaluate(&mut p, &[], &mut store, &at(true));
-            integ.correct(&mut p, dt);
+            integ.correct(&mut p);
             let x = p.position[0].z - (RADIUS - self.delta0);
             if !x.is_finite() || x.abs() >= self.delta0 {
                 return Real::INFINITY;
@@ -406,7 +406,7 @@ fn crossing_times(
     while sim.time < t_max {
         sim.step().ok()?;
         let g = gap(sim);
-        let t_cross = sim.time - sim.dt * g / (g - previous);
+        let t_cross = sim.time - sim.dt() * g / (g - previous);
         match t_in {
             None if g < 0.0 => t_in = Some(t_cross),
             Some(t0) if g >= 0.0 => return Some((t0, t_cross)),

@@ -110,9 +110,9 @@ pub fn amplification(v: Variant, omega_dt: Real) -> Real {
                 g.start(&p, dt);
                 let d: Vec<Vec3> = (2..q).map(|k| Vec3::new(e[k], 0.0, 0.0)).collect();
                 g.set_translation_derivatives(0, &d);
-                g.predict(&mut p, dt);
+                g.predict(&mut p);
                 p.force[0] = -p.position[0];
-                g.correct(&mut p, dt);
+                g.correct(&mut p);
                 for k in 2..q {
                     m[(k, j)] = g.translation_derivative(k, 0).x;
                 }
@@ -120,9 +120,9 @@ pub fn amplification(v: Variant, omega_dt: Real) -> Real {
             None => {
                 let mut i = v.build();
                 i.start(&p, dt);
-                i.predict(&mut p, dt);
+                i.predict(&mut p);
                 p.force[0] = -p.position[0];
-                i.correct(&mut p, dt);
+                i.correct(&mut p);
             }
         }
         m[(0, j)] = p.position[0].x;
