@@ -1,8 +1,13 @@
-//! The crate's modules form no cycle and the core never reaches into the harness: no module
-//! uses another that uses it back, directly or through others, and no file outside
-//! `src/harness/` names `crate::harness`. A module is one file (`mod.rs` for a folder); a
-//! submodule using its parent (or an ancestor) is not an edge, as Rust's own nesting is not.
-//! Paths are read from the code with comments removed (doc links may point anywhere).
+//! The crate's modules are layered one way, as the design has them (docs/design.md): the
+//! core (particles, geometry, contact, search with its narrow phase, integration, the step)
+//! <- the scene (case files, limits) <- the run (jobs, gbpm's own files) <- the harness
+//! (reference codes, compare, bench, study) <- the command line (`main.rs`). No module uses
+//! one of a higher layer, and no module or folder uses one that uses it back, directly or
+//! through others (a loop between two folders, such as contact/ <-> flow.rs once, counts:
+//! the graph is checked at every depth of folders). A module is one file (`mod.rs` for a
+//! folder); a submodule using its parent (or an ancestor) is not an edge, as Rust's own
+//! nesting is not. Paths are read from the code with comments removed (doc links may point
+//! anywhere).
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::Path;
@@ -153,11 +158,68 @@ fn name(m: &Module) -> String {
     m.join("/")
 }
 
-#[test]
-fn no_module_uses_one_that_uses_it_back() {
-    let mods = modules();
-    let edges = edges(&mods);
-    // A cycle exists iff a depth-first search meets a module on its own stack.
+fn module(s: &str) -> Module {
+    s.split('/').map(str::to_string).collect()
+}
+
+/// The layers, lowest first, by top-level module. A module may use modules of its own layer
+/// and of lower ones; every top-level module must be in one.
+const LAYERS: [(&str, &[&str]); 4] = [
+    (
+        "core",
+        &[
+            "error",
+            "vector",
+            "parallel",
+            "fs",
+            "particles",
+            "metrics",
+            "domain",
+            "mesh",
+            "walls",
+            "contact",
+            "neighbour",
+            "integrate",
+            "forces",
+            "flow",
+            "simulation",
+            "snapshot",
+        ],
+    ),
+    ("scene", &["case", "limits", "scenario", "sandfill"]),
+    ("run", &["run", "io"]),
+    ("harness", &["harness"]),
+];
+
+/// Uses of a higher layer that remain, each in another part of the work on issue 36 that
+/// removes it (and then this list's entry). Each is (from, to) by module path.
+const ALLOWED_UPWARD: &[(&str, &str)] = &[
+    // (none)
+];
+
+/// Uses that close a loop and remain, each in another part of the work on issue 36 that
+/// removes it (and then this list's entry); left out of the graph the loops are sought in.
+/// Each is (from, to) by module path.
+const ALLOWED_LOOP_EDGES: &[(&str, &str)] = &[
+    // One scene type (the scene and job part of issue 36): the sand fill becomes a shipped
+    // case, `Scenario` and its conversions to and from a case go, and with them these uses.
+    ("case", "scenario"),
+    ("case", "sandfill"),
+    ("case/load", "scenario"),
+    ("case/materials", "scenario"),
+    // The lattice generator of the sand fill, used by the case's particle generators.
+    ("case/particles", "sandfill"),
+];
+
+fn layer(m: &Module) -> usize {
+    LAYERS
+        .iter()
+        .position(|(_, mods)| mods.contains(&m[0].as_str()))
+        .unwrap_or_else(|| panic!("module {} is in no layer of LAYERS", name(m)))
+}
+
+/// A cycle of `edges`, if there is one: a depth-first search meets a node on its own stack.
+fn find_cycle(edges: &BTreeMap<Module, BTreeSet<Module>>) -> Option<Vec<Module>> {
     fn visit(
         m: &Module,
         edges: &BTreeMap<Module, BTreeSet<Module>>,
@@ -166,7 +228,7 @@ fn no_module_uses_one_that_uses_it_back() {
     ) -> Option<Vec<Module>> {
         state.insert(m.clone(), 1);
         stack.push(m.clone());
-        for t in &edges[m] {
+        for t in edges.get(m).into_iter().flatten() {
             match state.get(t) {
                 Some(1) => {
                     let at = stack.iter().position(|s| s == t).unwrap();
@@ -187,40 +249,113 @@ fn no_module_uses_one_that_uses_it_back() {
         None
     }
     let mut state = BTreeMap::new();
+    let mut cycle = None;
     for m in edges.keys() {
-        if !state.contains_key(m) {
-            let cycle = visit(m, &edges, &mut state, &mut Vec::new());
-            assert!(
-                cycle.is_none(),
-                "cycle: {}",
-                cycle
-                    .unwrap()
-                    .iter()
-                    .map(name)
-                    .collect::<Vec<_>>()
-                    .join(" -> ")
-            );
+        if cycle.is_none() && !state.contains_key(m) {
+            cycle = visit(m, edges, &mut state, &mut Vec::new());
         }
     }
-    // The graph is not empty: the reader found the paths.
-    assert!(edges[&vec!["simulation".to_string()]].contains(&vec!["forces".to_string()]));
+    cycle
+}
+
+/// The graph with every module cut to its first `depth` path components (its folder at
+/// that depth), edges inside one folder dropped.
+fn folders(
+    edges: &BTreeMap<Module, BTreeSet<Module>>,
+    depth: usize,
+) -> BTreeMap<Module, BTreeSet<Module>> {
+    let cut = |m: &Module| m[..m.len().min(depth)].to_vec();
+    let mut out: BTreeMap<Module, BTreeSet<Module>> = BTreeMap::new();
+    for (m, to) in edges {
+        let from = cut(m);
+        let targets = out.entry(from.clone()).or_default();
+        for t in to.iter().map(cut) {
+            // A folder and a module inside it are one (a child uses its ancestor freely).
+            if !from.starts_with(&t) && !t.starts_with(&from) {
+                targets.insert(t);
+            }
+        }
+    }
+    out
 }
 
 #[test]
-fn the_core_never_uses_the_harness() {
-    let mods = modules();
-    let edges = edges(&mods);
+fn no_module_or_folder_uses_one_that_uses_it_back() {
+    let mut edges = edges(&modules());
+    for (from, to) in ALLOWED_LOOP_EDGES {
+        let gone = edges
+            .get_mut(&module(from))
+            .is_some_and(|t| t.remove(&module(to)));
+        assert!(
+            gone,
+            "{from} -> {to} is allowed but no longer occurs: remove it from ALLOWED_LOOP_EDGES"
+        );
+    }
+    let deepest = edges.keys().map(Vec::len).max().unwrap();
+    for depth in (1..=deepest).rev() {
+        let graph = folders(&edges, depth);
+        let cycle = find_cycle(&graph);
+        assert!(
+            cycle.is_none(),
+            "cycle at folder depth {depth}: {}",
+            cycle
+                .unwrap()
+                .iter()
+                .map(name)
+                .collect::<Vec<_>>()
+                .join(" -> ")
+        );
+    }
+    // The graph is not empty: the reader found the paths.
+    assert!(edges[&module("simulation")].contains(&module("forces")));
+}
+
+/// The check sees a folder-level loop that no module-level one shows: contact/store using
+/// flow while flow uses contact/table (the loop this test once missed).
+#[test]
+fn a_loop_between_a_folder_and_a_module_is_a_cycle() {
+    let mut edges: BTreeMap<Module, BTreeSet<Module>> = BTreeMap::new();
+    edges.insert(module("contact/store"), [module("flow")].into());
+    edges.insert(module("flow"), [module("contact/table")].into());
+    edges.insert(module("contact/table"), BTreeSet::new());
+    assert!(find_cycle(&edges).is_none());
+    let cycle = find_cycle(&folders(&edges, 1)).expect("the folder loop");
+    assert_eq!(cycle.first(), cycle.last());
+}
+
+#[test]
+fn no_module_uses_a_higher_layer() {
+    let edges = edges(&modules());
+    let mut upward = Vec::new();
     for (m, to) in &edges {
-        if m[0] == "harness" {
-            continue;
+        for t in to {
+            let allowed = ALLOWED_UPWARD.contains(&(name(m).as_str(), name(t).as_str()));
+            if layer(t) > layer(m) && !allowed {
+                upward.push(format!(
+                    "{} ({}) uses {} ({})",
+                    name(m),
+                    LAYERS[layer(m)].0,
+                    name(t),
+                    LAYERS[layer(t)].0
+                ));
+            }
         }
-        let into: Vec<String> = to.iter().filter(|t| t[0] == "harness").map(name).collect();
-        assert!(into.is_empty(), "{} uses {}", name(m), into.join(", "));
     }
     assert!(
-        edges[&vec!["harness".to_string(), "compare".to_string()]]
-            .contains(&vec!["case".to_string()])
+        upward.is_empty(),
+        "uses of a higher layer:\n{}",
+        upward.join("\n")
     );
+    // An allowed entry that no longer occurs is removed from the list.
+    for (from, to) in ALLOWED_UPWARD {
+        assert!(
+            edges
+                .get(&module(from))
+                .is_some_and(|t| t.contains(&module(to))),
+            "{from} -> {to} is allowed but no longer occurs: remove it from ALLOWED_UPWARD"
+        );
+    }
+    assert!(layer(&module("harness/compare")) > layer(&module("case")));
 }
 
 #[test]
