@@ -6,10 +6,11 @@
 //! spheres whose centre passed an open face are removed first, then the due insertion batches
 //! add theirs at the end of the particle arrays. The survivors keep their order, so the
 //! touching pairs stay sorted once renumbered, and what holds per-particle state (the
-//! integrator's carried derivatives, the contact springs) is told through a
-//! [`Renumbering`](crate::particles::Renumbering).
-//! The search structures need not be: their contract is on the positions they are given,
-//! whoever holds each index (`tests/flow.rs` gives one a new set of as many spheres).
+//! integrator's carried derivatives, the contact springs, the search) is told through a
+//! [`Renumbering`](crate::particles::Renumbering)
+//! ([`PerParticle`](crate::particles::PerParticle)). The search structures keep nothing to
+//! renumber: their contract is on the positions they are given, whoever holds each index
+//! (`tests/flow.rs` gives one a new set of as many spheres).
 //!
 //! A batch draws from its own ChaCha8 stream (the insertion's seed, stream = batch number), and
 //! its overlap test is exact (every sphere near the region, every wall), so the spheres added

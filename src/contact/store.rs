@@ -7,8 +7,8 @@
 //! the search, and of the number of threads (every parallel loop writes disjoint slots, and
 //! every sum runs in the canonical order).
 
+use crate::Vec3;
 use crate::particles::{Carried, Keyed, Particles, PerParticle, Renumbering};
-use crate::{Real, Vec3};
 use rayon::prelude::*;
 
 /// Pairs per parallel task of the spring join (a few microseconds: see [`crate::parallel`]).
@@ -49,7 +49,7 @@ impl PerParticle for ContactStore {
     /// blocks of `PARTICLE_BLOCK` particles.
     fn renumber(&mut self, _p: &Particles, change: &Renumbering) {
         let new = change.new_index();
-        let map = |((i, j), s): ((u32, u32), [Real; 3])| -> Option<((u32, u32), [Real; 3])> {
+        let map = |((i, j), s): Keyed| -> Option<Keyed> {
             Some(((new[i as usize]?, new[j as usize]?), s))
         };
         let pairs: Vec<_> = self.pairs.springs().into_iter().filter_map(map).collect();
