@@ -34,7 +34,7 @@ impl WallImpact {
 fn main() -> gbpm::Result<()> {
     let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("cases/sphere-wall.toml");
     let case = gbpm::case::load(&path)?.remove(0);
-    let mut sim = case.simulation(&case.integrator, &case.search)?;
+    let mut sim = case.simulation(case.integrator, case.search)?;
     let mut impact = WallImpact::default();
     sim.run(case.steps, |s| impact.observe(s))?;
     println!(

@@ -13,7 +13,7 @@ fn main() -> gbpm::Result<()> {
     );
     // A bad file is an error naming the file, the line and the field.
     for case in gbpm::case::load(&path)? {
-        let mut sim = case.simulation(&case.integrator, &case.search)?;
+        let mut sim = case.simulation(case.integrator, case.search)?;
         sim.run(case.steps, |_| {})?;
         println!(
             "{}: {} steps of {:e} s ({}, {})",

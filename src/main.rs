@@ -342,14 +342,11 @@ fn bench(a: BenchArgs, threads: Option<usize>, quiet: bool) -> gbpm::Result<()> 
         return Ok(());
     }
     let searches = if a.search.contains(&BenchSearch::All) {
-        gbpm::neighbour::NAMES
-            .iter()
-            .map(|s| s.to_string())
-            .collect()
+        SearchKind::ALL.to_vec()
     } else {
         (a.search.iter())
             .filter_map(|s| match s {
-                BenchSearch::One(k) => Some(k.name().to_string()),
+                BenchSearch::One(k) => Some(*k),
                 BenchSearch::All => None,
             })
             .collect()
@@ -358,7 +355,7 @@ fn bench(a: BenchArgs, threads: Option<usize>, quiet: bool) -> gbpm::Result<()> 
     let options = BenchOptions {
         sizes: a.sizes,
         searches,
-        integrators: a.integrator.iter().map(|k| k.name().to_string()).collect(),
+        integrators: a.integrator,
         steps: a.steps,
         brute_force_steps: a.brute_force_steps,
         against: a.against,
@@ -667,8 +664,8 @@ fn compare(
             &[case?.with_dt_scale(dt_scale)],
             codes,
             &out,
-            integrator.map(IntegratorKind::name),
-            search.map(SearchKind::name),
+            integrator,
+            search,
             &|code, case, dir| match reference {
                 Some(root) => watch
                     .check()

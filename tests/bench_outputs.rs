@@ -12,7 +12,8 @@ mod common;
 use common::read_csv;
 use gbpm::harness::bench::{self, BenchOptions, figures::FIGURES};
 use gbpm::harness::compare::Code;
-use gbpm::neighbour::NAMES;
+use gbpm::integrate::IntegratorKind;
+use gbpm::neighbour::{NAMES, SearchKind};
 use gbpm::run::build_simulation;
 use libtest_mimic::{Arguments, Completion, Trial};
 use std::collections::BTreeMap;
@@ -37,8 +38,10 @@ fn bench() -> &'static (tempfile::TempDir, bench::Bench) {
         let dir = tempfile::tempdir().unwrap();
         let options = BenchOptions {
             sizes: SIZES.to_vec(),
-            searches: NAMES.iter().map(|s| s.to_string()).collect(),
-            integrators: INTEGRATORS.iter().map(|s| s.to_string()).collect(),
+            searches: SearchKind::ALL.to_vec(),
+            integrators: INTEGRATORS
+                .map(|k| IntegratorKind::by_name(k).unwrap())
+                .to_vec(),
             steps: Some(STEPS),
             brute_force_steps: None,
             against: codes(),
@@ -162,10 +165,10 @@ fn bytes_per_particle_are_the_structures_own_accounting() {
     let (_, b) = bench();
     // Not `auto`: its memory depends on which structure won its timed trials (the loser is
     // left as it was), which two runs of the same scenario need not agree on.
-    for g in b.gbpm.iter().filter(|g| g.search != "auto") {
+    for g in b.gbpm.iter().filter(|g| g.search != SearchKind::Auto) {
         let mut s = bench::scenario(g.particles);
-        s.run.search = g.search.clone();
-        s.run.integrator = g.integrator.clone();
+        s.run.search = g.search.name().into();
+        s.run.integrator = g.integrator.name().into();
         let (mut sim, _) = build_simulation(&s).unwrap();
         for _ in 0..STEPS {
             sim.step().unwrap();
@@ -190,7 +193,7 @@ fn false_neighbours_are_zero_for_brute_force_and_equal_for_the_grids() {
         let g = b
             .gbpm
             .iter()
-            .find(|g| g.particles == n && g.search == s)
+            .find(|g| g.particles == n && g.search.name() == s)
             .unwrap();
         g.trace.iter().map(|t| t.false_neighbours).collect()
     };
@@ -245,8 +248,8 @@ fn rounds_keep_every_run_and_report_the_median() {
     let dir = tempfile::tempdir().unwrap();
     let options = BenchOptions {
         sizes: vec![SIZES[0]],
-        searches: vec!["verlet-list-cells".into()],
-        integrators: vec!["verlet".into()],
+        searches: vec![SearchKind::VerletListCells],
+        integrators: vec![IntegratorKind::Verlet],
         steps: Some(STEPS),
         brute_force_steps: None,
         against: Vec::new(),

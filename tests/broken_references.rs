@@ -12,6 +12,8 @@
 
 use gbpm::case::Case;
 use gbpm::harness::compare::{self, Code};
+use gbpm::integrate::IntegratorKind;
+use gbpm::neighbour::SearchKind;
 use std::path::{Path, PathBuf};
 
 fn recording(code: Code) -> PathBuf {
@@ -44,7 +46,8 @@ fn copy(code: Code, root: &Path) -> PathBuf {
 
 /// The comparison of gbpm with the outputs in `dir`: its rows, or the error's text.
 fn outcome(code: Code, case: &Case, dir: &Path) -> Result<Vec<compare::Metric>, String> {
-    let ours = compare::run_gbpm(case, "verlet", "neighbourhood-grid").unwrap();
+    let ours =
+        compare::run_gbpm(case, IntegratorKind::Verlet, SearchKind::NeighbourhoodGrid).unwrap();
     let theirs = compare::load_reference(code, case, dir).map_err(|e| e.to_string())?;
     let mut rows = compare::compare(case, code, &ours, &theirs).map_err(|e| e.to_string())?;
     rows.extend(compare::closed_forms(case, &ours, &[(code, &theirs)]).map_err(|e| e.to_string())?);
@@ -1216,7 +1219,8 @@ fn a_live_run_must_write_every_output_itself() {
         );
 
         let theirs = run(&fresh, dir.path()).unwrap();
-        let ours = compare::run_gbpm(&case, "verlet", "neighbourhood-grid").unwrap();
+        let ours = compare::run_gbpm(&case, IntegratorKind::Verlet, SearchKind::NeighbourhoodGrid)
+            .unwrap();
         let rows = compare::compare(&case, code, &ours, &theirs).unwrap();
         assert!(
             !rows.is_empty() && rows.iter().all(|m| m.pass()),

@@ -332,7 +332,7 @@ fn chung_ooi_closed_forms_hold_in_gbpm() {
         .filter(|n| n.starts_with("chung-ooi/"))
     {
         for case in gbpm::case::load(&suite::find(&name).unwrap()).unwrap() {
-            let out = compare::run_gbpm(&case, &case.integrator, &case.search).unwrap();
+            let out = compare::run_gbpm(&case, case.integrator, case.search).unwrap();
             for m in compare::closed_forms(&case, &out, &[]).unwrap() {
                 assert!(
                     m.pass(),
@@ -359,7 +359,7 @@ fn elastic_spin_impacts_reach_the_sliding_limit() {
     let cases = gbpm::case::load::load_with(&path, &set).unwrap();
     let mut rows = 0;
     for case in &cases {
-        let out = compare::run_gbpm(case, &case.integrator, &case.search).unwrap();
+        let out = compare::run_gbpm(case, case.integrator, case.search).unwrap();
         for m in compare::closed_forms(case, &out, &[]).unwrap() {
             let bound = if m.metric.starts_with("contact-point") {
                 2e-3
@@ -424,7 +424,7 @@ fn a_fill_from_its_case_file_steps_as_the_scenario() {
     let path = suite::find("sandfill-706").unwrap();
     let set = [("time.duration".to_string(), "0.1".to_string())];
     let case = gbpm::case::load::load_with(&path, &set).unwrap().remove(0);
-    let mut from_file = case.simulation(&case.integrator, &case.search).unwrap();
+    let mut from_file = case.simulation(case.integrator, case.search).unwrap();
     let mut s = gbpm::scenario::Scenario::default();
     s.particles.count = 706;
     s.time.duration = 0.1;

@@ -21,6 +21,8 @@
 use gbpm::case::Case;
 use gbpm::harness::codes::Outputs;
 use gbpm::harness::compare::{self, Code, suite};
+use gbpm::integrate::IntegratorKind;
+use gbpm::neighbour::SearchKind;
 use libtest_mimic::{Arguments, Completion, Trial};
 use std::collections::BTreeMap;
 use std::path::PathBuf;
@@ -86,7 +88,14 @@ fn reference(code: Code, case: &Case, source: Source) -> Outputs {
 fn gbpm_outputs(name: &str) -> Arc<OnceLock<Outputs>> {
     static RUNS: Mutex<BTreeMap<String, Arc<OnceLock<Outputs>>>> = Mutex::new(BTreeMap::new());
     let run = RUNS.lock().unwrap().entry(name.into()).or_default().clone();
-    run.get_or_init(|| compare::run_gbpm(&case(name), "verlet", "neighbourhood-grid").unwrap());
+    run.get_or_init(|| {
+        compare::run_gbpm(
+            &case(name),
+            IntegratorKind::Verlet,
+            SearchKind::NeighbourhoodGrid,
+        )
+        .unwrap()
+    });
     run
 }
 
@@ -425,7 +434,8 @@ fn gear5_minus_liggghts_verlet_shrinks_first_order_in_dt(source: Source) {
         let mut diffs = Vec::new();
         for k in [4, 2, 1] {
             let case = case(name).with_dt_scale(k);
-            let gear = compare::run_gbpm(&case, "gear5", "brute-force").unwrap();
+            let gear =
+                compare::run_gbpm(&case, IntegratorKind::Gear5, SearchKind::BruteForce).unwrap();
             let verlet = reference(Code::Liggghts, &case, source);
             let (g, v) = (gear.frames.last().unwrap(), verlet.frames.last().unwrap());
             assert_eq!(g.step, v.step);
@@ -584,7 +594,9 @@ fn lammps_conventions_reproduce_lammps(source: Source) {
         for mut case in gbpm::case::load(&suite::find(name).unwrap()).unwrap() {
             let theirs = reference(Code::Lammps, &case, source);
             case.materials.conventions = Conventions::Lammps;
-            let ours = compare::run_gbpm(&case, "verlet", "neighbourhood-grid").unwrap();
+            let ours =
+                compare::run_gbpm(&case, IntegratorKind::Verlet, SearchKind::NeighbourhoodGrid)
+                    .unwrap();
             for m in compare::compare(&case, Code::Lammps, &ours, &theirs).unwrap() {
                 let quantity = m.metric.split(" vs ").next().unwrap();
                 let bound = match quantity {
@@ -628,7 +640,9 @@ fn classic_lammps_against_gbpm(_: Source) {
         for mut case in gbpm::case::load(&suite::find(name).unwrap()).unwrap() {
             case.classic_lammps = true;
             let theirs = reference(Code::Lammps, &case, Source::Live);
-            let ours = compare::run_gbpm(&case, "verlet", "neighbourhood-grid").unwrap();
+            let ours =
+                compare::run_gbpm(&case, IntegratorKind::Verlet, SearchKind::NeighbourhoodGrid)
+                    .unwrap();
             for m in compare::compare(&case, Code::Lammps, &ours, &theirs).unwrap() {
                 let pass = match head_on.contains(&name) {
                     true => m.rel_error <= 1e-12,

@@ -302,8 +302,8 @@ fn a_radial_bounce_on_a_cylinder_matches_the_closed_form() {
 fn the_box_walls_carry_what_the_bed_does_not() {
     let mut scenario = gbpm::scenario::Scenario::default();
     scenario.particles.count = 300;
-    let case = gbpm::case::Case::from_scenario(&scenario);
-    let mut sim = case.simulation(&case.integrator, &case.search).unwrap();
+    let case = gbpm::case::Case::from_scenario(&scenario).unwrap();
+    let mut sim = case.simulation(case.integrator, case.search).unwrap();
     let weight: Real = sim.particles.mass.iter().sum::<Real>() * sim.forces.gravity.norm();
     let mut floor_loaded = 0;
     for _ in 0..6000 {

@@ -1130,7 +1130,11 @@ fn resolve(f: &CaseFile, src: &Source) -> Result<Case> {
     // occur; the error names the pair's damping field.
     let v = impact_speed(&probe, gravity, &domain);
     let damping = if hertz { "restitution" } else { "gamma_n" };
+    // Parsed here, refused below where the name was always checked: an unknown integrator
+    // has no stability bound to check.
+    let integrator = crate::integrate::IntegratorKind::by_name(&f.run.integrator);
     for c in meeting(&materials, &probe, &walls) {
+        let Ok(kind) = integrator else { break };
         if !c.wall && !spheres_meet(c.a, c.b) {
             continue;
         }
@@ -1141,7 +1145,7 @@ fn resolve(f: &CaseFile, src: &Source) -> Result<Case> {
             c.m_eff,
             c.r_eff,
             v,
-            &f.run.integrator,
+            kind.name(),
             Default::default(),
             dt,
             &c.what,
@@ -1165,9 +1169,9 @@ fn resolve(f: &CaseFile, src: &Source) -> Result<Case> {
         vtk_format: vtk_format(&f.output.vtk_format).map_err(|r| err("output.vtk_format", r))?,
         liggghts_every: f.output.liggghts_every,
     };
-    crate::integrate::by_name(&f.run.integrator, Default::default())
-        .map_err(|e| err("run.integrator", e.to_string()))?;
-    crate::neighbour::by_name(&f.run.search, 1.0).map_err(|e| err("run.search", e.to_string()))?;
+    let integrator = integrator.map_err(|e| err("run.integrator", e.to_string()))?;
+    let search = crate::neighbour::SearchKind::by_name(&f.run.search)
+        .map_err(|e| err("run.search", e.to_string()))?;
 
     let mut observables = Vec::new();
     let flow = !insertions.is_empty() || domain.has_outlets();
@@ -1211,8 +1215,8 @@ fn resolve(f: &CaseFile, src: &Source) -> Result<Case> {
         dump_every: f.output.dump_every,
         snapshots,
         domain,
-        integrator: f.run.integrator.clone(),
-        search: f.run.search.clone(),
+        integrator,
+        search,
         observables,
         insertions,
         parameters: f.parameters.clone(),

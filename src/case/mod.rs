@@ -23,8 +23,8 @@ pub use materials::Materials;
 use crate::case::observables::Observable;
 use crate::flow::Insertion;
 use crate::forces::ForceField;
-use crate::integrate::{self, CorrectorSet};
-use crate::neighbour;
+use crate::integrate::{CorrectorSet, IntegratorKind};
+use crate::neighbour::{self, SearchKind};
 use crate::particles::Particles;
 use crate::scenario::Scenario;
 use crate::simulation::{Domain, Simulation};
@@ -61,9 +61,9 @@ pub struct Case {
     /// The box particles must stay in; also the reference codes' simulation box.
     pub domain: Domain,
     /// gbpm's integrator.
-    pub integrator: String,
+    pub integrator: IntegratorKind,
     /// gbpm's neighbour search.
-    pub search: String,
+    pub search: SearchKind,
     /// What is compared.
     pub observables: Vec<Observable>,
     /// Spheres added during the run.
@@ -89,10 +89,11 @@ pub struct Case {
 }
 
 impl Case {
-    /// The sand fill of a scenario (SPEC section 4) as a case, for the bench's reference runs.
-    pub fn from_scenario(s: &Scenario) -> Case {
+    /// The sand fill of a scenario (SPEC section 4) as a case, for the bench's reference runs;
+    /// an error for an integrator or search the scenario does not name right.
+    pub fn from_scenario(s: &Scenario) -> Result<Case> {
         let fill = sandfill::build(s);
-        Case {
+        Ok(Case {
             name: format!("sandfill-{}", s.particles.count),
             source: None,
             point: Vec::new(),
@@ -105,8 +106,8 @@ impl Case {
             dump_every: 100,
             snapshots: s.output.snapshots(),
             domain: fill.domain,
-            integrator: s.run.integrator.clone(),
-            search: s.run.search.clone(),
+            integrator: IntegratorKind::by_name(&s.run.integrator)?,
+            search: SearchKind::by_name(&s.run.search)?,
             observables: Vec::new(),
             insertions: Vec::new(),
             parameters: Default::default(),
@@ -115,7 +116,7 @@ impl Case {
             ranks: 1,
             classic_lammps: false,
             contact_time: s.collision_time(),
-        }
+        })
     }
 
     /// Steps between state frames: every dump when some observable reads every frame, the
@@ -162,10 +163,10 @@ impl Case {
     }
 
     /// A gbpm simulation of this case with `integrator` and `search`.
-    pub fn simulation(&self, integrator: &str, search: &str) -> Result<Simulation> {
-        let integ = integrate::by_name(integrator, CorrectorSet::VelocityDependent)?;
+    pub fn simulation(&self, integrator: IntegratorKind, search: SearchKind) -> Result<Simulation> {
+        let integ = integrator.build(CorrectorSet::VelocityDependent);
         let search = neighbour::for_spheres_up_to(
-            search,
+            search.name(),
             self.largest_radius(),
             self.most_spheres(),
             &self.domain,

@@ -63,7 +63,7 @@ pub fn run(
     round: usize,
 ) -> Result<ReferenceRun> {
     let s = super::scenario(n);
-    let mut case = Case::from_scenario(&s);
+    let mut case = Case::from_scenario(&s)?;
     case.steps = opts.steps.unwrap_or(case.steps);
     case.dump_every = opts.trace_every;
     case.clock = true;

@@ -36,7 +36,7 @@ impl CaseTiming {
 /// Runs `case` in gbpm (its own integrator and search) and in each code of `against`, into
 /// `out/CASE/CODE`.
 pub(crate) fn time_case(case: &Case, against: &[Code], out: &Path) -> Result<Vec<CaseTiming>> {
-    let mut sim = case.simulation(&case.integrator, &case.search)?;
+    let mut sim = case.simulation(case.integrator, case.search)?;
     let mut particle_steps = 0.0;
     let start = Instant::now();
     for _ in 0..case.steps {

@@ -12,10 +12,12 @@ pub mod figures;
 pub mod report;
 
 use crate::harness::compare::Code;
+use crate::integrate::IntegratorKind;
 use crate::io::summary::Summary;
 use crate::io::trace::{self, TraceRow};
+use crate::neighbour::SearchKind;
 use crate::scenario::Scenario;
-use crate::{Error, Real, Result, integrate, integrate::CorrectorSet, neighbour};
+use crate::{Error, Real, Result};
 use std::path::PathBuf;
 use std::process::Command;
 
@@ -26,10 +28,10 @@ pub use against::ReferenceRun;
 pub struct BenchOptions {
     /// Particle counts.
     pub sizes: Vec<usize>,
-    /// Search structures (names of [`neighbour::NAMES`]).
-    pub searches: Vec<String>,
+    /// Search structures.
+    pub searches: Vec<SearchKind>,
     /// Integrators of the gbpm runs (each structure runs with each).
-    pub integrators: Vec<String>,
+    pub integrators: Vec<IntegratorKind>,
     /// Steps of every run; the scenario's full fill (0.4 s) when `None`.
     pub steps: Option<u64>,
     /// Cap on the steps of the brute-force runs (O(N^2) a step), `None` for no cap.
@@ -65,20 +67,8 @@ impl BenchOptions {
         if self.searches.is_empty() {
             return Err(Error::field("--search", "at least one structure"));
         }
-        for name in &self.searches {
-            if !neighbour::NAMES.contains(&name.as_str()) {
-                return Err(Error::UnknownName {
-                    kind: "search",
-                    name: name.clone(),
-                    expected: format!("all, {}", neighbour::NAMES.join(", ")),
-                });
-            }
-        }
         if self.integrators.is_empty() {
             return Err(Error::field("--integrator", "at least one integrator"));
-        }
-        for name in &self.integrators {
-            integrate::by_name(name, CorrectorSet::default())?;
         }
         if self.threads.is_empty() {
             return Err(Error::field("--threads", "at least one thread count"));
@@ -99,10 +89,10 @@ impl BenchOptions {
     }
 
     /// Steps of the runs of `n` particles with `search`.
-    pub fn steps_for(&self, n: usize, search: &str) -> u64 {
+    pub fn steps_for(&self, n: usize, search: SearchKind) -> u64 {
         let steps = self.steps.unwrap_or_else(|| scenario(n).steps());
         match self.brute_force_steps {
-            Some(cap) if search == "brute-force" => steps.min(cap),
+            Some(cap) if search == SearchKind::BruteForce => steps.min(cap),
             _ => steps,
         }
     }
@@ -153,9 +143,9 @@ pub struct GbpmRun {
     /// Particle count.
     pub particles: usize,
     /// Search structure.
-    pub search: String,
-    /// Integrator (the name given to `--integrator`).
-    pub integrator: String,
+    pub search: SearchKind,
+    /// Integrator (the one given to `--integrator`).
+    pub integrator: IntegratorKind,
     /// Rayon threads.
     pub threads: usize,
     /// Where its files are.
@@ -228,7 +218,7 @@ impl Bench {
     /// The name of `g`'s configuration in figures: its structure, then its integrator and
     /// threads when the bench ran several.
     pub fn label(&self, g: &GbpmRun) -> String {
-        let mut label = g.search.clone();
+        let mut label = g.search.name().to_string();
         if self.options.integrators.len() > 1 {
             label = format!("{label} {}", g.integrator);
         }
@@ -250,8 +240,8 @@ impl Bench {
     /// The gbpm run of the configuration of `g` on one thread, when the bench ran it.
     pub fn one_thread(&self, g: &GbpmRun) -> Option<&GbpmRun> {
         self.gbpm.iter().find(|o| {
-            (o.particles, &o.search, &o.integrator, o.threads)
-                == (g.particles, &g.search, &g.integrator, 1)
+            (o.particles, o.search, o.integrator, o.threads)
+                == (g.particles, g.search, g.integrator, 1)
         })
     }
 }
@@ -281,13 +271,13 @@ fn medians<T>(
 
 /// One gbpm configuration of the bench.
 #[derive(Debug, Clone, Copy)]
-pub struct Config<'a> {
+pub struct Config {
     /// Particle count.
     pub particles: usize,
     /// Search structure.
-    pub search: &'a str,
+    pub search: SearchKind,
     /// Integrator.
-    pub integrator: &'a str,
+    pub integrator: IntegratorKind,
     /// Rayon threads.
     pub threads: usize,
 }
@@ -307,8 +297,8 @@ pub fn run_gbpm(opts: &BenchOptions, c: Config, round: usize) -> Result<GbpmRun>
     let output = Command::new(&opts.exe)
         .arg("sandfill")
         .args(["--particles", &n.to_string()])
-        .args(["--search", search])
-        .args(["--integrator", integrator])
+        .args(["--search", search.name()])
+        .args(["--integrator", integrator.name()])
         .args(["--steps", &opts.steps_for(n, search).to_string()])
         .args(["--trace-every", &opts.trace_every.to_string()])
         // The bench owns its run directories: a second bench into them replaces its runs.
@@ -335,8 +325,8 @@ pub fn run_gbpm(opts: &BenchOptions, c: Config, round: usize) -> Result<GbpmRun>
     let summary = Summary::read(&dir.join("summary.json"))?;
     Ok(GbpmRun {
         particles: n,
-        search: search.into(),
-        integrator: integrator.into(),
+        search,
+        integrator,
         threads,
         rounds: Vec::new(),
         summary,
@@ -380,8 +370,8 @@ pub fn run(
         let (mut g, mut r) = (Vec::new(), Vec::new());
         for &n in &o.sizes {
             for &threads in &o.threads {
-                for search in &o.searches {
-                    for integrator in &o.integrators {
+                for &search in &o.searches {
+                    for &integrator in &o.integrators {
                         let what =
                             format!("gbpm {search} {integrator}, {n} particles, {threads}t{of}");
                         progress(done, total, &what);

@@ -105,8 +105,8 @@ pub fn summary_rows(b: &Bench) -> Vec<SummaryRow> {
             rows.push(SummaryRow {
                 code: "gbpm".into(),
                 particles: n,
-                search: g.search.clone(),
-                integrator: g.integrator.clone(),
+                search: g.search.name().into(),
+                integrator: g.integrator.name().into(),
                 threads: t,
                 steps: g.summary.steps,
                 ns_per_particle_step: ns,
@@ -163,7 +163,7 @@ pub(crate) fn run_rows(b: &Bench) -> Vec<RunRow> {
         .map(|g| RunRow {
             code: "gbpm".into(),
             particles: g.particles,
-            search: g.search.clone(),
+            search: g.search.name().into(),
             integrator: g.summary.integrator.clone(),
             steps: g.summary.steps,
             dt_s: g.summary.scenario.time.dt,
@@ -247,8 +247,8 @@ pub fn write_all(b: &Bench) -> Result<()> {
         g.stepped_trace().iter().map(|t| SpeedRow {
             code: "gbpm",
             particles: g.particles,
-            search: &g.search,
-            integrator: &g.integrator,
+            search: g.search.name(),
+            integrator: g.integrator.name(),
             threads: g.threads,
             step: t.step,
             time_s: t.time_s,
@@ -271,8 +271,8 @@ pub fn write_all(b: &Bench) -> Result<()> {
         b.gbpm.iter().flat_map(|g| {
             g.stepped_trace().iter().map(|t| NeighbourRow {
                 particles: g.particles,
-                search: &g.search,
-                integrator: &g.integrator,
+                search: g.search.name(),
+                integrator: g.integrator.name(),
                 threads: g.threads,
                 step: t.step,
                 time_s: t.time_s,
@@ -287,8 +287,8 @@ pub fn write_all(b: &Bench) -> Result<()> {
         b.gbpm.iter().flat_map(|g| {
             g.trace.iter().map(|t| MemoryRow {
                 particles: g.particles,
-                search: &g.search,
-                integrator: &g.integrator,
+                search: g.search.name(),
+                integrator: g.integrator.name(),
                 threads: g.threads,
                 step: t.step,
                 time_s: t.time_s,

@@ -10,6 +10,8 @@ pub mod suite;
 use crate::case::Case;
 use crate::harness::codes::{DumpAtom, Frame, Outputs, PairFrame, Thermo};
 use crate::harness::codes::{lammps, liggghts};
+use crate::integrate::IntegratorKind;
+use crate::neighbour::SearchKind;
 use crate::particles::Particles;
 use crate::{Error, Real, Result};
 use observe::{Quantity, Target};
@@ -569,12 +571,16 @@ fn frame(step: u64, p: &Particles) -> Frame {
 }
 
 /// Runs `case` in gbpm, recording the same frames the decks make the reference codes write.
-pub fn run_gbpm(case: &Case, integrator: &str, search: &str) -> Result<Outputs> {
+pub fn run_gbpm(case: &Case, integrator: IntegratorKind, search: SearchKind) -> Result<Outputs> {
     let threads = crate::parallel::threads();
     crate::parallel::run_in_pool(threads, || run_gbpm_in_pool(case, integrator, search))
 }
 
-fn run_gbpm_in_pool(case: &Case, integrator: &str, search: &str) -> Result<Outputs> {
+fn run_gbpm_in_pool(
+    case: &Case,
+    integrator: IntegratorKind,
+    search: SearchKind,
+) -> Result<Outputs> {
     let mut sim = case.simulation(integrator, search)?;
     let mut out = Outputs::default();
     record(case, &sim, &mut out);

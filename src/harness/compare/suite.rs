@@ -9,7 +9,9 @@ use crate::case::Case;
 use crate::harness::codes::Outputs;
 #[cfg(feature = "cli")]
 use crate::harness::plot::{Axis, Chart, Series, figure_files};
+use crate::integrate::IntegratorKind;
 use crate::io::out_dir::OutDir;
+use crate::neighbour::SearchKind;
 use crate::{Error, Real, Result};
 use serde::{Deserialize, Serialize};
 use std::fmt::Write as _;
@@ -90,8 +92,8 @@ pub fn run(
     cases: &[Case],
     codes: &[Code],
     out: &Path,
-    integrator: Option<&str>,
-    search: Option<&str>,
+    integrator: Option<IntegratorKind>,
+    search: Option<SearchKind>,
     reference: &Reference,
 ) -> Result<Vec<Row>> {
     let mut rows = Vec::new();
@@ -99,8 +101,8 @@ pub fn run(
         let dir = out.join(case.folder_name());
         let gbpm = super::run_gbpm(
             case,
-            integrator.unwrap_or(&case.integrator),
-            search.unwrap_or(&case.search),
+            integrator.unwrap_or(case.integrator),
+            search.unwrap_or(case.search),
         )?;
         let mut theirs = Vec::new();
         for &code in codes {
@@ -400,7 +402,7 @@ pub fn run_alone(case: &Case, dir: &Path, a: &Alone) -> Result<Vec<Row>> {
     use crate::io::checkpoint::{self, Checkpoint};
     let identity = crc32fast::hash(a.identity.as_bytes());
     let wants_closed_form = case.observables.iter().any(|o| o.names(Target::ClosedForm));
-    let mut sim = case.simulation(&case.integrator, &case.search)?;
+    let mut sim = case.simulation(case.integrator, case.search)?;
     let threads = crate::parallel::threads();
     let path = dir.join(checkpoint::FILE);
     let summary_path = dir.join("summary.json");
@@ -488,7 +490,7 @@ pub fn run_alone(case: &Case, dir: &Path, a: &Alone) -> Result<Vec<Row>> {
         };
     // The point at its start (afresh, or at the checkpoint it resumed from), or at `at`.
     let mut rebuild = |at: Option<&Path>| {
-        let mut sim = case.simulation(&case.integrator, &case.search)?;
+        let mut sim = case.simulation(case.integrator, case.search)?;
         if let Some(at) = at.or(resumed.then_some(path.as_path())) {
             restore(&mut sim, at)?;
         }

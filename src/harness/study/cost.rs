@@ -38,7 +38,7 @@ pub struct CostOptions {
 fn scenario(v: Variant, particles: usize) -> Scenario {
     let mut s = Scenario::default();
     s.particles.count = particles;
-    s.run.integrator = v.scheme.into();
+    s.run.integrator = v.scheme.name().into();
     s.run.corrector = v.set;
     s
 }

@@ -7,7 +7,7 @@
 
 use crate::contact::{ContactLaw, ContactStore, NormalModel};
 use crate::forces::ForceField;
-use crate::integrate::{self, CorrectorSet, Gear, Integrator};
+use crate::integrate::{CorrectorSet, Gear, Integrator, IntegratorKind};
 use crate::neighbour::BruteForce;
 use crate::particles::Particles;
 use crate::simulation::{Domain, Simulation};
@@ -25,32 +25,32 @@ pub const DENSITY: Real = 2500.0;
 /// One integrator variant: a scheme and, for Gear, its corrector set.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Variant {
-    /// `gear4`, `gear5`, `gear6` or `verlet`.
-    pub scheme: &'static str,
+    /// The scheme.
+    pub scheme: IntegratorKind,
     /// Gear corrector set (ignored by gear4, whose two sets coincide, and by verlet).
     pub set: CorrectorSet,
 }
 
 /// Every variant of the study. gear4 appears once: its two corrector sets are the same.
 pub const VARIANTS: [Variant; 6] = [
-    Variant::new("gear4", CorrectorSet::VelocityDependent),
-    Variant::new("gear5", CorrectorSet::VelocityDependent),
-    Variant::new("gear5", CorrectorSet::PositionOnly),
-    Variant::new("gear6", CorrectorSet::VelocityDependent),
-    Variant::new("gear6", CorrectorSet::PositionOnly),
-    Variant::new("verlet", CorrectorSet::VelocityDependent),
+    Variant::new(IntegratorKind::Gear4, CorrectorSet::VelocityDependent),
+    Variant::new(IntegratorKind::Gear5, CorrectorSet::VelocityDependent),
+    Variant::new(IntegratorKind::Gear5, CorrectorSet::PositionOnly),
+    Variant::new(IntegratorKind::Gear6, CorrectorSet::VelocityDependent),
+    Variant::new(IntegratorKind::Gear6, CorrectorSet::PositionOnly),
+    Variant::new(IntegratorKind::Verlet, CorrectorSet::VelocityDependent),
 ];
 
 impl Variant {
     /// A variant.
-    pub const fn new(scheme: &'static str, set: CorrectorSet) -> Self {
+    pub const fn new(scheme: IntegratorKind, set: CorrectorSet) -> Self {
         Variant { scheme, set }
     }
 
     /// Short label for tables and file columns: `gear5-vd`, `gear5-po`, `gear4`, `verlet`.
     pub fn label(&self) -> String {
         match (self.scheme, self.set) {
-            ("gear4", _) | ("verlet", _) => self.scheme.into(),
+            (IntegratorKind::Gear4 | IntegratorKind::Verlet, _) => self.scheme.name().into(),
             (s, CorrectorSet::VelocityDependent) => format!("{s}-vd"),
             (s, CorrectorSet::PositionOnly) => format!("{s}-po"),
         }
@@ -58,14 +58,17 @@ impl Variant {
 
     /// Number of Gear values q, `None` for Verlet.
     pub fn gear_values(&self) -> Option<usize> {
-        self.scheme
-            .strip_prefix("gear")
-            .and_then(|q| q.parse().ok())
+        match self.scheme {
+            IntegratorKind::Gear4 => Some(4),
+            IntegratorKind::Gear5 => Some(5),
+            IntegratorKind::Gear6 => Some(6),
+            IntegratorKind::Verlet => None,
+        }
     }
 
     /// A fresh integrator of this variant.
     pub fn build(&self) -> Box<dyn Integrator> {
-        integrate::by_name(self.scheme, self.set).expect("the study's variants are valid names")
+        self.scheme.build(self.set)
     }
 }
 

@@ -9,7 +9,7 @@ use std::path::Path;
 
 fn corrector(v: &Variant) -> &'static str {
     match (v.scheme, v.set) {
-        ("verlet", _) => "",
+        (crate::integrate::IntegratorKind::Verlet, _) => "",
         (_, crate::integrate::CorrectorSet::VelocityDependent) => "velocity-dependent",
         (_, crate::integrate::CorrectorSet::PositionOnly) => "position-only",
     }
@@ -42,7 +42,7 @@ fn case_csv(dir: &Path, c: &CaseSweep) -> Result<()> {
         for (n, m) in &s.rows {
             let mut r = vec![
                 s.variant.label(),
-                s.variant.scheme.into(),
+                s.variant.scheme.name().into(),
                 corrector(&s.variant).into(),
                 num(*n),
                 num(c.t_c / n),
