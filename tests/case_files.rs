@@ -512,7 +512,10 @@ fn the_lever_arm_bound_is_half_the_peak_overlap_over_the_radius() {
         };
         let want = delta_max / (2.0 * r);
         let got = lever
-            .bound(gbpm::case::observables::Target::Lammps, &case)
+            .bound(
+                gbpm::case::observables::Target::Code(gbpm::case::observables::Code::Lammps),
+                &case,
+            )
             .unwrap();
         assert!(
             (got - want).abs() <= 1e-12 * want,
@@ -520,11 +523,17 @@ fn the_lever_arm_bound_is_half_the_peak_overlap_over_the_radius() {
         );
         assert!(want > 1e-3 && want < 0.1, "{name}: {want}");
         assert_eq!(
-            report.bound(gbpm::case::observables::Target::Lammps, &case),
+            report.bound(
+                gbpm::case::observables::Target::Code(gbpm::case::observables::Code::Lammps),
+                &case
+            ),
             None
         );
         assert_eq!(
-            lever.bound(gbpm::case::observables::Target::Yade, &case),
+            lever.bound(
+                gbpm::case::observables::Target::Code(gbpm::case::observables::Code::Yade),
+                &case
+            ),
             None
         );
     }

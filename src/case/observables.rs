@@ -12,26 +12,66 @@ use crate::contact::NormalModel;
 /// gets shallower than the hopper's cone.
 pub const STEADY_DISCHARGE: (Real, Real) = (0.2, 0.6);
 
+/// A reference DEM code, by the name `--code`, `--against` and a case file's `tolerance`
+/// give it (serde and clap spell each as [`Code::name`]). What each is and does is its
+/// adapter's (`harness::codes`, through `Code::reference`).
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, serde::Serialize, serde::Deserialize,
+)]
+#[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
+#[serde(rename_all = "lowercase")]
+pub enum Code {
+    /// LIGGGHTS 3.8 (`liggghts`).
+    Liggghts,
+    /// YADE 2023.02a (`yade`).
+    Yade,
+    /// LAMMPS 29Sep2021 (`lmp`), its `pair_style granular`.
+    Lammps,
+}
+
+impl Code {
+    /// Every code, in the order reports list them.
+    pub const ALL: [Code; 3] = [Code::Liggghts, Code::Yade, Code::Lammps];
+
+    /// Its name (`--code`, the folder of its references, the Debian package).
+    pub fn name(&self) -> &'static str {
+        match self {
+            Code::Liggghts => "liggghts",
+            Code::Yade => "yade",
+            Code::Lammps => "lammps",
+        }
+    }
+
+    /// Parses `liggghts`, `yade` or `lammps`.
+    pub fn by_name(name: &str) -> crate::Result<Code> {
+        (Self::ALL.into_iter().find(|c| c.name() == name)).ok_or_else(|| {
+            crate::Error::UnknownName {
+                kind: "code",
+                name: name.into(),
+                expected: Self::names().join(", "),
+            }
+        })
+    }
+
+    fn names() -> Vec<&'static str> {
+        Self::ALL.iter().map(Code::name).collect()
+    }
+}
+
 /// What an observable is compared with.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
 pub enum Target {
-    /// LIGGGHTS 3.8.
-    Liggghts,
-    /// YADE 2023.02a.
-    Yade,
-    /// LAMMPS 29Sep2021.
-    Lammps,
+    /// A reference code.
+    Code(Code),
     /// The observable's closed form, for gbpm (and reported for the codes).
     ClosedForm,
 }
 
 impl Target {
-    /// The key in a case file's `tolerance` table.
+    /// The key in a case file's `tolerance` table: the code's name, or `closed-form`.
     pub fn name(&self) -> &'static str {
         match self {
-            Target::Liggghts => "liggghts",
-            Target::Yade => "yade",
-            Target::Lammps => "lammps",
+            Target::Code(c) => c.name(),
             Target::ClosedForm => "closed-form",
         }
     }
@@ -221,18 +261,19 @@ impl Observable {
         for (key, bound) in &o.tolerance {
             let field = format!(".tolerance.{key}");
             let target = match key.as_str() {
-                "liggghts" => Target::Liggghts,
-                "yade" => Target::Yade,
-                "lammps" => Target::Lammps,
                 "closed-form" => Target::ClosedForm,
-                _ => {
-                    return Err((
-                        field,
-                        format!(
-                            "unknown target `{key}`; expected liggghts, yade, lammps, closed-form"
-                        ),
-                    ));
-                }
+                k => match Code::by_name(k) {
+                    Ok(c) => Target::Code(c),
+                    Err(_) => {
+                        return Err((
+                            field,
+                            format!(
+                                "unknown target `{key}`; expected {}, closed-form",
+                                Code::names().join(", ")
+                            ),
+                        ));
+                    }
+                },
             };
             if target == Target::ClosedForm && quantity.is_trajectory() {
                 return Err((field, format!("`{}` has no closed form", quantity.name())));
@@ -331,22 +372,13 @@ mod tests {
     /// Each target reads back from its own name, and only the named targets are named.
     #[test]
     fn targets_are_read_by_their_names() {
-        for target in [
-            Target::Liggghts,
-            Target::Yade,
-            Target::Lammps,
-            Target::ClosedForm,
-        ] {
+        let targets = Code::ALL.map(Target::Code);
+        for target in targets.into_iter().chain([Target::ClosedForm]) {
             let o = observable("restitution", &[(target.name(), Bound::Value(1e-3))]).unwrap();
             assert!(o.names(target), "{}", target.name());
-            let others = [
-                Target::Liggghts,
-                Target::Yade,
-                Target::Lammps,
-                Target::ClosedForm,
-            ];
-            for other in others.iter().filter(|&&t| t != target) {
-                assert!(!o.names(*other), "{} names {}", target.name(), other.name());
+            let others = targets.into_iter().chain([Target::ClosedForm]);
+            for other in others.filter(|&t| t != target) {
+                assert!(!o.names(other), "{} names {}", target.name(), other.name());
             }
         }
         assert_eq!(Quantity::MaxOverlap.unit(), "m");

@@ -4,7 +4,6 @@
 
 use super::BenchOptions;
 use crate::case::Case;
-use crate::harness::codes::{lammps, liggghts};
 use crate::harness::compare::{self, Code};
 use crate::{Real, Result};
 use std::path::PathBuf;
@@ -69,14 +68,10 @@ pub fn run(
     case.clock = true;
     case.ranks = ranks;
     // LAMMPS's fastest style for the fill's law, the yardstick of gbpm's speed.
-    case.classic_lammps = code == Code::Lammps;
+    code.reference().for_speed(&mut case);
     let dir = opts.reference_dir(n, code, ranks, round);
     let outputs = compare::run_reference(code, &case, &dir)?;
-    let time_split = match code {
-        Code::Liggghts => liggghts::read_time_split(&dir.join(liggghts::LOG))?,
-        Code::Yade => Vec::new(),
-        Code::Lammps => lammps::read_time_split(&dir.join(lammps::LOG))?,
-    };
+    let time_split = code.reference().time_split(&dir)?;
     Ok(ReferenceRun {
         code,
         particles: n,

@@ -4,7 +4,6 @@
 //! fixes). Particle-steps are counted step by step (a hopper's spheres come and go).
 
 use crate::case::Case;
-use crate::harness::codes::{lammps, liggghts};
 use crate::harness::compare::{self, Code};
 use crate::{Error, Real, Result};
 use std::fmt::Write as _;
@@ -64,11 +63,7 @@ pub(crate) fn time_case(case: &Case, against: &[Code], out: &Path) -> Result<Vec
         let outputs = compare::run_reference(code, case, &dir)?;
         // The thermo rows' sphere counts (every dump) stand for the steps between them.
         let mean = compare::observe::mean_spheres(case, &outputs);
-        let split = match code {
-            Code::Liggghts => liggghts::read_time_split(&dir.join(liggghts::LOG))?,
-            Code::Yade => Vec::new(),
-            Code::Lammps => lammps::read_time_split(&dir.join(lammps::LOG))?,
-        };
+        let split = code.reference().time_split(&dir)?;
         timings.push(CaseTiming {
             case: case.name.clone(),
             code: code.name().into(),

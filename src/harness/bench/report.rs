@@ -86,14 +86,6 @@ fn ratio(b: &Bench, code: Code, n: usize, ranks: usize, ns: Real) -> Option<Real
         .map(|r| ns / r.ns_per_particle_step())
 }
 
-/// The integrator a reference code steps with.
-fn reference_integrator(code: Code) -> &'static str {
-    match code {
-        Code::Liggghts | Code::Lammps => "fix nve/sphere (velocity Verlet)",
-        Code::Yade => "NewtonIntegrator (leapfrog)",
-    }
-}
-
 /// The summary table: gbpm's structures then the reference codes, size by size.
 pub fn summary_rows(b: &Bench) -> Vec<SummaryRow> {
     let mut rows = Vec::new();
@@ -130,12 +122,8 @@ pub fn summary_rows(b: &Bench) -> Vec<SummaryRow> {
             rows.push(SummaryRow {
                 code: r.code.name().into(),
                 particles: n,
-                search: match r.code {
-                    Code::Liggghts => "bin + Verlet list".into(),
-                    Code::Yade => "InsertionSortCollider".into(),
-                    Code::Lammps => "bin + half Verlet list (gran/hooke/history)".into(),
-                },
-                integrator: reference_integrator(r.code).into(),
+                search: r.code.reference().search().into(),
+                integrator: r.code.reference().integrator().into(),
                 threads: t,
                 steps: r.steps,
                 ns_per_particle_step: ns,
@@ -178,7 +166,7 @@ pub(crate) fn run_rows(b: &Bench) -> Vec<RunRow> {
             code: r.code.name().into(),
             particles: r.particles,
             search: String::new(),
-            integrator: reference_integrator(r.code).into(),
+            integrator: r.code.reference().integrator().into(),
             steps: r.steps,
             dt_s: s.time.dt,
             seed: s.fill.seed,
@@ -259,7 +247,7 @@ pub fn write_all(b: &Bench) -> Result<()> {
         code: r.code.name(),
         particles: r.particles,
         search: "",
-        integrator: reference_integrator(r.code),
+        integrator: r.code.reference().integrator(),
         threads: r.ranks,
         step: r.steps,
         time_s: r.steps as Real * super::scenario(r.particles).time.dt,

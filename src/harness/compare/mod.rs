@@ -9,7 +9,6 @@ pub mod suite;
 
 use crate::case::Case;
 use crate::harness::codes::{DumpAtom, Frame, Outputs, PairFrame, Thermo};
-use crate::harness::codes::{lammps, liggghts};
 use crate::integrate::IntegratorKind;
 use crate::neighbour::SearchKind;
 use crate::particles::Particles;
@@ -19,62 +18,17 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::time::{Instant, SystemTime};
 
-/// A reference DEM code, by the name `--code` and `--against` give it (serde and clap spell
-/// each as [`Code::name`]).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
-#[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
-#[serde(rename_all = "lowercase")]
-pub enum Code {
-    /// LIGGGHTS 3.8 (`liggghts`).
-    Liggghts,
-    /// YADE 2023.02a (`yade`).
-    Yade,
-    /// LAMMPS 29Sep2021 (`lmp`), its `pair_style granular`.
-    Lammps,
-}
+pub use crate::harness::codes::Code;
 
 impl Code {
-    /// Every code, in the order reports list them.
-    pub const ALL: [Code; 3] = [Code::Liggghts, Code::Yade, Code::Lammps];
-
-    /// Parses `liggghts`, `yade` or `lammps`.
-    pub fn by_name(name: &str) -> Result<Code> {
-        match name {
-            "liggghts" => Ok(Code::Liggghts),
-            "yade" => Ok(Code::Yade),
-            "lammps" => Ok(Code::Lammps),
-            _ => Err(Error::UnknownName {
-                kind: "code",
-                name: name.into(),
-                expected: "liggghts, yade, lammps".into(),
-            }),
-        }
-    }
-
-    /// Its name (`--code`, the folder of its references, the Debian package).
-    pub fn name(&self) -> &'static str {
-        match self {
-            Code::Liggghts => "liggghts",
-            Code::Yade => "yade",
-            Code::Lammps => "lammps",
-        }
-    }
-
     /// Its executable.
     pub fn executable(&self) -> &'static str {
-        match self {
-            Code::Lammps => "lmp",
-            _ => self.name(),
-        }
+        self.reference().executable()
     }
 
     /// The deck gbpm writes for it, relative to the run's folder.
     pub fn deck(&self) -> &'static str {
-        match self {
-            Code::Liggghts => liggghts::DECK,
-            Code::Yade => crate::harness::codes::yade::SCRIPT,
-            Code::Lammps => lammps::DECK,
-        }
+        self.reference().deck()
     }
 
     /// True when the program is on PATH.
@@ -92,25 +46,13 @@ fn on_path(program: &str) -> bool {
 
 /// Writes the deck of `case` for `code` into `dir`.
 pub fn write_deck(code: Code, case: &Case, dir: &Path) -> Result<()> {
-    match code {
-        Code::Liggghts => liggghts::write_deck(case, dir),
-        Code::Yade => crate::harness::codes::yade::write_script(case, dir),
-        Code::Lammps => lammps::write_deck(case, dir),
-    }
+    code.reference().write_deck(case, dir)
 }
 
 /// The files a run of `code` writes in its folder (besides the deck gbpm writes): what
 /// [`run_reference`] removes before it runs the program and checks afterwards.
 pub fn outputs(code: Code) -> &'static [&'static str] {
-    match code {
-        Code::Liggghts => &[liggghts::DUMP, liggghts::PAIRS, liggghts::LOG],
-        Code::Yade => &[
-            crate::harness::codes::yade::FRAMES,
-            crate::harness::codes::yade::THERMO,
-            crate::harness::codes::yade::TIMING,
-        ],
-        Code::Lammps => &[lammps::DUMP, lammps::PAIRS, lammps::LOG],
-    }
+    code.reference().outputs()
 }
 
 /// The program's console output, which [`run_reference`] saves beside its outputs.
@@ -120,8 +62,8 @@ pub const STDOUT: &str = "stdout.txt";
 /// [`STDOUT`]), and nothing else: a file the program does not write this time must not stand
 /// in for one it did.
 pub fn remove_outputs(code: Code, dir: &Path) -> Result<()> {
-    let clock = (code == Code::Yade).then_some(&crate::harness::codes::yade::CLOCK);
-    for name in outputs(code).iter().chain([&STDOUT]).chain(clock) {
+    let optional = code.reference().optional_outputs();
+    for name in outputs(code).iter().chain([&STDOUT]).chain(optional) {
         let path = dir.join(name);
         match std::fs::remove_file(&path) {
             Err(e) if e.kind() != std::io::ErrorKind::NotFound => return Err(Error::io(path, e)),
@@ -243,7 +185,7 @@ pub fn run_reference_watched(
     let ranks = case.ranks.max(1);
     // LIGGGHTS and LAMMPS on several ranks through Open MPI (the Debian packages' MPI), which
     // runs as root only when told to; YADE's threads are its own `-j`.
-    let mpi = ranks > 1 && code != Code::Yade;
+    let mpi = ranks > 1 && code.reference().runs_under_mpi();
     if mpi && !on_path("mpirun") {
         return Err(Error::Format {
             path: PathBuf::from("mpirun"),
@@ -263,17 +205,7 @@ pub fn run_reference_watched(
         }
         false => Command::new(program),
     };
-    let yade_threads = format!("-j{ranks}");
-    match code {
-        Code::Liggghts => cmd.args(["-in", liggghts::DECK, "-log", liggghts::LOG]),
-        Code::Yade => cmd.args([
-            "-n",
-            &yade_threads,
-            "-x",
-            crate::harness::codes::yade::SCRIPT,
-        ]),
-        Code::Lammps => cmd.args(["-in", lammps::DECK, "-log", lammps::LOG, "-screen", "none"]),
-    };
+    cmd.args(code.reference().arguments(ranks));
     // Open MPI keeps its session directory under TMPDIR and removes the shared top level when
     // a job ends, racing the mkdir of a job that starts beside it (open-mpi/ompi#3818): each
     // run gets a fresh temporary folder of its own, removed after it.
@@ -437,81 +369,59 @@ pub fn recorded_reference(code: Code, case: &Case, root: &Path, dir: &Path) -> R
 /// out of the box, too fast, or a listed contact that does not touch is an error naming the
 /// file (and the line or step), never a comparison that may pass.
 pub fn load_reference(code: Code, case: &Case, dir: &Path) -> Result<Outputs> {
-    let n = case.particles.len();
+    let reference = code.reference();
     // A case whose spheres come and go has no frames of the same spheres to read.
     let framed = !case.has_flow();
-    let (out, files) = match code {
-        // The two share their formats: one reader, each code's file names and log.
-        Code::Liggghts | Code::Lammps => {
-            let files = match code {
-                Code::Liggghts => [liggghts::DUMP, liggghts::PAIRS, liggghts::LOG],
-                _ => [lammps::DUMP, lammps::PAIRS, lammps::LOG],
-            };
-            let (frames, pairs) = match framed {
-                true => (
-                    liggghts::read_dump(&dir.join(files[0]), n)?,
-                    liggghts::read_pairs(&dir.join(files[1]), n)?,
-                ),
-                false => (Vec::new(), Vec::new()),
-            };
-            let (thermo, wall_time_s) = match code {
-                Code::Liggghts => liggghts::read_log(&dir.join(files[2]))?,
-                _ => lammps::read_log(&dir.join(files[2]))?,
-            };
-            let out = Outputs {
-                frames,
-                pairs,
-                thermo,
-                wall_time_s,
-            };
-            (out, files)
-        }
-        Code::Yade => {
-            use crate::harness::codes::yade::{FRAMES, THERMO, read_outputs};
-            (read_outputs(case, dir)?, [FRAMES, FRAMES, THERMO])
-        }
-    };
+    let out = reference.read_outputs(case, dir)?;
+    let files = reference.output_files();
     let every = case.frame_every();
     // What each program writes for its deck: YADE's export runs every dump_every steps and
     // writes a frame where the step is a multiple of frame_every too (the same steps for a
     // case file, whose steps are a multiple of dump_every; not for a bench's `--steps`).
     let dumps: Vec<u64> = (0..=case.steps)
         .step_by(every as usize)
-        .filter(|s| code != Code::Yade || s.is_multiple_of(case.dump_every))
+        .filter(|s| !reference.frames_at_dumps_only() || s.is_multiple_of(case.dump_every))
         .filter(|_| framed)
         .collect();
     let mut thermo: Vec<u64> = (0..=case.steps).step_by(case.dump_every as usize).collect();
     // LIGGGHTS and LAMMPS print thermo at the last step of a run too; YADE's PyRunner and
     // gbpm do not.
-    if code != Code::Yade && thermo.last() != Some(&case.steps) {
+    if reference.thermo_at_last_step() && thermo.last() != Some(&case.steps) {
         thermo.push(case.steps);
     }
     let check = |file: &str, what: &str, got: Vec<u64>, want: &[u64], every: u64| {
         steps_are(case, &dir.join(file), what, &got, want, every)
     };
     check(
-        files[0],
+        files.frames,
         "frame",
         out.frames.iter().map(|f| f.step).collect(),
         &dumps,
         every,
     )?;
     check(
-        files[1],
+        files.pairs,
         "frame of contact pairs",
         out.pairs.iter().map(|f| f.step).collect(),
         &dumps,
         every,
     )?;
     check(
-        files[2],
+        files.thermo,
         "thermo row",
         out.thermo.iter().map(|t| t.step).collect(),
         &thermo,
         case.dump_every,
     )?;
-    let path = |k: usize| dir.join(files[k]);
-    plausible::check(code, case, &out, &path(0), &path(1), &path(2))?;
+    let path = |file: &str| dir.join(file);
+    plausible::check(
+        code,
+        case,
+        &out,
+        &path(files.frames),
+        &path(files.pairs),
+        &path(files.thermo),
+    )?;
     Ok(out)
 }
 
@@ -690,11 +600,7 @@ pub fn compare(
     gbpm: &Outputs,
     reference: &Outputs,
 ) -> Result<Vec<Metric>> {
-    let target = match code {
-        Code::Liggghts => Target::Liggghts,
-        Code::Yade => Target::Yade,
-        Code::Lammps => Target::Lammps,
-    };
+    let target = Target::Code(code);
     let fail = |q: Quantity, reason: String| Error::Format {
         path: PathBuf::from(code.name()),
         reason: format!("{}: `{}`: {reason}", case.name, q.name()),

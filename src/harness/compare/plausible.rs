@@ -121,10 +121,7 @@ fn axis_range(case: &Case, k: usize, r: Real) -> (Real, Real) {
 
 /// How the file names sphere `id` (gbpm's 0-based id): LIGGGHTS and LAMMPS count from 1.
 fn file_id(code: Code, id: usize) -> usize {
-    match code {
-        Code::Yade => id,
-        _ => id + 1,
-    }
+    id + code.reference().first_id()
 }
 
 /// Checks (its values finite, as the parsers ensure) every frame and contact-pair frame of

@@ -24,14 +24,17 @@
 //! before v_t dt is added (LIGGGHTS adds, then projects without rescaling). Not expressible:
 //! mesh walls (this version reads no STL), insertions and outlets.
 
-use super::lammps_files;
-pub(crate) use super::lammps_files::read_time_split;
-pub use super::lammps_files::{read_dump, read_pairs};
+mod code;
+pub(super) mod files;
+
 use super::outputs::Thermo;
 use crate::case::Case;
 use crate::contact::NormalModel;
 use crate::walls::Shape;
 use crate::{Error, Real, Result, Vec3};
+pub use code::Lammps;
+pub(crate) use files::read_time_split;
+pub use files::{read_dump, read_pairs};
 use std::fmt::Write as _;
 use std::path::Path;
 
@@ -48,7 +51,7 @@ pub const LOG: &str = "log.lammps";
 
 /// The thermo table and loop time of a LAMMPS log (the reader it shares with LIGGGHTS).
 pub fn read_log(path: &Path) -> Result<(Vec<Thermo>, Real)> {
-    lammps_files::read_log(path, "LAMMPS")
+    files::read_log(path, "LAMMPS")
 }
 
 fn refuse(reason: String) -> Error {
@@ -62,7 +65,7 @@ fn refuse(reason: String) -> Error {
 pub fn write_deck(case: &Case, dir: &Path) -> Result<()> {
     let deck = deck(case)?;
     std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
-    let data = lammps_files::data_file(case, "LAMMPS");
+    let data = files::data_file(case, "LAMMPS");
     let write = |name: &str, text: &str| {
         let path = dir.join(name);
         std::fs::write(&path, text).map_err(|e| Error::io(path, e))

@@ -12,14 +12,17 @@
 //!   rebuild; gbpm forgets it at once (see docs/physics.md);
 //! - `dump local` prints with `%g` (6 significant digits): good for ids, not for values.
 
-pub(crate) use super::lammps_files::read_time_split;
-pub use super::lammps_files::{read_dump, read_pairs};
+mod code;
+
+pub(crate) use super::lammps::files::read_time_split;
+pub use super::lammps::files::{read_dump, read_pairs};
 use super::outputs::Thermo;
 use crate::case::Case;
 use crate::case::file::NormalKind;
 use crate::mesh::TriMesh;
 use crate::walls::Shape;
 use crate::{Error, Real, Result, Vec3};
+pub use code::Liggghts;
 use std::fmt::Write as _;
 use std::path::Path;
 
@@ -51,7 +54,7 @@ pub fn write_deck(case: &Case, dir: &Path) -> Result<()> {
     std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
     write_file(
         &dir.join(DATA),
-        &super::lammps_files::data_file(case, "LIGGGHTS"),
+        &super::lammps::files::data_file(case, "LIGGGHTS"),
     )?;
     for (k, w) in walls.iter().enumerate() {
         if let DeckWall::Mesh(mesh, _) = w {
@@ -504,7 +507,7 @@ fn deck(case: &Case, walls: &[DeckWall], inserts: &str) -> String {
 
 /// The thermo table and loop time of a LIGGGHTS log (the reader it shares with LAMMPS).
 pub fn read_log(path: &Path) -> Result<(Vec<Thermo>, Real)> {
-    super::lammps_files::read_log(path, "LIGGGHTS")
+    super::lammps::files::read_log(path, "LIGGGHTS")
 }
 
 #[cfg(test)]

@@ -3,17 +3,18 @@
 //! `dump custom` and `dump local` files, and the thermo table and timings of the log. One
 //! reader for both codes; errors name the file and line.
 
-use super::outputs::{
-    DumpAtom, Frame, PairFrame, Thermo, at, ends_with_newline, finite, integer, read_output,
-};
 use crate::case::Case;
+use crate::harness::codes::outputs::{
+    DumpAtom, Frame, Outputs, PairFrame, Thermo, at, ends_with_newline, finite, integer,
+    read_output,
+};
 use crate::{Error, Real, Result, Vec3};
 use std::fmt::Write as _;
 use std::path::Path;
 
 /// The `read_data` file of `case`'s spheres (ids from 1, type = material + 1, diameter,
 /// density, position; velocities and spins), headed `title`.
-pub(super) fn data_file(case: &Case, title: &str) -> String {
+pub(in crate::harness::codes) fn data_file(case: &Case, title: &str) -> String {
     let p = &case.particles;
     let (lo, hi) = (case.domain.min, case.domain.max);
     let mut s = String::new();
@@ -480,4 +481,30 @@ pub(crate) fn read_time_split(path: &Path) -> Result<Vec<(String, Real)>> {
             Some((cells[0].to_string(), seconds))
         })
         .collect())
+}
+
+/// What a LIGGGHTS or LAMMPS run of `case` wrote in `dir` (`program` names it in the log's
+/// errors): the dump and pairs files of `files` where the case keeps its spheres (none are
+/// read where they come and go), and the log's thermo table and loop time.
+pub(in crate::harness::codes) fn read_outputs(
+    case: &Case,
+    dir: &Path,
+    files: crate::harness::codes::OutputFiles,
+    program: &str,
+) -> Result<Outputs> {
+    let n = case.particles.len();
+    let (frames, pairs) = match case.has_flow() {
+        false => (
+            read_dump(&dir.join(files.frames), n)?,
+            read_pairs(&dir.join(files.pairs), n)?,
+        ),
+        true => (Vec::new(), Vec::new()),
+    };
+    let (thermo, wall_time_s) = read_log(&dir.join(files.thermo), program)?;
+    Ok(Outputs {
+        frames,
+        pairs,
+        thermo,
+        wall_time_s,
+    })
 }

@@ -36,6 +36,8 @@
 //!   shared by several facets is pushed once per facet (gbpm and LIGGGHTS: once).
 //! - Body ids: walls (planes, facets) come first in YADE; the export gives gbpm's sphere ids.
 
+mod code;
+
 use super::outputs::{
     DumpAtom, Frame, Outputs, PairFrame, Thermo, at, ends_with_newline, finite, integer,
     read_output, read_utf8,
@@ -44,6 +46,7 @@ use crate::case::Case;
 use crate::case::file::NormalKind;
 use crate::walls::Shape;
 use crate::{Error, Real, Result, Vec3};
+pub use code::Yade;
 use std::fmt::Write as _;
 use std::path::Path;
 
