@@ -156,6 +156,10 @@ pub trait ReferenceCode: Sync {
     }
 }
 
+/// The program's console output, which `harness::compare::run_reference` saves beside its
+/// outputs.
+pub const STDOUT: &str = "stdout.txt";
+
 /// The launcher a deck's header names for `ranks` MPI ranks: none for one.
 fn mpirun(ranks: usize) -> String {
     match ranks > 1 {
@@ -180,8 +184,11 @@ mod tests {
             let dir = root.join(code.name()).join("two-sphere");
             r.check_version(&dir).unwrap();
         }
-        let dir = root.join("lammps").join("two-sphere");
-        let e = Code::Liggghts.reference().check_version(&dir).unwrap_err();
+        // LAMMPS's log where LIGGGHTS's is looked for: the banner is not LIGGGHTS's.
+        let dir = tempfile::tempdir().unwrap();
+        let lammps = root.join("lammps/two-sphere").join(lammps::LOG);
+        std::fs::copy(lammps, dir.path().join(liggghts::LOG)).unwrap();
+        let e = (Code::Liggghts.reference().check_version(dir.path())).unwrap_err();
         assert!(e.to_string().contains("not a run of liggghts 3.8"), "{e}");
     }
 }

@@ -55,8 +55,7 @@ pub fn outputs(code: Code) -> &'static [&'static str] {
     code.reference().outputs()
 }
 
-/// The program's console output, which [`run_reference`] saves beside its outputs.
-pub const STDOUT: &str = "stdout.txt";
+pub use crate::harness::codes::STDOUT;
 
 /// Removes from `dir` what an earlier run of `code` left there ([`outputs`] and
 /// [`STDOUT`]), and nothing else: a file the program does not write this time must not stand

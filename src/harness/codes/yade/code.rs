@@ -20,7 +20,7 @@ impl ReferenceCode for Yade {
     }
 
     fn version_banner(&self) -> (&'static str, &'static str) {
-        (crate::harness::compare::STDOUT, "Welcome to Yade 2023.02a")
+        (crate::harness::codes::STDOUT, "Welcome to Yade 2023.02a")
     }
 
     fn executable(&self) -> &'static str {
