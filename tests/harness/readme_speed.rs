@@ -3,7 +3,7 @@
 //! digits printed, is that file's, and every row of the file is printed. A number edited in
 //! the README, or a bench re-recorded without the README, fails here.
 
-mod common;
+use crate::common;
 
 use common::read_csv;
 use std::collections::BTreeMap;

@@ -3,7 +3,7 @@
 //! the periodic brute force, every step), and all of them, at one and two threads, give the
 //! same bits.
 
-mod common;
+use crate::common;
 
 use common::{VARIANTS, hooke_law, integrator, rng};
 use gbpm::domain::Domain;

@@ -5,7 +5,7 @@
 //! through a box gives the same bits for every structure and thread count, and the same bits
 //! again when restored from a snapshot taken mid-way.
 
-mod common;
+use crate::common;
 
 use common::{VARIANTS, hooke_law, integrator};
 use gbpm::domain::Domain;

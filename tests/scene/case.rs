@@ -2,7 +2,7 @@
 //! line and field before anything runs, and the Chung & Ooi benchmark (Granular Matter 13,
 //! 643-656, 2011) holds its closed forms in gbpm alone.
 
-mod common;
+use crate::common;
 
 use gbpm::case::load::load_str;
 use gbpm::harness::compare::{self, suite};

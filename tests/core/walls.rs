@@ -10,7 +10,7 @@
 //! - A sphere bouncing radially inside a cylinder has the closed-form restitution and contact
 //!   time of the spring-dashpot, as against a plane; outside a rod the same.
 
-mod common;
+use crate::common;
 
 use common::*;
 use gbpm::contact::closed_form::spring_dashpot;

@@ -7,7 +7,7 @@
 //! are on PATH, and the trial `bench_runs_<code>` is reported as ignored, with the reason,
 //! when one is not; GBPM_REQUIRE_REFERENCE_CODES=1 (as in CI) makes it fail instead.
 
-mod common;
+use crate::common;
 
 use common::read_csv;
 use gbpm::harness::bench::{self, BenchOptions, figures::FIGURES};
@@ -312,8 +312,8 @@ fn thread_counts_give_the_same_bits() {
     }
 }
 
-fn main() {
-    let args = Arguments::from_args();
+/// Every trial of this module (`live/main.rs` runs them).
+pub fn trials(args: &Arguments) -> Vec<Trial> {
     let run_ignored = args.ignored || args.include_ignored;
     let test = |name: &str, f: fn()| {
         Trial::test(name, move || {
@@ -371,5 +371,5 @@ fn main() {
         });
         trials.push(trial.with_ignored_flag(missing && args.ignored));
     }
-    libtest_mimic::run(&args, trials).exit();
+    trials
 }

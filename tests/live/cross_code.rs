@@ -237,22 +237,21 @@ fn trial(
     .with_ignored_flag(missing && args.ignored)
 }
 
-fn main() {
-    let args = Arguments::from_args();
-    let blocked = block_shared_mpi_session_dir();
+/// Every trial of this module (`live/main.rs` runs them).
+pub fn trials(args: &Arguments) -> Vec<Trial> {
     let print = args.nocapture;
     let mut trials = Vec::new();
     // The long ones first, so that the two cores finish together.
     for source in [Source::Live, Source::Recorded] {
         trials.push(trial(
-            &args,
+            args,
             "chung_ooi_against_liggghts",
             Code::Liggghts,
             source,
             chung_ooi_against_liggghts,
         ));
         trials.push(trial(
-            &args,
+            args,
             "chung_ooi_against_lammps",
             Code::Lammps,
             source,
@@ -265,14 +264,14 @@ fn main() {
                 continue;
             }
             let id = format!("{}/{name}", code.name());
-            trials.push(trial(&args, &id, code, source, move |source| {
+            trials.push(trial(args, &id, code, source, move |source| {
                 check(code, name, source, print)
             }));
         }
     }
     for source in [Source::Live, Source::Recorded] {
         trials.push(trial(
-            &args,
+            args,
             "lammps_conventions_reproduce_lammps",
             Code::Lammps,
             source,
@@ -289,7 +288,7 @@ fn main() {
         }
         if source == Source::Live {
             trials.push(trial(
-                &args,
+                args,
                 "classic_lammps_against_gbpm",
                 Code::Lammps,
                 source,
@@ -297,21 +296,21 @@ fn main() {
             ));
         }
         trials.push(trial(
-            &args,
+            args,
             "tangential_law_branches_against_liggghts",
             Code::Liggghts,
             source,
             tangential_law_branches_against_liggghts,
         ));
         trials.push(trial(
-            &args,
+            args,
             "gear5_minus_liggghts_verlet_shrinks_first_order_in_dt",
             Code::Liggghts,
             source,
             gear5_minus_liggghts_verlet_shrinks_first_order_in_dt,
         ));
         trials.push(trial(
-            &args,
+            args,
             "yade_hertz_against_a_wall_takes_half_the_radius",
             Code::Yade,
             source,
@@ -332,17 +331,14 @@ fn main() {
             Ok(())
         },
     ));
-    let conclusion = libtest_mimic::run(&args, trials);
-    // `exit` runs no destructor: the blocked folder is removed first.
-    drop(blocked);
-    conclusion.exit();
+    trials
 }
 
 /// Points TMPDIR (read before any trial starts) at a fresh folder where Open MPI's shared
 /// session directory, `ompi.HOST.UID`, is a file. Two runs that share that directory race
 /// each other's clean-up (open-mpi/ompi#3818: LIGGGHTS exited 1 once in CI), so a live run
 /// of LIGGGHTS or LAMMPS must keep its own; one that used the shared one fails here.
-fn block_shared_mpi_session_dir() -> tempfile::TempDir {
+pub fn block_shared_mpi_session_dir() -> tempfile::TempDir {
     let dir = tempfile::Builder::new()
         .prefix("gbpm-cross-code")
         .tempdir()

@@ -11,7 +11,7 @@
 //! 1e-12 leaves room for a different operation order but not for any real disagreement (an
 //! overlap is ~1e-5 to 1e-3 m here).
 
-mod common;
+use crate::common;
 
 use common::rng;
 use gbpm::contact::geometry::sphere_sphere;

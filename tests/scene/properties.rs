@@ -6,7 +6,7 @@
 //! truncation, garbage, listed names turned into paths) never make claim, `--replace` or a
 //! resume remove or alter a file gbpm did not write.
 
-mod common;
+use crate::common;
 
 use common::*;
 use gbpm::contact::law::Motion;

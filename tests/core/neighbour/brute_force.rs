@@ -7,7 +7,7 @@
 //! Tolerance: none. The filter uses brute force's own arithmetic (`common::within`), so the
 //! sets are compared exactly; a structure that misses a neighbour by any amount fails.
 
-mod common;
+use crate::common;
 
 use common::{all_structures, assert_exact, clusters, rng, uniform};
 use gbpm::Vec3;

@@ -7,7 +7,7 @@
 //! (T/320..T/1280 over T = 10 / omega), where the error is asymptotic but above round-off;
 //! the bands around the nominal order are the measured pre-asymptotic spread (see each test).
 
-mod common;
+use crate::common;
 
 use approx::assert_relative_eq;
 use common::*;

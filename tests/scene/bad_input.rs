@@ -1,7 +1,7 @@
 //! Everything a user can get wrong gives a clear error that names the field (or particle and
 //! step) and the bound, never a panic; a run that goes bad still writes its last good state.
 
-mod common;
+use crate::common;
 
 use common::*;
 use gbpm::particles::Particles;

@@ -13,7 +13,7 @@
 //! below what any error in the law moves: a stiffness off by 1 % moves the period by 0.5 %,
 //! and leaving out the lever arm's R - delta/2 by 4.5e-5.
 
-mod common;
+use crate::common;
 
 use common::*;
 use gbpm::contact::{ContactLaw, NormalModel};

@@ -10,7 +10,7 @@
 //! (a factor 2 in the damping changes e by 40 %). Rolling: 5/7 holds once sliding stops; the
 //! tangential spring keeps a residual oscillation of 1.3e-3 v0 (measured), the bound is 3e-3.
 
-mod common;
+use crate::common;
 
 use common::*;
 use gbpm::contact::closed_form::{hertz_elastic_duration, spring_dashpot};

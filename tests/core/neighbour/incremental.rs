@@ -8,7 +8,7 @@
 //!
 //! Tolerance: none; sets are compared exactly.
 
-mod common;
+use crate::common;
 
 use common::{all_structures, assert_exact, candidate_pairs, point_candidates, rng, uniform};
 use gbpm::Vec3;

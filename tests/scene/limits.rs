@@ -3,7 +3,7 @@
 //! before step 1 (and does blow up when the check is bypassed), particle counts and memory
 //! are refused before anything is allocated, and step counts are bounded.
 
-mod common;
+use crate::common;
 
 use common::*;
 use gbpm::contact::stability::Scheme;

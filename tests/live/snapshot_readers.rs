@@ -21,7 +21,7 @@
 //! GBPM_REQUIRE_REFERENCE_CODES=1 (as in CI): then it fails.
 
 use gbpm::harness::compare::suite;
-use libtest_mimic::{Arguments, Completion, Trial};
+use libtest_mimic::{Completion, Trial};
 use serde_json::Value;
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -436,9 +436,9 @@ fn needs(
     })
 }
 
-fn main() {
-    let args = Arguments::from_args();
-    let trials = vec![
+/// Every trial of this module (`live/main.rs` runs them).
+pub fn trials() -> Vec<Trial> {
+    vec![
         needs(
             "vtk_reads_the_xml_series",
             python_with_vtk(),
@@ -455,6 +455,5 @@ fn main() {
             gbpm_reads_its_dumps_back();
             Ok(())
         }),
-    ];
-    libtest_mimic::run(&args, trials).exit();
+    ]
 }

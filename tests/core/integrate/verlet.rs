@@ -8,7 +8,7 @@
 //! the harmonic oscillator, (omega dt)^2 / 4 = 6.25e-4 at omega dt = 0.05 (its conserved
 //! shadow energy differs from E by that factor), with 1 % margin.
 
-mod common;
+use crate::common;
 
 use common::*;
 use gbpm::Vec3;
