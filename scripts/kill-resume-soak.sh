@@ -5,7 +5,7 @@
 #
 #   scripts/kill-resume-soak.sh [KILLS] [PARTICLES] [STEPS]      (defaults: 20 2000 20000)
 #
-# The smaller version runs in `cargo test` (tests/interruption.rs). Needs a release build.
+# The smaller version runs in `cargo test` (tests/run/interruption.rs). Needs a release build.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 KILLS=${1:-20}

@@ -8,7 +8,7 @@
 //! touching pairs stay sorted once renumbered, and what holds per-particle state (the
 //! integrator's carried derivatives, the contact springs) is told through a [`Renumbering`].
 //! The search structures need not be: their contract is on the positions they are given,
-//! whoever holds each index (`tests/flow.rs` gives one a new set of as many spheres).
+//! whoever holds each index (`tests/core/flow.rs` gives one a new set of as many spheres).
 //!
 //! A batch draws from its own ChaCha8 stream (the insertion's seed, stream = batch number), and
 //! its overlap test is exact (every sphere near the region, every wall), so the spheres added

@@ -55,7 +55,7 @@
 //! (a run with its output files) and [`io`] (gbpm's own files). The [`harness`] validates
 //! the core against LIGGGHTS, YADE and LAMMPS and holds the studies and benchmarks; it depends on
 //! the core, never the reverse, and no module uses one that uses it back
-//! (`tests/module_graph.rs`).
+//! (`tests/core/module_graph.rs`).
 //!
 //! # Features
 //!

@@ -1,7 +1,7 @@
 //! Everything the next step of a [`Simulation`] reads, as plain data: the particles' state and
 //! last forces, the integrator's carried derivatives, the tangential springs of pairs and
 //! walls, the step and time. A simulation built from the same set-up and given a snapshot back
-//! continues with the same bits as the one the snapshot was taken from (`tests/restart.rs`);
+//! continues with the same bits as the one the snapshot was taken from (`tests/run/restart.rs`);
 //! the search structure is not part of it, since no result depends on which candidates it
 //! returns (the guarantee of [`crate::neighbour`]).
 

@@ -229,7 +229,7 @@ pub const SANDFILL: &str = include_str!("../../cases/sandfill-4060.toml");
 /// The sand-fill scenario a case file describes, for `gbpm sandfill`: one material, one
 /// `[[lattice]]` of one radius or uniform radii, the pair's law, gravity along -z. The box
 /// comes from the lattice (`sandfill::build`), so the file's walls and domain must be that
-/// box; `tests/case_files.rs` holds the shipped default to it.
+/// box; `tests/scene/case.rs` holds the shipped default to it.
 pub fn to_scenario(f: &file::CaseFile) -> std::result::Result<Scenario, String> {
     use crate::scenario::{
         ContactSpec, FillSpec, ModelKind, OutputSpec, ParticleSpec, RunSpec, TimeSpec,

@@ -1,7 +1,7 @@
 //! A changed contact law fails the 4060 fill's comparison with the recorded LIGGGHTS run:
 //! with gamma_n doubled (binary restitution 0.551 -> 0.342) at least one tested row of
 //! `sandfill-4060` leaves its tolerance, while the case as shipped passes against the same
-//! recording (`tests/cross_code.rs`). The fill is chaotic, so this is a statistics test: the
+//! recording (`tests/live/cross_code.rs`). The fill is chaotic, so this is a statistics test: the
 //! rows compared are bed height, packing, coordination, KE decay time and peak KE, within the
 //! tolerances the shipped case file gives.
 //!

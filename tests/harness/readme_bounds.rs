@@ -34,7 +34,7 @@ const SET_IN_TESTS: &[(&str, &str, f64, &str, &str)] = &[(
     "Chung & Ooi",
     "yade",
     1e-4,
-    "tests/cross_code.rs",
+    "tests/live/cross_code.rs",
     "rel <= 1e-4,\n                \"{name}: YADE",
 )];
 

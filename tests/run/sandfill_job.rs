@@ -104,7 +104,7 @@ fn sandfill_writes_every_output_file() {
     );
     assert_eq!(summary.scenario.particles.count, 120);
 
-    // The VTK XML snapshots (the default format; tests/outputs_open_in_real_readers.rs opens
+    // The VTK XML snapshots (the default format; tests/live/snapshot_readers.rs opens
     // them in VTK): the spheres' header, and each series listed in its collection.
     for step in [0, 1500, 3000] {
         let vtp = std::fs::read(out.join(format!("particles-{step:08}.vtp"))).unwrap();
