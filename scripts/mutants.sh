@@ -13,13 +13,10 @@ cd "$(dirname "$0")/.."
 file=${1:?usage: scripts/mutants.sh FILE [SHARD]}
 shard=${2:-0/1}
 command -v cargo-mutants >/dev/null || { echo "cargo install cargo-mutants first"; exit 2; }
-# The fast tests that exercise the core: unit tests, collisions against closed forms, the
-# contact law's properties, the case files' closed forms, the law table's bits, the
-# integrators' closed forms, Mindlin's tangential period, insertion and outlets (the only
-# callers of an integrator's renumbering) and periodic boxes (the only nearest images).
-fast=(--lib --test contact_collisions --test properties --test case_files
-  --test a_table_of_laws_gives_the_one_laws_bits --test gear_predictor_corrector
-  --test verlet_time_reversal_and_energy --test mindlin_oscillation --test flow
-  --test periodic)
-cargo mutants --file "$file" --profile mutants --shard "$shard" --timeout 180 --no-shuffle \
+# The fast tier (docs/tests.md, `cargo test-fast`): unit tests, the core's tests (collisions
+# against closed forms, the law table's bits, the integrators' closed forms, Mindlin's
+# tangential period, insertion and outlets, periodic boxes, the searches) and the scene's (the
+# contact law's properties, the case files' closed forms, bad input, limits).
+fast=(--lib --test core --test scene)
+cargo mutants --file "$file" --profile mutants --shard "$shard" --no-shuffle \
   -o mutants.out -- "${fast[@]}"
