@@ -6,6 +6,8 @@
 //! The consumer is built in debug under the target directory's scratch space
 //! (`CARGO_TARGET_TMPDIR`), so a second run rebuilds only what changed; it resolves offline,
 //! from the repository's `Cargo.lock` and the registry cache the repository's build filled.
+//! It is built without debug information, which nothing here reads: on a fresh clone this
+//! build of gbpm's whole dependency tree is the longest test of the suite (docs/tests.md).
 
 use std::path::Path;
 use std::process::Command;
@@ -43,6 +45,7 @@ fn a_crate_outside_the_repository_builds_the_core_alone_and_runs_an_example() {
             .args(["--offline", "--manifest-path"])
             .arg(root.join("Cargo.toml"))
             .env("CARGO_TARGET_DIR", &target)
+            .env("CARGO_PROFILE_DEV_DEBUG", "0")
             .env_remove("RUSTFLAGS")
             .output()
             .unwrap();
