@@ -10,7 +10,7 @@
 //! [`Renumbering`](crate::particles::Renumbering)
 //! ([`PerParticle`](crate::particles::PerParticle)). The search structures keep nothing to
 //! renumber: their contract is on the positions they are given, whoever holds each index
-//! (`tests/flow.rs` gives one a new set of as many spheres).
+//! (`tests/core/flow.rs` gives one a new set of as many spheres).
 //!
 //! A batch draws from its own ChaCha8 stream (the insertion's seed, stream = batch number), and
 //! its overlap test is exact (every sphere near the region, every wall), so the spheres added
