@@ -15,13 +15,13 @@ pub enum Error {
         /// Why the value is rejected, with the bound.
         reason: String,
     },
-    /// The scenario file could not be parsed (missing field, wrong type, unknown key).
-    #[error("scenario file {path}: {message}")]
-    ScenarioFile {
-        /// The file.
-        path: PathBuf,
-        /// The parser's message, which names the field and the line.
-        message: String,
+    /// A command or file format of an earlier gbpm that is gone: what replaces it.
+    #[error("{what} is no longer part of gbpm: {instead} (see CHANGELOG.md)")]
+    Removed {
+        /// The command or format, as the user wrote it.
+        what: String,
+        /// What to use instead.
+        instead: String,
     },
     /// A case file is malformed or out of bounds: the file, line and field, and why.
     #[error("{}{}{}{reason}", path.display(), line.map_or(String::new(), |l| format!(":{l}")), if field.is_empty() { ": ".to_string() } else { format!(": `{field}`: ") })]

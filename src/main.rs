@@ -5,7 +5,6 @@ use gbpm::harness::compare::{self, Code};
 use gbpm::integrate::{CorrectorSet, IntegratorKind};
 use gbpm::neighbour::SearchKind;
 use gbpm::run::{self, RunOptions};
-use gbpm::scenario::Scenario;
 use gbpm::{Error, Real};
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -170,11 +169,12 @@ enum Command {
     /// The chapter's figures 7.6-7.8: every structure x size, each run in its own process,
     /// optionally against LIGGGHTS, YADE and LAMMPS on the same deck.
     Bench(BenchArgs),
-    /// Scenario files.
+    /// Gone: a sand fill is a case file (`cases/sandfill-4060.toml`); says so.
+    #[command(hide = true)]
     Scenario {
-        /// Print the default scenario as TOML, every field commented with its unit.
-        #[arg(long)]
-        print_default: bool,
+        /// Whatever was passed.
+        #[arg(trailing_var_arg = true, allow_hyphen_values = true)]
+        args: Vec<String>,
     },
     /// The integrator study: accuracy, order, stability, drift and cost per variant.
     Integrators {
@@ -208,7 +208,8 @@ struct SandfillArgs {
     /// Simulated time, s [default: 0.4, the full fill].
     #[arg(long)]
     time: Option<Real>,
-    /// Scenario file (TOML, as printed by `gbpm scenario --print-default`).
+    /// A case file describing the fill, as cases/sandfill-4060.toml (the default) does: one
+    /// material, one [[lattice]] in its open box, one point.
     #[arg(long)]
     config: Option<PathBuf>,
     /// Output directory [default: out/sandfill-N].
@@ -428,10 +429,7 @@ fn under_flag(e: Error, flags: &[(&str, &str)]) -> Error {
 }
 
 fn sandfill(a: SandfillArgs, g: &Global) -> gbpm::Result<()> {
-    let mut s = match &a.config {
-        Some(path) => Scenario::from_file(path)?,
-        None => gbpm::case::sandfill_default()?,
-    };
+    let mut s = gbpm::case::sandfill_scenario(a.config.as_deref())?;
     let mut flags = Vec::new();
     if let Some(n) = a.particles {
         s.particles.count = n;
@@ -859,17 +857,16 @@ fn main() -> ExitCode {
         })(),
         Command::Integrators { quick, out } => integrators(quick, &out, &g),
         Command::Bench(a) => bench(a, g.threads, g.quiet),
-        Command::Scenario { print_default } => {
-            if print_default {
-                print!("{}", Scenario::default().to_commented_toml());
-                Ok(())
-            } else {
-                Err(Error::field(
-                    "scenario",
-                    "nothing to do: pass --print-default",
-                ))
-            }
-        }
+        Command::Scenario { .. } => Err(Error::Removed {
+            what: "`gbpm scenario`".into(),
+            instead: format!(
+                "a sand fill is a case file; the default is {} (`gbpm case --check \
+                 sandfill-4060` checks it), and `gbpm sandfill --config CASE.toml` runs another",
+                gbpm::case::shipped_dir()
+                    .join("sandfill-4060.toml")
+                    .display()
+            ),
+        }),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -1,13 +1,13 @@
 //! The sand-fill scenario as data: every parameter with its unit, its default (SPEC section 4)
-//! and its validation. A scenario file is TOML with exactly these fields; nothing is silently
-//! defaulted, so that a result always comes with the full set of numbers that made it.
+//! and its validation. It is made from a case file only ([`crate::case::sandfill_scenario`]:
+//! the shipped `cases/sandfill-4060.toml` or `gbpm sandfill --config`); the scenario file
+//! format of earlier versions is gone (CHANGELOG.md).
 
 use crate::contact::{ContactLaw, NormalModel};
 use crate::integrate::CorrectorSet;
 use crate::{Error, Real, Result};
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
-use std::path::Path;
 
 /// Largest admissible dt as a fraction of the shortest collision time: at least this many
 /// steps resolve one contact. Stability alone would allow more (velocity Verlet is stable
@@ -147,128 +147,6 @@ impl OutputSpec {
     }
 }
 
-/// One documented field: (table, key, comment with unit).
-type FieldDoc = (&'static str, &'static str, &'static str);
-
-/// The comment of every field, printed by `gbpm scenario --print-default`.
-pub const FIELD_DOCS: &[FieldDoc] = &[
-    ("particles", "count", "number of spheres N"),
-    ("particles", "radius", "m, largest sphere radius"),
-    (
-        "particles",
-        "polydispersity",
-        "1, radii uniform in [radius (1 - p), radius]; 0 = monodisperse",
-    ),
-    ("particles", "density", "kg/m^3"),
-    (
-        "fill",
-        "spacing",
-        "m, lattice spacing S; box width W = n S, n = round((N/2)^(1/3)); must exceed 2 radius + 2 jitter",
-    ),
-    (
-        "fill",
-        "jitter",
-        "m, every coordinate jittered uniformly in [-jitter, jitter]",
-    ),
-    ("fill", "seed", "seed of the jitter generator (ChaCha8)"),
-    (
-        "contact",
-        "model",
-        "hooke (LIGGGHTS hooke/stiffness, absolute damping) or hertz",
-    ),
-    ("contact", "kn", "N/m, normal stiffness (hooke)"),
-    ("contact", "kt", "N/m, tangential stiffness (hooke)"),
-    (
-        "contact",
-        "gamma_n",
-        "N s/m, normal damping, absolute (hooke)",
-    ),
-    (
-        "contact",
-        "gamma_t",
-        "N s/m, tangential damping, absolute (hooke; used only if tangential_damping)",
-    ),
-    ("contact", "youngs_modulus", "Pa, Young's modulus (hertz)"),
-    (
-        "contact",
-        "poisson_ratio",
-        "1, Poisson ratio in [0, 0.5] (hertz)",
-    ),
-    (
-        "contact",
-        "restitution",
-        "1, coefficient of restitution in (0.05, 1] (hertz)",
-    ),
-    (
-        "contact",
-        "friction",
-        "1, Coulomb friction coefficient mu >= 0",
-    ),
-    (
-        "contact",
-        "limit_force",
-        "clamp the normal force at zero (LIGGGHTS limitForce on)",
-    ),
-    (
-        "contact",
-        "tangential_damping",
-        "tangential damping while sticking (LIGGGHTS tangential_damping on)",
-    ),
-    (
-        "time",
-        "dt",
-        "s, time step; at most 1/10 of the shortest collision time",
-    ),
-    ("time", "duration", "s, simulated time"),
-    (
-        "time",
-        "gravity",
-        "m/s^2, gravitational acceleration along -z",
-    ),
-    ("run", "integrator", "gear4 | gear5 | gear6 | verlet"),
-    (
-        "run",
-        "corrector",
-        "Gear corrector set: velocity-dependent (chapter: c0 = 19/90, 3/16) or position-only (19/120, 3/20)",
-    ),
-    ("run", "search", "neighbour search structure"),
-    ("output", "trace_every", "steps between two trace.csv rows"),
-    (
-        "output",
-        "vtk_every",
-        "steps between two VTK snapshots; 0 = none",
-    ),
-    (
-        "output",
-        "vtk_format",
-        "xml (binary .vtp of spheres, walls, contacts, with .pvd series) | legacy (ASCII .vtk of the spheres)",
-    ),
-    (
-        "output",
-        "liggghts_every",
-        "steps between two LIGGGHTS dumps (dump custom + dump local); 0 = none",
-    ),
-];
-
-/// The comment of each table.
-const TABLE_DOCS: &[(&str, &str)] = &[
-    ("particles", "The spheres."),
-    (
-        "fill",
-        "The initial state: a jittered lattice above the open box.",
-    ),
-    (
-        "contact",
-        "The contact law, the same for particle-particle and particle-wall contacts.",
-    ),
-    ("time", "Time stepping."),
-    (
-        "run",
-        "Integrator and neighbour search (the command line overrides them).",
-    ),
-    ("output", "Output cadence."),
-];
-
 impl Default for Scenario {
     /// SPEC section 4: the sand fill at 4060 particles, checked to run in LIGGGHTS and YADE.
     fn default() -> Self {
@@ -351,48 +229,6 @@ fn non_negative(field: &str, v: Real) -> Result<()> {
 }
 
 impl Scenario {
-    /// Reads and validates a scenario file.
-    pub fn from_file(path: &Path) -> Result<Self> {
-        let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
-        let text = String::from_utf8(bytes).map_err(|e| {
-            let (line, reason) = crate::error::not_utf8(&e);
-            Error::ScenarioFile {
-                path: path.into(),
-                message: format!("line {line}: {reason}"),
-            }
-        })?;
-        let s: Scenario = toml::from_str(&text).map_err(|e| Error::ScenarioFile {
-            path: path.into(),
-            message: e.to_string(),
-        })?;
-        s.validate()?;
-        Ok(s)
-    }
-
-    /// The scenario as TOML, every field preceded by a comment with its unit.
-    pub fn to_commented_toml(&self) -> String {
-        let plain = toml::to_string(self).expect("a scenario always serialises");
-        let mut doc: toml_edit::DocumentMut = plain.parse().expect("toml output parses");
-        for (table, comment) in TABLE_DOCS {
-            if let Some(t) = doc.get_mut(table).and_then(|t| t.as_table_mut()) {
-                t.decor_mut().set_prefix(format!("\n# {comment}\n"));
-            }
-        }
-        for (table, key, comment) in FIELD_DOCS {
-            if let Some(mut k) = doc
-                .get_mut(table)
-                .and_then(|t| t.as_table_mut())
-                .and_then(|t| t.key_mut(key))
-            {
-                k.leaf_decor_mut().set_prefix(format!("# {comment}\n"));
-            }
-        }
-        format!(
-            "# gbpm sand-fill scenario (SPEC section 4). Units are SI.\n{}",
-            doc
-        )
-    }
-
     /// Number of steps for the scenario's duration.
     pub fn steps(&self) -> u64 {
         (self.time.duration / self.time.dt).round() as u64

@@ -14,12 +14,13 @@ fn gbpm() -> Command {
     Command::new(env!("CARGO_BIN_EXE_gbpm"))
 }
 
-/// Writes the default scenario with `edit` applied to its text and runs it for one step;
-/// returns stderr and asserts a clean failure (exit 2, no panic).
+/// Writes the shipped fill's case file with `edit` applied to its text and runs it for one
+/// step through `gbpm sandfill --config`; returns stderr and asserts a clean failure (exit 2,
+/// no panic).
 fn run_edited(edit: impl Fn(String) -> String) -> String {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("s.toml");
-    let text = edit(Scenario::default().to_commented_toml());
+    let text = edit(sandfill_case(&[]));
     std::fs::write(&path, text).unwrap();
     let out = gbpm()
         .args(["sandfill", "--steps", "1", "--particles", "20", "--config"])
@@ -34,40 +35,26 @@ fn run_edited(edit: impl Fn(String) -> String) -> String {
     stderr
 }
 
-fn replace(key: &str, value: &str) -> impl Fn(String) -> String {
-    let (key, value) = (key.to_string(), value.to_string());
-    move |text: String| {
-        let prefix = format!("{key} = ");
-        let lines: Vec<String> = text
-            .lines()
-            .map(|l| {
-                if l.starts_with(&prefix) {
-                    format!("{key} = {value}")
-                } else {
-                    l.to_string()
-                }
-            })
-            .collect();
-        assert!(lines.iter().any(|l| l.starts_with(&prefix)), "no key {key}");
-        lines.join("\n")
-    }
+/// The fill's case file with the field `field` set to the TOML `value`.
+fn replace(field: &str, value: &str) -> impl Fn(String) -> String {
+    let (field, value) = (field.to_string(), value.to_string());
+    move |_| sandfill_case(&[(&field, Some(&value))])
 }
 
 #[test]
 fn missing_field_is_named() {
-    let err = run_edited(|t| {
-        t.lines()
-            .filter(|l| !l.starts_with("dt = "))
-            .collect::<Vec<_>>()
-            .join("\n")
-    });
+    let err = run_edited(|_| sandfill_case(&[("time.dt", None)]));
     assert!(err.contains("missing field `dt`"), "{err}");
 }
 
 #[test]
 fn wrong_type_is_named() {
-    let err = run_edited(replace("dt", "\"small\""));
-    assert!(err.contains("dt") && err.contains("invalid type"), "{err}");
+    let err = run_edited(replace("time.dt", "\"small\""));
+    // The file and a line are named (the case loader's line is that of its expanded text).
+    assert!(
+        err.contains("s.toml:") && err.contains("invalid type: string \"small\""),
+        "{err}"
+    );
 }
 
 #[test]
@@ -78,53 +65,50 @@ fn unknown_field_is_named() {
 
 #[test]
 fn non_positive_values_are_named_with_their_bound() {
-    for (key, value, field) in [
-        ("radius", "-0.001", "particles.radius"),
-        ("density", "0.0", "particles.density"),
-        ("kn", "0.0", "contact.kn"),
-        ("gamma_n", "-1.0", "contact.gamma_n"),
-        ("duration", "0.0", "time.duration"),
+    for (field, value) in [
+        ("lattice.0.radius", "-0.001"),
+        ("materials.grain.density", "0.0"),
+        ("pair.0.kn", "0.0"),
+        ("pair.0.gamma_n", "-1.0"),
+        ("time.duration", "0.0"),
     ] {
-        let err = run_edited(replace(key, value));
+        let err = run_edited(replace(field, value));
         assert!(
             err.contains(&format!("`{field}`")) && err.contains("must be"),
-            "{key}: {err}"
+            "{field}: {err}"
         );
     }
 }
 
 #[test]
 fn nan_is_rejected() {
-    let err = run_edited(replace("kt", "nan"));
+    let err = run_edited(replace("pair.0.kt", "nan"));
     assert!(
-        err.contains("`contact.kt`") && err.contains("finite"),
+        err.contains("`pair.0.kt`") && err.contains("finite"),
         "{err}"
     );
 }
 
 #[test]
 fn negative_friction_is_rejected() {
-    let err = run_edited(replace("friction", "-0.1"));
+    let err = run_edited(replace("pair.0.friction", "-0.1"));
     assert!(
-        err.contains("`contact.friction`") && err.contains(">= 0"),
+        err.contains("`pair.0.friction`") && err.contains(">= 0"),
         "{err}"
     );
 }
 
 #[test]
 fn overlapping_lattice_is_rejected() {
-    let err = run_edited(replace("spacing", "0.0021"));
-    assert!(
-        err.contains("`fill.spacing`") && err.contains("overlap"),
-        "{err}"
-    );
+    let err = run_edited(replace("parameters.spacing", "0.0021"));
+    assert!(err.contains("lattice") && err.contains("overlap"), "{err}");
 }
 
 #[test]
 fn time_step_above_the_stability_limit_is_rejected() {
-    let err = run_edited(replace("dt", "2e-5"));
+    let err = run_edited(replace("time.dt", "2e-5"));
     assert!(
-        err.contains("`time.dt`") && err.contains("1/10 of the collision time"),
+        err.contains("`time.dt`") && err.contains("contact time"),
         "{err}"
     );
 }
@@ -585,7 +569,7 @@ fn a_non_utf8_file_and_a_nul_or_overlong_name_are_bad_input() {
         "{stderr}"
     );
     let scenario = dir.path().join("s.toml");
-    let mut text = Scenario::default().to_commented_toml().into_bytes();
+    let mut text = sandfill_case(&[]).into_bytes();
     text.extend_from_slice(b"# \xff\n");
     std::fs::write(&scenario, text).unwrap();
     let out = gbpm()

@@ -418,31 +418,49 @@ fn the_main_jobs_default_is_the_shipped_fill() {
     }
 }
 
-/// The 706 fill from its case file and from the scenario step to the same bits.
+/// The 706 fill from its case file and from the scenario step to the same bits, with either
+/// Gear corrector set (`[run]` `corrector`), and the two sets give different bits.
 #[test]
 fn a_fill_from_its_case_file_steps_as_the_scenario() {
+    use gbpm::integrate::CorrectorSet;
     let path = suite::find("sandfill-706").unwrap();
-    let set = [("time.duration".to_string(), "0.1".to_string())];
-    let case = gbpm::case::load::load_with(&path, &set).unwrap().remove(0);
-    let mut from_file = case.simulation(&case.integrator, &case.search).unwrap();
-    let mut s = gbpm::scenario::Scenario::default();
-    s.particles.count = 706;
-    s.time.duration = 0.1;
-    let (mut from_scenario, _) = gbpm::run::build_simulation(&s).unwrap();
-    assert_eq!(case.steps, s.steps());
-    for _ in 0..case.steps {
-        from_file.step().unwrap();
-        from_scenario.step().unwrap();
+    let mut positions = Vec::new();
+    for (corrector, name) in [
+        (CorrectorSet::VelocityDependent, "velocity-dependent"),
+        (CorrectorSet::PositionOnly, "position-only"),
+    ] {
+        let set = [
+            ("time.duration".to_string(), "0.1".to_string()),
+            ("run.corrector".to_string(), format!("\"{name}\"")),
+        ];
+        let case = gbpm::case::load::load_with(&path, &set).unwrap().remove(0);
+        assert_eq!(case.corrector, corrector);
+        let mut from_file = case.simulation(&case.integrator, &case.search).unwrap();
+        let mut s = gbpm::scenario::Scenario::default();
+        s.particles.count = 706;
+        s.time.duration = 0.1;
+        s.run.corrector = corrector;
+        let (mut from_scenario, _) = gbpm::run::build_simulation(&s).unwrap();
+        assert_eq!(case.steps, s.steps());
+        for _ in 0..case.steps {
+            from_file.step().unwrap();
+            from_scenario.step().unwrap();
+        }
+        assert!(
+            from_file.stats.contacts > 100,
+            "the fill has not settled into contacts"
+        );
+        assert_eq!(
+            from_file.particles.position, from_scenario.particles.position,
+            "{name}"
+        );
+        assert_eq!(from_file.particles.omega, from_scenario.particles.omega);
+        positions.push(from_file.particles.position.clone());
     }
-    assert!(
-        from_file.stats.contacts > 100,
-        "the fill has not settled into contacts"
+    assert_ne!(
+        positions[0], positions[1],
+        "the corrector set changes nothing"
     );
-    assert_eq!(
-        from_file.particles.position,
-        from_scenario.particles.position
-    );
-    assert_eq!(from_file.particles.omega, from_scenario.particles.omega);
 }
 
 /// An `[[observe]]` table of `quantity` with one named bound for `target`.

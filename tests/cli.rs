@@ -22,7 +22,7 @@ fn help(command: &str) -> String {
     String::from_utf8(out.stdout).unwrap()
 }
 
-const COMMANDS: [&str; 9] = [
+const COMMANDS: [&str; 8] = [
     "sandfill",
     "run",
     "resume",
@@ -30,7 +30,6 @@ const COMMANDS: [&str; 9] = [
     "compare",
     "case",
     "bench",
-    "scenario",
     "integrators",
 ];
 

@@ -3,10 +3,11 @@
 //! resumes to the same bits as one that was never stopped. Every run here is the real `gbpm`
 //! process, stopped by real signals.
 
+mod common;
+
 use gbpm::io::checkpoint;
 use gbpm::io::summary::Summary;
 use gbpm::run;
-use gbpm::scenario::Scenario;
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Output};
 use std::time::{Duration, Instant};
@@ -15,14 +16,15 @@ fn gbpm() -> Command {
     Command::new(env!("CARGO_BIN_EXE_gbpm"))
 }
 
-/// A scenario file of a small fill under 20 g, which piles up within a few thousand steps.
+/// A case file of a small fill under 20 g, which piles up within a few thousand steps.
 fn config(dir: &Path) -> PathBuf {
-    let mut s = Scenario::default();
-    s.particles.count = 300;
-    s.time.gravity *= 20.0;
-    s.output.trace_every = 100;
+    let text = common::sandfill_case(&[
+        ("parameters.n", Some("300")),
+        ("time.gravity", Some("[0.0, 0.0, -196.2]")),
+        ("output.dump_every", Some("100")),
+    ]);
     let path = dir.join("fill.toml");
-    std::fs::write(&path, s.to_commented_toml()).unwrap();
+    std::fs::write(&path, text).unwrap();
     path
 }
 
@@ -159,11 +161,12 @@ fn sigint_and_sigterm_stop_after_the_step_and_the_run_resumes_to_the_same_bits()
 #[test]
 fn a_second_sigint_ends_the_process_at_once() {
     let root = tempfile::tempdir().unwrap();
-    let mut s = Scenario::default();
-    s.particles.count = 50_000;
-    s.output.trace_every = 10;
+    let text = common::sandfill_case(&[
+        ("parameters.n", Some("50000")),
+        ("output.dump_every", Some("10")),
+    ]);
     let config = root.path().join("fill.toml");
-    std::fs::write(&config, s.to_commented_toml()).unwrap();
+    std::fs::write(&config, text).unwrap();
     let dir = root.path().join("out");
     let mut child = fill(&config, &dir, 1_000_000).spawn().unwrap();
     wait_for(&dir.join("trace.csv"), 3);

@@ -359,10 +359,7 @@ fn step_counts_are_bounded() {
 
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("s.toml");
-    let scenario = Scenario::default()
-        .to_commented_toml()
-        .replace("duration = 0.4", "duration = 1e308");
-    std::fs::write(&path, scenario).unwrap();
+    std::fs::write(&path, sandfill_case(&[("time.duration", Some("1e308"))])).unwrap();
     let out = gbpm()
         .args(["sandfill", "--particles", "20", "--config"])
         .arg(&path)

@@ -153,8 +153,6 @@ fn assert_named(e: &Error, text: &str) {
     assert_eq!(e.exit_code(), 2, "{e}\n---\n{text}");
     let named = match e {
         Error::Field { field, .. } => !field.is_empty(),
-        // toml's message: "TOML parse error at line L, column C" and the field if known.
-        Error::ScenarioFile { message, .. } => message.contains("line "),
         Error::CaseFile { line, field, .. } => line.is_some() || !field.is_empty(),
         _ => false,
     };
@@ -179,20 +177,21 @@ fn shipped_cases() -> Vec<PathBuf> {
 proptest! {
     #![proptest_config(ProptestConfig { cases: 1000, ..ProptestConfig::default() })]
 
-    /// The default scenario, mutated: loading and validating never panics; it is accepted or
-    /// refused with exit code 2, naming a field or a line.
+    /// The sand fill's case file, mutated, as `gbpm sandfill --config` reads it: loading and
+    /// validating never panics; it is accepted or refused with exit code 2, naming a field or
+    /// a line.
     #[test]
-    fn a_mutated_scenario_loads_or_names_its_error(
+    fn a_mutated_sandfill_config_loads_or_names_its_error(
         mutations in prop::collection::vec(mutation(), 1..4)
     ) {
-        let mut text = Scenario::default().to_commented_toml();
+        let mut text = gbpm::case::SANDFILL.to_string();
         for m in &mutations {
             text = apply(&text, m);
         }
         let dir = tempfile::tempdir().unwrap();
         let path = dir.path().join("s.toml");
         std::fs::write(&path, &text).unwrap();
-        if let Err(e) = Scenario::from_file(&path) {
+        if let Err(e) = gbpm::case::sandfill_scenario(Some(&path)) {
             assert_named(&e, &text);
         }
     }

@@ -1,10 +1,10 @@
 //! The main job end to end on a small N: `gbpm sandfill` writes trace.csv, walls.csv, state.csv,
-//! summary.json and VTK files with the promised columns and precision, and the default
-//! scenario printed by `gbpm scenario --print-default` is complete, commented and reads back
-//! to itself.
+//! summary.json and VTK files with the promised columns and precision; `--config` takes a
+//! case file of one fill, and the removed `gbpm scenario` says what replaces it.
+
+mod common;
 
 use gbpm::io::summary::Summary;
-use gbpm::scenario::{FIELD_DOCS, Scenario};
 use std::process::Command;
 
 fn gbpm() -> Command {
@@ -128,40 +128,33 @@ fn sandfill_writes_every_output_file() {
     }
 }
 
+/// The scenario files' command is gone: it fails as bad input and names the case file and
+/// the option that replace it.
 #[test]
-fn printed_default_scenario_is_commented_and_reads_back() {
+fn the_removed_scenario_command_says_what_replaces_it() {
     let out = gbpm()
         .args(["scenario", "--print-default"])
         .output()
         .unwrap();
-    assert!(out.status.success());
-    let text = String::from_utf8(out.stdout).unwrap();
-    let parsed: Scenario = toml::from_str(&text).unwrap();
-    assert_eq!(parsed, Scenario::default());
-    // Every key line is preceded by a comment line.
-    let lines: Vec<&str> = text.lines().collect();
-    let mut keys = 0;
-    for (k, line) in lines.iter().enumerate() {
-        if line.contains(" = ") && !line.starts_with('#') {
-            keys += 1;
-            assert!(lines[k - 1].starts_with("# "), "no comment above `{line}`");
-        }
-    }
-    assert_eq!(
-        keys,
-        FIELD_DOCS.len(),
-        "every field has exactly one documented line"
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    assert!(
+        stderr.contains("`gbpm scenario` is no longer part of gbpm")
+            && stderr.contains("sandfill-4060.toml")
+            && stderr.contains("gbpm sandfill --config"),
+        "{stderr}"
     );
 }
 
 #[test]
 fn config_file_and_command_line_combine() {
     let dir = tempfile::tempdir().unwrap();
-    let config = dir.path().join("s.toml");
-    let mut s = Scenario::default();
-    s.particles.count = 50;
-    s.run.integrator = "verlet".into();
-    std::fs::write(&config, s.to_commented_toml()).unwrap();
+    let config = dir.path().join("fill.toml");
+    let text = common::sandfill_case(&[
+        ("parameters.n", Some("50")),
+        ("run.integrator", Some("\"verlet\"")),
+    ]);
+    std::fs::write(&config, text).unwrap();
     let out = dir.path().join("run");
     let status = gbpm()
         .args(["sandfill", "--steps", "200", "--config"])
@@ -174,4 +167,36 @@ fn config_file_and_command_line_combine() {
     let summary = Summary::read(&out.join("summary.json")).unwrap();
     assert_eq!(summary.particles, 50);
     assert!(summary.integrator.starts_with("verlet"));
+}
+
+/// A case file that is not one fill in its lattice's box is refused with the reason.
+#[test]
+fn a_config_that_is_not_a_fill_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    for (edit, reason) in [
+        (
+            ("domain.max", "[\"= width\", \"= width\", 1.0]"),
+            "open box of its lattice",
+        ),
+        (
+            ("domain.min", "[-0.01, 0.0, 0.0]"),
+            "open box of its lattice",
+        ),
+    ] {
+        let config = dir.path().join("fill.toml");
+        std::fs::write(&config, common::sandfill_case(&[(edit.0, Some(edit.1))])).unwrap();
+        let out = gbpm()
+            .args(["sandfill", "--steps", "1", "--config"])
+            .arg(&config)
+            .arg("--out")
+            .arg(dir.path().join("run"))
+            .output()
+            .unwrap();
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{edit:?}: {stderr}");
+        assert!(
+            stderr.contains("not a sand fill") && stderr.contains(reason),
+            "{edit:?}: {stderr}"
+        );
+    }
 }

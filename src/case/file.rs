@@ -395,6 +395,10 @@ pub struct RunFile {
     pub integrator: String,
     /// Neighbour-search structure.
     pub search: String,
+    /// Gear corrector coefficients: `velocity-dependent` (the default, the chapter's) or
+    /// `position-only` (the textbook's); Verlet has none.
+    #[serde(default)]
+    pub corrector: crate::integrate::CorrectorSet,
 }
 
 impl Default for RunFile {
@@ -402,6 +406,7 @@ impl Default for RunFile {
         RunFile {
             integrator: "verlet".into(),
             search: "neighbourhood-grid".into(),
+            corrector: Default::default(),
         }
     }
 }

@@ -41,8 +41,13 @@ pub fn load_str(text: &str, path: &Path, overrides: &[(String, String)]) -> Resu
 /// Reads `path` and counts its sweep's points (at most [`crate::limits::MAX_SWEEP_POINTS`]),
 /// making none yet: [`Sweep::cases`] makes them one at a time.
 pub fn sweep(path: &Path, overrides: &[(String, String)]) -> Result<Sweep> {
+    Sweep::new(&read(path)?, path, overrides)
+}
+
+/// The text of the case file at `path`; a file that is not UTF-8 is refused with its line.
+pub fn read(path: &Path) -> Result<String> {
     let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
-    let text = String::from_utf8(bytes).map_err(|e| {
+    String::from_utf8(bytes).map_err(|e| {
         let (line, reason) = crate::error::not_utf8(&e);
         Error::CaseFile {
             path: super::shown(path),
@@ -50,8 +55,7 @@ pub fn sweep(path: &Path, overrides: &[(String, String)]) -> Result<Sweep> {
             field: String::new(),
             reason,
         }
-    })?;
-    Sweep::new(&text, path, overrides)
+    })
 }
 
 /// The points of a file's sweep, each with the file as it reads there (swept fields set,
@@ -1142,7 +1146,7 @@ fn resolve(f: &CaseFile, src: &Source) -> Result<Case> {
             c.r_eff,
             v,
             &f.run.integrator,
-            Default::default(),
+            f.run.corrector,
             dt,
             &c.what,
         )
@@ -1165,7 +1169,7 @@ fn resolve(f: &CaseFile, src: &Source) -> Result<Case> {
         vtk_format: vtk_format(&f.output.vtk_format).map_err(|r| err("output.vtk_format", r))?,
         liggghts_every: f.output.liggghts_every,
     };
-    crate::integrate::by_name(&f.run.integrator, Default::default())
+    crate::integrate::by_name(&f.run.integrator, f.run.corrector)
         .map_err(|e| err("run.integrator", e.to_string()))?;
     crate::neighbour::by_name(&f.run.search, 1.0).map_err(|e| err("run.search", e.to_string()))?;
 
@@ -1213,6 +1217,7 @@ fn resolve(f: &CaseFile, src: &Source) -> Result<Case> {
         domain,
         integrator: f.run.integrator.clone(),
         search: f.run.search.clone(),
+        corrector: f.run.corrector,
         observables,
         insertions,
         parameters: f.parameters.clone(),

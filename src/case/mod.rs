@@ -64,6 +64,8 @@ pub struct Case {
     pub integrator: String,
     /// gbpm's neighbour search.
     pub search: String,
+    /// Gear's corrector coefficients (`[run]` `corrector`).
+    pub corrector: CorrectorSet,
     /// What is compared.
     pub observables: Vec<Observable>,
     /// Spheres added during the run.
@@ -107,6 +109,7 @@ impl Case {
             domain: fill.domain,
             integrator: s.run.integrator.clone(),
             search: s.run.search.clone(),
+            corrector: s.run.corrector,
             observables: Vec::new(),
             insertions: Vec::new(),
             parameters: Default::default(),
@@ -161,9 +164,10 @@ impl Case {
         }
     }
 
-    /// A gbpm simulation of this case with `integrator` and `search`.
+    /// A gbpm simulation of this case with `integrator` and `search` (and the case's
+    /// corrector).
     pub fn simulation(&self, integrator: &str, search: &str) -> Result<Simulation> {
-        let integ = integrate::by_name(integrator, CorrectorSet::VelocityDependent)?;
+        let integ = integrate::by_name(integrator, self.corrector)?;
         let search = neighbour::for_spheres_up_to(
             search,
             self.largest_radius(),
@@ -230,21 +234,27 @@ pub const SANDFILL: &str = include_str!("../../cases/sandfill-4060.toml");
 /// `[[lattice]]` of one radius or uniform radii, the pair's law, gravity along -z. The box
 /// comes from the lattice (`sandfill::build`), so the file's walls and domain must be that
 /// box; `tests/case_files.rs` holds the shipped default to it.
-pub fn to_scenario(f: &file::CaseFile) -> std::result::Result<Scenario, String> {
+pub fn to_scenario(f: &file::CaseFile) -> std::result::Result<Scenario, (&'static str, String)> {
     use crate::scenario::{
         ContactSpec, FillSpec, ModelKind, OutputSpec, ParticleSpec, RunSpec, TimeSpec,
     };
     let [lattice] = &f.lattices[..] else {
-        return Err("a sand fill has exactly one [[lattice]]".into());
+        return Err(("lattice", "a sand fill has exactly one [[lattice]]".into()));
     };
     let (Some(material), 1) = (f.materials.get(&lattice.material), f.materials.len()) else {
-        return Err("a sand fill has one material, its lattice's".into());
+        return Err((
+            "materials",
+            "a sand fill has one material, its lattice's".into(),
+        ));
     };
     let [pair] = &f.pairs[..] else {
-        return Err("a sand fill has one [[pair]]".into());
+        return Err(("pair", "a sand fill has one [[pair]]".into()));
     };
     if !f.spheres.is_empty() || !f.particle_files.is_empty() {
-        return Err("a sand fill's spheres are its lattice's only".into());
+        return Err((
+            "lattice",
+            "a sand fill's spheres are its lattice's only".into(),
+        ));
     }
     let (radius, polydispersity) = match lattice.radius {
         file::RadiusFile::Single(r) => (r, 0.0),
@@ -253,16 +263,21 @@ pub fn to_scenario(f: &file::CaseFile) -> std::result::Result<Scenario, String> 
             polydispersity,
         } => (largest, polydispersity),
         file::RadiusFile::Discrete { .. } => {
-            return Err("a sand fill's radii are one or uniform".into());
+            return Err((
+                "lattice.0.radius",
+                "a sand fill's radii are one or uniform".into(),
+            ));
         }
     };
     let [0.0, 0.0, g] = f.time.gravity else {
-        return Err("a sand fill's gravity is along -z".into());
+        return Err(("time.gravity", "a sand fill's gravity is along -z".into()));
     };
     let duration = match (f.time.duration, f.time.steps) {
         (Some(d), None) => d,
         (None, Some(s)) => s as Real * f.time.dt,
-        _ => return Err("give exactly one of `steps` and `duration`".into()),
+        _ => {
+            return Err(("time", "give exactly one of `steps` and `duration`".into()));
+        }
     };
     let hertz = f.model.normal == file::NormalKind::Hertz;
     let default = Scenario::default();
@@ -306,24 +321,65 @@ pub fn to_scenario(f: &file::CaseFile) -> std::result::Result<Scenario, String> 
         },
         run: RunSpec {
             integrator: f.run.integrator.clone(),
-            corrector: default.run.corrector,
+            corrector: f.run.corrector,
             search: f.run.search.clone(),
         },
         output: OutputSpec {
             trace_every: f.output.dump_every,
             vtk_every: f.output.vtk_every,
-            vtk_format: load::vtk_format(&f.output.vtk_format)?,
+            vtk_format: load::vtk_format(&f.output.vtk_format)
+                .map_err(|r| ("output.vtk_format", r))?,
             liggghts_every: f.output.liggghts_every,
         },
     })
 }
 
-/// [`to_scenario`] of the shipped default, [`SANDFILL`].
+/// Where errors and summaries say the shipped default, [`SANDFILL`], comes from.
+pub const SANDFILL_PATH: &str = "cases/sandfill-4060.toml";
+
+/// [`sandfill_scenario`] of the shipped default, [`SANDFILL`].
 pub fn sandfill_default() -> Result<Scenario> {
-    let path = std::path::Path::new("cases/sandfill-4060.toml");
-    let files = load::expand(SANDFILL, path, &[])?;
-    let (_, file) = files
-        .first()
-        .ok_or_else(|| crate::Error::field("cases/sandfill-4060.toml", "no case"))?;
-    to_scenario(file).map_err(|reason| crate::Error::field("cases/sandfill-4060.toml", reason))
+    sandfill_scenario(None)
+}
+
+/// The sand-fill scenario of the case file at `config` (`gbpm sandfill --config`), or of the
+/// shipped default [`SANDFILL`] when `None`: the file is checked as `gbpm run` checks it (its
+/// errors name file, line and field), then made a scenario by [`to_scenario`]; a sweep, or
+/// walls and a domain other than the lattice's open box, are refused.
+pub fn sandfill_scenario(config: Option<&std::path::Path>) -> Result<Scenario> {
+    let (text, path) = match config {
+        Some(p) => (load::read(p)?, p.to_path_buf()),
+        None => (SANDFILL.to_string(), PathBuf::from(SANDFILL_PATH)),
+    };
+    let not_a_fill = |(field, reason): (&str, String)| crate::Error::CaseFile {
+        path: shown(&path),
+        line: None,
+        field: field.into(),
+        reason: format!("not a sand fill: {reason}"),
+    };
+    let cases = load::load_str(&text, &path, &[])?;
+    let [case] = &cases[..] else {
+        return Err(not_a_fill((
+            "sweep",
+            format!(
+                "a sand fill is one point, this file's sweep has {}: run it with `gbpm run`",
+                cases.len()
+            ),
+        )));
+    };
+    let files = load::expand(&text, &path, &[])?;
+    let s = to_scenario(&files[0].1).map_err(not_a_fill)?;
+    s.validate()?;
+    let fill = sandfill::build(&s);
+    if case.walls != fill.walls
+        || (case.domain.min, case.domain.max) != (fill.domain.min, fill.domain.max)
+    {
+        return Err(not_a_fill((
+            "domain",
+            "its walls and domain must be the open box of its lattice, derived as \
+             cases/sandfill-4060.toml derives them"
+                .into(),
+        )));
+    }
+    Ok(s)
 }

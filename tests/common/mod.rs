@@ -152,3 +152,33 @@ pub fn case_file_error(text: &str, path: &str) -> (Option<usize>, String, String
         Ok(_) => panic!("accepted:\n{text}"),
     }
 }
+
+/// The shipped fill's case file (`cases/sandfill-4060.toml`) with `edits` applied, for `gbpm
+/// sandfill --config`: each a dotted field (`time.dt`, `lattice.0.radius`) and the TOML value
+/// it is set to, or `None` to remove it.
+pub fn sandfill_case(edits: &[(&str, Option<&str>)]) -> String {
+    let mut doc: toml_edit::DocumentMut = gbpm::case::SANDFILL.parse().unwrap();
+    for (field, value) in edits {
+        let keys: Vec<&str> = field.split('.').collect();
+        let (last, tables) = keys.split_last().unwrap();
+        let mut item = doc.as_item_mut();
+        for k in tables {
+            item = match k.parse::<usize>() {
+                Ok(i) => &mut item[i],
+                Err(_) => &mut item[*k],
+            };
+        }
+        let table = item.as_table_like_mut().expect(field);
+        match value {
+            Some(v) => {
+                let parsed: toml_edit::DocumentMut = format!("x = {v}").parse().unwrap();
+                assert!(table.contains_key(last), "the file has no {field}");
+                table.insert(last, parsed["x"].clone());
+            }
+            None => {
+                table.remove(last).expect(field);
+            }
+        }
+    }
+    doc.to_string()
+}
