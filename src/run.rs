@@ -376,38 +376,103 @@ fn fill(
         Some(&mut checkpoint),
         &mut |at| build(at).map(|(sim, _)| sim),
     )?;
-    let p = &sim.particles;
-    let stepped = sim.step - resumed_from_step.unwrap_or(0);
-    let final_ke = p.kinetic_energy();
-    let settled = final_ke <= SETTLED_FRACTION_OF_PEAK * ran.peak_kinetic_energy_j;
-    let summary = Summary {
-        gbpm_version: env!("CARGO_PKG_VERSION").into(),
+    let (tc, how) = s.collision_time();
+    let about = About {
         status: status(&ran.outcome),
-        scenario: s.clone(),
+        scenario: Some(s.clone()),
+        case: None,
+        case_identity: None,
+        point: Vec::new(),
+        dt: s.time.dt,
+        contact_time: (tc, how),
+        dt_fraction: crate::scenario::MAX_DT_FRACTION_OF_COLLISION,
+        dt_raised: false,
+        width,
+        resumed_from_step,
+        particle_steps: (sim.step - resumed_from_step.unwrap_or(0)) as usize * sim.particles.len(),
+        threads,
+    };
+    let summary = summarize(&sim, &ran, about);
+    let written = out.write("summary.json", |w| {
+        w.write_all(summary.to_json().as_bytes())
+    });
+    ran.outcome.and(written).map(|_| summary)
+}
+
+/// What a run's summary says beyond its simulation's state: set by the job that ran it.
+#[derive(Debug, Clone)]
+pub struct About {
+    /// The summary's status ([`status`]).
+    pub status: String,
+    /// A sand fill's scenario.
+    pub scenario: Option<Scenario>,
+    /// A case point's name and the file it came from.
+    pub case: Option<(String, Option<PathBuf>)>,
+    /// CRC-32 of what a case point was loaded from.
+    pub case_identity: Option<u32>,
+    /// A case point's swept values.
+    pub point: Vec<(String, Real)>,
+    /// Time step, s.
+    pub dt: Real,
+    /// The shortest contact time, s, and how it was estimated.
+    pub contact_time: (Real, String),
+    /// The dt bound as a fraction of the contact time.
+    pub dt_fraction: Real,
+    /// True when the case raised the bound.
+    pub dt_raised: bool,
+    /// The box width the packing fraction's core region is cut from, m.
+    pub width: Real,
+    /// The step of the checkpoint the run resumed from.
+    pub resumed_from_step: Option<u64>,
+    /// Particle steps this process took (a run with flow changes its number of spheres).
+    pub particle_steps: usize,
+    /// Threads of the run's pool.
+    pub threads: usize,
+}
+
+/// The summary of a run: `sim` as `ran` left it, and what `about` says. The same statistics
+/// for every run, so `gbpm sandfill` and `gbpm run` report a fill alike.
+pub fn summarize(sim: &Simulation, ran: &Ran, about: About) -> Summary {
+    let p = &sim.particles;
+    let final_ke = p.kinetic_energy();
+    let (case, source) = about.case.unzip();
+    Summary {
+        gbpm_version: env!("CARGO_PKG_VERSION").into(),
+        status: about.status,
+        scenario: about.scenario,
+        case,
+        source: source.flatten(),
+        case_identity_crc32: about.case_identity,
+        point: about.point,
         integrator: sim.integrator.describe(),
         search: sim.search.describe(),
         particles: p.len(),
         steps: sim.step,
-        resumed_from_step,
+        resumed_from_step: about.resumed_from_step,
+        dt_s: about.dt,
         simulated_time_s: sim.time,
         wall_time_s: ran.wall_time_s,
-        ns_per_particle_step: (stepped > 0 && !p.is_empty())
-            .then(|| ran.wall_time_s * 1e9 / (p.len() as Real * stepped as Real)),
+        ns_per_particle_step: (about.particle_steps > 0)
+            .then(|| ran.wall_time_s * 1e9 / about.particle_steps as Real),
+        threads: about.threads,
         phase_times: sim.phase_times,
-        threads,
-        settled,
+        flow: sim.flow,
+        settled: final_ke <= SETTLED_FRACTION_OF_PEAK * ran.peak_kinetic_energy_j,
         bed_height_m: metrics::bed_height(p),
-        packing_fraction: metrics::packing_fraction(p, width),
+        packing_fraction: metrics::packing_fraction(p, about.width),
         mean_coordination: metrics::mean_coordination(sim.stats.contacts, p.len()),
         final_kinetic_energy_j: final_ke,
         peak_kinetic_energy_j: ran.peak_kinetic_energy_j,
+        shortest_contact_time_s: about.contact_time.0,
+        shortest_contact_time_estimate: about.contact_time.1,
+        dt_bound_s: about.dt_fraction * about.contact_time.0,
+        dt_bound_fraction_of_contact_time: about.dt_fraction,
+        dt_bound_raised_by_the_case: about.dt_raised,
+        closed_form: Vec::new(),
         search_bytes: sim.search.heap_bytes(),
         state_bytes: sim.heap_bytes(),
         peak_rss_bytes: metrics::rss_bytes().1,
-    };
-    let text = serde_json::to_string_pretty(&summary).expect("a summary always serialises");
-    let written = out.write("summary.json", |w| writeln!(w, "{text}"));
-    ran.outcome.and(written).map(|_| summary)
+    }
 }
 
 /// A bed is settled when its translational kinetic energy has fallen to this fraction of its

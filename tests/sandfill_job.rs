@@ -102,7 +102,7 @@ fn sandfill_writes_every_output_file() {
         !summary.settled,
         "a falling column is flagged as not settled"
     );
-    assert_eq!(summary.scenario.particles.count, 120);
+    assert_eq!(summary.scenario.as_ref().unwrap().particles.count, 120);
 
     // The VTK XML snapshots (the default format; tests/outputs_open_in_real_readers.rs opens
     // them in VTK): the spheres' header, and each series listed in its collection.
@@ -199,4 +199,54 @@ fn a_config_that_is_not_a_fill_is_refused() {
             "{edit:?}: {stderr}"
         );
     }
+}
+
+/// `gbpm sandfill` and `gbpm run` of the same fill write the same state and report the same
+/// statistics, in one summary type.
+#[test]
+fn sandfill_and_run_report_the_same_fill_alike() {
+    let dir = tempfile::tempdir().unwrap();
+    let (fill, case) = (dir.path().join("fill"), dir.path().join("case"));
+    let ok = |c: &mut Command| assert!(c.status().unwrap().success());
+    ok(gbpm()
+        .args([
+            "-q",
+            "sandfill",
+            "--particles",
+            "120",
+            "--time",
+            "0.003",
+            "--out",
+        ])
+        .arg(&fill));
+    ok(gbpm()
+        .args(["-q", "run", "sandfill-4060", "--set", "parameters.n=120"])
+        .args(["--set", "time.duration=0.003", "--out"])
+        .arg(&case));
+    let point = case.join("sandfill-4060");
+    let read = |d: &std::path::Path| std::fs::read(d.join("state.csv")).unwrap();
+    assert_eq!(read(&fill), read(&point), "state.csv");
+    let (a, b) = (
+        Summary::read(&fill.join("summary.json")).unwrap(),
+        Summary::read(&point.join("summary.json")).unwrap(),
+    );
+    assert_eq!(a.steps, 300);
+    let same = |a: &Summary| {
+        (
+            a.steps,
+            a.particles,
+            a.dt_s,
+            a.settled,
+            a.bed_height_m,
+            a.packing_fraction,
+            a.mean_coordination,
+            a.final_kinetic_energy_j,
+            a.peak_kinetic_energy_j,
+            a.shortest_contact_time_s,
+            a.dt_bound_s,
+        )
+    };
+    assert_eq!(same(&a), same(&b));
+    assert!(a.bed_height_m > 0.0 && a.shortest_contact_time_s > 0.0);
+    assert_eq!((a.case, b.case.as_deref()), (None, Some("sandfill-4060")));
 }

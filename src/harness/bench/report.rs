@@ -166,8 +166,8 @@ pub(crate) fn run_rows(b: &Bench) -> Vec<RunRow> {
             search: g.search.clone(),
             integrator: g.summary.integrator.clone(),
             steps: g.summary.steps,
-            dt_s: g.summary.scenario.time.dt,
-            seed: g.summary.scenario.fill.seed,
+            dt_s: g.summary.dt_s,
+            seed: g.summary.scenario.as_ref().map_or(0, |s| s.fill.seed),
             threads: g.threads,
             dir: g.dir.display().to_string(),
         })

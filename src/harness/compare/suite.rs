@@ -10,6 +10,7 @@ use crate::harness::codes::Outputs;
 #[cfg(feature = "cli")]
 use crate::harness::plot::{Axis, Chart, Series, figure_files};
 use crate::io::out_dir::OutDir;
+use crate::io::summary::{ClosedForm, Summary};
 use crate::{Error, Real, Result};
 use serde::{Deserialize, Serialize};
 use std::fmt::Write as _;
@@ -520,69 +521,61 @@ pub fn run_alone(case: &Case, dir: &Path, a: &Alone) -> Result<Vec<Row>> {
         (outcome, _) => crate::run::status(outcome),
     };
     let rows: &[Row] = closed.as_deref().unwrap_or(&[]);
-    let p = &sim.particles;
-    let summary = serde_json::json!({
-        "gbpm_version": env!("CARGO_PKG_VERSION"),
-        "status": status,
-        "case": case.name,
-        "source": case.source,
-        "case_identity_crc32": identity,
-        "point": case.point,
-        "particles": p.len(),
-        "steps": sim.step,
-        "dt_s": case.dt,
-        "simulated_time_s": sim.time,
-        "integrator": sim.integrator.describe(),
-        "search": sim.search.describe(),
-        "threads": threads,
-        "wall_time_s": ran.wall_time_s,
-        "resumed_from_step": peak.map(|_| start),
-        "ns_per_particle_step": (particle_steps > 0).then(|| ran.wall_time_s * 1e9 / particle_steps as Real),
-        "flow": sim.flow,
-        "final_kinetic_energy_j": p.kinetic_energy(),
-        "peak_kinetic_energy_j": ran.peak_kinetic_energy_j,
-        "shortest_contact_time_s": case.contact_time.0,
-        "shortest_contact_time_estimate": case.contact_time.1,
-        "dt_bound_s": case.dt_fraction_raised.unwrap_or(crate::case::load::DEFAULT_DT_FRACTION) * case.contact_time.0,
-        "dt_bound_fraction_of_contact_time": case.dt_fraction_raised.unwrap_or(crate::case::load::DEFAULT_DT_FRACTION),
-        "dt_bound_raised_by_the_case": case.dt_fraction_raised.is_some(),
-        "closed_form": rows.iter().map(|r| serde_json::json!({
-            "metric": r.metric.metric,
-            "gbpm": r.metric.gbpm,
-            "closed_form": r.metric.reference,
-            "rel_error": r.metric.rel_error,
-            "tolerance": r.metric.tolerance,
-            "pass": r.metric.pass(),
-        })).collect::<Vec<_>>(),
-    });
-    let text = serde_json::to_string_pretty(&summary).expect("a summary serialises");
-    out.write("summary.json", |w| writeln!(w, "{text}"))?;
+    let fraction = case
+        .dt_fraction_raised
+        .unwrap_or(crate::case::load::DEFAULT_DT_FRACTION);
+    let about = crate::run::About {
+        status,
+        scenario: None,
+        case: Some((case.name.clone(), case.source.clone())),
+        case_identity: Some(identity),
+        point: case.point.clone(),
+        dt: case.dt,
+        contact_time: case.contact_time.clone(),
+        dt_fraction: fraction,
+        dt_raised: case.dt_fraction_raised.is_some(),
+        width: case.domain.max.x - case.domain.min.x,
+        resumed_from_step: peak.map(|_| start),
+        particle_steps,
+        threads,
+    };
+    let mut summary = crate::run::summarize(&sim, &ran, about);
+    summary.closed_form = (rows.iter())
+        .map(|r| ClosedForm {
+            metric: r.metric.metric.clone(),
+            gbpm: r.metric.gbpm,
+            closed_form: r.metric.reference,
+            rel_error: r.metric.rel_error,
+            tolerance: r.metric.tolerance,
+            pass: r.metric.pass(),
+        })
+        .collect();
+    out.write("summary.json", |w| {
+        w.write_all(summary.to_json().as_bytes())
+    })?;
     ran.outcome.and(closed)
 }
 
 /// The closed-form rows of a point that an earlier run of the same case completed, read back
 /// from its summary; `None` when it did not complete (or came from another case file).
 fn completed_rows(case: &Case, summary: &Path, identity: u32) -> Option<Vec<Row>> {
-    let text = std::fs::read_to_string(summary).ok()?;
-    let s: serde_json::Value = serde_json::from_str(&text).ok()?;
-    let same = s["status"] == "completed"
-        && s["case"] == case.name.as_str()
-        && s["case_identity_crc32"] == identity;
+    let s = Summary::read(summary).ok()?;
+    let same = s.status == "completed"
+        && s.case.as_deref() == Some(case.name.as_str())
+        && s.case_identity_crc32 == Some(identity);
     if !same {
         return None;
     }
-    let number = |v: &serde_json::Value| v.as_f64().unwrap_or(Real::NAN);
-    let rows = s["closed_form"].as_array()?.iter().map(|r| {
-        let (gbpm, reference) = (number(&r["gbpm"]), number(&r["closed_form"]));
+    let rows = s.closed_form.into_iter().map(|r| {
         row(
             case,
             Metric {
-                metric: r["metric"].as_str().unwrap_or_default().to_string(),
-                gbpm,
-                reference,
-                abs_error: (gbpm - reference).abs(),
-                rel_error: number(&r["rel_error"]),
-                tolerance: r["tolerance"].as_f64(),
+                metric: r.metric,
+                gbpm: r.gbpm,
+                reference: r.closed_form,
+                abs_error: (r.gbpm - r.closed_form).abs(),
+                rel_error: r.rel_error,
+                tolerance: r.tolerance,
             },
         )
     });
