@@ -488,14 +488,7 @@ fn resume(
 ) -> gbpm::Result<()> {
     let checkpoint = dir.join(gbpm::io::checkpoint::FILE);
     if gbpm::io::checkpoint::kind(&checkpoint)? == gbpm::io::checkpoint::CASE {
-        return Err(Error::field(
-            "resume",
-            format!(
-                "{} holds a point of a case run: continue it with `gbpm run CASE --out DIR --resume`, \
-                 DIR the case's output directory",
-                dir.display()
-            ),
-        ));
+        return resume_case(&dir, &checkpoint, steps, checkpoint_every, g);
     }
     let c = run::read_checkpoint(&checkpoint)?;
     let to = steps.unwrap_or(c.steps);
@@ -525,6 +518,49 @@ fn resume(
         ..RunOptions::new(c.origin, &dir)
     };
     finish(run::restart(&opts, &checkpoint), &dir)
+}
+
+/// Resumes the case point in `dir` as `gbpm run CASE --out ROOT --resume` does (ROOT its
+/// parent): the case file and `--set` are the checkpoint's, every point of ROOT is resumed
+/// or kept. Closed forms that fail are an error here (exit 2), not exit 1.
+fn resume_case(
+    dir: &std::path::Path,
+    checkpoint: &std::path::Path,
+    steps: Option<u64>,
+    checkpoint_every: Option<u64>,
+    g: &Global,
+) -> gbpm::Result<()> {
+    use gbpm::harness::compare::suite::CaseOrigin;
+    use gbpm::io::checkpoint;
+    if steps.is_some() {
+        return Err(Error::field(
+            "--steps",
+            "a case point runs to its case file's steps: resume it without --steps",
+        ));
+    }
+    let c: checkpoint::Checkpoint<CaseOrigin> = checkpoint::read(checkpoint, checkpoint::CASE)?;
+    let root = match dir.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
+        _ => PathBuf::from("."),
+    };
+    let args = CaseArgs {
+        case: c.origin.file.display().to_string(),
+        out: Some(root),
+        set: c.origin.set,
+    };
+    let alone = compare::suite::Alone {
+        checkpoint_every,
+        resume: true,
+        quiet: g.quiet,
+        ..Default::default()
+    };
+    match run_case(&args, alone)? {
+        true => Ok(()),
+        false => Err(Error::field(
+            "resume",
+            format!("{}: the resumed case's closed forms failed", dir.display()),
+        )),
+    }
 }
 
 /// SIGINT and SIGTERM set the returned flag to their number: the run stops after its step
@@ -605,6 +641,8 @@ fn run_case(a: &CaseArgs, mut alone: compare::suite::Alone) -> gbpm::Result<bool
     let path = compare::suite::find(&a.case)?;
     let text = std::fs::read_to_string(&path).map_err(|e| Error::io(&path, e))?;
     alone.identity = format!("{text}\n{:?}", a.set);
+    alone.file = std::fs::canonicalize(&path).unwrap_or(path);
+    alone.set = a.set.clone();
     alone.stop = Some(stop_on_signals()?);
     let mut rows = Vec::new();
     for case in cases.cases() {

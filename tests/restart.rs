@@ -500,3 +500,71 @@ fn a_full_disk_is_reported_as_the_os_error() {
         assert!(!e.to_string().contains("serialize"), "room {room}: {e}");
     }
 }
+
+/// A checkpoint of another format is refused naming its format, the gbpm that wrote it and
+/// what to do.
+#[test]
+fn a_checkpoint_of_format_5_says_who_wrote_it_and_what_to_do() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("run");
+    let mut s = scenario("gear5", "verlet-list-cells");
+    s.particles.count = 20;
+    let opts = RunOptions {
+        steps: Some(10),
+        checkpoint_every: 10,
+        ..RunOptions::new(s, &out)
+    };
+    run::sandfill(&opts).unwrap();
+    let path = out.join(checkpoint::FILE);
+    run::read_checkpoint(&path).unwrap();
+    let mut bytes = std::fs::read(&path).unwrap();
+    // The format number follows the 16-byte magic line.
+    bytes[16..20].copy_from_slice(&5u32.to_le_bytes());
+    std::fs::write(&path, &bytes).unwrap();
+    let e = run::read_checkpoint(&path).unwrap_err().to_string();
+    let by = format!(
+        "checkpoint format 5, written by gbpm {}",
+        env!("CARGO_PKG_VERSION")
+    );
+    assert!(
+        e.contains(&by) && e.contains("resume it with the gbpm that wrote it"),
+        "{e}"
+    );
+}
+
+/// `gbpm resume DIR` continues a case point as `gbpm run CASE --out ROOT --resume` does:
+/// from its checkpoint (here the one at its end, its summary made to say it did not complete),
+/// to the same state and rows.
+#[test]
+fn gbpm_resume_continues_a_case_point() {
+    let root = tempfile::tempdir().unwrap();
+    let out = root.path().join("r");
+    let gbpm = || std::process::Command::new(env!("CARGO_BIN_EXE_gbpm"));
+    let ok = |c: &mut std::process::Command| {
+        let o = c.output().unwrap();
+        let stderr = String::from_utf8_lossy(&o.stderr).to_string();
+        assert!(o.status.success(), "{stderr}");
+        String::from_utf8_lossy(&o.stdout).to_string()
+    };
+    let first = ok(gbpm()
+        .args([
+            "-q",
+            "run",
+            "two-sphere",
+            "--checkpoint-every",
+            "1000000",
+            "--out",
+        ])
+        .arg(&out));
+    let point = out.join("two-sphere");
+    let state = std::fs::read(point.join("state.csv")).unwrap();
+    let summary = point.join("summary.json");
+    let text = std::fs::read_to_string(&summary).unwrap();
+    std::fs::write(&summary, text.replace("\"completed\"", "\"interrupted\"")).unwrap();
+    let again = ok(gbpm().args(["-q", "resume"]).arg(&point));
+    assert_eq!(again, first, "the resumed point's rows");
+    assert!(std::fs::read(point.join("state.csv")).unwrap() == state);
+    let s = gbpm::io::summary::Summary::read(&summary).unwrap();
+    assert_eq!(s.status, "completed");
+    assert!(s.resumed_from_step.is_some(), "resumed from its checkpoint");
+}

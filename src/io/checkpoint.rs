@@ -31,8 +31,9 @@ const MAGIC: &[u8] = b"gbpm checkpoint\n";
 const END: &[u8] = b"gbpm end";
 /// The layout described above; a change of it changes this number.
 /// (4: the scenario's `[output]` gained `vtk_format` and `liggghts_every`; 5: the run id
-/// and the checkpoint cadence.)
-const FORMAT: u32 = 5;
+/// and the checkpoint cadence; 6: a case point's origin records its case file and `--set`,
+/// so that `gbpm resume DIR` continues it.)
+const FORMAT: u32 = 6;
 /// Most bytes of the version field shown in a refusal (a corrupt length would print the
 /// rest of the file).
 const SHOWN_VERSION: usize = 40;
@@ -263,14 +264,21 @@ fn payload(bytes: &[u8]) -> std::result::Result<&[u8], String> {
         )
     };
     let format = u32_at(rest, 0).ok_or_else(truncated)?;
+    // Every format so far has the writer's version after the format number.
+    let written_by = |len: u32| rest.get(8..8 + len as usize);
     if format != FORMAT {
+        let version = u32_at(rest, 4)
+            .and_then(written_by)
+            .map_or("(unknown)".into(), shown);
         return Err(format!(
-            "checkpoint format {format}; this gbpm ({}) reads format {FORMAT}",
+            "checkpoint format {format}, written by gbpm {version}; this gbpm ({}) reads format \
+             {FORMAT} only: resume it with the gbpm that wrote it, or run it afresh \
+             (--replace) with this one",
             env!("CARGO_PKG_VERSION")
         ));
     }
-    let len = u32_at(rest, 4).ok_or_else(truncated)? as usize;
-    let version = rest.get(8..8 + len).ok_or_else(truncated)?;
+    let len = u32_at(rest, 4).ok_or_else(truncated)?;
+    let version = written_by(len).ok_or_else(truncated)?;
     if version != env!("CARGO_PKG_VERSION").as_bytes() {
         let version = shown(version);
         return Err(format!(
@@ -278,7 +286,7 @@ fn payload(bytes: &[u8]) -> std::result::Result<&[u8], String> {
             env!("CARGO_PKG_VERSION")
         ));
     }
-    let header = MAGIC.len() + 8 + len;
+    let header = MAGIC.len() + 8 + len as usize;
     if bytes.len() < header + TRAILER || !bytes.ends_with(END) {
         return Err(truncated());
     }

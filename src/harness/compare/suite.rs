@@ -376,6 +376,10 @@ pub struct Alone {
     /// What the cases were loaded from (the file's text, the `--set` overrides): a resumed
     /// point must come from the same.
     pub identity: String,
+    /// The case file (resolved), which a checkpoint records for `gbpm resume DIR`.
+    pub file: PathBuf,
+    /// The `--set` overrides as given, recorded beside it.
+    pub set: Vec<String>,
     /// No progress bar.
     pub quiet: bool,
 }
@@ -389,6 +393,10 @@ pub struct CaseOrigin {
     pub identity: u32,
     /// The frames recorded so far for the closed forms.
     pub frames: Outputs,
+    /// The case file ([`Alone::file`]): `gbpm resume DIR` loads it again.
+    pub file: PathBuf,
+    /// Its `--set` overrides ([`Alone::set`]).
+    pub set: Vec<String>,
 }
 
 /// Runs `case` in gbpm alone into `dir`, with the outputs of `gbpm sandfill` (`trace.csv`
@@ -484,6 +492,8 @@ pub fn run_alone(case: &Case, dir: &Path, a: &Alone) -> Result<Vec<Row>> {
                 name: case.name.clone(),
                 identity,
                 frames: recorded.lock().expect("not poisoned").clone(),
+                file: a.file.clone(),
+                set: a.set.clone(),
             };
             checkpoint::save(out, checkpoint::CASE, origin, case.steps, every, sim, peak)
         };
