@@ -41,8 +41,13 @@ pub fn load_str(text: &str, path: &Path, overrides: &[(String, String)]) -> Resu
 /// Reads `path` and counts its sweep's points (at most [`crate::limits::MAX_SWEEP_POINTS`]),
 /// making none yet: [`Sweep::cases`] makes them one at a time.
 pub fn sweep(path: &Path, overrides: &[(String, String)]) -> Result<Sweep> {
+    Sweep::new(&read(path)?, path, overrides)
+}
+
+/// The text of the case file at `path`; a file that is not UTF-8 is refused with its line.
+pub fn read(path: &Path) -> Result<String> {
     let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
-    let text = String::from_utf8(bytes).map_err(|e| {
+    String::from_utf8(bytes).map_err(|e| {
         let (line, reason) = crate::error::not_utf8(&e);
         Error::CaseFile {
             path: super::shown(path),
@@ -50,8 +55,7 @@ pub fn sweep(path: &Path, overrides: &[(String, String)]) -> Result<Sweep> {
             field: String::new(),
             reason,
         }
-    })?;
-    Sweep::new(&text, path, overrides)
+    })
 }
 
 /// The points of a file's sweep, each with the file as it reads there (swept fields set,
@@ -1146,7 +1150,7 @@ fn resolve(f: &CaseFile, src: &Source) -> Result<Case> {
             c.r_eff,
             v,
             kind,
-            Default::default(),
+            f.run.corrector,
             dt,
             &c.what,
         )
@@ -1217,6 +1221,7 @@ fn resolve(f: &CaseFile, src: &Source) -> Result<Case> {
         domain,
         integrator,
         search,
+        corrector: f.run.corrector,
         observables,
         insertions,
         parameters: f.parameters.clone(),
