@@ -26,7 +26,7 @@ fn main() -> gbpm::Result<()> {
     }
     // E = 5 MPa, Poisson ratio 0.45, restitution 0.9.
     let law = ContactLaw {
-        normal: NormalModel::hertz(5e6, 0.45, 0.9),
+        normal: NormalModel::from(gbpm::contact::model::Hertz::new(5e6, 0.45, 0.9)),
         friction: 0.5,
         limit_force: true,
         tangential_damping: false,

@@ -26,12 +26,12 @@ fn main() -> gbpm::Result<()> {
     // The sand fill's linear spring-dashpot: kn in N/m, gamma_n in kg/s.
     let kn = 2000.0;
     let law = ContactLaw {
-        normal: NormalModel::HookeStiffness {
+        normal: NormalModel::Hooke(gbpm::contact::model::Hooke {
             kn,
             kt: 500.0,
             gamma_n: 0.044,
             gamma_t: 0.0,
-        },
+        }),
         friction: 0.5,
         limit_force: true,
         tangential_damping: false,

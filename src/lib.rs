@@ -23,7 +23,7 @@
 //! spheres.push(1e-3, 2500.0, Vec3::new(-1.001e-3, 0.0, 0.0), Vec3::new(0.5, 0.0, 0.0), Vec3::zeros());
 //! spheres.push(1e-3, 2500.0, Vec3::new(1.001e-3, 0.0, 0.0), Vec3::new(-0.5, 0.0, 0.0), Vec3::zeros());
 //! let law = ContactLaw {
-//!     normal: NormalModel::HookeStiffness { kn: 2000.0, kt: 500.0, gamma_n: 0.044, gamma_t: 0.0 },
+//!     normal: NormalModel::Hooke(gbpm::contact::model::Hooke { kn: 2000.0, kt: 500.0, gamma_n: 0.044, gamma_t: 0.0 }),
 //!     friction: 0.5,
 //!     limit_force: true,
 //!     tangential_damping: false,

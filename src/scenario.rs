@@ -60,14 +60,7 @@ pub struct FillSpec {
 }
 
 /// Which normal model.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum ModelKind {
-    /// LIGGGHTS `hooke/stiffness`, absolute damping.
-    Hooke,
-    /// LIGGGHTS `hertz`.
-    Hertz,
-}
+pub use crate::contact::model::NormalKind as ModelKind;
 
 /// The contact law's constants.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -421,15 +414,17 @@ impl Scenario {
     pub fn contact_law(&self) -> ContactLaw {
         let c = &self.contact;
         let normal = match c.model {
-            ModelKind::Hooke => NormalModel::HookeStiffness {
+            ModelKind::Hooke => NormalModel::Hooke(crate::contact::model::hooke::Hooke {
                 kn: c.kn,
                 kt: c.kt,
                 gamma_n: c.gamma_n,
                 gamma_t: c.gamma_t,
-            },
-            ModelKind::Hertz => {
-                NormalModel::hertz(c.youngs_modulus, c.poisson_ratio, c.restitution)
-            }
+            }),
+            ModelKind::Hertz => NormalModel::from(crate::contact::model::Hertz::new(
+                c.youngs_modulus,
+                c.poisson_ratio,
+                c.restitution,
+            )),
         };
         ContactLaw {
             normal,
@@ -457,11 +452,12 @@ impl Scenario {
                 "pi sqrt(m_eff / kn), lightest pair".into(),
             ),
             ModelKind::Hertz => {
-                let NormalModel::Hertz { y_eff, .. } = self.contact_law().normal else {
+                let NormalModel::Hertz(h) = self.contact_law().normal else {
                     unreachable!()
                 };
                 let v = self.impact_speed();
                 let r_eff = r_min / 2.0;
+                let y_eff = h.y_eff;
                 let t = 2.87 * (m_eff * m_eff / (r_eff * y_eff * y_eff * v)).powf(0.2);
                 (
                     t,

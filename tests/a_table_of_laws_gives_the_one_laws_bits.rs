@@ -27,7 +27,7 @@ fn run(hertz: bool, table: bool, threads: usize) -> (Vec<u64>, usize) {
         if table {
             let law = s.contact_law();
             let other = ContactLaw {
-                normal: NormalModel::hertz(1e7, 0.2, 0.9),
+                normal: NormalModel::from(gbpm::contact::model::Hertz::new(1e7, 0.2, 0.9)),
                 friction: 0.1,
                 ..law
             };

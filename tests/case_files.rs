@@ -486,7 +486,9 @@ fn the_lever_arm_bound_is_half_the_peak_overlap_over_the_radius() {
                 let law = case
                     .materials
                     .law(p.material[0] as usize, case.walls[0].material as usize);
-                let gbpm::contact::NormalModel::HookeStiffness { kn, .. } = law.normal else {
+                let gbpm::contact::NormalModel::Hooke(gbpm::contact::model::Hooke { kn, .. }) =
+                    law.normal
+                else {
                     panic!()
                 };
                 p.velocity[0].z.abs() * (m / kn).sqrt()
@@ -501,12 +503,13 @@ fn the_lever_arm_bound_is_half_the_peak_overlap_over_the_radius() {
                     .law(p.material[0] as usize, p.material[1] as usize)
                     .normal
                 {
-                    gbpm::contact::NormalModel::HookeStiffness { kn, .. } => {
-                        v * (m_eff / kn).sqrt()
-                    }
-                    gbpm::contact::NormalModel::Hertz { y_eff, .. } => {
-                        gbpm::contact::closed_form::hertz_elastic_peak(m_eff, y_eff, r_eff, v).0
-                    }
+                    gbpm::contact::NormalModel::Hooke(gbpm::contact::model::Hooke {
+                        kn, ..
+                    }) => v * (m_eff / kn).sqrt(),
+                    gbpm::contact::NormalModel::Hertz(gbpm::contact::model::Hertz {
+                        y_eff,
+                        ..
+                    }) => gbpm::contact::closed_form::hertz_elastic_peak(m_eff, y_eff, r_eff, v).0,
                 }
             }
         };

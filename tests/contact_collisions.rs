@@ -188,12 +188,12 @@ fn oblique_wall_impact_with_spin_slides_with_the_coulomb_impulse() {
     // The spin changes by the same impulse times the lever arm, between R - overlap_max/2 and R.
     let mu = 0.3;
     let mut law = hooke_law(mu);
-    law.normal = NormalModel::HookeStiffness {
+    law.normal = NormalModel::Hooke(gbpm::contact::model::Hooke {
         kn: 2000.0,
         kt: 500.0,
         gamma_n: 0.0,
         gamma_t: 0.0,
-    };
+    });
     let (e, tc) = spring_dashpot(mass(), 2000.0, 0.0, true);
     let v = Vec3::new(5.0, 0.0, -1.0);
     let w0 = Vec3::new(0.0, 40.0, 0.0);
@@ -281,7 +281,7 @@ fn hertz_contact_duration_matches_hertz_theory() {
     // d_max = (15 m_eff v^2 / (16 Y* sqrt(R_eff)))^(2/5) (Landau & Lifshitz).
     let (youngs, nu) = (1e8, 0.3);
     let law = ContactLaw {
-        normal: NormalModel::hertz(youngs, nu, 1.0),
+        normal: NormalModel::from(gbpm::contact::model::Hertz::new(youngs, nu, 1.0)),
         friction: 0.5,
         limit_force: true,
         tangential_damping: false,
@@ -313,7 +313,7 @@ fn hertz_contact_duration_matches_hertz_theory() {
 fn damped_hertz_restitution_matches_the_integrated_equation_of_motion() {
     let (youngs, nu, e) = (1e8, 0.3, 0.5);
     let law = ContactLaw {
-        normal: NormalModel::hertz(youngs, nu, e),
+        normal: NormalModel::from(gbpm::contact::model::Hertz::new(youngs, nu, e)),
         friction: 0.5,
         limit_force: true,
         tangential_damping: false,

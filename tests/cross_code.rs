@@ -715,7 +715,7 @@ fn yade_hertz_against_a_wall_takes_half_the_radius(source: Source) {
         let law = case
             .materials
             .law(p.material[0] as usize, case.walls[0].material as usize);
-        let NormalModel::Hertz { y_eff, .. } = law.normal else {
+        let NormalModel::Hertz(gbpm::contact::model::Hertz { y_eff, .. }) = law.normal else {
             panic!("{name} is not Hertz")
         };
         let (m, r, v) = (p.mass[0], p.radius[0], -p.velocity[0].z);

@@ -18,7 +18,9 @@ fn doubling_gamma_n_fails_the_4060_fill_against_the_recorded_liggghts_run() {
     let shipped = gbpm::case::load(&path).unwrap();
     let gamma_n = shipped[0].materials.law(0, 0).normal;
     let doubled = match gamma_n {
-        gbpm::contact::NormalModel::HookeStiffness { gamma_n, .. } => 2.0 * gamma_n,
+        gbpm::contact::NormalModel::Hooke(gbpm::contact::model::Hooke { gamma_n, .. }) => {
+            2.0 * gamma_n
+        }
         other => panic!("sandfill-4060 is a Hooke fill, not {other:?}"),
     };
     let set = [("pair.0.gamma_n".to_string(), format!("{doubled:e}"))];

@@ -41,12 +41,12 @@ fn settling_sphere(name: &str, gamma_n: Real, dt: Real, steps: u64) -> (Real, Re
         Vec3::zeros(),
     );
     let law = ContactLaw {
-        normal: NormalModel::HookeStiffness {
+        normal: NormalModel::Hooke(gbpm::contact::model::Hooke {
             kn: KN,
             kt: 500.0,
             gamma_n,
             gamma_t: 0.0,
-        },
+        }),
         friction: 0.5,
         limit_force: false,
         tangential_damping: false,

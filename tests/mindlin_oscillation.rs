@@ -62,7 +62,7 @@ fn oscillation(
     tangential_damping: bool,
 ) -> (Real, Real, Vec<(Real, Real)>) {
     let law = ContactLaw {
-        normal: NormalModel::hertz(E, NU, e),
+        normal: NormalModel::from(gbpm::contact::model::Hertz::new(E, NU, e)),
         friction: FRICTION,
         limit_force: true,
         tangential_damping,

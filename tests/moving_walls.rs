@@ -394,7 +394,9 @@ fn a_moving_mesh_floor_is_the_moving_plane() {
 #[test]
 fn a_moving_plate_gives_the_sphere_the_work_it_does() {
     let mut law = hooke_law(0.0);
-    if let gbpm::contact::NormalModel::HookeStiffness { gamma_n, .. } = &mut law.normal {
+    if let gbpm::contact::NormalModel::Hooke(gbpm::contact::model::Hooke { gamma_n, .. }) =
+        &mut law.normal
+    {
         *gamma_n = 0.0;
     }
     let u = Vec3::new(0.0, 0.0, 0.3);

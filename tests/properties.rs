@@ -222,16 +222,22 @@ proptest! {
 /// A random contact law (Hooke or Hertz) with restitution at most 1.
 fn law() -> impl Strategy<Value = ContactLaw> {
     let hooke = (1e2..1e5f64, 0.0..1.0f64, 0.0..0.2f64, 0.0..0.2f64).prop_map(
-        |(kn, kt_ratio, gamma_n, gamma_t)| NormalModel::HookeStiffness {
-            kn,
-            kt: kt_ratio * kn,
-            gamma_n,
-            gamma_t,
+        |(kn, kt_ratio, gamma_n, gamma_t)| {
+            NormalModel::Hooke(gbpm::contact::model::Hooke {
+                kn,
+                kt: kt_ratio * kn,
+                gamma_n,
+                gamma_t,
+            })
         },
     );
     let hertz = (1e6..1e9f64, 0.0..0.5f64, 0.051..1.0f64, any::<bool>()).prop_map(
         |(e, nu, restitution, elastic)| {
-            NormalModel::hertz(e, nu, if elastic { 1.0 } else { restitution })
+            NormalModel::from(gbpm::contact::model::Hertz::new(
+                e,
+                nu,
+                if elastic { 1.0 } else { restitution },
+            ))
         },
     );
     (
@@ -386,15 +392,15 @@ proptest! {
 /// 77, a dt chosen from the stiffnesses alone.)
 fn stiffest_frequency(law: &ContactLaw, m_eff: Real, r_eff: Real, v: Real) -> Real {
     let dashpots = match law.normal {
-        NormalModel::HookeStiffness {
+        NormalModel::Hooke(gbpm::contact::model::Hooke {
             gamma_n, gamma_t, ..
-        } => Real::max(gamma_n / m_eff, gamma_t / (2.0 / 7.0 * m_eff)),
-        NormalModel::Hertz { .. } => 0.0,
+        }) => Real::max(gamma_n / m_eff, gamma_t / (2.0 / 7.0 * m_eff)),
+        NormalModel::Hertz(gbpm::contact::model::Hertz { .. }) => 0.0,
     };
     let (w_n, _) = gbpm::contact::stability::linearised(&law.normal, m_eff, r_eff, v);
     let kt = match law.normal {
-        NormalModel::HookeStiffness { kt, .. } => kt,
-        NormalModel::Hertz { y_eff, g_eff, .. } => {
+        NormalModel::Hooke(gbpm::contact::model::Hooke { kt, .. }) => kt,
+        NormalModel::Hertz(gbpm::contact::model::Hertz { y_eff, g_eff, .. }) => {
             let (d, _) = gbpm::contact::closed_form::hertz_elastic_peak(m_eff, y_eff, r_eff, v);
             8.0 * g_eff * (r_eff * d).sqrt()
         }
@@ -448,7 +454,7 @@ proptest! {
         law in law().prop_map(|mut l| {
             // Hertz's tangential spring is left out: its stiffness 8 G* sqrt(R d) follows the
             // overlap, and F = -kt(d) s is not conservative (docs/limits.md).
-            if matches!(l.normal, NormalModel::Hertz { .. }) {
+            if matches!(l.normal, NormalModel::Hertz(gbpm::contact::model::Hertz { .. })) {
                 l.friction = 0.0;
             }
             l
@@ -507,12 +513,12 @@ fn the_mutations_change_the_text() {
 #[test]
 fn the_coulomb_cap_holds_just_above_it() {
     let law = ContactLaw {
-        normal: NormalModel::HookeStiffness {
+        normal: NormalModel::Hooke(gbpm::contact::model::Hooke {
             kn: 2000.0,
             kt: 500.0,
             gamma_n: 0.0,
             gamma_t: 0.0,
-        },
+        }),
         friction: 0.5,
         limit_force: true,
         tangential_damping: false,

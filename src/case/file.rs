@@ -61,24 +61,8 @@ pub struct CaseFile {
     pub observables: Vec<ObservableFile>,
 }
 
-/// The normal model's name.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum NormalKind {
-    /// LIGGGHTS `hooke/stiffness` with absolute damping: kn, kt, gamma_n, gamma_t per pair.
-    Hooke,
-    /// LIGGGHTS `hertz`: Young's modulus and Poisson ratio per material, restitution per pair.
-    Hertz,
-}
-
-/// The tangential model's name.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
-#[serde(rename_all = "kebab-case")]
-pub enum TangentialKind {
-    /// LIGGGHTS `tangential history`: a spring with a Coulomb cap.
-    #[default]
-    History,
-}
+/// The sub-models' names, registered in [`crate::contact::model`].
+pub use crate::contact::model::{NormalKind, TangentialKind};
 
 /// `[model]`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

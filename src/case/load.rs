@@ -6,10 +6,11 @@
 //! numbers stay the file's.
 
 use super::Case;
-use super::file::{CaseFile, NormalKind, SweepFile, SweepMode};
+use super::file::{CaseFile, SweepFile, SweepMode};
 use super::materials::{Material, Materials, PairValues};
 use super::particles::{self, Sphere};
 use crate::case::observables::Observable;
+use crate::contact::NormalKind;
 use crate::error::number;
 use crate::particles::Particles;
 use crate::simulation::Domain;
@@ -922,6 +923,7 @@ fn resolve(f: &CaseFile, src: &Source) -> Result<Case> {
     let materials = Materials {
         meets,
         normal: f.model.normal,
+        tangential: f.model.tangential,
         limit_force: f.model.limit_force,
         tangential_damping: f.model.tangential_damping,
         conventions: f.model.conventions,

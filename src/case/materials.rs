@@ -1,10 +1,9 @@
 //! A case's materials and the values of each pair of them, resolved from the case file: the
 //! contact law of every pair (a [`LawTable`]), and what the decks write for each code.
 
-use super::file::NormalKind;
-use crate::contact::{ContactLaw, LawTable, NormalModel};
+use crate::contact::model::{NormalKind, TangentialKind, Values};
+use crate::contact::{ContactLaw, LawTable};
 use crate::{Real, scenario};
-use std::f64::consts::PI;
 
 /// One material.
 #[derive(Debug, Clone, PartialEq)]
@@ -40,8 +39,10 @@ pub struct PairValues {
 /// values of every pair.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Materials {
-    /// Hooke or Hertz.
+    /// The normal sub-model.
     pub normal: NormalKind,
+    /// The tangential sub-model.
+    pub tangential: TangentialKind,
     /// LIGGGHTS `limitForce`.
     pub limit_force: bool,
     /// LIGGGHTS `tangential_damping`.
@@ -60,14 +61,11 @@ pub struct Materials {
 impl Materials {
     /// One material `name` with the sand fill's scenario law (SPEC section 4).
     pub fn from_scenario(c: &scenario::ContactSpec, density: Real) -> Self {
-        let hertz = c.model == scenario::ModelKind::Hertz;
+        let hertz = c.model == NormalKind::Hertz;
         let nan_unless = |yes: bool, v: Real| if yes { v } else { Real::NAN };
         Materials {
-            normal: if hertz {
-                NormalKind::Hertz
-            } else {
-                NormalKind::Hooke
-            },
+            normal: c.model,
+            tangential: TangentialKind::History,
             limit_force: c.limit_force,
             tangential_damping: c.tangential_damping,
             conventions: crate::contact::Conventions::Liggghts,
@@ -109,30 +107,12 @@ impl Materials {
         &self.pairs[a * self.len() + b]
     }
 
-    /// The law between materials `a` and `b`. Hertz combines the two materials' moduli as
-    /// LIGGGHTS does (`global_properties.cpp`): Y* = 1 / sum (1 - nu^2) / E,
-    /// G* = 1 / sum 2 (2 - nu)(1 + nu) / E.
+    /// The law between materials `a` and `b`: the normal sub-model's constants from the
+    /// case's values ([`crate::contact::model::Normal::from_values`]).
     pub fn law(&self, a: usize, b: usize) -> ContactLaw {
-        let v = self.pair(a, b);
-        let normal = match self.normal {
-            NormalKind::Hooke => NormalModel::HookeStiffness {
-                kn: v.kn,
-                kt: v.kt,
-                gamma_n: v.gamma_n,
-                gamma_t: v.gamma_t,
-            },
-            NormalKind::Hertz => {
-                let (ma, mb) = (&self.list[a], &self.list[b]);
-                NormalModel::hertz_pair(
-                    (ma.youngs_modulus, ma.poisson_ratio),
-                    (mb.youngs_modulus, mb.poisson_ratio),
-                    v.restitution,
-                )
-            }
-        };
         ContactLaw {
-            normal,
-            friction: v.friction,
+            normal: self.normal.from_values(self, a, b),
+            friction: self.pair(a, b).friction,
             limit_force: self.limit_force,
             tangential_damping: self.tangential_damping,
             conventions: self.conventions,
@@ -145,16 +125,47 @@ impl Materials {
     }
 
     /// The contact time of a pair of materials `a`, `b` meeting with effective mass `m_eff`,
-    /// effective radius `r_eff` at speed `v`, s: Hooke's undamped half period
-    /// pi sqrt(m_eff / kn) (damping lengthens the contact but does not relax the stability
-    /// limit, set by the spring's frequency); Hertz's elastic contact time
-    /// 2.87 (m_eff^2 / (R_eff Y*^2 v))^(1/5).
+    /// effective radius `r_eff` at speed `v`, s
+    /// ([`crate::contact::model::Normal::contact_time`]).
     pub fn contact_time(&self, a: usize, b: usize, m_eff: Real, r_eff: Real, v: Real) -> Real {
-        match self.law(a, b).normal {
-            NormalModel::HookeStiffness { kn, .. } => PI * (m_eff / kn).sqrt(),
-            NormalModel::Hertz { y_eff, .. } => {
-                2.87 * (m_eff * m_eff / (r_eff * y_eff * y_eff * v)).powf(0.2)
-            }
+        self.law(a, b).normal.contact_time(m_eff, r_eff, v)
+    }
+}
+
+impl Material {
+    /// The case-file value `name` (`[materials.NAME]` key); NaN for one it has none of.
+    pub fn value(&self, name: &str) -> Real {
+        match name {
+            "density" => self.density,
+            "youngs_modulus" => self.youngs_modulus,
+            "poisson_ratio" => self.poisson_ratio,
+            _ => Real::NAN,
         }
+    }
+}
+
+impl PairValues {
+    /// The case-file value `name` (`[[pair]]` key); NaN for one it has none of.
+    pub fn value(&self, name: &str) -> Real {
+        match name {
+            "friction" => self.friction,
+            "restitution" => self.restitution,
+            "kn" => self.kn,
+            "kt" => self.kt,
+            "gamma_n" => self.gamma_n,
+            "gamma_t" => self.gamma_t,
+            _ => Real::NAN,
+        }
+    }
+}
+
+/// The values the sub-models read, by their case-file names.
+impl Values for Materials {
+    fn material(&self, m: usize, name: &str) -> Real {
+        self.list[m].value(name)
+    }
+
+    fn pair(&self, a: usize, b: usize, name: &str) -> Real {
+        self.pair(a, b).value(name)
     }
 }

@@ -231,9 +231,7 @@ pub const SANDFILL: &str = include_str!("../../cases/sandfill-4060.toml");
 /// comes from the lattice (`sandfill::build`), so the file's walls and domain must be that
 /// box; `tests/case_files.rs` holds the shipped default to it.
 pub fn to_scenario(f: &file::CaseFile) -> std::result::Result<Scenario, String> {
-    use crate::scenario::{
-        ContactSpec, FillSpec, ModelKind, OutputSpec, ParticleSpec, RunSpec, TimeSpec,
-    };
+    use crate::scenario::{ContactSpec, FillSpec, OutputSpec, ParticleSpec, RunSpec, TimeSpec};
     let [lattice] = &f.lattices[..] else {
         return Err("a sand fill has exactly one [[lattice]]".into());
     };
@@ -264,7 +262,6 @@ pub fn to_scenario(f: &file::CaseFile) -> std::result::Result<Scenario, String> 
         (None, Some(s)) => s as Real * f.time.dt,
         _ => return Err("give exactly one of `steps` and `duration`".into()),
     };
-    let hertz = f.model.normal == file::NormalKind::Hertz;
     let default = Scenario::default();
     Ok(Scenario {
         particles: ParticleSpec {
@@ -279,11 +276,7 @@ pub fn to_scenario(f: &file::CaseFile) -> std::result::Result<Scenario, String> 
             seed: lattice.seed,
         },
         contact: ContactSpec {
-            model: if hertz {
-                ModelKind::Hertz
-            } else {
-                ModelKind::Hooke
-            },
+            model: f.model.normal,
             kn: pair.kn.unwrap_or(default.contact.kn),
             kt: pair.kt.unwrap_or(default.contact.kt),
             gamma_n: pair.gamma_n.unwrap_or(default.contact.gamma_n),

@@ -5,7 +5,6 @@
 use super::Case;
 use super::file::{Bound, ObservableFile};
 use crate::Real;
-use crate::contact::NormalModel;
 
 /// The fraction of the mass a run will have held between which its `discharge-rate` is
 /// taken as steady: past the first spheres' free fall through the orifice, before the bed
@@ -303,12 +302,7 @@ fn lever_arm_bound(case: &Case) -> Real {
             )
         }
     };
-    let delta_max = match law.normal {
-        NormalModel::HookeStiffness { kn, .. } => v_n * (m_eff / kn).sqrt(),
-        NormalModel::Hertz { y_eff, .. } => {
-            crate::contact::closed_form::hertz_elastic_peak(m_eff, y_eff, r_eff, v_n).0
-        }
-    };
+    let delta_max = law.normal.elastic_peak(m_eff, r_eff, v_n).0;
     delta_max / (2.0 * p.radius[0])
 }
 

@@ -10,7 +10,8 @@
 //! apart for the lanes near it cost more than it saved (docs/kernels.md).
 
 use super::geometry::overlapping;
-use super::law::{ContactLaw, Conventions, Motion, NormalModel};
+use super::law::{ContactLaw, Conventions, Motion};
+use super::model::{Normal, NormalVisitor};
 use super::table::LawTable;
 use crate::domain::Periodic;
 use crate::particles::Particles;
@@ -181,40 +182,55 @@ impl PairBatch {
         dt: Real,
         shear_update: bool,
     ) {
-        match (law.normal, shear_update) {
-            (NormalModel::HookeStiffness { .. }, true) => {
-                let c = law.coefficients(0.0, Real::NAN, Real::NAN);
-                self.respond_with::<true, LAMMPS>(law, dt, |_, _, _| c);
-            }
-            (NormalModel::HookeStiffness { .. }, false) => {
-                let c = law.coefficients(0.0, Real::NAN, Real::NAN);
-                self.respond_with::<false, LAMMPS>(law, dt, |_, _, _| c);
-            }
-            (NormalModel::Hertz { .. }, true) => {
-                self.respond_with::<true, LAMMPS>(law, dt, |b, l, o| {
-                    b.hertz_coefficients(law, l, o)
-                })
-            }
-            (NormalModel::Hertz { .. }, false) => {
-                self.respond_with::<false, LAMMPS>(law, dt, |b, l, o| {
-                    b.hertz_coefficients(law, l, o)
-                })
+        /// The batch's loop for the pair's sub-model, chosen once per batch.
+        struct Lanes<'a, const LAMMPS: bool> {
+            batch: &'a mut PairBatch,
+            law: &'a ContactLaw,
+            dt: Real,
+            shear_update: bool,
+        }
+        impl<const LAMMPS: bool> NormalVisitor for Lanes<'_, LAMMPS> {
+            type Output = ();
+            #[inline(always)]
+            fn visit<N: Normal>(self, n: &N) {
+                match self.shear_update {
+                    true => self
+                        .batch
+                        .respond_model::<N, true, LAMMPS>(self.law, n, self.dt),
+                    false => self
+                        .batch
+                        .respond_model::<N, false, LAMMPS>(self.law, n, self.dt),
+                }
             }
         }
+        law.normal.visit(Lanes::<LAMMPS> {
+            batch: self,
+            law,
+            dt,
+            shear_update,
+        });
     }
 
-    /// The Hertz coefficients of lane `l`, from the effective mass and radius computed as the
-    /// scalar callers of [`ContactLaw::respond`] do.
+    /// [`Self::respond_with`] with the coefficients of the sub-model `n`: computed once for
+    /// the batch when they do not depend on the contact, per lane from the effective mass and
+    /// radius (computed as the scalar callers of [`ContactLaw::respond`] do) otherwise.
     #[inline(always)]
-    fn hertz_coefficients(
-        &self,
+    fn respond_model<N: Normal, const SHEAR_UPDATE: bool, const LAMMPS: bool>(
+        &mut self,
         law: &ContactLaw,
-        l: usize,
-        overlap: Real,
-    ) -> (Real, Real, Real, Real) {
-        let (mi, mj) = (self.mass_i[l], self.mass_j[l]);
-        let (ri, rj) = (self.radius_i[l], self.radius_j[l]);
-        law.coefficients(overlap, mi * mj / (mi + mj), ri * rj / (ri + rj))
+        n: &N,
+        dt: Real,
+    ) {
+        if N::EFFECTIVE_PROPERTIES {
+            self.respond_with::<SHEAR_UPDATE, LAMMPS>(law, dt, |b, l, overlap| {
+                let (mi, mj) = (b.mass_i[l], b.mass_j[l]);
+                let (ri, rj) = (b.radius_i[l], b.radius_j[l]);
+                law.coefficients_of(n, overlap, mi * mj / (mi + mj), ri * rj / (ri + rj))
+            });
+        } else {
+            let c = law.coefficients_of(n, 0.0, Real::NAN, Real::NAN);
+            self.respond_with::<SHEAR_UPDATE, LAMMPS>(law, dt, |_, _, _| c);
+        }
     }
 
     /// Every lane through the scalar law's operations, in its order: the sticking response,
@@ -350,16 +366,18 @@ pub struct PairSums<'a> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::contact::NormalModel;
+    use crate::contact::model::hooke::Hooke;
     use rand::{Rng, SeedableRng};
 
     fn laws() -> Vec<ContactLaw> {
-        let hooke = NormalModel::HookeStiffness {
+        let hooke = NormalModel::from(Hooke {
             kn: 2.0e3,
             kt: 600.0,
             gamma_n: 0.02,
             gamma_t: 0.01,
-        };
-        let hertz = NormalModel::hertz(5.0e6, 0.45, 0.3);
+        });
+        let hertz = NormalModel::from(crate::contact::model::Hertz::new(5.0e6, 0.45, 0.3));
         let mut out = Vec::new();
         for normal in [hooke, hertz] {
             for (limit_force, tangential_damping) in [(true, true), (false, false)] {
@@ -476,7 +494,7 @@ mod tests {
     #[test]
     fn a_spring_at_the_edge_of_the_cap_sticks_as_in_the_scalar_law() {
         let law = laws()[0];
-        let NormalModel::HookeStiffness { kn, kt, .. } = law.normal else {
+        let NormalModel::Hooke(Hooke { kn, kt, .. }) = law.normal else {
             unreachable!()
         };
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);

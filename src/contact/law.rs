@@ -1,62 +1,14 @@
-//! The contact law: a normal model plus the tangential history spring with its Coulomb cap.
+//! The contact law: a normal sub-model plus the tangential history spring with its Coulomb
+//! cap ([`super::model`]), and the switches and conventions around them.
 //!
 //! Formulas and their order follow LIGGGHTS 3.8 (`normal_model_hooke_stiffness.h`,
 //! `normal_model_hertz.h`, `tangential_model_history.h`, `surface_model_default.h`), so that
 //! gbpm with velocity Verlet reproduces LIGGGHTS's `fix nve/sphere` trajectories to round-off.
 
 use super::Geometry;
+use super::model::history::History;
+use super::model::{Normal, NormalModel};
 use crate::{Real, Vec3};
-
-/// sqrt(5/6), the factor of LIGGGHTS's Hertz damping (Tsuji et al. form).
-const SQRT_FIVE_SIXTHS: Real = 0.912_870_929_175_276_9;
-
-/// The normal part of the law; it also fixes the tangential stiffness and damping.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum NormalModel {
-    /// LIGGGHTS `model hooke/stiffness` with `absolute_damping on`: Fn = kn dn - gn vn.
-    HookeStiffness {
-        /// Normal stiffness kn, N/m.
-        kn: Real,
-        /// Tangential stiffness kt, N/m.
-        kt: Real,
-        /// Normal damping gamma_n (absolute), N s/m.
-        gamma_n: Real,
-        /// Tangential damping gamma_t (absolute), N s/m.
-        gamma_t: Real,
-    },
-    /// LIGGGHTS `model hertz`: stiffness and damping from E, nu and restitution.
-    Hertz {
-        /// Effective Young's modulus Y* = 1 / sum((1 - nu^2) / E), Pa.
-        y_eff: Real,
-        /// Effective shear modulus G* = 1 / sum(2 (2 - nu)(1 + nu) / E), Pa.
-        g_eff: Real,
-        /// beta = ln(e) / sqrt(ln(e)^2 + pi^2), from the restitution e (negative).
-        beta: Real,
-    },
-}
-
-impl NormalModel {
-    /// Hertz from one material's Young's modulus E (Pa), Poisson ratio and restitution,
-    /// as LIGGGHTS's `fix property/global youngsModulus/poissonsRatio/coefficientRestitution`.
-    pub fn hertz(youngs_modulus: Real, poisson_ratio: Real, restitution: Real) -> Self {
-        let m = (youngs_modulus, poisson_ratio);
-        Self::hertz_pair(m, m, restitution)
-    }
-
-    /// Hertz between two materials, each (E in Pa, Poisson ratio), with the pair's
-    /// restitution: Y* = 1 / sum((1 - nu^2) / E), G* = 1 / sum(2 (2 - nu)(1 + nu) / E), as
-    /// LIGGGHTS's `global_properties.cpp` mixes them. (For one material the sums are twice
-    /// one term, which is exact: the same bits as 2 (1 - nu^2) / E.)
-    pub fn hertz_pair(a: (Real, Real), b: (Real, Real), restitution: Real) -> Self {
-        let y = |(e, nu): (Real, Real)| (1.0 - nu * nu) / e;
-        let g = |(e, nu): (Real, Real)| 2.0 * (2.0 - nu) * (1.0 + nu) / e;
-        let y_eff = 1.0 / (y(a) + y(b));
-        let g_eff = 1.0 / (g(a) + g(b));
-        let ln_e = restitution.ln();
-        let beta = ln_e / (ln_e * ln_e + std::f64::consts::PI * std::f64::consts::PI).sqrt();
-        NormalModel::Hertz { y_eff, g_eff, beta }
-    }
-}
 
 /// Whose conventions a law follows where the DEM codes it is compared with differ.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
@@ -137,7 +89,20 @@ impl ContactLaw {
     /// True when the law reads the effective mass and radius of a contact (Hertz; Hooke with
     /// absolute damping does not).
     pub fn uses_effective_properties(&self) -> bool {
-        matches!(self.normal, NormalModel::Hertz { .. })
+        self.normal.uses_effective_properties()
+    }
+
+    /// [`Self::coefficients`] of the normal sub-model `n`, the law's own: the batch's
+    /// coefficients, generic over the sub-model.
+    #[inline(always)]
+    pub(crate) fn coefficients_of<N: Normal>(
+        &self,
+        n: &N,
+        overlap: Real,
+        mass_eff: Real,
+        radius_eff: Real,
+    ) -> (Real, Real, Real, Real) {
+        self.switched(n.coefficients(overlap, mass_eff, radius_eff))
     }
 
     /// Normal stiffness, normal damping, tangential stiffness and tangential damping at this
@@ -149,23 +114,13 @@ impl ContactLaw {
         mass_eff: Real,
         radius_eff: Real,
     ) -> (Real, Real, Real, Real) {
-        let (kn, gn, kt, gt) = match self.normal {
-            NormalModel::HookeStiffness {
-                kn,
-                kt,
-                gamma_n,
-                gamma_t,
-            } => (kn, gamma_n, kt, gamma_t),
-            NormalModel::Hertz { y_eff, g_eff, beta } => {
-                let sqrtval = (radius_eff * overlap).sqrt();
-                let sn = 2.0 * y_eff * sqrtval;
-                let st = 8.0 * g_eff * sqrtval;
-                let kn = 4.0 / 3.0 * y_eff * sqrtval;
-                let gn = -2.0 * SQRT_FIVE_SIXTHS * beta * (sn * mass_eff).sqrt();
-                let gt = -2.0 * SQRT_FIVE_SIXTHS * beta * (st * mass_eff).sqrt();
-                (kn, gn, st, gt)
-            }
-        };
+        self.switched(self.normal.coefficients(overlap, mass_eff, radius_eff))
+    }
+
+    /// The sub-model's coefficients with the tangential damping switched off unless the law
+    /// damps a sticking contact.
+    #[inline(always)]
+    fn switched(&self, (kn, gn, kt, gt): (Real, Real, Real, Real)) -> (Real, Real, Real, Real) {
         (kn, gn, kt, if self.tangential_damping { gt } else { 0.0 })
     }
 
@@ -222,10 +177,7 @@ impl ContactLaw {
         kt: Real,
         shear: &Vec3,
     ) -> Real {
-        match LAMMPS {
-            false => kt * shear.norm(),
-            true => sticking.ft.norm(),
-        }
+        History::load::<LAMMPS>(kt, shear, &sticking.ft)
     }
 
     /// The response of a contact whose spring sticks (below the Coulomb cap), the shear
@@ -263,27 +215,7 @@ impl ContactLaw {
         }
 
         if shear_update {
-            match LAMMPS {
-                // Keep the spring in the current tangent plane: LIGGGHTS projects it, without
-                // restoring its length.
-                false => {
-                    *shear += vtr * dt;
-                    let rsht = shear.dot(&en);
-                    *shear -= rsht * en;
-                }
-                true => {
-                    let rsht = shear.dot(&en);
-                    let length = shear.norm();
-                    *shear -= rsht * en;
-                    let projected = shear.norm();
-                    *shear *= if projected > 0.0 {
-                        length / projected
-                    } else {
-                        0.0
-                    };
-                    *shear += vtr * dt;
-                }
-            }
+            History::advance::<LAMMPS>(shear, &en, &vtr, dt);
         }
         let ft_friction = self.friction * fn_.abs();
         // Most contacts stick far below the Coulomb cap. Decided on squares with a margin far
@@ -291,10 +223,7 @@ impl ContactLaw {
         // which every other contact takes.
         let damping = gamma_t * vtr;
         let ft = -kt * *shear - damping;
-        let load = match LAMMPS {
-            false => kt * kt * shear.norm_squared(),
-            true => ft.norm_squared(),
-        };
+        let load = History::load_squared::<LAMMPS>(kt, shear, &ft);
         let surely = load < ft_friction * ft_friction * (1.0 - 1e-9);
         Sticking {
             response: Self::response::<LAMMPS>(g, fn_, ft),
@@ -318,27 +247,14 @@ impl ContactLaw {
         ft_shear: Real,
     ) -> ContactResponse {
         let (fn_, ft_friction) = (sticking.response.normal_force, sticking.ft_friction);
-        let ft = match LAMMPS {
-            false => {
-                let mut ft = -kt * *shear;
-                if ft_shear != 0.0 {
-                    ft *= ft_friction / ft_shear;
-                    *shear = -ft / kt;
-                } else {
-                    ft = Vec3::zeros();
-                }
-                ft
-            }
-            true => {
-                if *shear != Vec3::zeros() {
-                    let ft = sticking.ft;
-                    *shear = (-1.0 / kt) * (ft * ft_friction / ft_shear + sticking.damping);
-                    ft * (ft_friction / ft_shear)
-                } else {
-                    Vec3::zeros()
-                }
-            }
-        };
+        let ft = History::slide::<LAMMPS>(
+            kt,
+            shear,
+            ft_friction,
+            ft_shear,
+            &sticking.ft,
+            &sticking.damping,
+        );
         Self::response::<LAMMPS>(g, fn_, ft)
     }
 

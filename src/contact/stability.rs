@@ -147,21 +147,9 @@ impl Scheme {
 
 /// A contact's normal motion linearised at its stiffest: natural frequency w0 (rad/s) and
 /// damping ratio zeta, for effective mass `m_eff`, effective radius `r_eff` and impact speed
-/// `v`. Hooke: w0 = sqrt(kn / m), zeta = gamma_n / (2 sqrt(kn m)). Hertz: the tangent
-/// stiffness dF/dd = 2 Y* sqrt(R d) at the elastic peak overlap d_max (the largest a damped
-/// impact at `v` reaches), and zeta = -sqrt(5/6) beta, which LIGGGHTS's damping makes
-/// independent of the overlap.
+/// `v`: the sub-model's [`crate::contact::model::Normal::linearised`].
 pub fn linearised(normal: &NormalModel, m_eff: Real, r_eff: Real, v: Real) -> (Real, Real) {
-    match *normal {
-        NormalModel::HookeStiffness { kn, gamma_n, .. } => {
-            ((kn / m_eff).sqrt(), gamma_n / (2.0 * (kn * m_eff).sqrt()))
-        }
-        NormalModel::Hertz { y_eff, beta, .. } => {
-            let (d_max, _) = super::closed_form::hertz_elastic_peak(m_eff, y_eff, r_eff, v);
-            let k = 2.0 * y_eff * (r_eff * d_max).sqrt();
-            ((k / m_eff).sqrt(), -(5.0 as Real / 6.0).sqrt() * beta)
-        }
-    }
+    normal.linearised(m_eff, r_eff, v)
 }
 
 /// Why a damped contact is unstable at the time step, and how to fix it.
@@ -229,22 +217,7 @@ pub fn check_contact(
         Scheme::Verlet => "2/w0 (sqrt(1 + zeta^2) - zeta)".to_string(),
         Scheme::Gear(..) => format!("{integrator}'s damped bound, docs/limits.md"),
     };
-    let (damping, fix) = match *normal {
-        NormalModel::HookeStiffness { kn, gamma_n, .. } => (
-            format!("gamma_n = {gamma_n} N s/m"),
-            u.zeta_limit.map(|z| {
-                format!(
-                    "gamma_n below {:e} N s/m",
-                    round_down(z * 2.0 * (kn * m_eff).sqrt())
-                )
-            }),
-        ),
-        NormalModel::Hertz { .. } => (
-            format!("restitution {:.4}", hertz_restitution(zeta)),
-            u.zeta_limit
-                .map(|z| format!("restitution above {}", round_up(hertz_restitution(z)))),
-        ),
-    };
+    let (damping, fix) = normal.damping_advice(m_eff, zeta, u.zeta_limit);
     Err(format!(
         "{damping} makes the {what} contact (w0 = {omega:.4e} rad/s, damping ratio {zeta:.4}) \
          unstable under {integrator} at dt = {dt:e} s: the damped contact is stable only for \
@@ -252,28 +225,6 @@ pub fn check_contact(
         u.dt_limit,
         fix.map_or(String::new(), |f| format!(", or {f}"))
     ))
-}
-
-/// `x` > 0 rounded down to 3 significant digits: a suggested value inside its bound.
-fn round_down(x: Real) -> Real {
-    let unit = (10.0 as Real).powf(x.log10().floor() - 2.0);
-    (x / unit).floor() * unit
-}
-
-/// `x` > 0 rounded up to 3 significant digits.
-fn round_up(x: Real) -> Real {
-    let unit = (10.0 as Real).powf(x.log10().floor() - 2.0);
-    (x / unit).ceil() * unit
-}
-
-/// The restitution of a Hertz contact whose damping ratio is `zeta` (inverse of
-/// zeta = -sqrt(5/6) beta, beta = ln e / sqrt(ln^2 e + pi^2)).
-pub fn hertz_restitution(zeta: Real) -> Real {
-    let beta = -zeta / (5.0 as Real / 6.0).sqrt();
-    if beta <= -1.0 {
-        return 0.0;
-    }
-    (beta * std::f64::consts::PI / (1.0 - beta * beta).sqrt()).exp()
 }
 
 #[cfg(test)]
@@ -307,17 +258,6 @@ mod tests {
             let g = gear.omega_dt_limit(zeta) / v;
             let expected = if zeta < 1e100 { 0.150 } else { 0.0 };
             assert!((g - expected).abs() < 1e-3, "{zeta}: {g}");
-        }
-    }
-
-    #[test]
-    fn hertz_restitution_inverts_its_damping_ratio() {
-        for e in [0.06, 0.3, 0.5, 0.9, 1.0] {
-            let NormalModel::Hertz { beta, .. } = NormalModel::hertz(5e6, 0.3, e) else {
-                unreachable!()
-            };
-            let zeta = -(5.0 as Real / 6.0).sqrt() * beta;
-            assert!((hertz_restitution(zeta) - e).abs() < 1e-12, "{e}");
         }
     }
 }

@@ -76,12 +76,12 @@ pub fn oscillator_with<I: Integrator + ?Sized>(
 /// The sand-fill contact law (SPEC section 4): hooke/stiffness, kn 2000, kt 500, gamma_n 0.044.
 pub fn hooke_law(friction: Real) -> ContactLaw {
     ContactLaw {
-        normal: NormalModel::HookeStiffness {
+        normal: NormalModel::Hooke(gbpm::contact::model::Hooke {
             kn: 2000.0,
             kt: 500.0,
             gamma_n: 0.044,
             gamma_t: 0.0,
-        },
+        }),
         friction,
         limit_force: true,
         tangential_damping: false,

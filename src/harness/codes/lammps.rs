@@ -3,15 +3,16 @@
 //! dump and log formats it shares with LIGGGHTS, its descendant).
 //!
 //! How the deck expresses gbpm's laws (every pair of types set explicitly: LAMMPS's own mixing
-//! of Hertz moduli between two types drops the 4/3 of its `hertz/material`):
+//! of Hertz moduli between two types drops the 4/3 of its `hertz/material`); each sub-model
+//! writes its own part ([`crate::contact::model::Normal::lammps`]):
 //! - Hooke: `hooke kn gamma_n damping velocity` (absolute damping, LIGGGHTS's
 //!   `absolute_damping on`), `tangential linear_history kt xgammat mu` with
 //!   xgammat = gamma_t / gamma_n, the ratio LAMMPS multiplies the normal damping by;
 //! - Hertz: `hertz (4/3) Y* e' damping tsuji`, `tangential mindlin 8 G* xgammat mu`. LAMMPS's
 //!   Tsuji damping is alpha sqrt(m* k_n), alpha a polynomial of the restitution it is given;
 //!   LIGGGHTS's is sqrt(5) |beta(e)| in the same form, so the deck gives the e' whose alpha is
-//!   that ([`tsuji_restitution`]): the same law up to rounding. Tangential damping is
-//!   2 sqrt(G* / Y*) times the normal one in LIGGGHTS, so xgammat is that;
+//!   that (`tsuji_restitution` of [`crate::contact::model::Hertz`]): the same law up to rounding.
+//!   Tangential damping is 2 sqrt(G* / Y*) times the normal one in LIGGGHTS, so xgammat is that;
 //! - `limit_damping` is LIGGGHTS's `limitForce on` (a normal force clamped at zero);
 //! - walls: the spheres of each material meet each wall through their own fix (a group per
 //!   material), `fix wall/gran` for still axis-aligned planes and `fix wall/gran/region` for
@@ -29,7 +30,7 @@ pub(crate) use super::lammps_files::read_time_split;
 pub use super::lammps_files::{read_dump, read_pairs};
 use super::outputs::Thermo;
 use crate::case::Case;
-use crate::contact::NormalModel;
+use crate::contact::model::normal::LammpsClassic;
 use crate::walls::Shape;
 use crate::{Error, Real, Result, Vec3};
 use std::fmt::Write as _;
@@ -71,84 +72,22 @@ pub fn write_deck(case: &Case, dir: &Path) -> Result<()> {
     write(DECK, &deck)
 }
 
-/// LAMMPS's Tsuji polynomial: alpha of the restitution `e` (`pair_granular.cpp`).
-fn tsuji_alpha(e: Real) -> Real {
-    1.2728 - 4.2783 * e + 11.087 * e * e - 22.348 * e.powi(3) + 27.467 * e.powi(4)
-        - 18.022 * e.powi(5)
-        + 4.8218 * e.powi(6)
-}
-
-/// The restitution to give LAMMPS's `damping tsuji` so that its alpha is sqrt(5) |beta(e)|,
-/// LIGGGHTS's damping of restitution `e` in LAMMPS's form: the root of the polynomial by
-/// bisection on [0, 1.1], where it falls from 1.27 to -0.03 (through 0 at e = 1.00015).
-pub fn tsuji_restitution(e: Real) -> Result<Real> {
-    let ln_e = e.ln();
-    let beta = ln_e / (ln_e * ln_e + std::f64::consts::PI * std::f64::consts::PI).sqrt();
-    let target = 5.0_f64.sqrt() * beta.abs();
-    let (mut lo, mut hi) = (0.0, 1.1);
-    if !(tsuji_alpha(lo) >= target && tsuji_alpha(hi) <= target) {
-        return Err(refuse(format!(
-            "restitution {e}: LAMMPS's Tsuji damping cannot reach LIGGGHTS's (alpha {target})"
-        )));
-    }
-    for _ in 0..200 {
-        let mid = 0.5 * (lo + hi);
-        if mid == lo || mid == hi {
-            break;
-        }
-        if tsuji_alpha(mid) > target {
-            lo = mid;
-        } else {
-            hi = mid;
-        }
-    }
-    Ok(0.5 * (lo + hi))
-}
-
 /// The contact model between materials `a` and `b` as `pair_style granular` arguments
 /// (the same for `fix wall/gran granular`).
 fn model(case: &Case, a: usize, b: usize) -> Result<String> {
     let c = &case.materials;
     let law = c.law(a, b);
-    let v = c.pair(a, b);
-    let limit = if c.limit_force { " limit_damping" } else { "" };
-    let mu = law.friction;
-    match law.normal {
-        NormalModel::HookeStiffness {
-            kn,
-            kt,
-            gamma_n,
-            gamma_t,
-        } => {
-            let xgammat = match (c.tangential_damping, gamma_t) {
-                (false, _) | (true, 0.0) => 0.0,
-                (true, g) if gamma_n > 0.0 => g / gamma_n,
-                (true, _) => {
-                    return Err(refuse(format!(
-                        "materials {a} and {b}: LAMMPS's tangential damping is a multiple of \
-                         the normal one, which is 0 here"
-                    )));
-                }
-            };
-            Ok(format!(
-                "hooke {kn:.17e} {gamma_n:.17e} tangential linear_history {kt:.17e} \
-                 {xgammat:.17e} {mu:.17e} damping velocity{limit}"
+    let normal = (law.normal)
+        .lammps(c, a, b, c.tangential_damping)
+        .map_err(refuse)?;
+    c.tangential
+        .lammps(&normal, law.friction, c.limit_force)
+        .ok_or_else(|| {
+            refuse(format!(
+                "LAMMPS has no tangential model `{}`",
+                c.tangential.name()
             ))
-        }
-        NormalModel::Hertz { y_eff, g_eff, .. } => {
-            let e = tsuji_restitution(v.restitution)?;
-            let xgammat = match c.tangential_damping {
-                true => 2.0 * (g_eff / y_eff).sqrt(),
-                false => 0.0,
-            };
-            Ok(format!(
-                "hertz {:.17e} {e:.17e} tangential mindlin {:.17e} {xgammat:.17e} {mu:.17e} \
-                 damping tsuji{limit}",
-                4.0 / 3.0 * y_eff,
-                8.0 * g_eff
-            ))
-        }
-    }
+        })
 }
 
 /// The contact model between materials `a` and `b` in LAMMPS's classic `hooke/history`
@@ -159,16 +98,17 @@ fn model(case: &Case, a: usize, b: usize) -> Result<String> {
 fn classic_model(case: &Case, a: usize, b: usize, m_eff: Real) -> Result<String> {
     let c = &case.materials;
     let law = c.law(a, b);
-    let NormalModel::HookeStiffness {
+    let Some(LammpsClassic {
         kn,
         kt,
         gamma_n,
         gamma_t,
-    } = law.normal
+    }) = law.normal.lammps_classic()
     else {
         return Err(refuse(format!(
             "materials {a} and {b}: the classic style gran/hooke/history is Hooke's law; this \
-             pair is Hertz's"
+             pair is {}'s",
+            law.normal.kind().title()
         )));
     };
     let gamma_t = if c.tangential_damping { gamma_t } else { 0.0 };
@@ -455,24 +395,4 @@ fn deck(case: &Case) -> Result<String> {
     let _ = writeln!(s, "dump d2 all local {every} {PAIRS} c_pairs[1] c_pairs[2]");
     let _ = writeln!(s, "run {}", case.steps);
     Ok(s)
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    /// The Tsuji restitution gives LIGGGHTS's alpha to rounding, over the range of
-    /// restitutions cases use, a restitution of 1 an alpha of 0; below e = 0.11 LIGGGHTS's
-    /// damping is beyond the polynomial's reach (alpha(0) = 1.27), and refused.
-    #[test]
-    fn tsuji_restitution_reproduces_liggghts_damping() {
-        assert!(tsuji_restitution(0.1).is_err());
-        for e in [0.2, 0.3, 0.5, 0.551, 0.7, 0.9, 0.99, 1.0] {
-            let ln_e: Real = Real::ln(e);
-            let beta = ln_e / (ln_e * ln_e + std::f64::consts::PI.powi(2)).sqrt();
-            let alpha = tsuji_alpha(tsuji_restitution(e).unwrap());
-            let want = 5.0_f64.sqrt() * beta.abs();
-            assert!((alpha - want).abs() <= 1e-14, "e {e}: {alpha} vs {want}");
-        }
-    }
 }

@@ -16,7 +16,7 @@ pub(crate) use super::lammps_files::read_time_split;
 pub use super::lammps_files::{read_dump, read_pairs};
 use super::outputs::Thermo;
 use crate::case::Case;
-use crate::case::file::NormalKind;
+use crate::contact::model::normal::{LiggghtsProperty, Value};
 use crate::mesh::TriMesh;
 use crate::walls::Shape;
 use crate::{Error, Real, Result, Vec3};
@@ -48,6 +48,7 @@ pub fn write_deck(case: &Case, dir: &Path) -> Result<()> {
     }
     let walls = deck_walls(case)?;
     let inserts = deck_insertions(case)?;
+    let model = model(case)?;
     std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
     write_file(
         &dir.join(DATA),
@@ -61,7 +62,7 @@ pub fn write_deck(case: &Case, dir: &Path) -> Result<()> {
             )?;
         }
     }
-    write_file(&dir.join(DECK), &deck(case, &walls, &inserts))
+    write_file(&dir.join(DECK), &deck(case, model, &walls, &inserts))
 }
 
 /// The smallest prime >= `n`: LIGGGHTS wants its seeds prime and > 10000.
@@ -318,49 +319,45 @@ fn per_type(
     s + "\n"
 }
 
-/// The model part of `pair_style gran` and `fix wall/gran`, and its `fix property/global` lines.
-fn model(case: &Case) -> (String, String, String) {
+/// The model part of `pair_style gran` and `fix wall/gran`, and its `fix property/global` lines,
+/// as the normal and tangential sub-models write them; or why LIGGGHTS cannot express them.
+fn model(case: &Case) -> Result<(String, String, String)> {
     let c = &case.materials;
-    match c.normal {
-        NormalKind::Hooke => (
-            "model hooke/stiffness tangential history".into(),
-            format!(
-                "absolute_damping on tangential_damping {} limitForce {}",
-                on_off(c.tangential_damping),
-                on_off(c.limit_force)
-            ),
-            [
-                per_pair(case, "m1", "kn", |v| v.kn),
-                per_pair(case, "m2", "kt", |v| v.kt),
-                per_pair(case, "m3", "gamman_abs", |v| v.gamma_n),
-                per_pair(case, "m4", "gammat_abs", |v| v.gamma_t),
-                per_pair(case, "m5", "coefficientFriction", |v| v.friction),
-            ]
-            .concat(),
+    let refuse = |what: &str, name: &str| Error::NotExpressible {
+        code: "liggghts",
+        reason: format!("LIGGGHTS has no {what} model `{name}`"),
+    };
+    let normal = (c.normal.liggghts()).ok_or_else(|| refuse("normal", c.normal.name()))?;
+    let tangential =
+        (c.tangential.liggghts()).ok_or_else(|| refuse("tangential", c.tangential.name()))?;
+    let property = |p: &LiggghtsProperty| match p.value {
+        Value::Material(key) => per_type(case, p.fix, p.name, |m| m.value(key)),
+        Value::Pair(key) => per_pair(case, p.fix, p.name, |v| v.value(key)),
+    };
+    Ok((
+        format!("model {} tangential {}", normal.model, tangential.model),
+        format!(
+            "{}tangential_damping {} limitForce {}",
+            normal.keywords,
+            on_off(c.tangential_damping),
+            on_off(c.limit_force)
         ),
-        NormalKind::Hertz => (
-            "model hertz tangential history".into(),
-            format!(
-                "tangential_damping {} limitForce {}",
-                on_off(c.tangential_damping),
-                on_off(c.limit_force)
-            ),
-            [
-                per_type(case, "m1", "youngsModulus", |m| m.youngs_modulus),
-                per_type(case, "m2", "poissonsRatio", |m| m.poisson_ratio),
-                per_pair(case, "m3", "coefficientRestitution", |v| v.restitution),
-                per_pair(case, "m5", "coefficientFriction", |v| v.friction),
-            ]
-            .concat(),
-        ),
-    }
+        (normal.properties.iter())
+            .chain(tangential.properties)
+            .map(property)
+            .collect(),
+    ))
 }
 
 /// LIGGGHTS 3.8 refuses Young's moduli above this in SI units unless `hard_particles yes`.
 const SOFT_PARTICLES_MAX_E: Real = 1e9;
 
-fn deck(case: &Case, walls: &[DeckWall], inserts: &str) -> String {
-    let (model, keywords, properties) = model(case);
+fn deck(
+    case: &Case,
+    (model, keywords, properties): (String, String, String),
+    walls: &[DeckWall],
+    inserts: &str,
+) -> String {
     let mut s = String::new();
     let _ = writeln!(
         s,

@@ -41,7 +41,7 @@ use super::outputs::{
     read_output, read_utf8,
 };
 use crate::case::Case;
-use crate::case::file::NormalKind;
+use crate::contact::model::normal::YadeLaw;
 use crate::walls::Shape;
 use crate::{Error, Real, Result, Vec3};
 use std::fmt::Write as _;
@@ -69,7 +69,14 @@ pub fn write_script(case: &Case, dir: &Path) -> Result<()> {
             reason: "the case follows LAMMPS's lever arms and spring ([model] conventions)".into(),
         });
     }
-    let materials = yade_materials(case)?;
+    let law = (case.materials.normal.yade()).ok_or_else(|| Error::NotExpressible {
+        code: "yade",
+        reason: format!(
+            "YADE has no law for the normal model `{}`",
+            case.materials.normal
+        ),
+    })?;
+    let materials = yade_materials(case, law)?;
     yade_walls(case)?;
     if case.domain.periodic.iter().any(|&p| p) {
         // YADE's periodic cell repeats along all three axes: a box periodic along some
@@ -106,7 +113,7 @@ pub fn write_script(case: &Case, dir: &Path) -> Result<()> {
     let path = dir.join(INITIAL);
     std::fs::write(&path, init).map_err(|e| Error::io(&path, e))?;
     let path = dir.join(SCRIPT);
-    std::fs::write(&path, script(case, &materials)).map_err(|e| Error::io(&path, e))
+    std::fs::write(&path, script(case, &materials, law)).map_err(|e| Error::io(&path, e))
 }
 
 /// What YADE is given per material: the friction coefficient (YADE takes the smaller angle
@@ -161,7 +168,7 @@ fn yade_walls(case: &Case) -> Result<Vec<YadeWall>> {
         .collect()
 }
 
-fn yade_materials(case: &Case) -> Result<Vec<YadeMaterial>> {
+fn yade_materials(case: &Case, law: YadeLaw) -> Result<Vec<YadeMaterial>> {
     let m = &case.materials;
     let n = m.len();
     let refuse = |a: usize, b: usize, what: String| Error::NotExpressible {
@@ -237,8 +244,8 @@ fn yade_materials(case: &Case) -> Result<Vec<YadeMaterial>> {
                     ),
                 ));
             }
-            match m.normal {
-                NormalKind::Hooke => {
+            match law {
+                YadeLaw::ViscEl => {
                     let names = ["kn", "kt", "gamma_n", "gamma_t"];
                     for (i, want) in springs(ab).into_iter().enumerate() {
                         let (x, y) = (set[a].springs[i], set[b].springs[i]);
@@ -259,21 +266,21 @@ fn yade_materials(case: &Case) -> Result<Vec<YadeMaterial>> {
                         }
                     }
                 }
-                NormalKind::Hertz if Some(ab.restitution) != first_restitution => {
+                YadeLaw::Mindlin if Some(ab.restitution) != first_restitution => {
                     return Err(refuse(
                         a,
                         b,
                         "YADE's Hertz takes one restitution for every pair that meets".into(),
                     ));
                 }
-                NormalKind::Hertz => {}
+                YadeLaw::Mindlin => {}
             }
         }
     }
     Ok(set)
 }
 
-fn script(case: &Case, yade: &[YadeMaterial]) -> String {
+fn script(case: &Case, yade: &[YadeMaterial], law: YadeLaw) -> String {
     let c = &case.materials;
     let mut s = String::new();
     let _ = writeln!(
@@ -295,8 +302,8 @@ fn script(case: &Case, yade: &[YadeMaterial]) -> String {
     s.push_str("MATS = []\n");
     for (k, (mat, y)) in c.list.iter().zip(yade).enumerate() {
         let _ = writeln!(s, "# material {k}: {}", mat.name);
-        match c.normal {
-            NormalKind::Hooke => {
+        match law {
+            YadeLaw::ViscEl => {
                 let [kn, ks, cn, cs] = y.springs;
                 let _ = writeln!(
                     s,
@@ -305,7 +312,7 @@ fn script(case: &Case, yade: &[YadeMaterial]) -> String {
                     y.friction, mat.density
                 );
             }
-            NormalKind::Hertz => {
+            YadeLaw::Mindlin => {
                 let _ = writeln!(
                     s,
                     "MATS.append(O.materials.append(FrictMat(young={:.17e}, poisson={:.17e}, frictionAngle=math.atan({:.17e}), density={:.17e})))",
@@ -314,11 +321,11 @@ fn script(case: &Case, yade: &[YadeMaterial]) -> String {
             }
         }
     }
-    match c.normal {
-        NormalKind::Hooke => {
+    match law {
+        YadeLaw::ViscEl => {
             s.push_str("IP2 = Ip2_ViscElMat_ViscElMat_ViscElPhys()\nLAW2 = Law2_ScGeom_ViscElPhys_Basic()\n");
         }
-        NormalKind::Hertz => {
+        YadeLaw::Mindlin => {
             let _ = writeln!(
                 s,
                 "LN_E = math.log({:.17e})\n\

@@ -11,7 +11,7 @@
 
 use crate::case::Case;
 pub use crate::case::observables::{Observable, Quantity, Target};
-use crate::contact::{NormalModel, closed_form};
+
 use crate::harness::codes::{DumpAtom, Frame, Outputs};
 use crate::{Real, Vec3};
 
@@ -558,11 +558,7 @@ pub fn closed_form(q: Quantity, case: &Case, gbpm: &Outputs) -> Result<Real, Str
     let i0 = impact(case, first)?;
     let v = -i0.u.dot(&i0.n);
     let elastic = |what: &str| -> Result<(), String> {
-        let damped = match law.normal {
-            NormalModel::HookeStiffness { gamma_n, .. } => gamma_n != 0.0,
-            NormalModel::Hertz { beta, .. } => beta != 0.0,
-        };
-        if damped {
+        if law.normal.damped() {
             Err(format!(
                 "{what} has a closed form only for an elastic (undamped) contact"
             ))
@@ -570,35 +566,17 @@ pub fn closed_form(q: Quantity, case: &Case, gbpm: &Outputs) -> Result<Real, Str
             Ok(())
         }
     };
-    match (q, law.normal) {
-        (Restitution, NormalModel::HookeStiffness { kn, gamma_n, .. }) => {
-            Ok(closed_form::spring_dashpot(m_eff, kn, gamma_n, law.limit_force).0)
-        }
-        (ContactDuration, NormalModel::HookeStiffness { kn, gamma_n, .. }) => {
-            Ok(closed_form::spring_dashpot(m_eff, kn, gamma_n, law.limit_force).1)
-        }
-        (Restitution, NormalModel::Hertz { .. }) => Err(
-            "Hertz with Tsuji damping has no closed-form restitution; the input e is reported"
-                .into(),
-        ),
-        (ContactDuration, NormalModel::Hertz { y_eff, .. }) => {
-            elastic("the Hertz contact duration")?;
-            Ok(closed_form::hertz_elastic_duration(m_eff, y_eff, r_eff, v))
-        }
-        (MaxOverlap | MaxNormalForce, model) => {
+    match q {
+        Restitution => law.normal.restitution(m_eff, law.limit_force),
+        ContactDuration => law
+            .normal
+            .contact_duration(m_eff, r_eff, v, law.limit_force),
+        MaxOverlap | MaxNormalForce => {
             elastic(q.name())?;
-            let (d, f) = match model {
-                NormalModel::HookeStiffness { kn, .. } => {
-                    let d = v * (m_eff / kn).sqrt();
-                    (d, kn * d)
-                }
-                NormalModel::Hertz { y_eff, .. } => {
-                    closed_form::hertz_elastic_peak(m_eff, y_eff, r_eff, v)
-                }
-            };
+            let (d, f) = law.normal.elastic_peak(m_eff, r_eff, v);
             Ok(if q == MaxOverlap { d } else { f })
         }
-        (TangentialRestitution | ReboundAngle | ContactPointReboundAngle | FinalSpin, _) => {
+        TangentialRestitution | ReboundAngle | ContactPointReboundAngle | FinalSpin => {
             let e = value(Restitution, case, gbpm)?;
             sliding_limit(q, case, &law, e)
         }

@@ -77,12 +77,12 @@ pub(crate) fn sphere_mass() -> Real {
 /// The sand fill's Hooke law (SPEC section 4) with the given damping, friction and clamp.
 pub fn hooke(gamma_n: Real, friction: Real, limit_force: bool) -> ContactLaw {
     ContactLaw {
-        normal: NormalModel::HookeStiffness {
+        normal: NormalModel::Hooke(crate::contact::model::Hooke {
             kn: 2000.0,
             kt: 500.0,
             gamma_n,
             gamma_t: 0.0,
-        },
+        }),
         friction,
         limit_force,
         tangential_damping: false,
@@ -216,13 +216,13 @@ impl HertzSqueeze {
     /// The case's parameters.
     pub fn new() -> Self {
         let law = ContactLaw {
-            normal: NormalModel::hertz(5e6, 0.3, 1.0),
+            normal: NormalModel::from(crate::contact::model::Hertz::new(5e6, 0.3, 1.0)),
             friction: 0.5,
             limit_force: true,
             tangential_damping: false,
             conventions: crate::contact::Conventions::Liggghts,
         };
-        let NormalModel::Hertz { y_eff, .. } = law.normal else {
+        let NormalModel::Hertz(crate::contact::model::Hertz { y_eff, .. }) = law.normal else {
             unreachable!()
         };
         let delta0 = 0.02 * RADIUS;
