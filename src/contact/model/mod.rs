@@ -10,14 +10,15 @@
 #[macro_use]
 mod registry;
 
+pub mod hertz;
 pub mod history;
 pub mod hooke;
 pub mod normal;
 pub mod tangential;
 
+pub use hertz::Hertz;
 pub use history::History;
 pub use hooke::Hooke;
-pub use normal::hertz::Hertz;
 pub use normal::{Normal, NormalKindVisitor, NormalVisitor, Values};
 pub use tangential::{Tangential, TangentialVisitor};
 
@@ -25,7 +26,7 @@ normal_models! {
     /// Hooke's law with absolute damping (LIGGGHTS `hooke/stiffness`).
     Hooke = "hooke" => hooke::Hooke,
     /// Hertz's law with Tsuji damping (LIGGGHTS `hertz`).
-    Hertz = "hertz" => normal::hertz::Hertz,
+    Hertz = "hertz" => hertz::Hertz,
 }
 
 tangential_models! {
