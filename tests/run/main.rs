@@ -2,6 +2,9 @@
 //! real signals, the command line, and the library used without it (a crate outside the
 //! repository).
 
+#[path = "../common/mod.rs"]
+mod common;
+
 mod cli;
 mod consumer;
 mod interruption;
