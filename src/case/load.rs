@@ -101,8 +101,9 @@ impl Sweep {
             set_field(&mut doc, field, item)
                 .map_err(|reason| source.error(None, field, format!("--set: {reason}")))?;
         }
+        let expanded = doc.to_string();
         let header: Header =
-            toml::from_str(&doc.to_string()).map_err(|e| source.parse_error(&e))?;
+            toml::from_str(&expanded).map_err(|e| source.parse_error(&e, &expanded))?;
         let len =
             count(&header.sweep).map_err(|(f, r)| source.error(source.line(f.as_str()), &f, r))?;
         Ok(Sweep {
@@ -173,11 +174,12 @@ impl Sweep {
             .map_err(|(f, r)| source.error(source.line(&f), &f, r))?;
         substitute(d.as_table_mut(), "", &vars, &mut not_finite)
             .map_err(|(f, r)| source.error(source.line(&f), &f, r))?;
-        let parsed = toml::from_str::<CaseFile>(&d.to_string());
+        let expanded = d.to_string();
+        let parsed = toml::from_str::<CaseFile>(&expanded);
         if let Some(e) = refuse_not_finite(&not_finite, parsed.as_ref().ok(), source) {
             return Err(e);
         }
-        let file = parsed.map_err(|e| source.parse_error(&e))?;
+        let file = parsed.map_err(|e| source.parse_error(&e, &expanded))?;
         Ok((point, file))
     }
 }
@@ -243,10 +245,21 @@ impl Source {
         }
     }
 
-    fn parse_error(&self, e: &toml::de::Error) -> Error {
+    /// A schema error of `expanded`, the file's text after `--set` and the expressions: the
+    /// error's offset is into that text, whose lines need not be the file's (an edited value
+    /// can take more or fewer lines), so the field at the offset is found there and its line
+    /// in the file; with no field there, the line only when the texts are the file's.
+    fn parse_error(&self, e: &toml::de::Error, expanded: &str) -> Error {
+        let at = e.span().map(|s| s.start);
+        let field = at.and_then(|at| field_at(expanded, at));
+        let line = match &field {
+            Some(f) => self.line(f),
+            None if expanded == self.text => at.map(|at| line_at(&self.text, at)),
+            None => None,
+        };
         self.error(
-            e.span().map(|s| line_at(&self.text, s.start)),
-            "",
+            line,
+            field.as_deref().unwrap_or(""),
             e.message().trim().to_string(),
         )
     }
@@ -289,6 +302,54 @@ fn find(item: &toml_edit::Item, keys: &[&str]) -> Option<usize> {
         Some(c) => find(&c, rest).or(key_span).or(here),
         None => here,
     }
+}
+
+/// The dotted field (`pair.1.friction`) whose key or value holds the byte `offset` of the
+/// TOML `text`: the deepest such, or none.
+fn field_at(text: &str, offset: usize) -> Option<String> {
+    use toml_edit::{Item, Value};
+    fn walk(item: &Item, path: &str, offset: usize, best: &mut Option<String>) {
+        let child = |k: &str| match path {
+            "" => k.to_string(),
+            _ => format!("{path}.{k}"),
+        };
+        match item {
+            Item::Table(t) => {
+                for (k, v) in t.iter() {
+                    let start = t.key(k).and_then(|k| k.span()).map(|s| s.start);
+                    let end = v.span().map(|s| s.end);
+                    if let (Some(a), Some(b)) = (start, end)
+                        && (a..b).contains(&offset)
+                    {
+                        *best = Some(child(k));
+                    }
+                    walk(v, &child(k), offset, best);
+                }
+            }
+            Item::ArrayOfTables(a) => {
+                for (i, t) in a.iter().enumerate() {
+                    walk(
+                        &Item::Table(t.clone()),
+                        &child(&i.to_string()),
+                        offset,
+                        best,
+                    );
+                }
+            }
+            Item::Value(Value::InlineTable(t)) => {
+                for (k, v) in t.iter() {
+                    if v.span().is_some_and(|s| s.contains(&offset)) {
+                        *best = Some(child(k));
+                    }
+                }
+            }
+            _ => {}
+        }
+    }
+    let doc = toml_edit::Document::parse(text.to_string()).ok()?;
+    let mut best = None;
+    walk(doc.as_item(), "", offset, &mut best);
+    best
 }
 
 fn line_at(text: &str, offset: usize) -> usize {

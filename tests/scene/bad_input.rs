@@ -50,9 +50,13 @@ fn missing_field_is_named() {
 #[test]
 fn wrong_type_is_named() {
     let err = run_edited(replace("time.dt", "\"small\""));
-    // The file and a line are named (the case loader's line is that of its expanded text).
+    // The file's own line of the field, though the loader parses the text with the `[derive]`
+    // expressions replaced (an edited value may take other lines).
+    let text = sandfill_case(&[("time.dt", Some("\"small\""))]);
+    let line = 1 + text.lines().position(|l| l.starts_with("dt = ")).unwrap();
     assert!(
-        err.contains("s.toml:") && err.contains("invalid type: string \"small\""),
+        err.contains(&format!("s.toml:{line}: `time.dt`"))
+            && err.contains("invalid type: string \"small\""),
         "{err}"
     );
 }
