@@ -247,21 +247,20 @@ impl Source {
 
     /// A schema error of `expanded`, the file's text after `--set` and the expressions: the
     /// error's offset is into that text, whose lines need not be the file's (an edited value
-    /// can take more or fewer lines), so the field at the offset is found there and its line
-    /// in the file; with no field there, the line only when the texts are the file's.
+    /// can take more or fewer lines). The line is the file's line of the field that holds the
+    /// offset; else that of the nearest key before it, moved by as many lines as the offset is
+    /// below that key in `expanded`.
     fn parse_error(&self, e: &toml::de::Error, expanded: &str) -> Error {
-        let at = e.span().map(|s| s.start);
-        let field = at.and_then(|at| field_at(expanded, at));
-        let line = match &field {
-            Some(f) => self.line(f),
-            None if expanded == self.text => at.map(|at| line_at(&self.text, at)),
-            None => None,
-        };
-        self.error(
-            line,
-            field.as_deref().unwrap_or(""),
-            e.message().trim().to_string(),
-        )
+        let line = e.span().map(|s| match key_at(expanded, s.start) {
+            Some((field, _, true)) => self.line(&field).unwrap_or(1),
+            Some((field, start, false)) => {
+                let below = line_at(expanded, s.start) - line_at(expanded, start);
+                self.line(&field)
+                    .map_or(line_at(expanded, s.start), |l| l + below)
+            }
+            None => line_at(expanded, s.start),
+        });
+        self.error(line, "", e.message().trim().to_string())
     }
 
     /// The line of a dotted field (`pair.1.friction`), or of its nearest parent that exists.
@@ -304,11 +303,24 @@ fn find(item: &toml_edit::Item, keys: &[&str]) -> Option<usize> {
     }
 }
 
-/// The dotted field (`pair.1.friction`) whose key or value holds the byte `offset` of the
-/// TOML `text`: the deepest such, or none.
-fn field_at(text: &str, offset: usize) -> Option<String> {
+/// The key of the TOML `text` at byte `offset`: the deepest whose key or value holds it
+/// (true), else the last key starting before it (false); with the key's dotted field
+/// (`pair.1.friction`) and its start.
+fn key_at(text: &str, offset: usize) -> Option<(String, usize, bool)> {
     use toml_edit::{Item, Value};
-    fn walk(item: &Item, path: &str, offset: usize, best: &mut Option<String>) {
+    type Found = Option<(String, usize, bool)>;
+    fn consider(best: &mut Found, offset: usize, field: String, start: usize, end: Option<usize>) {
+        let holds = end.is_some_and(|end| (start..end).contains(&offset));
+        let better = match best {
+            _ if start > offset => false,
+            None => true,
+            Some((_, s, held)) => holds || (!*held && start >= *s),
+        };
+        if better {
+            *best = Some((field, start, holds));
+        }
+    }
+    fn walk(item: &Item, path: &str, offset: usize, best: &mut Found) {
         let child = |k: &str| match path {
             "" => k.to_string(),
             _ => format!("{path}.{k}"),
@@ -316,12 +328,8 @@ fn field_at(text: &str, offset: usize) -> Option<String> {
         match item {
             Item::Table(t) => {
                 for (k, v) in t.iter() {
-                    let start = t.key(k).and_then(|k| k.span()).map(|s| s.start);
-                    let end = v.span().map(|s| s.end);
-                    if let (Some(a), Some(b)) = (start, end)
-                        && (a..b).contains(&offset)
-                    {
-                        *best = Some(child(k));
+                    if let Some(start) = t.key(k).and_then(|k| k.span()).map(|s| s.start) {
+                        consider(best, offset, child(k), start, v.span().map(|s| s.end));
                     }
                     walk(v, &child(k), offset, best);
                 }
@@ -338,8 +346,8 @@ fn field_at(text: &str, offset: usize) -> Option<String> {
             }
             Item::Value(Value::InlineTable(t)) => {
                 for (k, v) in t.iter() {
-                    if v.span().is_some_and(|s| s.contains(&offset)) {
-                        *best = Some(child(k));
+                    if let Some(start) = t.key(k).and_then(|k| k.span()).map(|s| s.start) {
+                        consider(best, offset, child(k), start, v.span().map(|s| s.end));
                     }
                 }
             }
