@@ -3,6 +3,7 @@
 //! the shipped `cases/sandfill-4060.toml` or `gbpm sandfill --config`); the scenario file
 //! format of earlier versions is gone (CHANGELOG.md).
 
+use crate::case::validate;
 use crate::contact::{ContactLaw, NormalModel};
 use crate::integrate::CorrectorSet;
 use crate::{Error, Real, Result};
@@ -189,36 +190,19 @@ impl Default for Scenario {
 }
 
 fn finite(field: &str, v: Real) -> Result<Real> {
-    if v.is_finite() {
-        Ok(v)
-    } else {
-        Err(Error::field(
-            field,
-            format!("must be a finite number, got {}", crate::error::number(v)),
-        ))
-    }
+    validate::finite(v).map_err(|r| Error::field(field, r))
 }
 
 fn positive(field: &str, v: Real) -> Result<()> {
-    if finite(field, v)? > 0.0 {
-        Ok(())
-    } else {
-        Err(Error::field(
-            field,
-            format!("must be > 0, got {}", crate::error::number(v)),
-        ))
-    }
+    validate::positive(v)
+        .map(drop)
+        .map_err(|r| Error::field(field, r))
 }
 
 fn non_negative(field: &str, v: Real) -> Result<()> {
-    if finite(field, v)? >= 0.0 {
-        Ok(())
-    } else {
-        Err(Error::field(
-            field,
-            format!("must be >= 0, got {}", crate::error::number(v)),
-        ))
-    }
+    validate::non_negative(v)
+        .map(drop)
+        .map_err(|r| Error::field(field, r))
 }
 
 impl Scenario {
@@ -362,16 +346,8 @@ impl Scenario {
         let f = &self.fill;
         non_negative("fill.jitter", f.jitter)?;
         positive("fill.spacing", f.spacing)?;
-        let min_spacing = 2.0 * p.radius + 2.0 * f.jitter;
-        if f.spacing <= min_spacing {
-            return Err(Error::field(
-                "fill.spacing",
-                format!(
-                    "must exceed 2 radius + 2 jitter = {min_spacing:e} m so that no two jittered spheres overlap, got {:e}",
-                    f.spacing
-                ),
-            ));
-        }
+        validate::lattice_spacing(f.spacing, p.radius, f.jitter)
+            .map_err(|r| Error::field("fill.spacing", r))?;
         let c = &self.contact;
         match c.model {
             ModelKind::Hooke => {
@@ -382,20 +358,10 @@ impl Scenario {
             }
             ModelKind::Hertz => {
                 positive("contact.youngs_modulus", c.youngs_modulus)?;
-                let nu = finite("contact.poisson_ratio", c.poisson_ratio)?;
-                if !(0.0..=0.5).contains(&nu) {
-                    return Err(Error::field(
-                        "contact.poisson_ratio",
-                        format!("must be in [0, 0.5], got {nu}"),
-                    ));
-                }
-                let e = finite("contact.restitution", c.restitution)?;
-                if !(e > 0.05 && e <= 1.0) {
-                    return Err(Error::field(
-                        "contact.restitution",
-                        format!("must be in (0.05, 1] (as LIGGGHTS requires), got {e}"),
-                    ));
-                }
+                validate::poisson_ratio(c.poisson_ratio)
+                    .map_err(|r| Error::field("contact.poisson_ratio", r))?;
+                validate::restitution(c.restitution)
+                    .map_err(|r| Error::field("contact.restitution", r))?;
             }
         }
         non_negative("contact.friction", c.friction)?;

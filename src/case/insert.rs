@@ -3,6 +3,7 @@
 //! the pairs that meet).
 
 use super::file::InsertFile;
+use super::validate;
 use super::walls::FieldError;
 use crate::Real;
 use crate::domain::Domain;
@@ -34,7 +35,7 @@ pub(super) fn resolve(
             ("max", max),
             ("velocity", Vec3::from(t.velocity)),
         ] {
-            if !v.iter().all(|c| c.is_finite()) {
+            if validate::finite3(v.into()).is_err() {
                 return Err(err(&field(name), "must be finite".into()));
             }
         }
@@ -50,10 +51,7 @@ pub(super) fn resolve(
                 ),
             ));
         }
-        if !(t.rate.is_finite() && t.rate > 0.0) {
-            let rate = crate::error::number(t.rate);
-            return Err(err(&field("rate"), format!("must be > 0, got {rate}")));
-        }
+        validate::above_zero(t.rate).map_err(|r| err(&field("rate"), r))?;
         if t.every == 0 {
             return Err(err(&field("every"), "must be >= 1".into()));
         }

@@ -9,6 +9,7 @@ use super::Case;
 use super::file::{CaseFile, SweepFile, SweepMode};
 use super::materials::{Material, Materials, PairValues};
 use super::particles::{self, Sphere};
+use super::validate;
 use crate::case::observables::Observable;
 use crate::contact::NormalKind;
 use crate::error::number;
@@ -667,30 +668,9 @@ fn vec3(v: [Real; 3]) -> Vec3 {
 /// Checks a parsed point and builds its case.
 fn resolve(f: &CaseFile, src: &Source) -> Result<Case> {
     let err = |field: &str, reason: String| src.error(src.line(field), field, reason);
-    let finite = |field: &str, v: Real| {
-        if v.is_finite() {
-            Ok(v)
-        } else {
-            Err(err(
-                field,
-                format!("must be a finite number, got {}", number(v)),
-            ))
-        }
-    };
-    let positive = |field: &str, v: Real| {
-        if finite(field, v)? > 0.0 {
-            Ok(v)
-        } else {
-            Err(err(field, format!("must be > 0, got {}", number(v))))
-        }
-    };
-    let non_negative = |field: &str, v: Real| {
-        if finite(field, v)? >= 0.0 {
-            Ok(v)
-        } else {
-            Err(err(field, format!("must be >= 0, got {}", number(v))))
-        }
-    };
+    let finite = |field: &str, v: Real| validate::finite(v).map_err(|r| err(field, r));
+    let positive = |field: &str, v: Real| validate::positive(v).map_err(|r| err(field, r));
+    let non_negative = |field: &str, v: Real| validate::non_negative(v).map_err(|r| err(field, r));
     crate::limits::check_component(f.name.trim(), crate::limits::MAX_NAME_BYTES)
         .and(crate::limits::check_component(
             &f.name,
@@ -711,12 +691,7 @@ fn resolve(f: &CaseFile, src: &Source) -> Result<Case> {
         let (e, nu) = match (hertz, m.youngs_modulus, m.poisson_ratio) {
             (true, Some(e), Some(nu)) => {
                 positive(&field("youngs_modulus"), e)?;
-                if !(0.0..=0.5).contains(&finite(&field("poisson_ratio"), nu)?) {
-                    return Err(err(
-                        &field("poisson_ratio"),
-                        format!("must be in [0, 0.5], got {nu}"),
-                    ));
-                }
+                validate::poisson_ratio(nu).map_err(|r| err(&field("poisson_ratio"), r))?;
                 (e, nu)
             }
             (true, None, _) => {
@@ -906,13 +881,8 @@ fn resolve(f: &CaseFile, src: &Source) -> Result<Case> {
             ] {
                 refuse(name, v)?;
             }
-            let e = finite(&field("restitution"), need("restitution", pr.restitution)?)?;
-            if !(e > 0.05 && e <= 1.0) {
-                return Err(err(
-                    &field("restitution"),
-                    format!("must be in (0.05, 1] (as LIGGGHTS requires), got {e}"),
-                ));
-            }
+            let e = validate::restitution(need("restitution", pr.restitution)?)
+                .map_err(|r| err(&field("restitution"), r))?;
             PairValues {
                 friction: pr.friction,
                 restitution: e,
@@ -1008,22 +978,8 @@ fn resolve(f: &CaseFile, src: &Source) -> Result<Case> {
         }
         domain.periodic[k] = true;
         // The search's rule, checked here to name the line.
-        let eps = 2.0 * probe.max_radius();
-        let skin = crate::neighbour::DEFAULT_SKIN_FRACTION * eps;
-        let reach = crate::neighbour::shortest_period(eps, skin);
-        let length = domain.max[k] - domain.min[k];
-        if length.is_nan() || length < reach {
-            return Err(err(
-                "domain.periodic",
-                format!(
-                    "the box is {length:.4e} m along {}, shorter than the {reach:.4e} m a \
-                     periodic axis needs (three search radii with their skin, {:.2} x the \
-                     largest diameter): a pair would meet through two images",
-                    ["x", "y", "z"][k],
-                    reach / eps
-                ),
-            ));
-        }
+        validate::periodic_length(k, domain.max[k] - domain.min[k], probe.max_radius())
+            .map_err(|r| err("domain.periodic", r))?;
         if let Some((w, wall)) = walls.iter().enumerate().find(|(_, w)| w.blocks_axis(k)) {
             return Err(err(
                 &format!("wall.{w}"),

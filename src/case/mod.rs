@@ -8,7 +8,8 @@
 //! - [`materials`]: the materials and pair values, and the contact law of every pair;
 //! - [`particles`]: the spheres from lists, files and generators;
 //! - [`observables`]: the `[[observe]]` tables, checked: quantities and their bounds;
-//! - [`output`]: the snapshots it asks for.
+//! - [`output`]: the snapshots it asks for;
+//! - [`validate`]: the value checks (finite, > 0, >= 0, the periodic length) every part uses.
 
 pub mod file;
 mod insert;
@@ -17,6 +18,7 @@ pub mod materials;
 pub mod observables;
 pub mod output;
 pub mod particles;
+pub mod validate;
 mod walls;
 
 pub use load::{load, load_str};

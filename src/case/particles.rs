@@ -2,6 +2,7 @@
 //! generated on the sand fill's lattice with one radius, uniform radii or a discrete mix.
 
 use super::file::{LatticeFile, ParticlesFile, ParticlesFormat, RadiusFile};
+use super::validate;
 use crate::flow::{Draw, RadiusDraw};
 use crate::{Real, Vec3, sandfill};
 use std::path::Path;
@@ -32,25 +33,16 @@ pub fn lattice(l: &LatticeFile) -> Result<Vec<Sphere>, SourceError> {
     if l.count == 0 {
         return bad("count", "must be at least 1, got 0".into());
     }
-    if !(l.spacing.is_finite() && l.spacing > 0.0) {
-        let s = crate::error::number(l.spacing);
-        return bad("spacing", format!("must be > 0, got {s}"));
+    if let Err(reason) = validate::above_zero(l.spacing) {
+        return bad("spacing", reason);
     }
-    if !(l.jitter.is_finite() && l.jitter >= 0.0) {
-        let j = crate::error::number(l.jitter);
-        return bad("jitter", format!("must be >= 0, got {j}"));
+    if let Err(reason) = validate::at_least_zero(l.jitter) {
+        return bad("jitter", reason);
     }
     let draw = radius_draw(&l.radius)?;
     let largest = draw.largest;
-    let min_spacing = 2.0 * largest + 2.0 * l.jitter;
-    if l.spacing <= min_spacing {
-        return bad(
-            "spacing",
-            format!(
-                "must exceed 2 radius + 2 jitter = {min_spacing:e} m so that no two jittered spheres overlap, got {:e}",
-                l.spacing
-            ),
-        );
+    if let Err(reason) = validate::lattice_spacing(l.spacing, largest, l.jitter) {
+        return bad("spacing", reason);
     }
     let spheres = sandfill::lattice(l.count, l.spacing, l.jitter, l.seed, |rng| draw.draw(rng));
     Ok(spheres
@@ -68,16 +60,8 @@ pub fn lattice(l: &LatticeFile) -> Result<Vec<Sphere>, SourceError> {
 
 /// The draw of a radius table, checked: errors name the field.
 pub(crate) fn radius_draw(r: &RadiusFile) -> Result<RadiusDraw, SourceError> {
-    let positive = |field: &str, v: Real| {
-        if v.is_finite() && v > 0.0 {
-            Ok(v)
-        } else {
-            Err((
-                field.to_string(),
-                format!("must be > 0, got {}", crate::error::number(v)),
-            ))
-        }
-    };
+    let positive =
+        |field: &str, v: Real| validate::above_zero(v).map_err(|r| (field.to_string(), r));
     Ok(match r {
         RadiusFile::Single(v) => RadiusDraw {
             largest: positive("radius", *v)?,
@@ -133,7 +117,7 @@ pub(crate) fn radius_draw(r: &RadiusFile) -> Result<RadiusDraw, SourceError> {
                     ),
                 ));
             }
-            if weights.iter().any(|w| !(w.is_finite() && *w >= 0.0)) {
+            if weights.iter().any(|&w| validate::at_least_zero(w).is_err()) {
                 return Err(("radius".into(), "fractions must be >= 0".into()));
             }
             let total: Real = weights.iter().sum();

@@ -2,6 +2,7 @@
 //! and refuses the others' (naming them), and a motion must keep the shape what it is.
 
 use super::file::{Side, WallFile, WallShape};
+use super::validate;
 use crate::mesh::TriMesh;
 use crate::walls::{Motion, Shape, Wall};
 use crate::{Error, Real, Result, Vec3};
@@ -42,21 +43,15 @@ pub(super) fn resolve(
 }
 
 fn finite(field: &str, v: Real, err: FieldError) -> Result<Real> {
-    if v.is_finite() {
-        Ok(v)
-    } else {
-        Err(err(
-            field,
-            format!("must be a finite number, got {}", crate::error::number(v)),
-        ))
-    }
+    validate::finite(v).map_err(|r| err(field, r))
 }
 
 fn finite3(field: &str, v: [Real; 3], err: FieldError) -> Result<Vec3> {
-    for c in v {
-        finite(field, c, err)?;
-    }
-    Ok(Vec3::from(v))
+    validate::finite3(v).map_err(|r| err(field, r))
+}
+
+fn positive(field: &str, v: Real, err: FieldError) -> Result<Real> {
+    validate::positive(v).map_err(|r| err(field, r))
 }
 
 /// The shape, from exactly the fields it reads.
@@ -132,11 +127,7 @@ fn shape(
         }
         WallShape::Cylinder => {
             only(&["axis", "centre", "radius", "side"], "a cylinder")?;
-            let radius = finite(&field("radius"), w.radius.unwrap_or_default(), err)?;
-            if radius <= 0.0 {
-                let r = crate::error::number(radius);
-                return Err(err(&field("radius"), format!("must be > 0, got {r}")));
-            }
+            let radius = positive(&field("radius"), w.radius.unwrap_or_default(), err)?;
             Ok(Shape::Cylinder {
                 axis: w.axis.map_or(0, |a| a as usize),
                 centre: finite3(&field("centre"), w.centre.unwrap_or_default(), err)?,
@@ -146,11 +137,7 @@ fn shape(
         }
         WallShape::Mesh => {
             only(&["file", "scale"], "a mesh")?;
-            let scale = finite(&field("scale"), w.scale.unwrap_or(1.0), err)?;
-            if scale <= 0.0 {
-                let s = crate::error::number(scale);
-                return Err(err(&field("scale"), format!("must be > 0, got {s}")));
-            }
+            let scale = positive(&field("scale"), w.scale.unwrap_or(1.0), err)?;
             let path = dir.join(w.file.as_deref().unwrap_or_default());
             let mut mesh =
                 TriMesh::from_stl(&path, scale).map_err(|e| err(&field("file"), e.to_string()))?;

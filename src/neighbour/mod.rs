@@ -198,6 +198,28 @@ pub fn shortest_period(radius: Real, skin: Real) -> Real {
     3.0 * (radius + skin) * (1.0 + 1e-8)
 }
 
+/// The periodic-length rule: axis `axis` (0, 1, 2) of length `length` (m) is at least
+/// [`shortest_period`] long for search radius `radius` and skin `skin`; the reason otherwise.
+/// The one rule and message for the search and the case file (which names its line).
+pub fn check_period(
+    axis: usize,
+    length: Real,
+    radius: Real,
+    skin: Real,
+) -> std::result::Result<(), String> {
+    let reach = shortest_period(radius, skin);
+    if length.is_nan() || length < reach {
+        return Err(format!(
+            "the box is {length:.4e} m along {}, shorter than the {reach:.4e} m a periodic axis \
+             needs (three search radii with their skin, {:.2} x the largest diameter): a pair \
+             would meet through two images",
+            ["x", "y", "z"][axis],
+            reach / radius
+        ));
+    }
+    Ok(())
+}
+
 /// The grid over a known domain [lo, hi] for `particles` particles: one cell of padding, cell
 /// side at least `radius`, within the same cell budget as a fitted grid. Giving it to the grid
 /// structures avoids clamping the particles that later leave the first update's extent (the
@@ -252,20 +274,13 @@ pub fn by_name_in(
     let grid = match (grid, periodic.any()) {
         (grid, false) => grid,
         (grid, true) => {
-            let reach = shortest_period(radius, skin);
             for k in (0..3).filter(|&k| periodic.axes[k]) {
-                if periodic.length[k].is_nan() || periodic.length[k] < reach {
-                    return Err(Error::Field {
+                check_period(k, periodic.length[k], radius, skin).map_err(|reason| {
+                    Error::Field {
                         field: "domain.periodic".into(),
-                        reason: format!(
-                            "the box is {:.4e} m long along {}, shorter than three list radii \
-                             (3 (eps + skin) = {reach:.4e} m, eps = {radius:.4e} m the largest \
-                             diameter): a pair would meet through two images",
-                            periodic.length[k],
-                            ["x", "y", "z"][k]
-                        ),
-                    });
-                }
+                        reason,
+                    }
+                })?;
             }
             let box_hi = periodic.min + periodic.length;
             let fitted = grid.unwrap_or_else(|| domain_grid(periodic.min, box_hi, radius, 0));
