@@ -665,6 +665,71 @@ fn vec3(v: [Real; 3]) -> Vec3 {
     Vec3::new(v[0], v[1], v[2])
 }
 
+/// The `[domain]` section: the box, its periodic axes (each long enough for the search, no
+/// wall cutting it) and its outlets.
+fn domain(f: &CaseFile, src: &Source, largest: Real, walls: &[Wall]) -> Result<Domain> {
+    let err = |field: &str, reason: String| src.error(src.line(field), field, reason);
+    let mut domain = Domain::new(vec3(f.domain.min), vec3(f.domain.max));
+    for (n, &axis) in f.domain.periodic.iter().enumerate() {
+        let k = axis as usize;
+        if domain.periodic[k] {
+            return Err(err(
+                "domain.periodic",
+                format!("names axis {} twice (entry {n})", ["x", "y", "z"][k]),
+            ));
+        }
+        domain.periodic[k] = true;
+        // The search's rule, checked here to name the line.
+        validate::periodic_length(k, domain.max[k] - domain.min[k], largest)
+            .map_err(|r| err("domain.periodic", r))?;
+        if let Some((w, wall)) = walls.iter().enumerate().find(|(_, w)| w.blocks_axis(k)) {
+            return Err(err(
+                &format!("wall.{w}"),
+                format!(
+                    "{} would cut the box along axis {}, which is periodic: particles \
+                     crossing it come back through the opposite face",
+                    wall.describe(),
+                    ["x", "y", "z"][k]
+                ),
+            ));
+        }
+    }
+    for (n, &face) in f.domain.outlets.iter().enumerate() {
+        let (k, side) = face.axis_side();
+        let axis = ["x", "y", "z"][k];
+        if domain.outlets[k][side] {
+            return Err(err(
+                "domain.outlets",
+                format!("names a face twice (entry {n})"),
+            ));
+        }
+        if domain.periodic[k] {
+            return Err(err(
+                "domain.outlets",
+                format!("a face of axis {axis} is an outlet, but the axis is periodic"),
+            ));
+        }
+        domain.outlets[k][side] = true;
+    }
+    for k in 0..3 {
+        for (field, x) in [("domain.min", domain.min[k]), ("domain.max", domain.max[k])] {
+            crate::limits::check_domain_coordinate(validate::finite(x).map_err(|r| err(field, r))?)
+                .map_err(|r| err(field, r))?;
+        }
+        if domain.max[k] <= domain.min[k] {
+            return Err(err(
+                "domain.max",
+                format!(
+                    "must exceed domain.min on every axis ({} <= {} on axis {k})",
+                    number(domain.max[k]),
+                    number(domain.min[k])
+                ),
+            ));
+        }
+    }
+    Ok(domain)
+}
+
 /// Checks a parsed point and builds its case.
 fn resolve(f: &CaseFile, src: &Source) -> Result<Case> {
     let err = |field: &str, reason: String| src.error(src.line(field), field, reason);
@@ -967,63 +1032,7 @@ fn resolve(f: &CaseFile, src: &Source) -> Result<Case> {
     };
 
     // Domain, overlaps.
-    let mut domain = Domain::new(vec3(f.domain.min), vec3(f.domain.max));
-    for (n, &axis) in f.domain.periodic.iter().enumerate() {
-        let k = axis as usize;
-        if domain.periodic[k] {
-            return Err(err(
-                "domain.periodic",
-                format!("names axis {} twice (entry {n})", ["x", "y", "z"][k]),
-            ));
-        }
-        domain.periodic[k] = true;
-        // The search's rule, checked here to name the line.
-        validate::periodic_length(k, domain.max[k] - domain.min[k], probe.max_radius())
-            .map_err(|r| err("domain.periodic", r))?;
-        if let Some((w, wall)) = walls.iter().enumerate().find(|(_, w)| w.blocks_axis(k)) {
-            return Err(err(
-                &format!("wall.{w}"),
-                format!(
-                    "{} would cut the box along axis {}, which is periodic: particles \
-                     crossing it come back through the opposite face",
-                    wall.describe(),
-                    ["x", "y", "z"][k]
-                ),
-            ));
-        }
-    }
-    for (n, &face) in f.domain.outlets.iter().enumerate() {
-        let (k, side) = face.axis_side();
-        let axis = ["x", "y", "z"][k];
-        if domain.outlets[k][side] {
-            return Err(err(
-                "domain.outlets",
-                format!("names a face twice (entry {n})"),
-            ));
-        }
-        if domain.periodic[k] {
-            return Err(err(
-                "domain.outlets",
-                format!("a face of axis {axis} is an outlet, but the axis is periodic"),
-            ));
-        }
-        domain.outlets[k][side] = true;
-    }
-    for k in 0..3 {
-        for (field, x) in [("domain.min", domain.min[k]), ("domain.max", domain.max[k])] {
-            crate::limits::check_domain_coordinate(finite(field, x)?).map_err(|r| err(field, r))?;
-        }
-        if domain.max[k] <= domain.min[k] {
-            return Err(err(
-                "domain.max",
-                format!(
-                    "must exceed domain.min on every axis ({} <= {} on axis {k})",
-                    number(domain.max[k]),
-                    number(domain.min[k])
-                ),
-            ));
-        }
-    }
+    let domain = domain(f, src, probe.max_radius(), &walls)?;
     // A mesh wall must meet the domain at the start: one wholly outside touches no sphere.
     for (k, w) in walls.iter().enumerate() {
         if let crate::walls::Shape::Mesh(mesh) = &w.shape {
