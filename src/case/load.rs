@@ -9,6 +9,7 @@ use super::Case;
 use super::file::{CaseFile, SweepFile, SweepMode};
 use super::materials::{Material, Materials, PairValues};
 use super::particles::{self, Sphere};
+use super::validate;
 use crate::case::observables::Observable;
 use crate::contact::NormalKind;
 use crate::error::number;
@@ -672,33 +673,77 @@ fn vec3(v: [Real; 3]) -> Vec3 {
     Vec3::new(v[0], v[1], v[2])
 }
 
+/// The `[domain]` section: the box, its periodic axes (each long enough for the search, no
+/// wall cutting it) and its outlets.
+fn domain(f: &CaseFile, src: &Source, largest: Real, walls: &[Wall]) -> Result<Domain> {
+    let err = |field: &str, reason: String| src.error(src.line(field), field, reason);
+    let mut domain = Domain::new(vec3(f.domain.min), vec3(f.domain.max));
+    for (n, &axis) in f.domain.periodic.iter().enumerate() {
+        let k = axis as usize;
+        if domain.periodic[k] {
+            return Err(err(
+                "domain.periodic",
+                format!("names axis {} twice (entry {n})", ["x", "y", "z"][k]),
+            ));
+        }
+        domain.periodic[k] = true;
+        // The search's rule, checked here to name the line.
+        validate::periodic_length(k, domain.max[k] - domain.min[k], largest)
+            .map_err(|r| err("domain.periodic", r))?;
+        if let Some((w, wall)) = walls.iter().enumerate().find(|(_, w)| w.blocks_axis(k)) {
+            return Err(err(
+                &format!("wall.{w}"),
+                format!(
+                    "{} would cut the box along axis {}, which is periodic: particles \
+                     crossing it come back through the opposite face",
+                    wall.describe(),
+                    ["x", "y", "z"][k]
+                ),
+            ));
+        }
+    }
+    for (n, &face) in f.domain.outlets.iter().enumerate() {
+        let (k, side) = face.axis_side();
+        let axis = ["x", "y", "z"][k];
+        if domain.outlets[k][side] {
+            return Err(err(
+                "domain.outlets",
+                format!("names a face twice (entry {n})"),
+            ));
+        }
+        if domain.periodic[k] {
+            return Err(err(
+                "domain.outlets",
+                format!("a face of axis {axis} is an outlet, but the axis is periodic"),
+            ));
+        }
+        domain.outlets[k][side] = true;
+    }
+    for k in 0..3 {
+        for (field, x) in [("domain.min", domain.min[k]), ("domain.max", domain.max[k])] {
+            crate::limits::check_domain_coordinate(validate::finite(x).map_err(|r| err(field, r))?)
+                .map_err(|r| err(field, r))?;
+        }
+        if domain.max[k] <= domain.min[k] {
+            return Err(err(
+                "domain.max",
+                format!(
+                    "must exceed domain.min on every axis ({} <= {} on axis {k})",
+                    number(domain.max[k]),
+                    number(domain.min[k])
+                ),
+            ));
+        }
+    }
+    Ok(domain)
+}
+
 /// Checks a parsed point and builds its case.
 fn resolve(f: &CaseFile, src: &Source) -> Result<Case> {
     let err = |field: &str, reason: String| src.error(src.line(field), field, reason);
-    let finite = |field: &str, v: Real| {
-        if v.is_finite() {
-            Ok(v)
-        } else {
-            Err(err(
-                field,
-                format!("must be a finite number, got {}", number(v)),
-            ))
-        }
-    };
-    let positive = |field: &str, v: Real| {
-        if finite(field, v)? > 0.0 {
-            Ok(v)
-        } else {
-            Err(err(field, format!("must be > 0, got {}", number(v))))
-        }
-    };
-    let non_negative = |field: &str, v: Real| {
-        if finite(field, v)? >= 0.0 {
-            Ok(v)
-        } else {
-            Err(err(field, format!("must be >= 0, got {}", number(v))))
-        }
-    };
+    let finite = |field: &str, v: Real| validate::finite(v).map_err(|r| err(field, r));
+    let positive = |field: &str, v: Real| validate::positive(v).map_err(|r| err(field, r));
+    let non_negative = |field: &str, v: Real| validate::non_negative(v).map_err(|r| err(field, r));
     crate::limits::check_component(f.name.trim(), crate::limits::MAX_NAME_BYTES)
         .and(crate::limits::check_component(
             &f.name,
@@ -719,12 +764,7 @@ fn resolve(f: &CaseFile, src: &Source) -> Result<Case> {
         let (e, nu) = match (hertz, m.youngs_modulus, m.poisson_ratio) {
             (true, Some(e), Some(nu)) => {
                 positive(&field("youngs_modulus"), e)?;
-                if !(0.0..=0.5).contains(&finite(&field("poisson_ratio"), nu)?) {
-                    return Err(err(
-                        &field("poisson_ratio"),
-                        format!("must be in [0, 0.5], got {nu}"),
-                    ));
-                }
+                validate::poisson_ratio(nu).map_err(|r| err(&field("poisson_ratio"), r))?;
                 (e, nu)
             }
             (true, None, _) => {
@@ -914,13 +954,8 @@ fn resolve(f: &CaseFile, src: &Source) -> Result<Case> {
             ] {
                 refuse(name, v)?;
             }
-            let e = finite(&field("restitution"), need("restitution", pr.restitution)?)?;
-            if !(e > 0.05 && e <= 1.0) {
-                return Err(err(
-                    &field("restitution"),
-                    format!("must be in (0.05, 1] (as LIGGGHTS requires), got {e}"),
-                ));
-            }
+            let e = validate::restitution(need("restitution", pr.restitution)?)
+                .map_err(|r| err(&field("restitution"), r))?;
             PairValues {
                 friction: pr.friction,
                 restitution: e,
@@ -1005,77 +1040,7 @@ fn resolve(f: &CaseFile, src: &Source) -> Result<Case> {
     };
 
     // Domain, overlaps.
-    let mut domain = Domain::new(vec3(f.domain.min), vec3(f.domain.max));
-    for (n, &axis) in f.domain.periodic.iter().enumerate() {
-        let k = axis as usize;
-        if domain.periodic[k] {
-            return Err(err(
-                "domain.periodic",
-                format!("names axis {} twice (entry {n})", ["x", "y", "z"][k]),
-            ));
-        }
-        domain.periodic[k] = true;
-        // The search's rule, checked here to name the line.
-        let eps = 2.0 * probe.max_radius();
-        let skin = crate::neighbour::DEFAULT_SKIN_FRACTION * eps;
-        let reach = crate::neighbour::shortest_period(eps, skin);
-        let length = domain.max[k] - domain.min[k];
-        if length.is_nan() || length < reach {
-            return Err(err(
-                "domain.periodic",
-                format!(
-                    "the box is {length:.4e} m along {}, shorter than the {reach:.4e} m a \
-                     periodic axis needs (three search radii with their skin, {:.2} x the \
-                     largest diameter): a pair would meet through two images",
-                    ["x", "y", "z"][k],
-                    reach / eps
-                ),
-            ));
-        }
-        if let Some((w, wall)) = walls.iter().enumerate().find(|(_, w)| w.blocks_axis(k)) {
-            return Err(err(
-                &format!("wall.{w}"),
-                format!(
-                    "{} would cut the box along axis {}, which is periodic: particles \
-                     crossing it come back through the opposite face",
-                    wall.describe(),
-                    ["x", "y", "z"][k]
-                ),
-            ));
-        }
-    }
-    for (n, &face) in f.domain.outlets.iter().enumerate() {
-        let (k, side) = face.axis_side();
-        let axis = ["x", "y", "z"][k];
-        if domain.outlets[k][side] {
-            return Err(err(
-                "domain.outlets",
-                format!("names a face twice (entry {n})"),
-            ));
-        }
-        if domain.periodic[k] {
-            return Err(err(
-                "domain.outlets",
-                format!("a face of axis {axis} is an outlet, but the axis is periodic"),
-            ));
-        }
-        domain.outlets[k][side] = true;
-    }
-    for k in 0..3 {
-        for (field, x) in [("domain.min", domain.min[k]), ("domain.max", domain.max[k])] {
-            crate::limits::check_domain_coordinate(finite(field, x)?).map_err(|r| err(field, r))?;
-        }
-        if domain.max[k] <= domain.min[k] {
-            return Err(err(
-                "domain.max",
-                format!(
-                    "must exceed domain.min on every axis ({} <= {} on axis {k})",
-                    number(domain.max[k]),
-                    number(domain.min[k])
-                ),
-            ));
-        }
-    }
+    let domain = domain(f, src, probe.max_radius(), &walls)?;
     // A mesh wall must meet the domain at the start: one wholly outside touches no sphere.
     for (k, w) in walls.iter().enumerate() {
         if let crate::walls::Shape::Mesh(mesh) = &w.shape {
