@@ -26,7 +26,7 @@ fn main() -> gbpm::Result<()> {
     }
     // E = 5 MPa, Poisson ratio 0.45, restitution 0.9.
     let law = ContactLaw {
-        normal: NormalModel::hertz(5e6, 0.45, 0.9),
+        normal: NormalModel::from(gbpm::contact::model::Hertz::new(5e6, 0.45, 0.9)),
         friction: 0.5,
         limit_force: true,
         tangential_damping: false,
@@ -48,7 +48,7 @@ fn main() -> gbpm::Result<()> {
     sim.run(20_000, |s| {
         let gap = (s.particles.position[1] - s.particles.position[0]).norm() - 2.0 * radius;
         if gap < 0.0 {
-            touching_s += s.dt;
+            touching_s += s.dt();
             max_overlap = max_overlap.max(-gap);
         }
     })?;

@@ -5,7 +5,6 @@ use gbpm::harness::compare::{self, Code};
 use gbpm::integrate::{CorrectorSet, IntegratorKind};
 use gbpm::neighbour::SearchKind;
 use gbpm::run::{self, RunOptions};
-use gbpm::scenario::Scenario;
 use gbpm::{Error, Real};
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -170,11 +169,12 @@ enum Command {
     /// The chapter's figures 7.6-7.8: every structure x size, each run in its own process,
     /// optionally against LIGGGHTS, YADE and LAMMPS on the same deck.
     Bench(BenchArgs),
-    /// Scenario files.
+    /// Gone: a sand fill is a case file (`cases/sandfill-4060.toml`); says so.
+    #[command(hide = true)]
     Scenario {
-        /// Print the default scenario as TOML, every field commented with its unit.
-        #[arg(long)]
-        print_default: bool,
+        /// Whatever was passed.
+        #[arg(trailing_var_arg = true, allow_hyphen_values = true)]
+        args: Vec<String>,
     },
     /// The integrator study: accuracy, order, stability, drift and cost per variant.
     Integrators {
@@ -208,7 +208,8 @@ struct SandfillArgs {
     /// Simulated time, s [default: 0.4, the full fill].
     #[arg(long)]
     time: Option<Real>,
-    /// Scenario file (TOML, as printed by `gbpm scenario --print-default`).
+    /// A case file describing the fill, as cases/sandfill-4060.toml (the default) does: one
+    /// material, one [[lattice]] in its open box, one point.
     #[arg(long)]
     config: Option<PathBuf>,
     /// Output directory [default: out/sandfill-N].
@@ -342,14 +343,11 @@ fn bench(a: BenchArgs, threads: Option<usize>, quiet: bool) -> gbpm::Result<()> 
         return Ok(());
     }
     let searches = if a.search.contains(&BenchSearch::All) {
-        gbpm::neighbour::NAMES
-            .iter()
-            .map(|s| s.to_string())
-            .collect()
+        SearchKind::ALL.to_vec()
     } else {
         (a.search.iter())
             .filter_map(|s| match s {
-                BenchSearch::One(k) => Some(k.name().to_string()),
+                BenchSearch::One(k) => Some(*k),
                 BenchSearch::All => None,
             })
             .collect()
@@ -358,7 +356,7 @@ fn bench(a: BenchArgs, threads: Option<usize>, quiet: bool) -> gbpm::Result<()> 
     let options = BenchOptions {
         sizes: a.sizes,
         searches,
-        integrators: a.integrator.iter().map(|k| k.name().to_string()).collect(),
+        integrators: a.integrator,
         steps: a.steps,
         brute_force_steps: a.brute_force_steps,
         against: a.against,
@@ -428,10 +426,7 @@ fn under_flag(e: Error, flags: &[(&str, &str)]) -> Error {
 }
 
 fn sandfill(a: SandfillArgs, g: &Global) -> gbpm::Result<()> {
-    let mut s = match &a.config {
-        Some(path) => Scenario::from_file(path)?,
-        None => gbpm::case::sandfill_default()?,
-    };
+    let mut s = gbpm::case::sandfill_scenario(a.config.as_deref())?;
     let mut flags = Vec::new();
     if let Some(n) = a.particles {
         s.particles.count = n;
@@ -490,14 +485,7 @@ fn resume(
 ) -> gbpm::Result<()> {
     let checkpoint = dir.join(gbpm::io::checkpoint::FILE);
     if gbpm::io::checkpoint::kind(&checkpoint)? == gbpm::io::checkpoint::CASE {
-        return Err(Error::field(
-            "resume",
-            format!(
-                "{} holds a point of a case run: continue it with `gbpm run CASE --out DIR --resume`, \
-                 DIR the case's output directory",
-                dir.display()
-            ),
-        ));
+        return resume_case(&dir, &checkpoint, steps, checkpoint_every, g);
     }
     let c = run::read_checkpoint(&checkpoint)?;
     let to = steps.unwrap_or(c.steps);
@@ -527,6 +515,49 @@ fn resume(
         ..RunOptions::new(c.origin, &dir)
     };
     finish(run::restart(&opts, &checkpoint), &dir)
+}
+
+/// Resumes the case point in `dir` as `gbpm run CASE --out ROOT --resume` does (ROOT its
+/// parent): the case file and `--set` are the checkpoint's, every point of ROOT is resumed
+/// or kept. Closed forms that fail are an error here (exit 2), not exit 1.
+fn resume_case(
+    dir: &std::path::Path,
+    checkpoint: &std::path::Path,
+    steps: Option<u64>,
+    checkpoint_every: Option<u64>,
+    g: &Global,
+) -> gbpm::Result<()> {
+    use gbpm::harness::compare::suite::CaseOrigin;
+    use gbpm::io::checkpoint;
+    if steps.is_some() {
+        return Err(Error::field(
+            "--steps",
+            "a case point runs to its case file's steps: resume it without --steps",
+        ));
+    }
+    let c: checkpoint::Checkpoint<CaseOrigin> = checkpoint::read(checkpoint, checkpoint::CASE)?;
+    let root = match dir.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
+        _ => PathBuf::from("."),
+    };
+    let args = CaseArgs {
+        case: c.origin.file.display().to_string(),
+        out: Some(root),
+        set: c.origin.set,
+    };
+    let alone = compare::suite::Alone {
+        checkpoint_every,
+        resume: true,
+        quiet: g.quiet,
+        ..Default::default()
+    };
+    match run_case(&args, alone)? {
+        true => Ok(()),
+        false => Err(Error::field(
+            "resume",
+            format!("{}: the resumed case's closed forms failed", dir.display()),
+        )),
+    }
 }
 
 /// SIGINT and SIGTERM set the returned flag to their number: the run stops after its step
@@ -607,6 +638,8 @@ fn run_case(a: &CaseArgs, mut alone: compare::suite::Alone) -> gbpm::Result<bool
     let path = compare::suite::find(&a.case)?;
     let text = std::fs::read_to_string(&path).map_err(|e| Error::io(&path, e))?;
     alone.identity = format!("{text}\n{:?}", a.set);
+    alone.file = std::fs::canonicalize(&path).unwrap_or(path);
+    alone.set = a.set.clone();
     alone.stop = Some(stop_on_signals()?);
     let mut rows = Vec::new();
     for case in cases.cases() {
@@ -667,8 +700,8 @@ fn compare(
             &[case?.with_dt_scale(dt_scale)],
             codes,
             &out,
-            integrator.map(IntegratorKind::name),
-            search.map(SearchKind::name),
+            integrator,
+            search,
             &|code, case, dir| match reference {
                 Some(root) => watch
                     .check()
@@ -859,17 +892,16 @@ fn main() -> ExitCode {
         })(),
         Command::Integrators { quick, out } => integrators(quick, &out, &g),
         Command::Bench(a) => bench(a, g.threads, g.quiet),
-        Command::Scenario { print_default } => {
-            if print_default {
-                print!("{}", Scenario::default().to_commented_toml());
-                Ok(())
-            } else {
-                Err(Error::field(
-                    "scenario",
-                    "nothing to do: pass --print-default",
-                ))
-            }
-        }
+        Command::Scenario { .. } => Err(Error::Removed {
+            what: "`gbpm scenario`".into(),
+            instead: format!(
+                "a sand fill is a case file; the default is {} (`gbpm case --check \
+                 sandfill-4060` checks it), and `gbpm sandfill --config CASE.toml` runs another",
+                gbpm::case::shipped_dir()
+                    .join("sandfill-4060.toml")
+                    .display()
+            ),
+        }),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -3,8 +3,12 @@
 //! Stored as structure of arrays, indexed by particle id, so the force pass and the
 //! integrators stream through memory.
 
-use crate::contact::table::Material;
 use crate::{Real, Vec3};
+use std::borrow::Cow;
+
+/// A material's index: a particle's or a wall's, into the force field's
+/// [`crate::contact::LawTable`].
+pub type Material = u16;
 
 /// Moment of inertia factor of a solid sphere, I = 2/5 m r^2.
 pub const SPHERE_INERTIA_FACTOR: Real = 0.4;
@@ -151,5 +155,68 @@ impl Particles {
             .zip(&self.omega)
             .map(|(i, w)| 0.5 * i * w.norm_squared())
             .sum()
+    }
+}
+
+/// A change of the particle set: the old particles kept, in order (new index = position in
+/// the list), then new ones appended from `survivors.len()`.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Renumbering {
+    /// The old indices of the particles kept, increasing.
+    pub survivors: Vec<u32>,
+    /// The number of particles before the change.
+    pub before: usize,
+    /// The number after (survivors and the appended new ones).
+    pub after: usize,
+}
+
+impl Renumbering {
+    /// Each old index's new one, or `None` for a removed particle.
+    pub fn new_index(&self) -> Vec<Option<u32>> {
+        let mut map = vec![None; self.before];
+        for (new, &old) in self.survivors.iter().enumerate() {
+            map[old as usize] = Some(new as u32);
+        }
+        map
+    }
+}
+
+/// A (particle, particle) or (particle, wall) key and the spring it holds, m.
+pub type Keyed = ((u32, u32), [Real; 3]);
+
+/// What a holder of per-particle state carries across a checkpoint, in its own layout:
+/// columns of vectors (Gear's higher derivatives) and sorted keyed lists (the contact
+/// springs). Borrowed from the holder when saved, from the checkpoint when put back.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Carried<'a> {
+    /// Columns of vectors.
+    pub columns: Vec<&'a [Vec3]>,
+    /// Lists of keyed springs, each sorted by key.
+    pub keyed: Vec<Cow<'a, [Keyed]>>,
+}
+
+/// State kept per particle beside [`Particles`], by the integrators, the contact store and
+/// the searches: the one interface through which it follows a change of the particle set,
+/// crosses a checkpoint and is counted.
+pub trait PerParticle {
+    /// The particle set changed between two steps (see [`Renumbering`]; `p` is the new set):
+    /// the survivors keep their state under their new index; an appended particle starts as
+    /// a new one would.
+    fn renumber(&mut self, p: &Particles, change: &Renumbering);
+    /// Heap bytes held.
+    fn heap_bytes(&self) -> usize;
+    /// What must cross a checkpoint for the next step to give the same bits (by default
+    /// nothing).
+    fn carried(&self) -> Carried<'_> {
+        Carried::default()
+    }
+    /// Puts back what [`carried`](Self::carried) gave, into a holder set up on the same
+    /// particles `p` and time step; an error (and nothing changed) when the shapes differ.
+    fn restore_carried(&mut self, _p: &Particles, carried: &Carried<'_>) -> Result<(), String> {
+        if carried.columns.is_empty() && carried.keyed.is_empty() {
+            Ok(())
+        } else {
+            Err("it carries state where this set-up keeps none".into())
+        }
     }
 }

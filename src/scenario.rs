@@ -1,13 +1,14 @@
 //! The sand-fill scenario as data: every parameter with its unit, its default (SPEC section 4)
-//! and its validation. A scenario file is TOML with exactly these fields; nothing is silently
-//! defaulted, so that a result always comes with the full set of numbers that made it.
+//! and its validation. It is made from a case file only ([`crate::case::sandfill_scenario`]:
+//! the shipped `cases/sandfill-4060.toml` or `gbpm sandfill --config`); the scenario file
+//! format of earlier versions is gone (CHANGELOG.md).
 
+use crate::case::validate;
 use crate::contact::{ContactLaw, NormalModel};
 use crate::integrate::CorrectorSet;
 use crate::{Error, Real, Result};
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
-use std::path::Path;
 
 /// Largest admissible dt as a fraction of the shortest collision time: at least this many
 /// steps resolve one contact. Stability alone would allow more (velocity Verlet is stable
@@ -60,14 +61,7 @@ pub struct FillSpec {
 }
 
 /// Which normal model.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum ModelKind {
-    /// LIGGGHTS `hooke/stiffness`, absolute damping.
-    Hooke,
-    /// LIGGGHTS `hertz`.
-    Hertz,
-}
+pub use crate::contact::model::NormalKind as ModelKind;
 
 /// The contact law's constants.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -131,143 +125,21 @@ pub struct OutputSpec {
     pub vtk_every: u64,
     /// The VTK snapshots' format: `xml` (binary `.vtp` series with `.pvd` collections) or
     /// `legacy` (ASCII `.vtk`).
-    pub vtk_format: crate::io::snapshots::VtkFormat,
+    pub vtk_format: crate::case::output::VtkFormat,
     /// LIGGGHTS dumps (`dump custom`, `dump local`) every this many steps; 0 is off.
     pub liggghts_every: u64,
 }
 
 impl OutputSpec {
     /// The snapshot files of this output.
-    pub fn snapshots(&self) -> crate::io::snapshots::Snapshots {
-        crate::io::snapshots::Snapshots {
+    pub fn snapshots(&self) -> crate::case::output::Snapshots {
+        crate::case::output::Snapshots {
             vtk_every: self.vtk_every,
             vtk_format: self.vtk_format,
             liggghts_every: self.liggghts_every,
         }
     }
 }
-
-/// One documented field: (table, key, comment with unit).
-type FieldDoc = (&'static str, &'static str, &'static str);
-
-/// The comment of every field, printed by `gbpm scenario --print-default`.
-pub const FIELD_DOCS: &[FieldDoc] = &[
-    ("particles", "count", "number of spheres N"),
-    ("particles", "radius", "m, largest sphere radius"),
-    (
-        "particles",
-        "polydispersity",
-        "1, radii uniform in [radius (1 - p), radius]; 0 = monodisperse",
-    ),
-    ("particles", "density", "kg/m^3"),
-    (
-        "fill",
-        "spacing",
-        "m, lattice spacing S; box width W = n S, n = round((N/2)^(1/3)); must exceed 2 radius + 2 jitter",
-    ),
-    (
-        "fill",
-        "jitter",
-        "m, every coordinate jittered uniformly in [-jitter, jitter]",
-    ),
-    ("fill", "seed", "seed of the jitter generator (ChaCha8)"),
-    (
-        "contact",
-        "model",
-        "hooke (LIGGGHTS hooke/stiffness, absolute damping) or hertz",
-    ),
-    ("contact", "kn", "N/m, normal stiffness (hooke)"),
-    ("contact", "kt", "N/m, tangential stiffness (hooke)"),
-    (
-        "contact",
-        "gamma_n",
-        "N s/m, normal damping, absolute (hooke)",
-    ),
-    (
-        "contact",
-        "gamma_t",
-        "N s/m, tangential damping, absolute (hooke; used only if tangential_damping)",
-    ),
-    ("contact", "youngs_modulus", "Pa, Young's modulus (hertz)"),
-    (
-        "contact",
-        "poisson_ratio",
-        "1, Poisson ratio in [0, 0.5] (hertz)",
-    ),
-    (
-        "contact",
-        "restitution",
-        "1, coefficient of restitution in (0.05, 1] (hertz)",
-    ),
-    (
-        "contact",
-        "friction",
-        "1, Coulomb friction coefficient mu >= 0",
-    ),
-    (
-        "contact",
-        "limit_force",
-        "clamp the normal force at zero (LIGGGHTS limitForce on)",
-    ),
-    (
-        "contact",
-        "tangential_damping",
-        "tangential damping while sticking (LIGGGHTS tangential_damping on)",
-    ),
-    (
-        "time",
-        "dt",
-        "s, time step; at most 1/10 of the shortest collision time",
-    ),
-    ("time", "duration", "s, simulated time"),
-    (
-        "time",
-        "gravity",
-        "m/s^2, gravitational acceleration along -z",
-    ),
-    ("run", "integrator", "gear4 | gear5 | gear6 | verlet"),
-    (
-        "run",
-        "corrector",
-        "Gear corrector set: velocity-dependent (chapter: c0 = 19/90, 3/16) or position-only (19/120, 3/20)",
-    ),
-    ("run", "search", "neighbour search structure"),
-    ("output", "trace_every", "steps between two trace.csv rows"),
-    (
-        "output",
-        "vtk_every",
-        "steps between two VTK snapshots; 0 = none",
-    ),
-    (
-        "output",
-        "vtk_format",
-        "xml (binary .vtp of spheres, walls, contacts, with .pvd series) | legacy (ASCII .vtk of the spheres)",
-    ),
-    (
-        "output",
-        "liggghts_every",
-        "steps between two LIGGGHTS dumps (dump custom + dump local); 0 = none",
-    ),
-];
-
-/// The comment of each table.
-const TABLE_DOCS: &[(&str, &str)] = &[
-    ("particles", "The spheres."),
-    (
-        "fill",
-        "The initial state: a jittered lattice above the open box.",
-    ),
-    (
-        "contact",
-        "The contact law, the same for particle-particle and particle-wall contacts.",
-    ),
-    ("time", "Time stepping."),
-    (
-        "run",
-        "Integrator and neighbour search (the command line overrides them).",
-    ),
-    ("output", "Output cadence."),
-];
 
 impl Default for Scenario {
     /// SPEC section 4: the sand fill at 4060 particles, checked to run in LIGGGHTS and YADE.
@@ -310,7 +182,7 @@ impl Default for Scenario {
             output: OutputSpec {
                 trace_every: 100,
                 vtk_every: 0,
-                vtk_format: crate::io::snapshots::VtkFormat::Xml,
+                vtk_format: crate::case::output::VtkFormat::Xml,
                 liggghts_every: 0,
             },
         }
@@ -318,81 +190,22 @@ impl Default for Scenario {
 }
 
 fn finite(field: &str, v: Real) -> Result<Real> {
-    if v.is_finite() {
-        Ok(v)
-    } else {
-        Err(Error::field(
-            field,
-            format!("must be a finite number, got {}", crate::error::number(v)),
-        ))
-    }
+    validate::finite(v).map_err(|r| Error::field(field, r))
 }
 
 fn positive(field: &str, v: Real) -> Result<()> {
-    if finite(field, v)? > 0.0 {
-        Ok(())
-    } else {
-        Err(Error::field(
-            field,
-            format!("must be > 0, got {}", crate::error::number(v)),
-        ))
-    }
+    validate::positive(v)
+        .map(drop)
+        .map_err(|r| Error::field(field, r))
 }
 
 fn non_negative(field: &str, v: Real) -> Result<()> {
-    if finite(field, v)? >= 0.0 {
-        Ok(())
-    } else {
-        Err(Error::field(
-            field,
-            format!("must be >= 0, got {}", crate::error::number(v)),
-        ))
-    }
+    validate::non_negative(v)
+        .map(drop)
+        .map_err(|r| Error::field(field, r))
 }
 
 impl Scenario {
-    /// Reads and validates a scenario file.
-    pub fn from_file(path: &Path) -> Result<Self> {
-        let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
-        let text = String::from_utf8(bytes).map_err(|e| {
-            let (line, reason) = crate::error::not_utf8(&e);
-            Error::ScenarioFile {
-                path: path.into(),
-                message: format!("line {line}: {reason}"),
-            }
-        })?;
-        let s: Scenario = toml::from_str(&text).map_err(|e| Error::ScenarioFile {
-            path: path.into(),
-            message: e.to_string(),
-        })?;
-        s.validate()?;
-        Ok(s)
-    }
-
-    /// The scenario as TOML, every field preceded by a comment with its unit.
-    pub fn to_commented_toml(&self) -> String {
-        let plain = toml::to_string(self).expect("a scenario always serialises");
-        let mut doc: toml_edit::DocumentMut = plain.parse().expect("toml output parses");
-        for (table, comment) in TABLE_DOCS {
-            if let Some(t) = doc.get_mut(table).and_then(|t| t.as_table_mut()) {
-                t.decor_mut().set_prefix(format!("\n# {comment}\n"));
-            }
-        }
-        for (table, key, comment) in FIELD_DOCS {
-            if let Some(mut k) = doc
-                .get_mut(table)
-                .and_then(|t| t.as_table_mut())
-                .and_then(|t| t.key_mut(key))
-            {
-                k.leaf_decor_mut().set_prefix(format!("# {comment}\n"));
-            }
-        }
-        format!(
-            "# gbpm sand-fill scenario (SPEC section 4). Units are SI.\n{}",
-            doc
-        )
-    }
-
     /// Number of steps for the scenario's duration.
     pub fn steps(&self) -> u64 {
         (self.time.duration / self.time.dt).round() as u64
@@ -421,15 +234,17 @@ impl Scenario {
     pub fn contact_law(&self) -> ContactLaw {
         let c = &self.contact;
         let normal = match c.model {
-            ModelKind::Hooke => NormalModel::HookeStiffness {
+            ModelKind::Hooke => NormalModel::Hooke(crate::contact::model::hooke::Hooke {
                 kn: c.kn,
                 kt: c.kt,
                 gamma_n: c.gamma_n,
                 gamma_t: c.gamma_t,
-            },
-            ModelKind::Hertz => {
-                NormalModel::hertz(c.youngs_modulus, c.poisson_ratio, c.restitution)
-            }
+            }),
+            ModelKind::Hertz => NormalModel::from(crate::contact::model::Hertz::new(
+                c.youngs_modulus,
+                c.poisson_ratio,
+                c.restitution,
+            )),
         };
         ContactLaw {
             normal,
@@ -457,11 +272,12 @@ impl Scenario {
                 "pi sqrt(m_eff / kn), lightest pair".into(),
             ),
             ModelKind::Hertz => {
-                let NormalModel::Hertz { y_eff, .. } = self.contact_law().normal else {
+                let NormalModel::Hertz(h) = self.contact_law().normal else {
                     unreachable!()
                 };
                 let v = self.impact_speed();
                 let r_eff = r_min / 2.0;
+                let y_eff = h.y_eff;
                 let t = 2.87 * (m_eff * m_eff / (r_eff * y_eff * y_eff * v)).powf(0.2);
                 (
                     t,
@@ -479,7 +295,7 @@ impl Scenario {
             .max(1e-3)
     }
 
-    /// The damped contact's own stability at dt (see [`crate::contact::stability`]), for the
+    /// The damped contact's own stability at dt (see [`crate::integrate::stability`]), for the
     /// lightest pair and the lightest sphere on a wall; the error names the damping field
     /// (`contact.gamma_n` or `contact.restitution`) with the bound and the fixes.
     fn check_damped_stability(&self) -> Result<()> {
@@ -494,12 +310,13 @@ impl Scenario {
             (m_min / 2.0, r_min / 2.0, "lightest grain-grain"),
             (m_min, r_min, "lightest grain-wall"),
         ] {
-            crate::contact::stability::check_contact(
+            crate::integrate::stability::check_contact(
                 &law.normal,
                 m_eff,
                 r_eff,
                 self.impact_speed(),
-                &self.run.integrator,
+                crate::integrate::IntegratorKind::by_name(&self.run.integrator)
+                    .map_err(|e| Error::field("run.integrator", e.to_string()))?,
                 self.run.corrector,
                 self.time.dt,
                 what,
@@ -529,16 +346,8 @@ impl Scenario {
         let f = &self.fill;
         non_negative("fill.jitter", f.jitter)?;
         positive("fill.spacing", f.spacing)?;
-        let min_spacing = 2.0 * p.radius + 2.0 * f.jitter;
-        if f.spacing <= min_spacing {
-            return Err(Error::field(
-                "fill.spacing",
-                format!(
-                    "must exceed 2 radius + 2 jitter = {min_spacing:e} m so that no two jittered spheres overlap, got {:e}",
-                    f.spacing
-                ),
-            ));
-        }
+        validate::lattice_spacing(f.spacing, p.radius, f.jitter)
+            .map_err(|r| Error::field("fill.spacing", r))?;
         let c = &self.contact;
         match c.model {
             ModelKind::Hooke => {
@@ -549,20 +358,10 @@ impl Scenario {
             }
             ModelKind::Hertz => {
                 positive("contact.youngs_modulus", c.youngs_modulus)?;
-                let nu = finite("contact.poisson_ratio", c.poisson_ratio)?;
-                if !(0.0..=0.5).contains(&nu) {
-                    return Err(Error::field(
-                        "contact.poisson_ratio",
-                        format!("must be in [0, 0.5], got {nu}"),
-                    ));
-                }
-                let e = finite("contact.restitution", c.restitution)?;
-                if !(e > 0.05 && e <= 1.0) {
-                    return Err(Error::field(
-                        "contact.restitution",
-                        format!("must be in (0.05, 1] (as LIGGGHTS requires), got {e}"),
-                    ));
-                }
+                validate::poisson_ratio(c.poisson_ratio)
+                    .map_err(|r| Error::field("contact.poisson_ratio", r))?;
+                validate::restitution(c.restitution)
+                    .map_err(|r| Error::field("contact.restitution", r))?;
             }
         }
         non_negative("contact.friction", c.friction)?;

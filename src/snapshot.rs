@@ -1,11 +1,12 @@
 //! Everything the next step of a [`Simulation`] reads, as plain data: the particles' state and
 //! last forces, the integrator's carried derivatives, the tangential springs of pairs and
 //! walls, the step and time. A simulation built from the same set-up and given a snapshot back
-//! continues with the same bits as the one the snapshot was taken from (`tests/restart.rs`);
+//! continues with the same bits as the one the snapshot was taken from (`tests/run/restart.rs`);
 //! the search structure is not part of it, since no result depends on which candidates it
 //! returns (the guarantee of [`crate::neighbour`]).
 
-use crate::flow::{FlowCounts, Renumbering};
+use crate::flow::FlowCounts;
+use crate::particles::{Carried, PerParticle, Renumbering};
 use crate::simulation::Simulation;
 use crate::{Real, Vec3};
 use serde::{Deserialize, Serialize};
@@ -68,10 +69,11 @@ impl Simulation {
     /// The state the next step reads, borrowed from the simulation.
     pub fn snapshot(&self) -> Snapshot<'_> {
         let p = &self.particles;
+        let mut springs = (self.contacts.carried().keyed.into_iter()).map(Cow::into_owned);
         Snapshot {
             step: self.step,
             time: self.time,
-            dt: self.dt,
+            dt: self.dt(),
             radius: Cow::Borrowed(&p.radius),
             mass: Cow::Borrowed(&p.mass),
             inertia: Cow::Borrowed(&p.inertia),
@@ -82,9 +84,15 @@ impl Simulation {
             omega: vectors(&p.omega),
             force: vectors(&p.force),
             torque: vectors(&p.torque),
-            carried: self.integrator.carried().into_iter().map(vectors).collect(),
-            pair_springs: self.contacts.pairs.springs(),
-            wall_springs: self.contacts.walls.springs(),
+            carried: self
+                .integrator
+                .carried()
+                .columns
+                .into_iter()
+                .map(vectors)
+                .collect(),
+            pair_springs: springs.next().unwrap_or_default(),
+            wall_springs: springs.next().unwrap_or_default(),
             flow: self.flow,
         }
     }
@@ -109,10 +117,11 @@ impl Simulation {
                 s.radius.len()
             ));
         }
-        if s.dt.to_bits() != self.dt.to_bits() {
+        if s.dt.to_bits() != self.dt().to_bits() {
             return Err(format!(
                 "its time step is {:e} s, this set-up's {:e} s",
-                s.dt, self.dt
+                s.dt,
+                self.dt()
             ));
         }
         for (what, theirs, ours) in [
@@ -150,8 +159,11 @@ impl Simulation {
         if !pairs_sound || !s.wall_springs.iter().all(wall_within) || !sorted(&s.wall_springs) {
             return Err("its contact springs name particles or walls this set-up lacks".into());
         }
-        let carried: Vec<Vec<Vec3>> = s.carried.iter().map(|c| owned(c)).collect();
-        self.integrator.restore_carried(&carried)?;
+        let carried = Carried {
+            columns: s.carried.iter().map(|c| bytemuck::cast_slice(c)).collect(),
+            keyed: Vec::new(),
+        };
+        self.integrator.restore_carried(&self.particles, &carried)?;
         let p = &mut self.particles;
         p.position = owned(&s.position);
         p.velocity = owned(&s.velocity);
@@ -159,10 +171,14 @@ impl Simulation {
         p.omega = owned(&s.omega);
         p.force = owned(&s.force);
         p.torque = owned(&s.torque);
-        self.contacts.pairs.restore(&s.pair_springs);
-        self.contacts
-            .walls
-            .restore(&s.wall_springs, n, crate::forces::PARTICLE_CHUNK);
+        let springs = Carried {
+            columns: Vec::new(),
+            keyed: vec![
+                Cow::Borrowed(&s.pair_springs),
+                Cow::Borrowed(&s.wall_springs),
+            ],
+        };
+        self.contacts.restore_carried(&self.particles, &springs)?;
         self.step = s.step;
         self.time = s.time;
         self.flow = s.flow;

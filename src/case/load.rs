@@ -6,10 +6,12 @@
 //! numbers stay the file's.
 
 use super::Case;
-use super::file::{CaseFile, NormalKind, SweepFile, SweepMode};
+use super::file::{CaseFile, SweepFile, SweepMode};
 use super::materials::{Material, Materials, PairValues};
 use super::particles::{self, Sphere};
+use super::validate;
 use crate::case::observables::Observable;
+use crate::contact::NormalKind;
 use crate::error::number;
 use crate::particles::Particles;
 use crate::simulation::Domain;
@@ -41,8 +43,13 @@ pub fn load_str(text: &str, path: &Path, overrides: &[(String, String)]) -> Resu
 /// Reads `path` and counts its sweep's points (at most [`crate::limits::MAX_SWEEP_POINTS`]),
 /// making none yet: [`Sweep::cases`] makes them one at a time.
 pub fn sweep(path: &Path, overrides: &[(String, String)]) -> Result<Sweep> {
+    Sweep::new(&read(path)?, path, overrides)
+}
+
+/// The text of the case file at `path`; a file that is not UTF-8 is refused with its line.
+pub fn read(path: &Path) -> Result<String> {
     let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
-    let text = String::from_utf8(bytes).map_err(|e| {
+    String::from_utf8(bytes).map_err(|e| {
         let (line, reason) = crate::error::not_utf8(&e);
         Error::CaseFile {
             path: super::shown(path),
@@ -50,8 +57,7 @@ pub fn sweep(path: &Path, overrides: &[(String, String)]) -> Result<Sweep> {
             field: String::new(),
             reason,
         }
-    })?;
-    Sweep::new(&text, path, overrides)
+    })
 }
 
 /// The points of a file's sweep, each with the file as it reads there (swept fields set,
@@ -96,8 +102,9 @@ impl Sweep {
             set_field(&mut doc, field, item)
                 .map_err(|reason| source.error(None, field, format!("--set: {reason}")))?;
         }
+        let expanded = doc.to_string();
         let header: Header =
-            toml::from_str(&doc.to_string()).map_err(|e| source.parse_error(&e))?;
+            toml::from_str(&expanded).map_err(|e| source.parse_error(&e, &expanded))?;
         let len =
             count(&header.sweep).map_err(|(f, r)| source.error(source.line(f.as_str()), &f, r))?;
         Ok(Sweep {
@@ -168,11 +175,12 @@ impl Sweep {
             .map_err(|(f, r)| source.error(source.line(&f), &f, r))?;
         substitute(d.as_table_mut(), "", &vars, &mut not_finite)
             .map_err(|(f, r)| source.error(source.line(&f), &f, r))?;
-        let parsed = toml::from_str::<CaseFile>(&d.to_string());
+        let expanded = d.to_string();
+        let parsed = toml::from_str::<CaseFile>(&expanded);
         if let Some(e) = refuse_not_finite(&not_finite, parsed.as_ref().ok(), source) {
             return Err(e);
         }
-        let file = parsed.map_err(|e| source.parse_error(&e))?;
+        let file = parsed.map_err(|e| source.parse_error(&e, &expanded))?;
         Ok((point, file))
     }
 }
@@ -238,12 +246,22 @@ impl Source {
         }
     }
 
-    fn parse_error(&self, e: &toml::de::Error) -> Error {
-        self.error(
-            e.span().map(|s| line_at(&self.text, s.start)),
-            "",
-            e.message().trim().to_string(),
-        )
+    /// A schema error of `expanded`, the file's text after `--set` and the expressions: the
+    /// error's offset is into that text, whose lines need not be the file's (an edited value
+    /// can take more or fewer lines). The line is the file's line of the field that holds the
+    /// offset; else that of the nearest key before it, moved by as many lines as the offset is
+    /// below that key in `expanded`.
+    fn parse_error(&self, e: &toml::de::Error, expanded: &str) -> Error {
+        let line = e.span().map(|s| match key_at(expanded, s.start) {
+            Some((field, _, true)) => self.line(&field).unwrap_or(1),
+            Some((field, start, false)) => {
+                let below = line_at(expanded, s.start) - line_at(expanded, start);
+                self.line(&field)
+                    .map_or(line_at(expanded, s.start), |l| l + below)
+            }
+            None => line_at(expanded, s.start),
+        });
+        self.error(line, "", e.message().trim().to_string())
     }
 
     /// The line of a dotted field (`pair.1.friction`), or of its nearest parent that exists.
@@ -284,6 +302,63 @@ fn find(item: &toml_edit::Item, keys: &[&str]) -> Option<usize> {
         Some(c) => find(&c, rest).or(key_span).or(here),
         None => here,
     }
+}
+
+/// The key of the TOML `text` at byte `offset`: the deepest whose key or value holds it
+/// (true), else the last key starting before it (false); with the key's dotted field
+/// (`pair.1.friction`) and its start.
+fn key_at(text: &str, offset: usize) -> Option<(String, usize, bool)> {
+    use toml_edit::{Item, Value};
+    type Found = Option<(String, usize, bool)>;
+    fn consider(best: &mut Found, offset: usize, field: String, start: usize, end: Option<usize>) {
+        let holds = end.is_some_and(|end| (start..end).contains(&offset));
+        let better = match best {
+            _ if start > offset => false,
+            None => true,
+            Some((_, s, held)) => holds || (!*held && start >= *s),
+        };
+        if better {
+            *best = Some((field, start, holds));
+        }
+    }
+    fn walk(item: &Item, path: &str, offset: usize, best: &mut Found) {
+        let child = |k: &str| match path {
+            "" => k.to_string(),
+            _ => format!("{path}.{k}"),
+        };
+        match item {
+            Item::Table(t) => {
+                for (k, v) in t.iter() {
+                    if let Some(start) = t.key(k).and_then(|k| k.span()).map(|s| s.start) {
+                        consider(best, offset, child(k), start, v.span().map(|s| s.end));
+                    }
+                    walk(v, &child(k), offset, best);
+                }
+            }
+            Item::ArrayOfTables(a) => {
+                for (i, t) in a.iter().enumerate() {
+                    walk(
+                        &Item::Table(t.clone()),
+                        &child(&i.to_string()),
+                        offset,
+                        best,
+                    );
+                }
+            }
+            Item::Value(Value::InlineTable(t)) => {
+                for (k, v) in t.iter() {
+                    if let Some(start) = t.key(k).and_then(|k| k.span()).map(|s| s.start) {
+                        consider(best, offset, child(k), start, v.span().map(|s| s.end));
+                    }
+                }
+            }
+            _ => {}
+        }
+    }
+    let doc = toml_edit::Document::parse(text.to_string()).ok()?;
+    let mut best = None;
+    walk(doc.as_item(), "", offset, &mut best);
+    best
 }
 
 fn line_at(text: &str, offset: usize) -> usize {
@@ -598,33 +673,77 @@ fn vec3(v: [Real; 3]) -> Vec3 {
     Vec3::new(v[0], v[1], v[2])
 }
 
+/// The `[domain]` section: the box, its periodic axes (each long enough for the search, no
+/// wall cutting it) and its outlets.
+fn domain(f: &CaseFile, src: &Source, largest: Real, walls: &[Wall]) -> Result<Domain> {
+    let err = |field: &str, reason: String| src.error(src.line(field), field, reason);
+    let mut domain = Domain::new(vec3(f.domain.min), vec3(f.domain.max));
+    for (n, &axis) in f.domain.periodic.iter().enumerate() {
+        let k = axis as usize;
+        if domain.periodic[k] {
+            return Err(err(
+                "domain.periodic",
+                format!("names axis {} twice (entry {n})", ["x", "y", "z"][k]),
+            ));
+        }
+        domain.periodic[k] = true;
+        // The search's rule, checked here to name the line.
+        validate::periodic_length(k, domain.max[k] - domain.min[k], largest)
+            .map_err(|r| err("domain.periodic", r))?;
+        if let Some((w, wall)) = walls.iter().enumerate().find(|(_, w)| w.blocks_axis(k)) {
+            return Err(err(
+                &format!("wall.{w}"),
+                format!(
+                    "{} would cut the box along axis {}, which is periodic: particles \
+                     crossing it come back through the opposite face",
+                    wall.describe(),
+                    ["x", "y", "z"][k]
+                ),
+            ));
+        }
+    }
+    for (n, &face) in f.domain.outlets.iter().enumerate() {
+        let (k, side) = face.axis_side();
+        let axis = ["x", "y", "z"][k];
+        if domain.outlets[k][side] {
+            return Err(err(
+                "domain.outlets",
+                format!("names a face twice (entry {n})"),
+            ));
+        }
+        if domain.periodic[k] {
+            return Err(err(
+                "domain.outlets",
+                format!("a face of axis {axis} is an outlet, but the axis is periodic"),
+            ));
+        }
+        domain.outlets[k][side] = true;
+    }
+    for k in 0..3 {
+        for (field, x) in [("domain.min", domain.min[k]), ("domain.max", domain.max[k])] {
+            crate::limits::check_domain_coordinate(validate::finite(x).map_err(|r| err(field, r))?)
+                .map_err(|r| err(field, r))?;
+        }
+        if domain.max[k] <= domain.min[k] {
+            return Err(err(
+                "domain.max",
+                format!(
+                    "must exceed domain.min on every axis ({} <= {} on axis {k})",
+                    number(domain.max[k]),
+                    number(domain.min[k])
+                ),
+            ));
+        }
+    }
+    Ok(domain)
+}
+
 /// Checks a parsed point and builds its case.
 fn resolve(f: &CaseFile, src: &Source) -> Result<Case> {
     let err = |field: &str, reason: String| src.error(src.line(field), field, reason);
-    let finite = |field: &str, v: Real| {
-        if v.is_finite() {
-            Ok(v)
-        } else {
-            Err(err(
-                field,
-                format!("must be a finite number, got {}", number(v)),
-            ))
-        }
-    };
-    let positive = |field: &str, v: Real| {
-        if finite(field, v)? > 0.0 {
-            Ok(v)
-        } else {
-            Err(err(field, format!("must be > 0, got {}", number(v))))
-        }
-    };
-    let non_negative = |field: &str, v: Real| {
-        if finite(field, v)? >= 0.0 {
-            Ok(v)
-        } else {
-            Err(err(field, format!("must be >= 0, got {}", number(v))))
-        }
-    };
+    let finite = |field: &str, v: Real| validate::finite(v).map_err(|r| err(field, r));
+    let positive = |field: &str, v: Real| validate::positive(v).map_err(|r| err(field, r));
+    let non_negative = |field: &str, v: Real| validate::non_negative(v).map_err(|r| err(field, r));
     crate::limits::check_component(f.name.trim(), crate::limits::MAX_NAME_BYTES)
         .and(crate::limits::check_component(
             &f.name,
@@ -645,12 +764,7 @@ fn resolve(f: &CaseFile, src: &Source) -> Result<Case> {
         let (e, nu) = match (hertz, m.youngs_modulus, m.poisson_ratio) {
             (true, Some(e), Some(nu)) => {
                 positive(&field("youngs_modulus"), e)?;
-                if !(0.0..=0.5).contains(&finite(&field("poisson_ratio"), nu)?) {
-                    return Err(err(
-                        &field("poisson_ratio"),
-                        format!("must be in [0, 0.5], got {nu}"),
-                    ));
-                }
+                validate::poisson_ratio(nu).map_err(|r| err(&field("poisson_ratio"), r))?;
                 (e, nu)
             }
             (true, None, _) => {
@@ -840,13 +954,8 @@ fn resolve(f: &CaseFile, src: &Source) -> Result<Case> {
             ] {
                 refuse(name, v)?;
             }
-            let e = finite(&field("restitution"), need("restitution", pr.restitution)?)?;
-            if !(e > 0.05 && e <= 1.0) {
-                return Err(err(
-                    &field("restitution"),
-                    format!("must be in (0.05, 1] (as LIGGGHTS requires), got {e}"),
-                ));
-            }
+            let e = validate::restitution(need("restitution", pr.restitution)?)
+                .map_err(|r| err(&field("restitution"), r))?;
             PairValues {
                 friction: pr.friction,
                 restitution: e,
@@ -922,6 +1031,7 @@ fn resolve(f: &CaseFile, src: &Source) -> Result<Case> {
     let materials = Materials {
         meets,
         normal: f.model.normal,
+        tangential: f.model.tangential,
         limit_force: f.model.limit_force,
         tangential_damping: f.model.tangential_damping,
         conventions: f.model.conventions,
@@ -930,77 +1040,7 @@ fn resolve(f: &CaseFile, src: &Source) -> Result<Case> {
     };
 
     // Domain, overlaps.
-    let mut domain = Domain::new(vec3(f.domain.min), vec3(f.domain.max));
-    for (n, &axis) in f.domain.periodic.iter().enumerate() {
-        let k = axis as usize;
-        if domain.periodic[k] {
-            return Err(err(
-                "domain.periodic",
-                format!("names axis {} twice (entry {n})", ["x", "y", "z"][k]),
-            ));
-        }
-        domain.periodic[k] = true;
-        // The search's rule, checked here to name the line.
-        let eps = 2.0 * probe.max_radius();
-        let skin = crate::neighbour::DEFAULT_SKIN_FRACTION * eps;
-        let reach = crate::neighbour::shortest_period(eps, skin);
-        let length = domain.max[k] - domain.min[k];
-        if length.is_nan() || length < reach {
-            return Err(err(
-                "domain.periodic",
-                format!(
-                    "the box is {length:.4e} m along {}, shorter than the {reach:.4e} m a \
-                     periodic axis needs (three search radii with their skin, {:.2} x the \
-                     largest diameter): a pair would meet through two images",
-                    ["x", "y", "z"][k],
-                    reach / eps
-                ),
-            ));
-        }
-        if let Some((w, wall)) = walls.iter().enumerate().find(|(_, w)| w.blocks_axis(k)) {
-            return Err(err(
-                &format!("wall.{w}"),
-                format!(
-                    "{} would cut the box along axis {}, which is periodic: particles \
-                     crossing it come back through the opposite face",
-                    wall.describe(),
-                    ["x", "y", "z"][k]
-                ),
-            ));
-        }
-    }
-    for (n, &face) in f.domain.outlets.iter().enumerate() {
-        let (k, side) = face.axis_side();
-        let axis = ["x", "y", "z"][k];
-        if domain.outlets[k][side] {
-            return Err(err(
-                "domain.outlets",
-                format!("names a face twice (entry {n})"),
-            ));
-        }
-        if domain.periodic[k] {
-            return Err(err(
-                "domain.outlets",
-                format!("a face of axis {axis} is an outlet, but the axis is periodic"),
-            ));
-        }
-        domain.outlets[k][side] = true;
-    }
-    for k in 0..3 {
-        for (field, x) in [("domain.min", domain.min[k]), ("domain.max", domain.max[k])] {
-            crate::limits::check_domain_coordinate(finite(field, x)?).map_err(|r| err(field, r))?;
-        }
-        if domain.max[k] <= domain.min[k] {
-            return Err(err(
-                "domain.max",
-                format!(
-                    "must exceed domain.min on every axis ({} <= {} on axis {k})",
-                    number(domain.max[k]),
-                    number(domain.min[k])
-                ),
-            ));
-        }
-    }
+    let domain = domain(f, src, probe.max_radius(), &walls)?;
     // A mesh wall must meet the domain at the start: one wholly outside touches no sphere.
     for (k, w) in walls.iter().enumerate() {
         if let crate::walls::Shape::Mesh(mesh) = &w.shape {
@@ -1126,23 +1166,27 @@ fn resolve(f: &CaseFile, src: &Source) -> Result<Case> {
             ),
         ));
     }
-    // The damped contact's own stability (contact::stability), for every contact that can
+    // The damped contact's own stability (integrate::stability), for every contact that can
     // occur; the error names the pair's damping field.
     let v = impact_speed(&probe, gravity, &domain);
     let damping = if hertz { "restitution" } else { "gamma_n" };
+    // Parsed here, refused below where the name was always checked: an unknown integrator
+    // has no stability bound to check.
+    let integrator = crate::integrate::IntegratorKind::by_name(&f.run.integrator);
     for c in meeting(&materials, &probe, &walls) {
+        let Ok(kind) = integrator else { break };
         if !c.wall && !spheres_meet(c.a, c.b) {
             continue;
         }
         let field =
             given[c.a * n + c.b].map_or("pair".into(), |(_, k)| format!("pair.{k}.{damping}"));
-        crate::contact::stability::check_contact(
+        crate::integrate::stability::check_contact(
             &materials.law(c.a, c.b).normal,
             c.m_eff,
             c.r_eff,
             v,
-            &f.run.integrator,
-            Default::default(),
+            kind,
+            f.run.corrector,
             dt,
             &c.what,
         )
@@ -1160,14 +1204,14 @@ fn resolve(f: &CaseFile, src: &Source) -> Result<Case> {
             ),
         ));
     }
-    let snapshots = crate::io::snapshots::Snapshots {
+    let snapshots = crate::case::output::Snapshots {
         vtk_every: f.output.vtk_every,
         vtk_format: vtk_format(&f.output.vtk_format).map_err(|r| err("output.vtk_format", r))?,
         liggghts_every: f.output.liggghts_every,
     };
-    crate::integrate::by_name(&f.run.integrator, Default::default())
-        .map_err(|e| err("run.integrator", e.to_string()))?;
-    crate::neighbour::by_name(&f.run.search, 1.0).map_err(|e| err("run.search", e.to_string()))?;
+    let integrator = integrator.map_err(|e| err("run.integrator", e.to_string()))?;
+    let search = crate::neighbour::SearchKind::by_name(&f.run.search)
+        .map_err(|e| err("run.search", e.to_string()))?;
 
     let mut observables = Vec::new();
     let flow = !insertions.is_empty() || domain.has_outlets();
@@ -1211,8 +1255,9 @@ fn resolve(f: &CaseFile, src: &Source) -> Result<Case> {
         dump_every: f.output.dump_every,
         snapshots,
         domain,
-        integrator: f.run.integrator.clone(),
-        search: f.run.search.clone(),
+        integrator,
+        search,
+        corrector: f.run.corrector,
         observables,
         insertions,
         parameters: f.parameters.clone(),
@@ -1397,8 +1442,8 @@ fn shortest_contact_time(
 }
 
 /// The VTK format named `name` in `[output]` `vtk_format`.
-pub fn vtk_format(name: &str) -> std::result::Result<crate::io::snapshots::VtkFormat, String> {
-    use crate::io::snapshots::VtkFormat;
+pub fn vtk_format(name: &str) -> std::result::Result<crate::case::output::VtkFormat, String> {
+    use crate::case::output::VtkFormat;
     match name {
         "xml" => Ok(VtkFormat::Xml),
         "legacy" => Ok(VtkFormat::Legacy),

@@ -6,13 +6,13 @@
 //! both fit this shape with one force evaluation per step.
 
 pub mod gear;
+pub mod stability;
 pub mod verlet;
 
 pub use gear::{CorrectorSet, Gear};
 pub use verlet::VelocityVerlet;
 
-use crate::flow::Renumbering;
-use crate::particles::Particles;
+use crate::particles::{Particles, PerParticle};
 use crate::{Error, Real, Result, Vec3};
 
 /// Particles per parallel task of the integrators' sweeps (a few microseconds: see
@@ -23,43 +23,34 @@ pub const CHUNK: usize = 512;
 /// box), velocities, angular velocities of the same particles.
 pub type BlockCheck = dyn Fn(&mut [Vec3], &[Vec3], &[Vec3]) -> bool + Sync;
 
-/// One time-stepping scheme for translation and rotation of spheres.
-pub trait Integrator: Send {
+/// One time-stepping scheme for translation and rotation of spheres. What it carries from
+/// one step to the next besides the particles' state (Gear: the higher derivatives of
+/// position and rotation, in its own layout) follows a renumbering and crosses a checkpoint
+/// through [`PerParticle`]; an appended particle starts as at [`start`](Self::start), from
+/// its force and torque.
+pub trait Integrator: PerParticle + Send {
     /// A name for reports, e.g. `gear5 (velocity-dependent corrector)`.
     fn describe(&self) -> String;
-    /// Called once with the forces of the initial state already in `p`. The time step is fixed
-    /// from here on: `predict` and `correct` must be given the same `dt` (Gear's scaled
-    /// coefficients are computed here).
+    /// Called once with the forces of the initial state already in `p`: fixes the time step
+    /// `dt` (s), which the integrator keeps for every step after (Gear's scaled coefficients
+    /// are computed here). Called again, it starts over at that step.
     fn start(&mut self, p: &Particles, dt: Real);
     /// Before the force evaluation: move positions, velocities, rotations and angular
     /// velocities to the point where the forces of the new step are evaluated. Nothing of the
     /// state it started from is kept: a failed step is undone by replaying the run to the
     /// step before it ([`crate::run::step_and_write`]).
-    fn predict(&mut self, p: &mut Particles, dt: Real);
+    fn predict(&mut self, p: &mut Particles);
     /// After the force evaluation (forces at the predicted state in `p`): finish the step.
-    fn correct(&mut self, p: &mut Particles, dt: Real);
+    fn correct(&mut self, p: &mut Particles);
     /// [`correct`](Self::correct), then `sound` on each block of the finished state
     /// (positions, which it may change: a periodic wrap; velocities; angular velocities)
     /// while the block is at hand, so that the check reads nothing a second time. True when
     /// `sound` is true for every block; every block is corrected either way. By default the
     /// whole state is one block, after the correction.
-    fn correct_checked(&mut self, p: &mut Particles, dt: Real, sound: &BlockCheck) -> bool {
-        self.correct(p, dt);
+    fn correct_checked(&mut self, p: &mut Particles, sound: &BlockCheck) -> bool {
+        self.correct(p);
         sound(&mut p.position, &p.velocity, &p.omega)
     }
-    /// The state the integrator carries from one step to the next besides the particles'
-    /// (Gear: the higher derivatives of position and rotation, in its own layout), for a
-    /// checkpoint.
-    fn carried(&self) -> Vec<&[Vec3]>;
-    /// Puts back what [`carried`](Self::carried) gave, into an integrator started on the same
-    /// particles and time step; an error (and nothing changed) when the shapes differ.
-    fn restore_carried(&mut self, carried: &[Vec<Vec3>]) -> std::result::Result<(), String>;
-    /// The particle set changed between two steps (see [`Renumbering`]): the survivors keep
-    /// what is carried for them, under their new index; an appended particle starts as at
-    /// [`start`](Self::start), from its force and torque in `p`.
-    fn renumber(&mut self, p: &Particles, change: &Renumbering);
-    /// Heap bytes of the integrator's own state (the derivatives it carries).
-    fn heap_bytes(&self) -> usize;
 }
 
 /// The integrators, by the names the command line (`--integrator`), scenario files and case
@@ -113,7 +104,7 @@ impl IntegratorKind {
             IntegratorKind::Gear4 => Box::new(Gear::new(4, corrector)),
             IntegratorKind::Gear5 => Box::new(Gear::new(5, corrector)),
             IntegratorKind::Gear6 => Box::new(Gear::new(6, corrector)),
-            IntegratorKind::Verlet => Box::new(VelocityVerlet),
+            IntegratorKind::Verlet => Box::new(VelocityVerlet::default()),
         }
     }
 }
@@ -178,6 +169,14 @@ mod tests {
         ]
     }
 
+    /// Columns as a checkpoint gives them back.
+    fn columns(c: &[Vec<Vec3>]) -> crate::particles::Carried<'_> {
+        crate::particles::Carried {
+            columns: c.iter().map(Vec::as_slice).collect(),
+            keyed: Vec::new(),
+        }
+    }
+
     fn all() -> Vec<Box<dyn Integrator>> {
         let mut out: Vec<_> = (NAMES.iter())
             .map(|n| by_name(n, CorrectorSet::VelocityDependent).unwrap())
@@ -198,14 +197,14 @@ mod tests {
             let mut p = spheres();
             a.start(&p, dt);
             for _ in 0..5 {
-                a.predict(&mut p, dt);
+                a.predict(&mut p);
                 force(&mut p);
-                a.correct(&mut p, dt);
+                a.correct(&mut p);
             }
             let before = kinematics(&p);
             // What a checkpoint between steps holds.
-            let carried: Vec<Vec<Vec3>> = a.carried().iter().map(|c| c.to_vec()).collect();
-            a.predict(&mut p, dt);
+            let carried: Vec<Vec<Vec3>> = a.carried().columns.iter().map(|c| c.to_vec()).collect();
+            a.predict(&mut p);
             assert_ne!(kinematics(&p), before, "{name}: predict moved nothing");
             let carried_bytes: usize = carried.iter().map(|c| c.len()).sum::<usize>() * 24;
             // What it carries, and not more than twice that (capacities may run ahead).
@@ -223,14 +222,14 @@ mod tests {
             let mut b = all().remove(k);
             let mut q = p.clone();
             force(&mut p);
-            a.correct(&mut p, dt);
+            a.correct(&mut p);
             b.start(&q, dt);
-            b.restore_carried(&carried).unwrap();
+            b.restore_carried(&q, &columns(&carried)).unwrap();
             // Undo b's start-up: its step resumes from the state a started from.
             [q.position, q.velocity, q.rotation, q.omega] = before.clone();
-            b.predict(&mut q, dt);
+            b.predict(&mut q);
             force(&mut q);
-            b.correct(&mut q, dt);
+            b.correct(&mut q);
             assert_eq!(
                 kinematics(&p),
                 kinematics(&q),
@@ -240,14 +239,14 @@ mod tests {
             let other = if values == 5 { 6 } else { 5 };
             let wrong = vec![vec![Vec3::zeros(); p.len() * (other - 2)]; 2];
             assert!(
-                b.restore_carried(&wrong).is_err(),
+                b.restore_carried(&q, &columns(&wrong)).is_err(),
                 "{name} took gear{other}'s state"
             );
             // So is one whose rotational part alone does not fit.
             if let [t, _] = &carried[..] {
                 let short = vec![t.clone(), vec![Vec3::zeros(); 1]];
                 assert!(
-                    b.restore_carried(&short).is_err(),
+                    b.restore_carried(&q, &columns(&short)).is_err(),
                     "{name} took a short rotation"
                 );
             }
@@ -277,7 +276,7 @@ mod tests {
                 gear.set_translation_derivatives(i, &d);
                 assert_eq!(gear.translation_derivative(order, i), d[order - 2]);
                 let before = p.position.clone();
-                gear.predict(&mut p, dt);
+                gear.predict(&mut p);
                 for k in 0..n {
                     let moved = p.position[k] != before[k];
                     assert_eq!(moved, k == i, "order {order} of particle {i}: {k} moved");

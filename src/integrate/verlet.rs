@@ -3,23 +3,28 @@
 //! with velocities stored at half steps.
 
 use super::{BlockCheck, CHUNK, Integrator};
-use crate::flow::Renumbering;
-use crate::particles::Particles;
-use crate::{Real, Vec3};
+use crate::Real;
+use crate::particles::{Carried, Particles, PerParticle, Renumbering};
 use rayon::prelude::*;
 
 /// Velocity Verlet for translation and rotation.
 #[derive(Debug, Clone, Default)]
-pub struct VelocityVerlet;
+pub struct VelocityVerlet {
+    /// The time step fixed at [`Integrator::start`], s.
+    dt: Real,
+}
 
 impl Integrator for VelocityVerlet {
     fn describe(&self) -> String {
         "verlet (velocity Verlet, fix nve/sphere order)".into()
     }
 
-    fn start(&mut self, _p: &Particles, _dt: Real) {}
+    fn start(&mut self, _p: &Particles, dt: Real) {
+        self.dt = dt;
+    }
 
-    fn predict(&mut self, p: &mut Particles, dt: Real) {
+    fn predict(&mut self, p: &mut Particles) {
+        let dt = self.dt;
         let half = 0.5 * dt;
         let chunks = p
             .velocity
@@ -44,12 +49,12 @@ impl Integrator for VelocityVerlet {
         );
     }
 
-    fn correct(&mut self, p: &mut Particles, dt: Real) {
-        self.correct_checked(p, dt, &|_, _, _| true);
+    fn correct(&mut self, p: &mut Particles) {
+        self.correct_checked(p, &|_, _, _| true);
     }
 
-    fn correct_checked(&mut self, p: &mut Particles, dt: Real, sound: &BlockCheck) -> bool {
-        let half = 0.5 * dt;
+    fn correct_checked(&mut self, p: &mut Particles, sound: &BlockCheck) -> bool {
+        let half = 0.5 * self.dt;
         let chunks = p
             .velocity
             .par_chunks_mut(CHUNK)
@@ -70,16 +75,14 @@ impl Integrator for VelocityVerlet {
         // Not `all`: it would stop correcting at the first unsound block.
         sound_blocks.filter(|sound| !sound).count() == 0
     }
+}
 
+impl PerParticle for VelocityVerlet {
     /// Nothing carried: the next half kick reads the forces in `p`.
     fn renumber(&mut self, _p: &Particles, _change: &Renumbering) {}
 
-    fn carried(&self) -> Vec<&[Vec3]> {
-        Vec::new()
-    }
-
-    fn restore_carried(&mut self, carried: &[Vec<Vec3>]) -> Result<(), String> {
-        match carried.len() {
+    fn restore_carried(&mut self, _p: &Particles, carried: &Carried<'_>) -> Result<(), String> {
+        match carried.columns.len() + carried.keyed.len() {
             0 => Ok(()),
             k => Err(format!(
                 "it carries {k} derivative arrays, velocity Verlet none"

@@ -24,12 +24,16 @@
 //! In a box with periodic axes ([`crate::domain`]) every structure measures separations to the
 //! nearest image and the grids wrap around, so that a neighbour across a periodic face is
 //! never missed either: the contract below holds with |x_i - x_j| the periodic distance.
+//!
+//! The narrow phase ([`narrow`]) keeps, of the candidates, the overlapping pairs; it reads
+//! the lists of the structures that keep them in place, so it sits with them.
 
 pub mod auto;
 pub mod brute_force;
 pub mod cell_table;
 pub mod grid;
 pub mod linked_cells;
+pub mod narrow;
 pub mod neighbourhood_grid;
 pub mod verlet_list;
 pub mod verlet_list_cells;
@@ -42,6 +46,7 @@ pub use neighbourhood_grid::NeighbourhoodGrid;
 pub use verlet_list::{DEFAULT_SKIN_FRACTION, VerletList};
 
 use crate::domain::{Domain, Periodic};
+use crate::particles::PerParticle;
 use crate::{Error, Real, Result, Vec3};
 
 /// A spatial search structure over the particle centres.
@@ -53,7 +58,9 @@ use crate::{Error, Real, Result, Vec3};
 /// - [`candidate_pairs`](Self::candidate_pairs) returns every pair (i, j), i < j, with
 ///   |x_i - x_j| < eps, each pair once, possibly with false neighbours;
 /// - the order of the answers is unspecified: callers that need a canonical order sort.
-pub trait NeighbourSearch: Send {
+///
+/// Its [`PerParticle::heap_bytes`] are the exact bytes the structure holds.
+pub trait NeighbourSearch: PerParticle + Send {
     /// The name used on the command line.
     fn name(&self) -> &'static str;
     /// The name, with what a run should report about the structure's choices.
@@ -81,8 +88,6 @@ pub trait NeighbourSearch: Send {
     fn particle_lists(&self) -> Option<&dyn ParticleLists> {
         None
     }
-    /// Exact heap bytes held by the structure.
-    fn heap_bytes(&self) -> usize;
     /// Told after each step's narrow phase what search and narrow phase cost, s (the part of
     /// the step the choice of structure changes); only [`Auto`] listens.
     fn observe_cost(&mut self, _seconds: Real) {}
@@ -193,6 +198,28 @@ pub fn shortest_period(radius: Real, skin: Real) -> Real {
     3.0 * (radius + skin) * (1.0 + 1e-8)
 }
 
+/// The periodic-length rule: axis `axis` (0, 1, 2) of length `length` (m) is at least
+/// [`shortest_period`] long for search radius `radius` and skin `skin`; the reason otherwise.
+/// The one rule and message for the search and the case file (which names its line).
+pub fn check_period(
+    axis: usize,
+    length: Real,
+    radius: Real,
+    skin: Real,
+) -> std::result::Result<(), String> {
+    let reach = shortest_period(radius, skin);
+    if length.is_nan() || length < reach {
+        return Err(format!(
+            "the box is {length:.4e} m along {}, shorter than the {reach:.4e} m a periodic axis \
+             needs (three search radii with their skin, {:.2} x the largest diameter): a pair \
+             would meet through two images",
+            ["x", "y", "z"][axis],
+            reach / radius
+        ));
+    }
+    Ok(())
+}
+
 /// The grid over a known domain [lo, hi] for `particles` particles: one cell of padding, cell
 /// side at least `radius`, within the same cell budget as a fitted grid. Giving it to the grid
 /// structures avoids clamping the particles that later leave the first update's extent (the
@@ -247,20 +274,13 @@ pub fn by_name_in(
     let grid = match (grid, periodic.any()) {
         (grid, false) => grid,
         (grid, true) => {
-            let reach = shortest_period(radius, skin);
             for k in (0..3).filter(|&k| periodic.axes[k]) {
-                if periodic.length[k].is_nan() || periodic.length[k] < reach {
-                    return Err(Error::Field {
+                check_period(k, periodic.length[k], radius, skin).map_err(|reason| {
+                    Error::Field {
                         field: "domain.periodic".into(),
-                        reason: format!(
-                            "the box is {:.4e} m long along {}, shorter than three list radii \
-                             (3 (eps + skin) = {reach:.4e} m, eps = {radius:.4e} m the largest \
-                             diameter): a pair would meet through two images",
-                            periodic.length[k],
-                            ["x", "y", "z"][k]
-                        ),
-                    });
-                }
+                        reason,
+                    }
+                })?;
             }
             let box_hi = periodic.min + periodic.length;
             let fitted = grid.unwrap_or_else(|| domain_grid(periodic.min, box_hi, radius, 0));

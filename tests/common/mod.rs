@@ -66,9 +66,9 @@ pub fn oscillator_with<I: Integrator + ?Sized>(
     integ.start(&p, dt);
     init(integ);
     for _ in 0..steps {
-        integ.predict(&mut p, dt);
+        integ.predict(&mut p);
         force(&mut p);
-        integ.correct(&mut p, dt);
+        integ.correct(&mut p);
     }
     (p.position[0].x, p.velocity[0].x)
 }
@@ -76,12 +76,12 @@ pub fn oscillator_with<I: Integrator + ?Sized>(
 /// The sand-fill contact law (SPEC section 4): hooke/stiffness, kn 2000, kt 500, gamma_n 0.044.
 pub fn hooke_law(friction: Real) -> ContactLaw {
     ContactLaw {
-        normal: NormalModel::HookeStiffness {
+        normal: NormalModel::Hooke(gbpm::contact::model::Hooke {
             kn: 2000.0,
             kt: 500.0,
             gamma_n: 0.044,
             gamma_t: 0.0,
-        },
+        }),
         friction,
         limit_force: true,
         tangential_damping: false,
@@ -151,4 +151,34 @@ pub fn case_file_error(text: &str, path: &str) -> (Option<usize>, String, String
         Err(e) => panic!("not a case-file error: {e}"),
         Ok(_) => panic!("accepted:\n{text}"),
     }
+}
+
+/// The shipped fill's case file (`cases/sandfill-4060.toml`) with `edits` applied, for `gbpm
+/// sandfill --config`: each a dotted field (`time.dt`, `lattice.0.radius`) and the TOML value
+/// it is set to, or `None` to remove it.
+pub fn sandfill_case(edits: &[(&str, Option<&str>)]) -> String {
+    let mut doc: toml_edit::DocumentMut = gbpm::case::SANDFILL.parse().unwrap();
+    for (field, value) in edits {
+        let keys: Vec<&str> = field.split('.').collect();
+        let (last, tables) = keys.split_last().unwrap();
+        let mut item = doc.as_item_mut();
+        for k in tables {
+            item = match k.parse::<usize>() {
+                Ok(i) => &mut item[i],
+                Err(_) => &mut item[*k],
+            };
+        }
+        let table = item.as_table_like_mut().expect(field);
+        match value {
+            Some(v) => {
+                let parsed: toml_edit::DocumentMut = format!("x = {v}").parse().unwrap();
+                assert!(table.contains_key(last), "the file has no {field}");
+                table.insert(last, parsed["x"].clone());
+            }
+            None => {
+                table.remove(last).expect(field);
+            }
+        }
+    }
+    doc.to_string()
 }

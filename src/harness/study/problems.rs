@@ -7,7 +7,7 @@
 
 use crate::contact::{ContactLaw, ContactStore, NormalModel};
 use crate::forces::ForceField;
-use crate::integrate::{self, CorrectorSet, Gear, Integrator};
+use crate::integrate::{CorrectorSet, Gear, Integrator, IntegratorKind};
 use crate::neighbour::BruteForce;
 use crate::particles::Particles;
 use crate::simulation::{Domain, Simulation};
@@ -25,32 +25,32 @@ pub const DENSITY: Real = 2500.0;
 /// One integrator variant: a scheme and, for Gear, its corrector set.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Variant {
-    /// `gear4`, `gear5`, `gear6` or `verlet`.
-    pub scheme: &'static str,
+    /// The scheme.
+    pub scheme: IntegratorKind,
     /// Gear corrector set (ignored by gear4, whose two sets coincide, and by verlet).
     pub set: CorrectorSet,
 }
 
 /// Every variant of the study. gear4 appears once: its two corrector sets are the same.
 pub const VARIANTS: [Variant; 6] = [
-    Variant::new("gear4", CorrectorSet::VelocityDependent),
-    Variant::new("gear5", CorrectorSet::VelocityDependent),
-    Variant::new("gear5", CorrectorSet::PositionOnly),
-    Variant::new("gear6", CorrectorSet::VelocityDependent),
-    Variant::new("gear6", CorrectorSet::PositionOnly),
-    Variant::new("verlet", CorrectorSet::VelocityDependent),
+    Variant::new(IntegratorKind::Gear4, CorrectorSet::VelocityDependent),
+    Variant::new(IntegratorKind::Gear5, CorrectorSet::VelocityDependent),
+    Variant::new(IntegratorKind::Gear5, CorrectorSet::PositionOnly),
+    Variant::new(IntegratorKind::Gear6, CorrectorSet::VelocityDependent),
+    Variant::new(IntegratorKind::Gear6, CorrectorSet::PositionOnly),
+    Variant::new(IntegratorKind::Verlet, CorrectorSet::VelocityDependent),
 ];
 
 impl Variant {
     /// A variant.
-    pub const fn new(scheme: &'static str, set: CorrectorSet) -> Self {
+    pub const fn new(scheme: IntegratorKind, set: CorrectorSet) -> Self {
         Variant { scheme, set }
     }
 
     /// Short label for tables and file columns: `gear5-vd`, `gear5-po`, `gear4`, `verlet`.
     pub fn label(&self) -> String {
         match (self.scheme, self.set) {
-            ("gear4", _) | ("verlet", _) => self.scheme.into(),
+            (IntegratorKind::Gear4 | IntegratorKind::Verlet, _) => self.scheme.name().into(),
             (s, CorrectorSet::VelocityDependent) => format!("{s}-vd"),
             (s, CorrectorSet::PositionOnly) => format!("{s}-po"),
         }
@@ -58,14 +58,17 @@ impl Variant {
 
     /// Number of Gear values q, `None` for Verlet.
     pub fn gear_values(&self) -> Option<usize> {
-        self.scheme
-            .strip_prefix("gear")
-            .and_then(|q| q.parse().ok())
+        match self.scheme {
+            IntegratorKind::Gear4 => Some(4),
+            IntegratorKind::Gear5 => Some(5),
+            IntegratorKind::Gear6 => Some(6),
+            IntegratorKind::Verlet => None,
+        }
     }
 
     /// A fresh integrator of this variant.
     pub fn build(&self) -> Box<dyn Integrator> {
-        integrate::by_name(self.scheme, self.set).expect("the study's variants are valid names")
+        self.scheme.build(self.set)
     }
 }
 
@@ -77,12 +80,12 @@ pub(crate) fn sphere_mass() -> Real {
 /// The sand fill's Hooke law (SPEC section 4) with the given damping, friction and clamp.
 pub fn hooke(gamma_n: Real, friction: Real, limit_force: bool) -> ContactLaw {
     ContactLaw {
-        normal: NormalModel::HookeStiffness {
+        normal: NormalModel::Hooke(crate::contact::model::Hooke {
             kn: 2000.0,
             kt: 500.0,
             gamma_n,
             gamma_t: 0.0,
-        },
+        }),
         friction,
         limit_force,
         tangential_damping: false,
@@ -163,9 +166,9 @@ pub(crate) fn oscillator_run(
     let e0 = 0.5;
     let mut e_max: Real = 1.0;
     for k in 1..=steps {
-        integ.predict(&mut p, dt);
+        integ.predict(&mut p);
         force(&mut p);
-        integ.correct(&mut p, dt);
+        integ.correct(&mut p);
         let (x, vx) = (p.position[0].x, p.velocity[0].x);
         let e = 0.5 * (x * x + vx * vx);
         observe(k, e / e0);
@@ -216,13 +219,13 @@ impl HertzSqueeze {
     /// The case's parameters.
     pub fn new() -> Self {
         let law = ContactLaw {
-            normal: NormalModel::hertz(5e6, 0.3, 1.0),
+            normal: NormalModel::from(crate::contact::model::Hertz::new(5e6, 0.3, 1.0)),
             friction: 0.5,
             limit_force: true,
             tangential_damping: false,
             conventions: crate::contact::Conventions::Liggghts,
         };
-        let NormalModel::Hertz { y_eff, .. } = law.normal else {
+        let NormalModel::Hertz(crate::contact::model::Hertz { y_eff, .. }) = law.normal else {
             unreachable!()
         };
         let delta0 = 0.02 * RADIUS;
@@ -282,9 +285,9 @@ impl HertzSqueeze {
         let e0 = self.energy(&p);
         let mut worst: Real = 0.0;
         for _ in 0..steps {
-            integ.predict(&mut p, dt);
+            integ.predict(&mut p);
             forces.evaluate(&mut p, &[], &mut store, &at(true));
-            integ.correct(&mut p, dt);
+            integ.correct(&mut p);
             let x = p.position[0].z - (RADIUS - self.delta0);
             if !x.is_finite() || x.abs() >= self.delta0 {
                 return Real::INFINITY;
@@ -406,7 +409,7 @@ fn crossing_times(
     while sim.time < t_max {
         sim.step().ok()?;
         let g = gap(sim);
-        let t_cross = sim.time - sim.dt * g / (g - previous);
+        let t_cross = sim.time - sim.dt() * g / (g - previous);
         match t_in {
             None if g < 0.0 => t_in = Some(t_cross),
             Some(t0) if g >= 0.0 => return Some((t0, t_cross)),
