@@ -174,7 +174,7 @@ impl Case {
     pub fn simulation(&self, integrator: IntegratorKind, search: SearchKind) -> Result<Simulation> {
         let integ = integrator.build(self.corrector);
         let search = neighbour::for_spheres_up_to(
-            search.name(),
+            search,
             self.largest_radius(),
             self.most_spheres(),
             &self.domain,

@@ -187,7 +187,13 @@ pub fn by_name_with_skin(
     radius: Real,
     skin: Option<Real>,
 ) -> Result<Box<dyn NeighbourSearch>> {
-    by_name_in(name, radius, skin, None, &Periodic::NONE)
+    by_name_in(
+        SearchKind::by_name(name)?,
+        radius,
+        skin,
+        None,
+        &Periodic::NONE,
+    )
 }
 
 /// The shortest periodic axis the structures take for search radius `radius` and Verlet skin
@@ -242,20 +248,21 @@ pub fn for_contacts(
     particles: &crate::particles::Particles,
     domain: &Domain,
 ) -> Result<Box<dyn NeighbourSearch>> {
-    for_spheres_up_to(name, particles.max_radius(), particles.len(), domain)
+    let kind = SearchKind::by_name(name)?;
+    for_spheres_up_to(kind, particles.max_radius(), particles.len(), domain)
 }
 
 /// As [`for_contacts`], for a run that will hold up to `count` spheres of radius up to
 /// `largest` (m): spheres inserted during the run included.
 pub fn for_spheres_up_to(
-    name: &str,
+    kind: SearchKind,
     largest: Real,
     count: usize,
     domain: &Domain,
 ) -> Result<Box<dyn NeighbourSearch>> {
     let eps = 2.0 * largest;
     let grid = domain_grid(domain.min, domain.max, eps, count);
-    by_name_in(name, eps, None, Some(grid), &domain.periodic())
+    by_name_in(kind, eps, None, Some(grid), &domain.periodic())
 }
 
 /// As [`by_name_with_skin`]; `grid`, when given, is the fixed grid of `linked-cells` and
@@ -264,7 +271,7 @@ pub fn for_spheres_up_to(
 /// must be at least three list radii (eps + skin) long, an error naming `domain.periodic`
 /// otherwise.
 pub fn by_name_in(
-    name: &str,
+    kind: SearchKind,
     radius: Real,
     skin: Option<Real>,
     grid: Option<Grid>,
@@ -293,7 +300,7 @@ pub fn by_name_in(
         }
     };
     let periodic = *periodic;
-    match SearchKind::by_name(name)? {
+    match kind {
         SearchKind::BruteForce => Ok(Box::new(BruteForce::new(radius).in_box(periodic))),
         SearchKind::VerletList => Ok(Box::new(VerletList::new(radius, skin).in_box(periodic))),
         SearchKind::VerletListCells => Ok(Box::new(
@@ -310,7 +317,15 @@ pub fn by_name_in(
         SearchKind::Auto => Ok(Box::new(Auto::new(
             auto::CHOICES
                 .iter()
-                .map(|name| by_name_in(name, radius, Some(skin), grid, &periodic))
+                .map(|name| {
+                    by_name_in(
+                        SearchKind::by_name(name)?,
+                        radius,
+                        Some(skin),
+                        grid,
+                        &periodic,
+                    )
+                })
                 .collect::<Result<_>>()?,
         ))),
     }

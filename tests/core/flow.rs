@@ -60,7 +60,13 @@ fn simulation(
         walls: vec![Wall::plane(2, 0.0, 1.0, 0)],
         gravity: G,
     };
-    let search = neighbour::for_spheres_up_to(search, R, 64, &domain).unwrap();
+    let search = neighbour::for_spheres_up_to(
+        gbpm::neighbour::SearchKind::by_name(search).unwrap(),
+        R,
+        64,
+        &domain,
+    )
+    .unwrap();
     let integ = integrator(integ.0, integ.1);
     Simulation::new(p, forces, integ, search, domain, DT).unwrap()
 }
@@ -279,7 +285,13 @@ fn stream(
                 seed: 2,
                 attempts: 50,
             };
-            let search = neighbour::for_spheres_up_to(search, R, 600, &d).unwrap();
+            let search = neighbour::for_spheres_up_to(
+                gbpm::neighbour::SearchKind::by_name(search).unwrap(),
+                R,
+                600,
+                &d,
+            )
+            .unwrap();
             let integ = integrator("gear5", CorrectorSet::VelocityDependent);
             let mut sim = Simulation::new(Particles::new(), forces, integ, search, d, DT)
                 .unwrap()
@@ -364,7 +376,13 @@ fn a_structure_given_a_new_set_of_the_same_size_finds_its_pairs() {
     let truth = exact(&second);
     assert!(truth.len() > 20, "{} pairs", truth.len());
     for name in NAMES {
-        let mut s = neighbour::for_spheres_up_to(name, R, 300, &d).unwrap();
+        let mut s = neighbour::for_spheres_up_to(
+            gbpm::neighbour::SearchKind::by_name(name).unwrap(),
+            R,
+            300,
+            &d,
+        )
+        .unwrap();
         s.update(&first);
         s.update(&second);
         let mut found = Vec::new();
